@@ -1,0 +1,17 @@
+# SPDX-License-Identifier: MIT
+# Flags for the project's own executables (tests, examples, tools, benchmarks): never exported.
+add_library(granulartriax_project_flags INTERFACE)
+target_compile_options(granulartriax_project_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+  -Wconversion -Wno-sign-conversion $<$<BOOL:${GRANULARTRIAX_WERROR}>:-Werror>)
+if(GRANULARTRIAX_NATIVE)
+  target_compile_options(granulartriax_project_flags INTERFACE -march=native)
+endif()
+if(GRANULARTRIAX_SANITIZE)
+  target_compile_options(granulartriax_project_flags INTERFACE
+    -fsanitize=${GRANULARTRIAX_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  target_link_options(granulartriax_project_flags INTERFACE -fsanitize=${GRANULARTRIAX_SANITIZE})
+endif()
+if(GRANULARTRIAX_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(granulartriax_project_flags INTERFACE OpenMP::OpenMP_CXX)
+endif()

@@ -1,0 +1,13 @@
+// SPDX-License-Identifier: MIT
+// Umbrella of the contact module.
+#pragma once
+
+// IWYU pragma: begin_exports
+#include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_model.hpp>
+#include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/damping/restitution_damping.hpp>
+#include <granulartriax/contact/normal/hertz.hpp>
+#include <granulartriax/contact/rolling/constant_torque.hpp>
+#include <granulartriax/contact/tangential/mindlin_no_slip.hpp>
+// IWYU pragma: end_exports

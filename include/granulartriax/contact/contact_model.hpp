@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: MIT
+// A contact law composed at compile time of normal, damping, tangential and rolling sub-models.
+#pragma once
+
+#include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/damping/restitution_damping.hpp>
+#include <granulartriax/contact/normal/hertz.hpp>
+#include <granulartriax/contact/rolling/constant_torque.hpp>
+#include <granulartriax/contact/tangential/mindlin_no_slip.hpp>
+
+namespace granulartriax::contact {
+
+/// Contact law = normal + damping + tangential + rolling, each a value type chosen at compile
+/// time (the roles of LAMMPS's granular sub-models). Evaluation order, fixed: geometry (given),
+/// normal elastic force, normal damping, F_crit = mu_s |F_n|, tangential, rolling.
+/// \tparam Normal a NormalModel (hertz)
+/// \tparam Damping a DampingModel (restitution_damping, no_damping)
+/// \tparam Tangential a TangentialModel (mindlin_no_slip, no_tangential)
+/// \tparam Rolling a RollingModel (constant_torque_rolling, no_rolling)
+template <NormalModel Normal, DampingModel Damping, class Tangential,
+          RollingModel Rolling = no_rolling>
+  requires TangentialModel<Tangential, Damping>
+struct contact_model {
+  [[no_unique_address]] Normal normal{};
+  [[no_unique_address]] Damping damping{};
+  [[no_unique_address]] Tangential tangential{};
+  [[no_unique_address]] Rolling rolling{};
+
+  /// Reals of per-contact history: the sum over the sub-models, laid out in this order.
+  static constexpr std::size_t history_size = Normal::history_size + Damping::history_size +
+                                              Tangential::history_size + Rolling::history_size;
+  static_assert(Normal::history_size == 0 && Damping::history_size == 0 &&
+                    Rolling::history_size == 0,
+                "contact_model: only the tangential sub-model may keep history in this version");
+
+  /// Evaluates one contact. `v_rel` is the velocity of i relative to j at the contact point
+  /// [m/s]; `history` points to `history_size` reals of this contact's history.
+  [[nodiscard]] contact_result evaluate(const material::pair_constants& c,
+                                        const contact_geometry& g, const vec3& v_rel, real dt,
+                                        real* history) const {
+    normal_state ns = normal.evaluate(c, g);
+    const real v_n = v_rel.dot(g.normal);
+    ns.total_force = ns.elastic_force - damping.coefficient(c, ns.stiffness, g.mass) * v_n;
+    contact_result r;
+    const vec3 v_t = v_rel - v_n * g.normal;
+    const vec3 f_t = tangential.evaluate(c, g, ns, v_t, dt, damping, history);
+    r.force = ns.total_force * g.normal + f_t;
+    // The tangential force acts at the contact point: x_i - lever_i n on i, x_j + lever_j n on j.
+    const vec3 n_x_ft = g.normal.cross(f_t);
+    r.torque_i = -g.lever_i * n_x_ft;
+    r.torque_j = -g.lever_j * n_x_ft;
+    rolling.evaluate(c, g, ns, r);
+    return r;
+  }
+};
+
+/// The paper's law (eq. 1-5): Hertz, restitution damping, Mindlin no-slip, constant-torque rolling.
+using hertz_mindlin_rolling =
+    contact_model<hertz, restitution_damping, mindlin_no_slip, constant_torque_rolling>;
+
+static_assert(NormalModel<hertz>);
+static_assert(DampingModel<restitution_damping> && DampingModel<no_damping>);
+static_assert(TangentialModel<mindlin_no_slip, restitution_damping>);
+static_assert(RollingModel<constant_torque_rolling> && RollingModel<no_rolling>);
+static_assert(ContactLaw<hertz_mindlin_rolling>);
+
+} // namespace granulartriax::contact

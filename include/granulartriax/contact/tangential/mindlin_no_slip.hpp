@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// Mindlin no-slip tangential force with history and a Coulomb cap (paper eq. 2 and 4).
+#pragma once
+
+#include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/material/material_table.hpp>
+
+#include <cmath>
+#include <cstddef>
+
+namespace granulartriax::contact {
+
+/// Mindlin no-slip tangential stiffness S_t = 8 G* sqrt(R* delta) [N/m] (paper eq. 2).
+/// \param effective_shear G* [Pa] \param contact_radius sqrt(R* delta) [m]
+template <class Scalar>
+constexpr Scalar mindlin_stiffness(Scalar effective_shear, Scalar contact_radius) {
+  return Scalar(8) * effective_shear * contact_radius;
+}
+
+/// Turns the stored tangential spring `spring` [m] into the tangent plane of the current normal
+/// `n`, keeping its length (the contact frame rotates with the pair; LIGGGHTS and LAMMPS do the
+/// same), then adds the tangential displacement of this step, v_t dt.
+inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v_t, real dt) {
+  const real length2 = spring.squaredNorm();
+  if (length2 > 0) {
+    vec3 projected = spring - spring.dot(n) * n;
+    const real p2 = projected.squaredNorm();
+    if (p2 > 0) projected *= std::sqrt(length2 / p2);
+    spring = projected;
+  }
+  spring += v_t * dt;
+}
+
+/// Tangential force F_t = -S_t xi - eta_t v_t, capped at |F_t| <= F_crit = mu_s |F_n| (Coulomb).
+/// When the cap acts, the spring is rescaled so that it is consistent with the capped force:
+/// xi = -(F_t + eta_t v_t) / S_t (as LAMMPS pair granular does), so sliding does not store
+/// elastic energy that would spring back.
+inline vec3 coulomb_capped_force(vec3& spring, const vec3& v_t, real stiffness, real damping,
+                                 real critical_force) {
+  vec3 f = -stiffness * spring - damping * v_t;
+  const real f2 = f.squaredNorm();
+  if (f2 > critical_force * critical_force) {
+    f *= critical_force / std::sqrt(f2);
+    spring = stiffness > 0 ? vec3(-(f + damping * v_t) / stiffness) : vec3::Zero();
+  }
+  return f;
+}
+
+/// Tangential model: Mindlin no-slip with a history spring of 3 components (paper eq. 2, 4).
+struct mindlin_no_slip {
+  static constexpr std::size_t history_size = 3;
+
+  /// Tangential force on i [N]. `v_t` is the tangential relative velocity of i against j at the
+  /// contact point [m/s]; `history` holds the spring xi [m] (x, y, z), updated in place.
+  template <class Damping>
+  vec3 evaluate(const material::pair_constants& c, const contact_geometry& g,
+                const normal_state& ns, const vec3& v_t, real dt, const Damping& damping,
+                real* history) const {
+    vec3 spring(history[0], history[1], history[2]);
+    rotate_and_advance_spring(spring, g.normal, v_t, dt);
+    const real stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
+    const real eta = damping.coefficient(c, stiffness, g.mass);
+    const real critical = c.static_friction * std::abs(ns.total_force);
+    const vec3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
+    history[0] = spring.x();
+    history[1] = spring.y();
+    history[2] = spring.z();
+    return f;
+  }
+};
+
+/// Tangential model: none (frictionless contacts).
+struct no_tangential {
+  static constexpr std::size_t history_size = 0;
+  template <class Damping>
+  vec3 evaluate(const material::pair_constants&, const contact_geometry&, const normal_state&,
+                const vec3&, real, const Damping&, real*) const {
+    return vec3::Zero();
+  }
+};
+
+} // namespace granulartriax::contact

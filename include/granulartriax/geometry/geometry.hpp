@@ -1,0 +1,7 @@
+// SPDX-License-Identifier: MIT
+// Umbrella of the geometry module.
+#pragma once
+
+// IWYU pragma: begin_exports
+#include <granulartriax/geometry/walls.hpp>
+// IWYU pragma: end_exports

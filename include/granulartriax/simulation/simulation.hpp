@@ -1,0 +1,456 @@
+// SPDX-License-Identifier: MIT
+// simulation<Policies>: owns the state and the policies and runs the DEM step (also the
+// umbrella of the simulation module).
+#pragma once
+
+#include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/pair_forces.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/geometry/walls.hpp>
+#include <granulartriax/integrate/concepts.hpp>
+#include <granulartriax/integrate/time_step.hpp>
+#include <granulartriax/material/material_table.hpp>
+#include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/simulation/diagnostics.hpp>
+#include <granulartriax/simulation/policies.hpp>
+#include <granulartriax/storage/particle_store.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <functional>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace granulartriax::simulation {
+
+/// Parameters of a simulation; every quantity in SI units.
+struct simulation_params {
+  real time_step = 0;                     ///< dt [s]; must not exceed max_time_step_fraction of the Rayleigh step
+  vec3 gravity = vec3(0, 0, -9.81);       ///< [m/s^2]
+  real skin = 0;                          ///< Verlet skin [m]; 0 means 0.3 x the smallest radius
+  real max_time_step_fraction = 0.5;      ///< dt / (smallest Rayleigh step) allowed [-]
+  real max_initial_overlap = 0.05;        ///< overlap / smaller radius allowed when the run starts [-]
+  real max_overlap = 0.2;                 ///< overlap / smaller radius that stops a run as unstable [-]
+  std::size_t resort_interval = 20;       ///< neighbour rebuilds between spatial re-sorts (0: never)
+  int threads = 0;                        ///< OpenMP threads; 0: the OpenMP default, or 1 below 2,000 particles
+  bool check_finite = true;               ///< stop at the first step that produces a NaN or infinity
+};
+
+/// A DEM simulation of spheres and walls, assembled from a policy bundle.
+/// \tparam Policies a bundle with `contact_law` (a contact::ContactLaw) and `integrator`
+///         (an integrate::Integrator); see default_policies.
+///
+/// One step, in this order: half kick; drift; walls move; neighbour rebuild if a particle moved
+/// more than skin/2 (with a spatial re-sort every resort_interval rebuilds); forces are cleared,
+/// gravity and the force hooks (body forces such as confinement, bonds) are added; pair
+/// contacts; wall contacts; half kick; fault checks; observers. Nothing allocates in a step once
+/// the neighbour list has reached its working size.
+template <class Policies = default_policies>
+class simulation {
+public:
+  using contact_law = typename Policies::contact_law;
+  using integrator = typename Policies::integrator;
+  static_assert(contact::ContactLaw<contact_law>,
+                "simulation: Policies::contact_law must model granulartriax::contact::ContactLaw");
+  static_assert(integrate::Integrator<integrator>,
+                "simulation: Policies::integrator must model granulartriax::integrate::Integrator");
+  static constexpr std::size_t history_size = contact_law::history_size;
+
+  /// Called every step after gravity, before the contacts: adds body forces to the store.
+  using force_hook = std::function<void(simulation&)>;
+  /// Called after a step when step_count() is a multiple of its interval.
+  using observer = std::function<void(const simulation&)>;
+  /// Called after the store was re-sorted with the permutation new_to_old, so that state kept by
+  /// index elsewhere (bonds, tied particles) can follow.
+  using permute_hook = std::function<void(const std::vector<index_t>& new_to_old)>;
+
+  simulation(material::material_table materials, simulation_params params,
+             contact_law law = {}, integrator integ = {})
+      : m_materials(std::move(materials)), m_params(std::move(params)), m_law(std::move(law)),
+        m_integrator(std::move(integ)) {
+    if (!(m_params.time_step > 0) || !std::isfinite(m_params.time_step))
+      throw config_error("granulartriax::simulation: time_step must be positive, got " +
+                         std::to_string(m_params.time_step) + " s");
+    if (m_params.skin < 0)
+      throw config_error("granulartriax::simulation: skin must be >= 0, got " + std::to_string(m_params.skin) + " m");
+    if (!(m_params.max_time_step_fraction > 0))
+      throw config_error("granulartriax::simulation: max_time_step_fraction must be positive");
+  }
+
+  [[nodiscard]] storage::particle_store& particles() noexcept { return m_store; }
+  [[nodiscard]] const storage::particle_store& particles() const noexcept { return m_store; }
+  [[nodiscard]] const material::material_table& materials() const noexcept { return m_materials; }
+  [[nodiscard]] const simulation_params& params() const noexcept { return m_params; }
+  [[nodiscard]] const contact_law& law() const noexcept { return m_law; }
+  [[nodiscard]] const neighbour::verlet_list& neighbours() const noexcept { return m_list; }
+
+  /// Adds a particle (before or between runs; the neighbour list is rebuilt).
+  index_t add_particle(const storage::particle_init& p) {
+    m_prepared = false;
+    return m_store.add(p, m_materials);
+  }
+
+  std::size_t add_plane(geometry::plane_wall w) {
+    geometry::validate(w);
+    check_material(w.material, "plane_wall '" + w.name + "'");
+    m_planes.push_back(std::move(w));
+    m_plane_loads.emplace_back();
+    m_plane_history.emplace_back();
+    m_prepared = false;
+    return m_planes.size() - 1;
+  }
+  std::size_t add_cylinder(geometry::cylinder_wall w) {
+    geometry::validate(w);
+    check_material(w.material, "cylinder_wall '" + w.name + "'");
+    m_cylinders.push_back(std::move(w));
+    m_cylinder_loads.emplace_back();
+    m_cylinder_history.emplace_back();
+    m_prepared = false;
+    return m_cylinders.size() - 1;
+  }
+  /// Removes every cylinder (the mould is taken away before the membrane is built).
+  void remove_cylinders() {
+    m_cylinders.clear();
+    m_cylinder_loads.clear();
+    m_cylinder_history.clear();
+  }
+  [[nodiscard]] geometry::plane_wall& plane(std::size_t k) { return m_planes.at(k); }
+  [[nodiscard]] geometry::cylinder_wall& cylinder(std::size_t k) { return m_cylinders.at(k); }
+  [[nodiscard]] std::size_t planes() const noexcept { return m_planes.size(); }
+  [[nodiscard]] std::size_t cylinders() const noexcept { return m_cylinders.size(); }
+  /// Force and torque the particles exerted on plane k during the last force evaluation.
+  [[nodiscard]] const geometry::wall_load& plane_load(std::size_t k) const { return m_plane_loads.at(k); }
+  [[nodiscard]] const geometry::wall_load& cylinder_load(std::size_t k) const { return m_cylinder_loads.at(k); }
+
+  void add_force_hook(force_hook h) { m_force_hooks.push_back(std::move(h)); }
+  void add_permute_hook(permute_hook h) { m_permute_hooks.push_back(std::move(h)); }
+  void add_observer(std::size_t every, observer o) {
+    if (every == 0) throw config_error("granulartriax::simulation: observer interval must be >= 1 step");
+    m_observers.emplace_back(every, std::move(o));
+  }
+
+  [[nodiscard]] real time() const noexcept { return m_time; }
+  [[nodiscard]] real time_step() const noexcept { return m_params.time_step; }
+  [[nodiscard]] std::size_t step_count() const noexcept { return m_step; }
+  [[nodiscard]] int threads() const noexcept { return m_threads; }
+  /// Pair-contact statistics of the last force evaluation.
+  [[nodiscard]] const contact::kernel_stats& pair_stats() const noexcept { return m_pair_stats; }
+  /// Particle-wall contact statistics of the last force evaluation.
+  [[nodiscard]] const contact::kernel_stats& wall_stats() const noexcept { return m_wall_stats; }
+
+  /// Validates the set-up and evaluates the forces at the current time: throws config_error on a
+  /// time step above the stability limit or on particles overlapping too much. Called by the
+  /// first step(); call it yourself to see the initial forces.
+  void prepare() {
+    check_time_step();
+    m_skin = m_params.skin > 0 ? m_params.skin : 0.3 * smallest_radius();
+    m_list = neighbour::verlet_list(m_skin, history_size);
+    m_list.build(m_store);
+    m_rebuilds_since_sort = 0;
+    for (auto& h : m_plane_history) h.assign(m_store.size() * history_size, 0.0);
+    for (auto& h : m_cylinder_history) h.assign(m_store.size() * history_size, 0.0);
+#ifdef _OPENMP
+    m_threads = m_params.threads > 0 ? m_params.threads
+                : (m_store.size() < 2000 ? 1 : omp_get_max_threads());
+#else
+    m_threads = 1;
+#endif
+    m_buffers.assign(static_cast<std::size_t>(m_threads - 1), std::vector<real>(7 * m_store.size()));
+    m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_plane_loads.assign(static_cast<std::size_t>(m_threads) * m_planes.size(), {});
+    m_thread_cylinder_loads.assign(static_cast<std::size_t>(m_threads) * m_cylinders.size(), {});
+    compute_forces();
+    if (m_pair_stats.worst_overlap_ratio > m_params.max_initial_overlap ||
+        m_wall_stats.worst_overlap_ratio > m_params.max_initial_overlap) {
+      const bool pair = m_pair_stats.worst_overlap_ratio >= m_wall_stats.worst_overlap_ratio;
+      const contact::kernel_stats& w = pair ? m_pair_stats : m_wall_stats;
+      throw config_error("granulartriax::simulation: particle " + std::to_string(m_store.id[w.worst_i]) +
+                         (pair ? " and particle " + std::to_string(m_store.id[w.worst_j]) : std::string(" and a wall")) +
+                         " overlap by " + std::to_string(w.worst_overlap_ratio) +
+                         " of the smaller radius at the start, above max_initial_overlap = " +
+                         std::to_string(m_params.max_initial_overlap));
+    }
+    m_prepared = true;
+  }
+
+  /// Advances by one time step.
+  void step() {
+    if (!m_prepared) prepare();
+    const real dt = m_params.time_step;
+    m_integrator.kick(m_store, 0.5 * dt);
+    m_integrator.drift(m_store, dt);
+    for (auto& w : m_planes) w.point += dt * w.velocity;
+    for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
+    if (m_list.needs_rebuild(m_store)) rebuild();
+    compute_forces();
+    m_integrator.kick(m_store, 0.5 * dt);
+    ++m_step;
+    m_time += dt;
+    check_faults();
+    for (auto& [every, o] : m_observers)
+      if (m_step % every == 0) o(*this);
+  }
+
+  /// Advances by `steps` time steps.
+  void run(std::size_t steps) {
+    for (std::size_t s = 0; s < steps; ++s) step();
+  }
+
+  /// Steps until `stop(*this)` returns true (checked every `check_every` steps) or `max_steps`
+  /// were done. Returns whether the condition was met.
+  template <class Stop>
+  bool run_until(Stop&& stop, std::size_t max_steps, std::size_t check_every = 1) {
+    for (std::size_t s = 0; s < max_steps; ++s) {
+      step();
+      if ((s + 1) % check_every == 0 && stop(static_cast<const simulation&>(*this))) return true;
+    }
+    return false;
+  }
+
+  /// Smallest Rayleigh step over the particles [s] (integrate::rayleigh_time_step).
+  [[nodiscard]] real rayleigh_time_step() const {
+    real best = std::numeric_limits<real>::infinity();
+    for (std::size_t i = 0; i < m_store.size(); ++i) {
+      const auto& m = m_materials[m_store.material[i]];
+      best = std::min(best, integrate::rayleigh_time_step(m_store.radius[i], m.youngs_modulus, m.poisson_ratio, m.density));
+    }
+    return best;
+  }
+
+private:
+  void check_material(material::material_id m, const std::string& who) const {
+    if (m >= m_materials.size())
+      throw config_error("granulartriax::simulation: " + who + " refers to material " + std::to_string(m) +
+                         ", but only " + std::to_string(m_materials.size()) + " are defined");
+  }
+
+  [[nodiscard]] real smallest_radius() const {
+    real r = std::numeric_limits<real>::infinity();
+    for (real x : m_store.radius) r = std::min(r, x);
+    return std::isfinite(r) ? r : 1e-3;
+  }
+
+  void check_time_step() const {
+    std::size_t worst = 0;
+    real best = std::numeric_limits<real>::infinity();
+    for (std::size_t i = 0; i < m_store.size(); ++i) {
+      const auto& m = m_materials[m_store.material[i]];
+      const real t = integrate::rayleigh_time_step(m_store.radius[i], m.youngs_modulus, m.poisson_ratio, m.density);
+      if (t < best) { best = t; worst = i; }
+    }
+    if (m_store.size() > 0 && m_params.time_step > m_params.max_time_step_fraction * best)
+      throw config_error("granulartriax::simulation: time_step " + std::to_string(m_params.time_step) +
+                         " s exceeds max_time_step_fraction = " + std::to_string(m_params.max_time_step_fraction) +
+                         " of the Rayleigh step " + std::to_string(best) + " s of particle " +
+                         std::to_string(m_store.id[worst]) + " (radius " + std::to_string(m_store.radius[worst]) +
+                         " m, material '" + m_materials[m_store.material[worst]].name + "')");
+  }
+
+  void rebuild() {
+    if (m_params.resort_interval > 0 && ++m_rebuilds_since_sort >= m_params.resort_interval) {
+      m_rebuilds_since_sort = 0;
+      resort();
+      m_list.build(m_store, &m_permutation);
+    } else {
+      m_list.build(m_store);
+    }
+  }
+
+  /// Re-sorts the store by cell of the grid built at the last rebuild (counting sort), so that
+  /// neighbours sit close in memory; wall histories and hooks follow the permutation.
+  void resort() {
+    const neighbour::cell_grid& grid = m_list.grid();
+    const std::size_t n = m_store.size();
+    // Key: (level, cell) so that each size class is contiguous and ordered in space.
+    m_sort_keys.resize(n);
+    std::size_t key_count = 0;
+    std::array<std::size_t, neighbour::cell_grid::max_levels> base{};
+    for (int k = 0; k < grid.levels(); ++k) {
+      base[k] = key_count;
+      key_count += static_cast<std::size_t>(grid.level(k).cell_count());
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      m_sort_keys[i] = base[grid.level_of(static_cast<index_t>(i))] + grid.cell_of(static_cast<index_t>(i));
+    m_sort_count.assign(key_count + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) ++m_sort_count[m_sort_keys[i] + 1];
+    for (std::size_t c = 1; c <= key_count; ++c) m_sort_count[c] += m_sort_count[c - 1];
+    m_permutation.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m_permutation[m_sort_count[m_sort_keys[i]]++] = static_cast<index_t>(i);
+    m_store.permute(m_permutation, m_scratch);
+    for (auto& h : m_plane_history) permute_history(h);
+    for (auto& h : m_cylinder_history) permute_history(h);
+    for (auto& hook : m_permute_hooks) hook(m_permutation);
+  }
+
+  void permute_history(std::vector<real>& h) {
+    if constexpr (history_size > 0) {
+      m_history_scratch.resize(h.size());
+      for (std::size_t k = 0; k < m_permutation.size(); ++k)
+        for (std::size_t c = 0; c < history_size; ++c)
+          m_history_scratch[k * history_size + c] = h[m_permutation[k] * history_size + c];
+      std::swap(h, m_history_scratch);
+    }
+  }
+
+  [[nodiscard]] contact::force_sink sink(int t) {
+    if (t == 0)
+      return {m_store.force.x.data(), m_store.force.y.data(), m_store.force.z.data(),
+              m_store.torque.x.data(), m_store.torque.y.data(), m_store.torque.z.data(),
+              m_store.rolling_torque.data()};
+    real* b = m_buffers[static_cast<std::size_t>(t - 1)].data();
+    const std::size_t n = m_store.size();
+    return {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n, b + 6 * n};
+  }
+
+  void compute_forces() {
+    const std::size_t n = m_store.size();
+    const real dt = m_params.time_step;
+    // Clear, then gravity (on every particle not fixed).
+    m_store.force.fill_zero();
+    m_store.torque.fill_zero();
+    std::fill(m_store.rolling_torque.begin(), m_store.rolling_torque.end(), 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (m_store.groups[i] & storage::group_fixed) continue;
+      const real m = 1 / m_store.inv_mass[i];
+      m_store.force.x[i] = m * m_params.gravity.x();
+      m_store.force.y[i] = m * m_params.gravity.y();
+      m_store.force.z[i] = m * m_params.gravity.z();
+    }
+    for (auto& h : m_force_hooks) h(*this);
+
+    const std::size_t np = m_planes.size(), nc = m_cylinders.size();
+    for (auto& l : m_thread_plane_loads) l = {};
+    for (auto& l : m_thread_cylinder_loads) l = {};
+#pragma omp parallel num_threads(m_threads) if (m_threads > 1)
+    {
+#ifdef _OPENMP
+      const int t = omp_get_thread_num();
+#else
+      const int t = 0;
+#endif
+      if (t > 0) std::fill(m_buffers[static_cast<std::size_t>(t - 1)].begin(), m_buffers[static_cast<std::size_t>(t - 1)].end(), 0.0);
+      const contact::force_sink out = sink(t);
+      contact::kernel_stats pair_stats, wall_stats;
+      // Static blocks of rows: the same split for the same thread count, so results are
+      // bitwise reproducible for a given thread count.
+      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(m_threads);
+      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(m_threads);
+      contact::pair_forces(m_store, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
+      for (std::size_t w = 0; w < np; ++w)
+        contact::plane_forces(m_store, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(), lo, hi, out,
+                              m_thread_plane_loads[static_cast<std::size_t>(t) * np + w], wall_stats);
+      for (std::size_t w = 0; w < nc; ++w)
+        contact::cylinder_forces(m_store, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(), lo, hi, out,
+                                 m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w], wall_stats);
+      m_thread_stats[static_cast<std::size_t>(t)] = pair_stats;
+      m_thread_wall_stats[static_cast<std::size_t>(t)] = wall_stats;
+      if (m_threads > 1) {
+#pragma omp barrier
+        // Sum the private buffers into the store, in thread order.
+        for (std::size_t i = lo; i < hi; ++i)
+          for (int b = 1; b < m_threads; ++b) {
+            const real* buf = m_buffers[static_cast<std::size_t>(b - 1)].data();
+            m_store.force.x[i] += buf[i];
+            m_store.force.y[i] += buf[n + i];
+            m_store.force.z[i] += buf[2 * n + i];
+            m_store.torque.x[i] += buf[3 * n + i];
+            m_store.torque.y[i] += buf[4 * n + i];
+            m_store.torque.z[i] += buf[5 * n + i];
+            m_store.rolling_torque[i] += buf[6 * n + i];
+          }
+      }
+    }
+    m_pair_stats = {};
+    m_wall_stats = {};
+    for (int t = 0; t < m_threads; ++t) {
+      m_pair_stats.merge(m_thread_stats[static_cast<std::size_t>(t)]);
+      m_wall_stats.merge(m_thread_wall_stats[static_cast<std::size_t>(t)]);
+    }
+    for (std::size_t w = 0; w < np; ++w) {
+      m_plane_loads[w] = {};
+      for (int t = 0; t < m_threads; ++t) {
+        const auto& l = m_thread_plane_loads[static_cast<std::size_t>(t) * np + w];
+        m_plane_loads[w].force += l.force;
+        m_plane_loads[w].torque += l.torque;
+        m_plane_loads[w].contacts += l.contacts;
+      }
+    }
+    for (std::size_t w = 0; w < nc; ++w) {
+      m_cylinder_loads[w] = {};
+      for (int t = 0; t < m_threads; ++t) {
+        const auto& l = m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w];
+        m_cylinder_loads[w].force += l.force;
+        m_cylinder_loads[w].torque += l.torque;
+        m_cylinder_loads[w].contacts += l.contacts;
+      }
+    }
+  }
+
+  void check_faults() const {
+    const bool pair = m_pair_stats.worst_overlap_ratio >= m_wall_stats.worst_overlap_ratio;
+    const contact::kernel_stats& w = pair ? m_pair_stats : m_wall_stats;
+    if (w.worst_overlap_ratio > m_params.max_overlap)
+      throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) + " (t = " +
+                              std::to_string(m_time) + " s) particle " + std::to_string(m_store.id[w.worst_i]) +
+                              (pair ? " and particle " + std::to_string(m_store.id[w.worst_j]) : std::string(" and a wall")) +
+                              " overlap by " + std::to_string(w.worst_overlap_ratio) +
+                              " of the smaller radius, above max_overlap = " + std::to_string(m_params.max_overlap) +
+                              "; the time step is probably too large or a velocity exploded");
+    if (!m_params.check_finite) return;
+    const std::size_t n = m_store.size();
+    real sum = 0;
+    for (std::size_t i = 0; i < n; ++i)
+      sum += m_store.position.x[i] + m_store.position.y[i] + m_store.position.z[i] + m_store.velocity.x[i] +
+             m_store.velocity.y[i] + m_store.velocity.z[i] + m_store.angular_velocity.x[i] +
+             m_store.angular_velocity.y[i] + m_store.angular_velocity.z[i];
+    if (std::isfinite(sum)) return;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!m_store.position(i).allFinite() || !m_store.velocity(i).allFinite() || !m_store.angular_velocity(i).allFinite())
+        throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
+                                " particle " + std::to_string(m_store.id[i]) +
+                                " has a non-finite position or velocity");
+    // The sum overflowed without any single value being infinite: positions beyond 1e300 m.
+    throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
+                            " the state holds values too large to be physical");
+  }
+
+  material::material_table m_materials;
+  simulation_params m_params;
+  contact_law m_law;
+  integrator m_integrator;
+  storage::particle_store m_store;
+  neighbour::verlet_list m_list;
+  std::vector<geometry::plane_wall> m_planes;
+  std::vector<geometry::cylinder_wall> m_cylinders;
+  std::vector<geometry::wall_load> m_plane_loads, m_cylinder_loads;
+  std::vector<std::vector<real>> m_plane_history, m_cylinder_history;
+  std::vector<force_hook> m_force_hooks;
+  std::vector<permute_hook> m_permute_hooks;
+  std::vector<std::pair<std::size_t, observer>> m_observers;
+
+  bool m_prepared = false;
+  real m_skin = 0;
+  real m_time = 0;
+  std::size_t m_step = 0;
+  std::size_t m_rebuilds_since_sort = 0;
+  int m_threads = 1;
+  std::vector<std::vector<real>> m_buffers;
+  std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
+  std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
+  contact::kernel_stats m_pair_stats, m_wall_stats;
+  std::vector<std::size_t> m_sort_keys, m_sort_count;
+  std::vector<index_t> m_permutation;
+  std::vector<unsigned char> m_scratch;
+  std::vector<real> m_history_scratch;
+};
+
+} // namespace granulartriax::simulation

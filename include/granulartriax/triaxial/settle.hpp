@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: MIT
+// Settling under gravity until a stated kinetic-energy criterion holds.
+#pragma once
+
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/simulation/diagnostics.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <string>
+
+namespace granulartriax::triaxial {
+
+/// Settled means: the mean kinetic energy per particle is below `energy_ratio` times m g d of a
+/// mean particle (the energy of lifting it by one diameter), checked every `check_every` steps,
+/// after at least `min_time` [s].
+struct settle_criterion {
+  real energy_ratio = 1e-5;     ///< [-]
+  real min_time = 0.01;         ///< [s]
+  real max_time = 2.0;          ///< [s]; beyond it a convergence_error is thrown
+  std::size_t check_every = 200;
+};
+
+/// What settle() observed.
+struct settle_result {
+  real time = 0;            ///< simulated time spent settling [s]
+  std::size_t steps = 0;
+  real kinetic_energy = 0;  ///< at the end [J]
+  real threshold = 0;       ///< the energy the criterion compared with [J]
+};
+
+/// Runs `sim` until the criterion holds. Throws convergence_error after max_time.
+template <class Simulation>
+settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
+  const auto& s = sim.particles();
+  real mass = 0, diameter = 0;
+  std::size_t moving = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    mass += s.mass(i);
+    diameter += 2 * s.radius[i];
+    ++moving;
+  }
+  if (moving == 0) return {};
+  const real g = sim.params().gravity.norm();
+  const real threshold = c.energy_ratio * (mass / static_cast<real>(moving)) * (g > 0 ? g : 9.81) *
+                         (diameter / static_cast<real>(moving)) * static_cast<real>(moving);
+  const real t0 = sim.time();
+  const std::size_t step0 = sim.step_count();
+  const auto max_steps = static_cast<std::size_t>(std::ceil(c.max_time / sim.time_step()));
+  const bool ok = sim.run_until(
+      [&](const Simulation& x) {
+        return x.time() - t0 >= c.min_time && simulation::kinetic_energy(x.particles()) < threshold;
+      },
+      max_steps, c.check_every);
+  settle_result r{sim.time() - t0, sim.step_count() - step0, simulation::kinetic_energy(s), threshold};
+  if (!ok)
+    throw convergence_error("granulartriax::settle: kinetic energy " + std::to_string(r.kinetic_energy) +
+                            " J still above " + std::to_string(threshold) + " J after " +
+                            std::to_string(c.max_time) + " s");
+  return r;
+}
+
+} // namespace granulartriax::triaxial

@@ -1,0 +1,50 @@
+# SPDX-License-Identifier: MIT
+# The test suite: unit/ (one file per header), numeric/ (against analytic and published values),
+# oracle/ (against brute force), regression/ (one file per bug), package/ (packaging tests).
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+# Catch2's main once, with GRANULARTRIAX_ASSERT turned into a throw so preconditions are testable.
+add_library(granulartriax_test_main OBJECT support/catch_main.cpp)
+target_link_libraries(granulartriax_test_main PUBLIC granulartriax Catch2::Catch2 granulartriax_project_flags)
+target_include_directories(granulartriax_test_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_options(granulartriax_test_main PUBLIC
+  -include ${CMAKE_CURRENT_SOURCE_DIR}/support/test_assert.hpp)
+
+# One executable per folder of test files; each TEST_CASE becomes a ctest test.
+function(granulartriax_add_test_folder folder)
+  cmake_parse_arguments(ARG "" "LABEL" "LIBRARIES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  string(REPLACE "/" "_" name "test_${folder}")
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE granulartriax_test_main ${ARG_LIBRARIES})
+  catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES LABELS "${ARG_LABEL}"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+file(GLOB unit_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
+     CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(folder IN LISTS unit_folders)
+  if(IS_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/${folder})
+    if(folder MATCHES "strain|analysis")
+      if(GRANULARTRIAX_HAS_CGAL)
+        granulartriax_add_test_folder(${folder} LABEL unit LIBRARIES granulartriax::strain)
+      endif()
+    else()
+      granulartriax_add_test_folder(${folder} LABEL unit)
+    endif()
+  endif()
+endforeach()
+granulartriax_add_test_folder(numeric LABEL numeric)
+# Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
+granulartriax_add_test_folder(numeric/slow LABEL "numeric;slow")
+granulartriax_add_test_folder(oracle LABEL oracle)
+granulartriax_add_test_folder(regression LABEL regression)
+if(GRANULARTRIAX_HAS_CGAL)
+  granulartriax_add_test_folder(numeric/strain LABEL numeric LIBRARIES granulartriax::strain)
+endif()
+
+add_subdirectory(package)

@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: MIT
+# A project outside the source tree that uses granulartriax as its users do.
+cmake_minimum_required(VERSION 3.25)
+project(granulartriax_consumer LANGUAGES CXX)
+option(CONSUMER_WITH_STRAIN "Ask for the strain component" OFF)
+set(CONSUMER_ADD_SUBDIRECTORY "" CACHE PATH "Use add_subdirectory on this source tree instead of find_package")
+
+if(CONSUMER_ADD_SUBDIRECTORY)
+  add_subdirectory(${CONSUMER_ADD_SUBDIRECTORY} granulartriax)
+  foreach(opt TESTS EXAMPLES TOOLS BENCH)
+    if(GRANULARTRIAX_BUILD_${opt})
+      message(FATAL_ERROR "GRANULARTRIAX_BUILD_${opt} is ON in a subproject; it must default to OFF")
+    endif()
+  endforeach()
+elseif(CONSUMER_WITH_STRAIN)
+  find_package(granulartriax 0.1 REQUIRED COMPONENTS strain)
+else()
+  find_package(granulartriax 0.1 REQUIRED)
+endif()
+
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE granulartriax::granulartriax)
+if(CONSUMER_WITH_STRAIN)
+  target_link_libraries(consumer PRIVATE granulartriax::strain)
+  target_compile_definitions(consumer PRIVATE CONSUMER_WITH_STRAIN=1)
+endif()

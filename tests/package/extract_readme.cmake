@@ -1,0 +1,27 @@
+# SPDX-License-Identifier: MIT
+# cmake -DREADME=README.md -DOUT=<dir> -P extract_readme.cmake
+# Writes the first ```cmake block and the first ```cpp block after the heading
+# "## Use it from your project" to <dir>/CMakeLists.txt and <dir>/main.cpp.
+file(READ "${README}" text)
+string(FIND "${text}" "## Use it from your project" at)
+if(at EQUAL -1)
+  message(FATAL_ERROR "${README} has no section '## Use it from your project'")
+endif()
+string(SUBSTRING "${text}" ${at} -1 text)
+function(extract_block lang out_var)
+  string(FIND "${text}" "```${lang}\n" b)
+  if(b EQUAL -1)
+    message(FATAL_ERROR "${README}: no ```${lang} block in 'Use it from your project'")
+  endif()
+  string(LENGTH "```${lang}\n" skip)
+  math(EXPR b "${b} + ${skip}")
+  string(SUBSTRING "${text}" ${b} -1 rest)
+  string(FIND "${rest}" "```" e)
+  string(SUBSTRING "${rest}" 0 ${e} block)
+  set(${out_var} "${block}" PARENT_SCOPE)
+endfunction()
+extract_block(cmake cmake_block)
+extract_block(cpp cpp_block)
+file(REMOVE_RECURSE "${OUT}")
+file(WRITE "${OUT}/CMakeLists.txt" "${cmake_block}")
+file(WRITE "${OUT}/main.cpp" "${cpp_block}")

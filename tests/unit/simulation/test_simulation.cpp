@@ -1,0 +1,132 @@
+// SPDX-License-Identifier: MIT
+// simulation<>: errors that name the particle and the step, wall loads, re-sorting, threads.
+#include <granulartriax/granulartriax.hpp>
+#include <granulartriax/triaxial/cylinder_fill.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <limits>
+
+using namespace granulartriax;
+using Catch::Matchers::Contains;
+
+namespace {
+
+/// A small column of the paper's glass beads in a mould, dropped from a lattice.
+simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_interval = 20) {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 4e-7, .resort_interval = resort_interval, .threads = threads});
+  for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = 0.0015, .cylinder_radius = 0.01,
+                                                .spacing = 1.05, .jitter = 0.01, .speed = 0.05,
+                                                .seed = 3, .material = p.glass}))
+    sim.add_particle(x);
+  sim.add_plane({.name = "floor", .material = p.loading_plate});
+  sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});
+  return sim;
+}
+
+} // namespace
+
+TEST_CASE("simulation: a time step above the stability limit is refused, naming the particle", "[simulation][errors]") {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 1e-6});
+  sim.add_particle({.id = 17, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  CHECK_THROWS_WITH(sim.step(), Contains("Rayleigh") && Contains("particle 17"));
+  CHECK_THROWS_AS(simulation::simulation<>(p.table, {.time_step = -1}), config_error);
+}
+
+TEST_CASE("simulation: particles created overlapping are refused, naming both", "[simulation][errors]") {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 3e-7, .max_initial_overlap = 0.05});
+  sim.add_particle({.id = 4, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  sim.add_particle({.id = 9, .position = vec3(0.0027, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  CHECK_THROWS_WITH(sim.prepare(), Contains("particle 4") && Contains("particle 9") && Contains("max_initial_overlap"));
+}
+
+TEST_CASE("simulation: bad particles and walls are refused", "[simulation][errors]") {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 3e-7});
+  CHECK_THROWS_WITH(sim.add_particle({.id = 3, .radius = 0}), Contains("radius") && Contains("3"));
+  CHECK_THROWS_AS(sim.add_particle({.radius = 1e-3, .material = 9}), config_error);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(sim.add_particle({.position = vec3(nan, 0, 0), .radius = 1e-3}), config_error);
+  CHECK_THROWS_WITH(sim.add_plane({.name = "tilted", .normal = vec3(1, 1, 0)}), Contains("tilted") && Contains("unit"));
+  CHECK_THROWS_WITH(sim.add_cylinder({.name = "mould", .radius = -1}), Contains("mould") && Contains("radius"));
+}
+
+TEST_CASE("simulation: a NaN stops the run at its step and names the particle", "[simulation][errors]") {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 3e-7});
+  sim.add_particle({.id = 1, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  sim.add_particle({.id = 2, .position = vec3(0.01, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  sim.run(5);
+  sim.particles().velocity.x[1] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(sim.step(), Contains("step 6") && Contains("particle 2") && Contains("non-finite"));
+}
+
+TEST_CASE("simulation: an exploding overlap stops the run as unstable", "[simulation][errors]") {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 3e-7, .max_overlap = 0.2});
+  sim.add_particle({.id = 5, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass,
+                    .velocity = vec3(2000, 0, 0)});
+  sim.add_particle({.id = 6, .position = vec3(0.0035, 0, 0.01), .radius = 0.0015, .material = p.glass});
+  CHECK_THROWS_AS(sim.run(100), instability_error);
+}
+
+TEST_CASE("simulation: wall loads balance the particles' forces (Newton's third law)", "[simulation][walls]") {
+  // Pair forces cancel, so the sum of the forces on the particles equals their weight minus what
+  // the walls take: sum_i F_i = sum_i m_i g - sum_w load_w, at every step, to rounding.
+  auto sim = column(300, 2);
+  for (int block = 0; block < 5; ++block) {
+    sim.run(2000);
+    const auto& s = sim.particles();
+    vec3 net = vec3::Zero(), weight = vec3::Zero();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      net += s.force(i);
+      weight += s.mass(i) * sim.params().gravity;
+    }
+    const vec3 walls = sim.plane_load(0).force + sim.cylinder_load(0).force;
+    INFO("net " << net.transpose() << " weight " << weight.transpose() << " walls " << walls.transpose());
+    CHECK((net - (weight - walls)).norm() < 1e-9 * weight.norm());
+  }
+  // And once settled, the floor and the mould together carry the weight.
+  CHECK(sim.plane_load(0).contacts > 0);
+  CHECK(sim.plane_load(0).force.z() < 0);
+}
+
+TEST_CASE("simulation: results are bitwise reproducible for a given thread count", "[simulation][threads]") {
+  for (int threads : {1, 2}) {
+    DYNAMIC_SECTION(threads << " thread(s)") {
+      auto a = column(400, threads);
+      auto b = column(400, threads);
+      a.run(3000);
+      b.run(3000);
+      bool same = true;
+      for (std::size_t i = 0; i < a.particles().size(); ++i)
+        same = same && a.particles().position(i) == b.particles().position(i) &&
+               a.particles().id[i] == b.particles().id[i];
+      CHECK(same);
+    }
+  }
+}
+
+TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[simulation][storage]") {
+  auto sorted = column(400, 1, 1);   // re-sort at every rebuild
+  auto plain = column(400, 1, 0);    // never
+  for (auto* sim : {&sorted, &plain})
+    for (std::size_t i = 0; i < 400; ++i) sim->particles().velocity.z[i] -= 0.5;  // keep the list busy
+  sorted.run(4000);
+  plain.run(4000);
+  REQUIRE(sorted.neighbours().rebuilds() > 2);
+  // Same particles by id, same positions up to the rounding of a different summation order.
+  std::vector<vec3> by_id(400);
+  for (std::size_t i = 0; i < 400; ++i) by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
+  bool reordered = false;
+  double worst = 0;
+  for (std::size_t i = 0; i < 400; ++i) {
+    reordered = reordered || sorted.particles().id[i] != static_cast<particle_id>(i);
+    worst = std::max(worst, (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
+  }
+  CHECK(reordered);
+  CHECK(worst < 1e-9);
+}
