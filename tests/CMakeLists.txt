@@ -47,4 +47,6 @@ if(GRANULARTRIAX_HAS_CGAL)
   granulartriax_add_test_folder(numeric/strain LABEL numeric LIBRARIES granulartriax::strain)
 endif()
 
-add_subdirectory(package)
+if(GRANULARTRIAX_PACKAGE_TESTS)
+  add_subdirectory(package)
+endif()
