@@ -23,11 +23,12 @@ int main(int argc, char** argv) try {
   const real bead_radius = 0.0015, mould_radius = 0.019;
 
   auto paper = material::paper_table_1();
-  // dt = 0.3 of the Rayleigh step of a 3 mm glass bead (1.525 us).
-  simulation::simulation<> sim(paper.table, {.time_step = 4.5e-7});
+  // dt = 0.49 of the Rayleigh step of a 3 mm glass bead (1.525 us): enough for a pour.
+  simulation::simulation<> sim(paper.table, {.time_step = 7.5e-7});
   for (const auto& p : triaxial::fill_cylinder({.count = count, .radius = bead_radius,
-                                                .cylinder_radius = mould_radius, .spacing = 1.02,
-                                                .jitter = 0.005, .seed = 42, .material = paper.glass}))
+                                                .cylinder_radius = mould_radius, .spacing = 1.08,
+                                                .jitter = 0.035, .speed = 0.3, .seed = 42,
+                                                .material = paper.glass}))
     sim.add_particle(p);
   sim.add_plane({.name = "floor", .material = paper.glass});
   sim.add_cylinder({.name = "mould", .radius = mould_radius, .material = paper.glass});
@@ -35,9 +36,9 @@ int main(int argc, char** argv) try {
   std::printf("pouring %zu glass beads (d = 3 mm) into a mould of radius %.0f mm, dt = %.2g s\n", count,
               1e3 * mould_radius, sim.time_step());
   const auto t0 = std::chrono::steady_clock::now();
-  const auto settled = triaxial::settle(sim, {.energy_ratio = 1e-5, .min_time = 0.02, .max_time = 1.0});
+  const auto settled = triaxial::settle(sim, {.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 1.0});
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("settled after %.4f s (%zu steps): kinetic energy %.3g J < %.3g J (1e-5 N m g d)\n",
+  std::printf("settled after %.4f s (%zu steps): kinetic energy %.3g J < %.3g J (1e-4 N m g d)\n",
               settled.time, settled.steps, settled.kinetic_energy, settled.threshold);
   std::printf("wall time %.1f s: %.3g particle-steps per second on %d thread(s)\n", wall,
               static_cast<double>(count * settled.steps) / wall, sim.threads());

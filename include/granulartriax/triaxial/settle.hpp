@@ -34,17 +34,16 @@ struct settle_result {
 template <class Simulation>
 settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
   const auto& s = sim.particles();
+  if (s.size() == 0) return {};
   real mass = 0, diameter = 0;
-  std::size_t moving = 0;
   for (std::size_t i = 0; i < s.size(); ++i) {
     mass += s.mass(i);
     diameter += 2 * s.radius[i];
-    ++moving;
   }
-  if (moving == 0) return {};
-  const real g = sim.params().gravity.norm();
-  const real threshold = c.energy_ratio * (mass / static_cast<real>(moving)) * (g > 0 ? g : 9.81) *
-                         (diameter / static_cast<real>(moving)) * static_cast<real>(moving);
+  diameter /= static_cast<real>(s.size());
+  const real g = sim.params().gravity.norm() > 0 ? sim.params().gravity.norm() : real(9.81);
+  // N times (energy_ratio m g d) of a mean particle = energy_ratio (sum m) g d_mean.
+  const real threshold = c.energy_ratio * mass * g * diameter;
   const real t0 = sim.time();
   const std::size_t step0 = sim.step_count();
   const auto max_steps = static_cast<std::size_t>(std::ceil(c.max_time / sim.time_step()));

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <span>
+#include <vector>
 
 int main() {
   using namespace granulartriax;
@@ -17,8 +19,21 @@ int main() {
   sim.run(600000); // 0.18 s: falls 1 mm, bounces with e = 0.7 (about 0.1 s), comes to rest
   const double z = sim.particles().position.z[0];
   std::printf("granulartriax %s: bead at z = %.6f m (radius 0.0015 m)\n", version_string, z);
+  bool ok = std::abs(z - 0.0015) < 1e-5;
 #ifdef CONSUMER_WITH_STRAIN
-  std::printf("strain component available\n");
+  // A 2% stretch along z of a 4 x 4 x 4 jittered lattice: every particle's E_zz = 0.0202.
+  std::vector<particle_id> ids;
+  std::vector<vec3> ref, cur;
+  for (int i = 0; i < 64; ++i) {
+    const vec3 x(i % 4 + 0.1 * std::sin(i), (i / 4) % 4 + 0.1 * std::cos(3.0 * i), i / 16 + 0.1 * std::sin(7.0 * i));
+    ids.push_back(i);
+    ref.push_back(x);
+    cur.push_back(vec3(x.x(), x.y(), 1.02 * x.z()));
+  }
+  const auto e = strain::compute_strain(std::span<const particle_id>(ids), std::span<const vec3>(ref),
+                                        std::span<const particle_id>(ids), std::span<const vec3>(cur));
+  std::printf("strain component: E_zz of particle 0 = %.6f (expected 0.020200)\n", e.green[0](2, 2));
+  ok = ok && e.has_strain(0) && std::abs(e.green[0](2, 2) - 0.0202) < 1e-9;
 #endif
-  return std::abs(z - 0.0015) < 1e-5 ? 0 : 1;
+  return ok ? 0 : 1;
 }
