@@ -41,6 +41,7 @@ struct cylinder_wall {
 struct wall_load {
   vec3 force = vec3::Zero();   ///< [N]
   vec3 torque = vec3::Zero();  ///< about the wall's reference point (plane point / axis at z=0) [N m]
+  real normal_force = 0;       ///< sum of the normal contact force magnitudes (a cylinder's radial load) [N]
   std::size_t contacts = 0;
 };
 

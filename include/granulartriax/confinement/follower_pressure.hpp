@@ -1,0 +1,93 @@
+// SPDX-License-Identifier: MIT
+// A true follower pressure on the membrane's own surface: each triangle of the lattice carries
+// P A n, shared among its three vertices (beyond the paper, which states the limits of eq. 8).
+#pragma once
+
+#include <granulartriax/confinement/ramp.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/storage/particle_store.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace granulartriax::confinement {
+
+/// Parameters of follower_pressure.
+struct follower_pressure_params {
+  real pressure = 100e3;    ///< P [Pa], > 0
+  linear_ramp ramp{0, 1};   ///< P grows linearly from 0
+};
+
+/// Force on each vertex of a triangle (a, b, c) under pressure p [Pa] acting against the
+/// triangle's area vector A n = (b - a) x (c - a) / 2: -p A n / 3 [N].
+inline vec3 triangle_vertex_force(const vec3& a, const vec3& b, const vec3& c, real p) {
+  return (-p / 6) * (b - a).cross(c - a);
+}
+
+/// The pressure acts on the membrane surface itself, triangle by triangle, from the triangles'
+/// current area vectors, so it stays right under large and non-axisymmetric bulging and with
+/// rotating platens — the two limitations the paper states for eq. 8. The triangles are given
+/// by particle index with a vertex order whose area vector (b - a) x (c - a) points outwards,
+/// away from the specimen (membrane::hexagonal_membrane provides them); a permute hook keeps
+/// them right when the store is re-sorted. On a closed surface the forces of a uniform pressure
+/// add up to zero exactly, whatever its shape.
+class follower_pressure {
+public:
+  follower_pressure(follower_pressure_params p, std::vector<std::array<index_t, 3>> triangles)
+      : m_p(p), m_state(std::make_shared<state>()) {
+    const std::string who = "granulartriax::follower_pressure";
+    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
+      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
+    if (triangles.empty()) throw config_error(who + ": no triangles to load");
+    p.ramp.validate(who);
+    m_state->triangles = std::move(triangles);
+  }
+
+  template <class Sim>
+  void install(Sim& sim) {
+    const std::size_t n = sim.particles().size();
+    for (const auto& t : m_state->triangles)
+      for (index_t v : t)
+        if (v >= n)
+          throw config_error("granulartriax::follower_pressure: triangle vertex " + std::to_string(v) +
+                             " is not a particle (" + std::to_string(n) + " particles)");
+    auto st = m_state;
+    const follower_pressure_params p = m_p;
+    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure, st->triangles); });
+    sim.add_permute_hook([st](const std::vector<index_t>& new_to_old) {
+      st->old_to_new.resize(new_to_old.size());
+      for (std::size_t k = 0; k < new_to_old.size(); ++k) st->old_to_new[new_to_old[k]] = static_cast<index_t>(k);
+      for (auto& t : st->triangles)
+        for (index_t& v : t) v = st->old_to_new[v];
+    });
+  }
+
+  [[nodiscard]] real target_pressure() const { return m_p.pressure; }
+  template <class Sim>
+  [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
+  [[nodiscard]] const std::vector<std::array<index_t, 3>>& triangles() const { return m_state->triangles; }
+
+  /// Adds -p A n / 3 to the three vertices of every triangle.
+  static void apply(storage::particle_store& s, real p, const std::vector<std::array<index_t, 3>>& triangles) {
+    if (p == 0) return;
+    for (const auto& t : triangles) {
+      const vec3 f = triangle_vertex_force(s.position(t[0]), s.position(t[1]), s.position(t[2]), p);
+      for (index_t v : t) s.force.add(v, f);
+    }
+  }
+
+private:
+  struct state {
+    std::vector<std::array<index_t, 3>> triangles;
+    std::vector<index_t> old_to_new;
+  };
+  follower_pressure_params m_p;
+  std::shared_ptr<state> m_state;
+};
+
+} // namespace granulartriax::confinement

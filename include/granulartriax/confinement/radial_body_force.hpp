@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+// The paper's confinement: a position-dependent body force on the membrane particles, directed
+// horizontally towards the specimen axis (triaxial-segregated-dem.tex §3.3, eq. 6-8).
+#pragma once
+
+#include <granulartriax/confinement/ramp.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/storage/particle_store.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <memory>
+#include <numbers>
+#include <string>
+
+namespace granulartriax::confinement {
+
+/// Parameters of radial_body_force.
+struct radial_body_force_params {
+  real pressure = 100e3;            ///< P_c [Pa], > 0
+  real initial_radius = 0;          ///< r_s^init: radius of the membrane cylinder at the start [m]
+  real initial_height = 0;          ///< h_s^init: specimen (platen to platen) height at the start [m]
+  linear_ramp ramp{0, 1};           ///< the force grows linearly over ramp.duration [s] (1 s in the paper)
+  real axis_x = 0, axis_y = 0;      ///< the specimen axis [m]
+  std::size_t top_platen = 1;       ///< index of the top platen among the simulation's planes
+  std::size_t bottom_platen = 0;    ///< index of the bottom platen
+};
+
+/// F_c = P 2 pi r0 h0 (eq. 6) shared among the N_p free membrane particles, F_init = F_c / N_p
+/// (eq. 7), and at time t (eq. 8)
+///   F = ramp(t) (h0 - dh)/h0 (r_t/r0) F_init,
+/// horizontal, towards the axis: r_t is the particle's current distance from the axis, h0 - dh the
+/// current platen separation. The force grows with r_t because a bulged particle stands for a
+/// larger piece of an imaginary cylinder, and shrinks with the height because the membrane
+/// shortens. The paper states the model's limits: it assumes axisymmetric deformation
+/// (non-rotatable platens) and a radial area vector, so large lateral bulging over-confines.
+/// N_p counts the membrane particles that are not fixed (the clamped rings carry no force), so
+/// that the forces on an undeformed membrane add up to exactly F_c.
+class radial_body_force {
+public:
+  explicit radial_body_force(radial_body_force_params p) : m_p(p) {
+    const std::string who = "granulartriax::radial_body_force";
+    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
+      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
+    if (!(p.initial_radius > 0))
+      throw config_error(who + ": initial_radius must be positive, got " + std::to_string(p.initial_radius) + " m");
+    if (!(p.initial_height > 0))
+      throw config_error(who + ": initial_height must be positive, got " + std::to_string(p.initial_height) + " m");
+    p.ramp.validate(who);
+  }
+
+  /// Counts the free membrane particles and registers the body force as a force hook.
+  template <class Sim>
+  void install(Sim& sim) {
+    const auto& s = sim.particles();
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) n += is_loaded(s.groups[i]) ? 1 : 0;
+    if (n == 0)
+      throw config_error("granulartriax::radial_body_force: the simulation has no free membrane particle to load");
+    if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
+      throw config_error("granulartriax::radial_body_force: top_platen/bottom_platen name planes the simulation does not have");
+    m_state->loaded = n;
+    m_state->initial_force = total_force() / static_cast<real>(n);
+    auto shared = m_state;
+    const radial_body_force_params p = m_p;
+    sim.add_force_hook([shared, p](Sim& x) { apply(x, p, *shared); });
+  }
+
+  /// F_c = P 2 pi r0 h0 [N] (eq. 6).
+  [[nodiscard]] real total_force() const {
+    return m_p.pressure * 2 * std::numbers::pi_v<real> * m_p.initial_radius * m_p.initial_height;
+  }
+  /// F_init = F_c / N_p [N] (eq. 7); valid after install().
+  [[nodiscard]] real initial_particle_force() const { return m_state->initial_force; }
+  [[nodiscard]] std::size_t loaded_particles() const { return m_state->loaded; }
+  [[nodiscard]] real target_pressure() const { return m_p.pressure; }
+  /// The nominal pressure applied now, ramp(t) P [Pa].
+  template <class Sim>
+  [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
+
+private:
+  struct state {
+    std::size_t loaded = 0;
+    real initial_force = 0;
+  };
+
+  static bool is_loaded(std::uint32_t g) {
+    return (g & storage::group_membrane) && !(g & storage::group_fixed);
+  }
+
+  template <class Sim>
+  static void apply(Sim& sim, const radial_body_force_params& p, const state& st) {
+    const real ramp = p.ramp(sim.time());
+    if (ramp == 0) return;
+    const real height = sim.plane(p.top_platen).point.z() - sim.plane(p.bottom_platen).point.z();
+    // F / r_t = ramp (h/h0) F_init / r0: the radial unit vector times r_t is just (x, y).
+    const real scale = ramp * (height / p.initial_height) * st.initial_force / p.initial_radius;
+    auto& s = sim.particles();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!is_loaded(s.groups[i])) continue;
+      s.force.x[i] -= scale * (s.position.x[i] - p.axis_x);
+      s.force.y[i] -= scale * (s.position.y[i] - p.axis_y);
+    }
+  }
+
+  radial_body_force_params m_p;
+  std::shared_ptr<state> m_state = std::make_shared<state>();
+};
+
+} // namespace granulartriax::confinement
