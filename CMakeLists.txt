@@ -7,10 +7,11 @@ project(granulartriax VERSION 0.1.0 LANGUAGES CXX
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# Tests, examples and install default ON only for the top-level project;
+# Tests, examples, the tool and install default ON only for the top-level project;
 # benchmarks are opt-in (they take minutes), the strain component needs CGAL.
 option(GRANULARTRIAX_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 option(GRANULARTRIAX_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
+option(GRANULARTRIAX_BUILD_TOOLS "Build the granulartriax command-line tool (needs CLI11)" ${PROJECT_IS_TOP_LEVEL})
 option(GRANULARTRIAX_BUILD_BENCH "Build the micro-benchmarks" OFF)
 option(GRANULARTRIAX_PACKAGE_TESTS "With the tests: the packaging tests (install, consumers, header checks)" ON)
 option(GRANULARTRIAX_INSTALL "Generate the install target" ${PROJECT_IS_TOP_LEVEL})
@@ -71,11 +72,15 @@ if(GRANULARTRIAX_INSTALL)
           DESTINATION "${GRANULARTRIAX_CMAKE_DIR}")
 endif()
 
-if(GRANULARTRIAX_BUILD_TESTS OR GRANULARTRIAX_BUILD_EXAMPLES OR GRANULARTRIAX_BUILD_BENCH)
+if(GRANULARTRIAX_BUILD_TESTS OR GRANULARTRIAX_BUILD_EXAMPLES OR GRANULARTRIAX_BUILD_BENCH
+   OR GRANULARTRIAX_BUILD_TOOLS)
   include(cmake/granulartriax_warnings.cmake)
 endif()
 if(GRANULARTRIAX_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(GRANULARTRIAX_BUILD_TOOLS)
+  add_subdirectory(tools)
 endif()
 if(GRANULARTRIAX_BUILD_BENCH)
   add_subdirectory(bench)

@@ -4,12 +4,16 @@
 #pragma once
 
 // IWYU pragma: begin_exports
+#include <granulartriax/analysis/analysis.hpp>
+#include <granulartriax/bond/bond.hpp>
+#include <granulartriax/confinement/confinement.hpp>
 #include <granulartriax/contact/contact.hpp>
 #include <granulartriax/core/core.hpp>
 #include <granulartriax/geometry/geometry.hpp>
 #include <granulartriax/integrate/integrate.hpp>
 #include <granulartriax/io/io.hpp>
 #include <granulartriax/material/material.hpp>
+#include <granulartriax/membrane/membrane.hpp>
 #include <granulartriax/neighbour/neighbour.hpp>
 #include <granulartriax/simulation/simulation.hpp>
 #include <granulartriax/storage/storage.hpp>

@@ -5,6 +5,7 @@
 // IWYU pragma: begin_exports
 #include <granulartriax/io/contact_csv.hpp>
 #include <granulartriax/io/liggghts_dump.hpp>
+#include <granulartriax/io/quad_mesh_vtu.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/io/vtu.hpp>
 // IWYU pragma: end_exports

@@ -15,4 +15,5 @@
 #include <granulartriax/strain/gradient_average.hpp>
 #include <granulartriax/strain/green_strain.hpp>
 #include <granulartriax/strain/particle_strain.hpp>
+#include <granulartriax/strain/slice.hpp>
 // IWYU pragma: end_exports

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: MIT
+// The bond kernel: evaluates every bond of a list with a bond law and adds the forces and
+// torques to the particle store, in an order that does not depend on the thread count.
+#pragma once
+
+#include <granulartriax/bond/bond_list.hpp>
+#include <granulartriax/bond/concepts.hpp>
+#include <granulartriax/core/assert.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/storage/particle_store.hpp>
+
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granulartriax::bond {
+
+/// Evaluates the bonds of a bond_list with the law `Law` and accumulates their forces and
+/// torques into a particle store. Two passes: (1) each bond computes its force and torques from
+/// the store (springs updated, the force on i kept in the list for listings); (2) each particle
+/// sums the contributions of its bonds in increasing bond order. Both passes are parallel over
+/// OpenMP when asked, and the sums do not depend on the thread count, so results are bitwise
+/// identical for 1, 2 or n threads. The particle-to-bond incidence (CSR) is rebuilt only when
+/// the list or the store size changed (after a re-sort, say); otherwise apply() does not
+/// allocate.
+/// \tparam Law a BondLaw (linear_bond)
+template <BondLaw Law>
+class bond_forces {
+public:
+  /// Below this many bonds apply() stays on one thread (a parallel region costs more).
+  static constexpr std::size_t parallel_threshold = 4096;
+
+  /// Takes the law after validating it (config_error naming the parameter).
+  explicit bond_forces(Law law = {}) : m_law(std::move(law)) { m_law.validate(); }
+
+  [[nodiscard]] const Law& law() const noexcept { return m_law; }
+
+  /// Adds the force and torque of every bond of `bonds` to `s.force` and `s.torque`, advancing
+  /// each tangential spring by one step `dt` [s]. `threads` >= 1 OpenMP threads are used for
+  /// lists of at least parallel_threshold bonds.
+  void apply(storage::particle_store& s, bond_list& bonds, real dt, int threads = 1) {
+    const std::size_t nb = bonds.size();
+    if (nb == 0) return;
+    if (bonds.version() != m_version || s.size() != m_particles || nb != m_bonds) rebuild(s, bonds);
+    const index_t* bi = bonds.first_data();
+    const index_t* bj = bonds.second_data();
+    const real* rest = bonds.rest_data();
+    real* spring = bonds.spring_data();
+    real* force = bonds.force_data();
+    real* torque = m_torque.data();
+    const real* px = s.position.x.data(); const real* py = s.position.y.data(); const real* pz = s.position.z.data();
+    const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
+    const real* wx = s.angular_velocity.x.data(); const real* wy = s.angular_velocity.y.data(); const real* wz = s.angular_velocity.z.data();
+    const real* rad = s.radius.data();
+    const Law& law = m_law;
+    const int t = threads > 1 && nb >= parallel_threshold ? threads : 1;
+
+    const std::size_t np = m_offsets.size() - 1;
+    const std::size_t* off = m_offsets.data();
+    const std::uint64_t* entry = m_entries.data();
+    real* fx = s.force.x.data(); real* fy = s.force.y.data(); real* fz = s.force.z.data();
+    real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
+#pragma omp parallel num_threads(t) if (t > 1)
+    {
+      // Pass 1: one bond at a time, written to its own slots.
+#pragma omp for schedule(static)
+      for (std::size_t b = 0; b < nb; ++b) {
+        const index_t i = bi[b], j = bj[b];
+        const vec3 dx(px[i] - px[j], py[i] - py[j], pz[i] - pz[j]);
+        const real d = dx.norm();
+        GRANULARTRIAX_ASSERT(d > 0, "bond_forces: two bonded particles sit at the same position");
+        bond_geometry g;
+        g.normal = dx / d;
+        g.length = d;
+        g.rest_length = rest[b];
+        g.lever_i = d * rad[i] / (rad[i] + rad[j]);
+        g.lever_j = d - g.lever_i;
+        const vec3 wi(wx[i], wy[i], wz[i]), wj(wx[j], wy[j], wz[j]);
+        const vec3 v_rel = vec3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
+        vec3 xi(spring[3 * b], spring[3 * b + 1], spring[3 * b + 2]);
+        const bond_result r = law.evaluate(g, v_rel, dt, xi);
+        spring[3 * b] = xi.x(); spring[3 * b + 1] = xi.y(); spring[3 * b + 2] = xi.z();
+        force[3 * b] = r.force.x(); force[3 * b + 1] = r.force.y(); force[3 * b + 2] = r.force.z();
+        real* tq = torque + 6 * b;
+        tq[0] = r.torque_i.x(); tq[1] = r.torque_i.y(); tq[2] = r.torque_i.z();
+        tq[3] = r.torque_j.x(); tq[4] = r.torque_j.y(); tq[5] = r.torque_j.z();
+      }
+
+      // Pass 2 (after the implicit barrier): one particle at a time, its bonds in increasing order.
+#pragma omp for schedule(static)
+      for (std::size_t p = 0; p < np; ++p) {
+        if (off[p] == off[p + 1]) continue;
+        real f[3] = {0, 0, 0}, m[3] = {0, 0, 0};
+        for (std::size_t e = off[p]; e < off[p + 1]; ++e) {
+          const std::size_t b = static_cast<std::size_t>(entry[e] >> 1);
+          const bool second = (entry[e] & 1u) != 0;
+          const real sign = second ? -1.0 : 1.0;
+          const real* tq = torque + 6 * b + (second ? 3 : 0);
+          for (int c = 0; c < 3; ++c) {
+            f[c] += sign * force[3 * b + static_cast<std::size_t>(c)];
+            m[c] += tq[c];
+          }
+        }
+        fx[p] += f[0]; fy[p] += f[1]; fz[p] += f[2];
+        tx[p] += m[0]; ty[p] += m[1]; tz[p] += m[2];
+      }
+    } // omp parallel: one team for both passes
+  }
+
+private:
+  /// Builds the incidence of particles and bonds: entries (bond << 1 | side) grouped by
+  /// particle, bonds in increasing order within each particle.
+  void rebuild(const storage::particle_store& s, const bond_list& bonds) {
+    const std::size_t n = s.size(), nb = bonds.size();
+    for (std::size_t b = 0; b < nb; ++b)
+      if (bonds.i(b) >= n || bonds.j(b) >= n)
+        throw config_error("granulartriax::bond::bond_forces: bond " + std::to_string(b) + " between particles " +
+                           std::to_string(bonds.id_i(b)) + " and " + std::to_string(bonds.id_j(b)) +
+                           " refers to a slot beyond the store's " + std::to_string(n) + " particles");
+    m_offsets.assign(n + 1, 0);
+    for (std::size_t b = 0; b < nb; ++b) {
+      ++m_offsets[bonds.i(b) + 1];
+      ++m_offsets[bonds.j(b) + 1];
+    }
+    for (std::size_t p = 1; p <= n; ++p) m_offsets[p] += m_offsets[p - 1];
+    m_fill.assign(m_offsets.begin(), m_offsets.end() - 1);
+    m_entries.resize(2 * nb);
+    for (std::size_t b = 0; b < nb; ++b) {
+      m_entries[m_fill[bonds.i(b)]++] = static_cast<std::uint64_t>(b) << 1;
+      m_entries[m_fill[bonds.j(b)]++] = (static_cast<std::uint64_t>(b) << 1) | 1u;
+    }
+    m_torque.resize(6 * nb);
+    m_version = bonds.version();
+    m_particles = n;
+    m_bonds = nb;
+  }
+
+  Law m_law;
+  std::vector<std::size_t> m_offsets, m_fill;
+  std::vector<std::uint64_t> m_entries;
+  std::vector<real> m_torque;  // 6 per bond: torque on i, torque on j
+  std::uint64_t m_version = std::numeric_limits<std::uint64_t>::max();
+  std::size_t m_particles = 0, m_bonds = 0;
+};
+
+} // namespace granulartriax::bond

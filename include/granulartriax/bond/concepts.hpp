@@ -1,0 +1,44 @@
+// SPDX-License-Identifier: MIT
+// The role of a bond law, as a C++20 concept, and the values it exchanges with the bond kernel.
+#pragma once
+
+#include <granulartriax/core/types.hpp>
+
+#include <concepts>
+
+namespace granulartriax::bond {
+
+/// Geometry of one bond, set by the kernel before the law runs. The normal points from particle
+/// j to particle i (as for contacts); the bond's contact point lies at x_i - lever_i n.
+struct bond_geometry {
+  vec3 normal = vec3::UnitX(); ///< unit vector from j to i [-]
+  real length = 0;             ///< current centre distance |x_i - x_j| [m], > 0
+  real rest_length = 0;        ///< centre distance at which the normal force vanishes [m]
+  real lever_i = 0;            ///< centre of i to the contact point, length r_i / (r_i + r_j) [m]
+  real lever_j = 0;            ///< centre of j to the contact point, length - lever_i [m]
+};
+
+/// What a bond law returns: the force on i (j receives the opposite) and the torques on both.
+struct bond_result {
+  vec3 force = vec3::Zero();    ///< on particle i [N]
+  vec3 torque_i = vec3::Zero(); ///< [N m]
+  vec3 torque_j = vec3::Zero(); ///< [N m]
+};
+
+/// BondLaw: the force of one bond from its geometry and the relative velocity of its contact
+/// point.
+/// Requirements:
+///  - `law.validate()` throws config_error naming the offending parameter;
+///  - `law.evaluate(bond_geometry g, vec3 v_rel, real dt, vec3& spring) -> bond_result`, where
+///    `v_rel` is the velocity of i's contact point relative to j's [m/s] and `spring` is the
+///    bond's tangential history [m], updated in place (a law without one leaves it alone).
+/// The law is called once per bond and force evaluation, from several threads on different
+/// bonds: `evaluate` must not modify the law.
+/// Models: linear_bond.
+template <class T>
+concept BondLaw = requires(const T law, const bond_geometry& g, const vec3& v, real dt, vec3& spring) {
+  law.validate();
+  { law.evaluate(g, v, dt, spring) } -> std::same_as<bond_result>;
+};
+
+} // namespace granulartriax::bond

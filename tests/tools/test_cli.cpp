@@ -1,0 +1,438 @@
+// SPDX-License-Identifier: MIT
+// Tests of the granulartriax command-line tool: exact strain through `strain`, pressure through
+// `pressure`, and for bad input an error naming the file and line with exit status 1.
+#include <granulartriax/io/contact_csv.hpp>
+#include <granulartriax/io/liggghts_dump.hpp>
+#include <granulartriax/io/snapshot_csv.hpp>
+
+#include "../unit/strain/strain_test_support.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+using namespace granulartriax;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// The per-process scratch folder, removed at exit.
+const fs::path& scratch() {
+  struct folder {
+    fs::path path = fs::temp_directory_path() / ("granulartriax-tool-test-" + std::to_string(::getpid()));
+    folder() { fs::create_directories(path); }
+    folder(const folder&) = delete;
+    folder& operator=(const folder&) = delete;
+    ~folder() {
+      std::error_code ec;
+      fs::remove_all(path, ec);
+    }
+  };
+  static const folder f;
+  return f.path;
+}
+
+std::string in_scratch(const std::string& name) { return (scratch() / name).string(); }
+std::string data(const std::string& name) { return std::string(GRANULARTRIAX_TOOL_DATA) + "/" + name; }
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// What a run of the tool gave.
+struct result {
+  int status = -1; ///< exit status, -1 when killed by a signal
+  std::string out, err;
+};
+
+/// Runs `granulartriax ARGS` (arguments single-quoted for the shell) and collects its output.
+result run(const std::vector<std::string>& args) {
+  static int counter = 0;
+  const std::string out = in_scratch("stdout-" + std::to_string(counter)),
+                    err = in_scratch("stderr-" + std::to_string(counter));
+  ++counter;
+  std::string cmd = "'" + std::string(GRANULARTRIAX_TOOL) + "'";
+  for (const auto& a : args) cmd += " '" + a + "'";
+  cmd += " >'" + out + "' 2>'" + err + "'";
+  const int raw = std::system(cmd.c_str());
+  result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = read_text(out);
+  r.err = read_text(err);
+  return r;
+}
+
+#define REQUIRE_STATUS(r, s)                                                                                          \
+  do {                                                                                                                \
+    INFO("stdout: " << (r).out);                                                                                      \
+    INFO("stderr: " << (r).err);                                                                                      \
+    REQUIRE((r).status == (s));                                                                                       \
+  } while (0)
+
+/// The rows of the strain output: id -> (E_xx, E_yy, E_zz, E_xy, E_yz, E_zx, elements).
+struct strain_rows {
+  std::string header;
+  std::map<particle_id, std::vector<real>> row;
+};
+
+strain_rows read_strain_output(const std::string& path) {
+  std::ifstream in(path);
+  REQUIRE(in.is_open());
+  strain_rows s;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (s.header.empty()) {
+      s.header = line;
+      continue;
+    }
+    std::vector<real> v;
+    std::stringstream ss(line);
+    std::string field;
+    std::getline(ss, field, ',');
+    const particle_id id = std::stoll(field);
+    while (std::getline(ss, field, ',')) v.push_back(std::stod(field));
+    REQUIRE(v.size() == 7);
+    REQUIRE(s.row.emplace(id, v).second);
+  }
+  return s;
+}
+
+/// A random packing of two species (radius 1.5 mm: species 3; the others 2.5 mm: species 5)
+/// with x = F X as the current configuration, written in another row order.
+struct homogeneous_case {
+  io::snapshot reference, current;
+};
+
+homogeneous_case homogeneous(const mat3& f, std::size_t n = 400) {
+  const auto p = test::random_packing(n, 0.0015, 0.3, 7);
+  homogeneous_case c;
+  for (std::size_t i = 0; i < p.id.size(); ++i) {
+    c.reference.id.push_back(p.id[i]);
+    c.reference.position.push_back(p.centre[i]);
+    c.reference.species.push_back(i % 3 == 0 ? 5 : 3);
+    c.reference.radius.push_back(i % 3 == 0 ? 0.0025 : 0.0015);
+  }
+  std::vector<std::size_t> order(p.id.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
+  for (const std::size_t i : order) {
+    c.current.id.push_back(c.reference.id[i]);
+    c.current.position.push_back(f * c.reference.position[i]);
+    c.current.species.push_back(c.reference.species[i]);
+    c.current.radius.push_back(c.reference.radius[i]);
+  }
+  return c;
+}
+
+/// Requires every row of `out` to carry E = 1/2 (F^T F - I) to 1e-12, and the rows and the
+/// reported particles without an estimate to add up to `n`.
+void require_exact(const strain_rows& out, const mat3& f, std::size_t n, const std::string& stdout_text) {
+  CHECK(out.header == "id,E_xx,E_yy,E_zz,E_xy,E_yz,E_zx,elements");
+  const mat3 e = test::expected_green(f);
+  const real expected[6] = {e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(1, 2), e(2, 0)};
+  real worst = 0;
+  for (const auto& [id, v] : out.row) {
+    for (int k = 0; k < 6; ++k) worst = std::max(worst, std::abs(v[static_cast<std::size_t>(k)] - expected[k]));
+    CHECK(v[6] >= 1);
+  }
+  CHECK(worst < 1e-12);
+  std::size_t flagged = 0;
+  if (const auto at = stdout_text.find("particles without an estimate (no kept element)"); at != std::string::npos) {
+    const auto start = stdout_text.rfind("; ", at) + 2;
+    flagged = std::stoul(stdout_text.substr(start, at - start));
+  }
+  CHECK(out.row.size() + flagged == n);
+}
+
+} // namespace
+
+TEST_CASE("granulartriax --help and bad command lines", "[tools]") {
+  const auto help = run({"--help"});
+  REQUIRE_STATUS(help, 0);
+  CHECK(help.out.find("pressure") != std::string::npos);
+  const auto pressure_help = run({"pressure", "--help"});
+  REQUIRE_STATUS(pressure_help, 0);
+  CHECK(pressure_help.out.find("--theta-bins") != std::string::npos);
+  CHECK(pressure_help.out.find("--membrane-species") != std::string::npos);
+  const auto nothing = run({});
+  REQUIRE_STATUS(nothing, 2);
+  const auto unknown = run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--bogus"});
+  REQUIRE_STATUS(unknown, 2);
+  const auto few_bins = run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--theta-bins", "2"});
+  REQUIRE_STATUS(few_bins, 2);
+  const auto version = run({"--version"});
+  REQUIRE_STATUS(version, 0);
+}
+
+#if GRANULARTRIAX_TOOL_HAS_STRAIN
+
+TEST_CASE("granulartriax strain --help", "[tools][strain]") {
+  const auto r = run({"strain", "--help"});
+  REQUIRE_STATUS(r, 0);
+  for (const char* option : {"--reference", "--current", "--output", "--max-aspect-ratio", "--estimator", "--weighting",
+                             "--columns", "--format"})
+    CHECK(r.out.find(option) != std::string::npos);
+}
+
+TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous deformation", "[tools][strain]") {
+  mat3 f;
+  f << 1.02, 0.03, -0.01, 0.00, 0.97, 0.02, 0.05, -0.02, 0.92; // stretch, shear and compression
+  const auto c = homogeneous(f);
+  const std::string ref = in_scratch("ref.csv"), cur = in_scratch("cur.csv");
+  io::write_snapshot_csv(ref, c.reference);
+  io::write_snapshot_csv(cur, c.current);
+
+  SECTION("element average (the default), unweighted") {
+    const std::string out = in_scratch("strain-element.csv");
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out});
+    REQUIRE_STATUS(r, 0);
+    CHECK(r.out.find("estimator: element_average") != std::string::npos);
+    CHECK(r.out.find("species 3") != std::string::npos);
+    CHECK(r.out.find("species 5") != std::string::npos);
+    CHECK(r.out.find("small (species 3) minus large (species 5)") != std::string::npos);
+    require_exact(read_strain_output(out), f, c.reference.size(), r.out);
+  }
+  SECTION("gradient average, volume-weighted, with a histogram and a slice") {
+    const std::string out = in_scratch("strain-gradient.csv"), hist = in_scratch("hist.csv"),
+                      slice = in_scratch("slice.csv");
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--estimator",
+                        "gradient-average", "--weighting", "volume", "--max-aspect-ratio", "4", "--histogram", hist,
+                        "--bins", "5", "--slice", slice, "--slice-grid", "11x13"});
+    REQUIRE_STATUS(r, 0);
+    CHECK(r.out.find("estimator: gradient_average") != std::string::npos);
+    CHECK(r.out.find("aspect ratio R/3r <= 4") != std::string::npos);
+    require_exact(read_strain_output(out), f, c.reference.size(), r.out);
+    const std::string h = read_text(hist);
+    CHECK(h.find("bin_lo,bin_hi,count_3,count_5,fraction_3,fraction_5") != std::string::npos);
+    const std::string s = read_text(slice);
+    CHECK(s.find("ix,iz,x,z,E_zx") != std::string::npos);
+    // Every slice value is the homogeneous E_zx.
+    std::stringstream ss(s);
+    std::string line;
+    std::size_t rows = 0;
+    while (std::getline(ss, line)) {
+      if (line.empty() || line[0] == '#' || line[0] == 'i') continue;
+      CHECK(std::stod(line.substr(line.rfind(',') + 1)) == Approx(test::expected_green(f)(2, 0)).margin(1e-12));
+      ++rows;
+    }
+    CHECK(rows > 11 * 13 / 3);
+  }
+  SECTION("a finite rotation gives zero strain") {
+    const mat3 q = test::rotation(vec3{1, 2, 3}, 0.7);
+    const auto rc = homogeneous(q);
+    io::write_snapshot_csv(cur, rc.current);
+    const std::string out = in_scratch("strain-rotation.csv");
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out});
+    REQUIRE_STATUS(r, 0);
+    require_exact(read_strain_output(out), q, c.reference.size(), r.out);
+  }
+}
+
+TEST_CASE("granulartriax strain reads other column names and LIGGGHTS dumps", "[tools][strain]") {
+  mat3 f;
+  f << 1.0, 0.0, 0.04, 0.0, 1.0, 0.0, 0.0, 0.0, 0.95;
+  const auto c = homogeneous(f, 200);
+  SECTION("--columns") {
+    auto write_renamed = [](const std::string& path, const io::snapshot& s) {
+      std::string text = "ID,pos_x,pos_y,pos_z,r,type\n";
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        char buf[256];
+        std::snprintf(buf, sizeof buf, "%lld,%.17g,%.17g,%.17g,%.17g,%d\n", static_cast<long long>(s.id[i]),
+                      s.position[i].x(), s.position[i].y(), s.position[i].z(), s.radius[i], s.species[i]);
+        text += buf;
+      }
+      std::ofstream(path) << text;
+    };
+    const std::string ref = in_scratch("ref-renamed.csv"), cur = in_scratch("cur-renamed.csv"),
+                      out = in_scratch("strain-renamed.csv");
+    write_renamed(ref, c.reference);
+    write_renamed(cur, c.current);
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--columns",
+                        "id=ID,x=pos_x,y=pos_y,z=pos_z,radius=r,species=type"});
+    REQUIRE_STATUS(r, 0);
+    require_exact(read_strain_output(out), f, c.reference.size(), r.out);
+    CHECK(r.out.find("species 5") != std::string::npos);
+    const auto wrong = run({"strain", "--reference", ref, "--current", cur, "--output", out});
+    REQUIRE_STATUS(wrong, 1);
+    CHECK(wrong.err.find(ref + ":1: column 'id'") != std::string::npos);
+    const auto bad_key = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--columns", "idx=ID"});
+    REQUIRE_STATUS(bad_key, 2);
+  }
+  SECTION("--format liggghts: the first frame against the last of one dump") {
+    const std::string dump = in_scratch("run.dump"), out = in_scratch("strain-dump.csv");
+    io::dump_frame a, b, middle;
+    a.timestep = 0;
+    a.particles = c.reference;
+    middle.timestep = 500;
+    middle.particles = c.reference;
+    b.timestep = 1000;
+    b.particles = c.current;
+    a.box = middle.box = io::bounding_box(c.reference);
+    b.box = io::bounding_box(c.current);
+    io::write_liggghts_dump(dump, {a, middle, b});
+    const auto r = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format", "liggghts"});
+    REQUIRE_STATUS(r, 0);
+    require_exact(read_strain_output(out), f, c.reference.size(), r.out);
+    const auto zero = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format", "liggghts",
+                           "--current-timestep", "500"});
+    REQUIRE_STATUS(zero, 0);
+    require_exact(read_strain_output(out), mat3::Identity(), c.reference.size(), zero.out);
+    const auto missing = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format",
+                              "liggghts", "--current-timestep", "7"});
+    REQUIRE_STATUS(missing, 1);
+    CHECK(missing.err.find("no frame of timestep 7") != std::string::npos);
+    const auto misuse = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--current-timestep", "7"});
+    REQUIRE_STATUS(misuse, 2);
+  }
+}
+
+TEST_CASE("granulartriax strain on bad input: the file, line and column, and exit status 1", "[tools][strain]") {
+  const std::string good = data("tetrahedron.csv"), out = in_scratch("never.csv");
+  SECTION("a value that is not a number") {
+    const auto r = run({"strain", "--reference", data("bad_value.csv"), "--current", good, "--output", out});
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("bad_value.csv:5: column 'x'") != std::string::npos);
+    CHECK(r.err.find("'0.o2' is not") != std::string::npos);
+  }
+  SECTION("a missing column") {
+    const auto r = run({"strain", "--reference", good, "--current", data("missing_radius.csv"), "--output", out});
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("missing_radius.csv:1: column 'radius'") != std::string::npos);
+  }
+  SECTION("a file that does not exist") {
+    const auto r = run({"strain", "--reference", in_scratch("absent.csv"), "--current", good, "--output", out});
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("absent.csv: cannot open for reading") != std::string::npos);
+  }
+  SECTION("ids of one configuration missing in the other") {
+    const std::string cur = in_scratch("three.csv");
+    std::ofstream(cur) << "id,x,y,z,radius\n1,0,0,0,0.001\n2,0.01,0.01,0,0.001\n3,0.01,0,0.01,0.001\n";
+    const auto r = run({"strain", "--reference", good, "--current", cur, "--output", out});
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("three.csv against") != std::string::npos);
+    CHECK(r.err.find("missing from the current configuration") != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(out));
+}
+
+#endif // GRANULARTRIAX_TOOL_HAS_STRAIN
+
+namespace {
+
+/// A membrane (species 1) of one particle per contact on a cylinder of radius R + 0.5 mm around
+/// (ax, ay), specimen particles (species 0) inside, and contacts at radius R carrying a uniform
+/// pressure P: half of them listed membrane first (force on the membrane, outward), half
+/// specimen first (force on the specimen, inward).
+struct pressure_case {
+  io::snapshot particles;
+  io::contact_dump contacts;
+};
+
+pressure_case uniform_pressure(real R, real H, real P, int nt, int nz, real ax, real ay) {
+  constexpr real pi = std::numbers::pi_v<real>;
+  pressure_case c;
+  const real dt = 2 * pi / nt, dz = H / nz;
+  int k = 0;
+  for (int b = 0; b < nz; ++b)
+    for (int a = 0; a < nt; ++a, ++k) {
+      const real t = (a + 0.5) * dt, z = (b + 0.5) * dz;
+      const vec3 er{std::cos(t), std::sin(t), 0}, axis{ax, ay, z};
+      const particle_id membrane = 100000 + k, specimen = k;
+      c.particles.id.push_back(membrane);
+      c.particles.position.push_back(axis + (R + 0.0005) * er);
+      c.particles.radius.push_back(0.0005);
+      c.particles.species.push_back(1);
+      c.particles.id.push_back(specimen);
+      c.particles.position.push_back(axis + (R - 0.0015) * er);
+      c.particles.radius.push_back(0.0015);
+      c.particles.species.push_back(0);
+      const vec3 on_membrane = P * R * dt * dz * er;
+      const bool membrane_first = k % 2 == 0;
+      c.contacts.id_i.push_back(membrane_first ? membrane : specimen);
+      c.contacts.id_j.push_back(membrane_first ? specimen : membrane);
+      c.contacts.point.push_back(axis + R * er);
+      c.contacts.force.push_back(membrane_first ? on_membrane : vec3(-on_membrane));
+    }
+  return c;
+}
+
+/// The number after `label` in `text`.
+real number_after(const std::string& text, const std::string& label) {
+  const auto at = text.find(label);
+  REQUIRE(at != std::string::npos);
+  return std::stod(text.substr(at + label.size()));
+}
+
+} // namespace
+
+TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances the forces", "[tools][pressure]") {
+  constexpr real pi = std::numbers::pi_v<real>;
+  const real R = 0.035, H = 0.08, P = 100e3;
+  const auto c = uniform_pressure(R, H, P, 48, 24, 0.003, -0.002);
+  const std::string snap = in_scratch("membrane.csv"), contacts = in_scratch("contacts.csv"),
+                    stem = in_scratch("mesh");
+  io::write_snapshot_csv(snap, c.particles);
+  // A wall contact, which the tool leaves out and counts.
+  auto dump = c.contacts;
+  dump.id_i.push_back(0);
+  dump.id_j.push_back(-1);
+  dump.point.push_back(vec3{0, 0, 0});
+  dump.force.push_back(vec3{0, 0, 1});
+  io::write_contact_csv(contacts, dump);
+  const real applied = P * 2 * pi * R * H;
+  const auto r = run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", stem, "--theta-bins", "12",
+                      "--z-bins", "6", "--z-range", "0," + std::to_string(H), "--confinement-force",
+                      std::to_string(applied), "--target-pressure", "100000"});
+  REQUIRE_STATUS(r, 0);
+  CHECK(r.out.find("membrane: species 1 (not given") != std::string::npos);
+  CHECK(r.out.find("1 with a body not in the snapshot") != std::string::npos);
+  CHECK(number_after(r.out, "average pressure: ") == Approx(P).epsilon(0.01));
+  CHECK(number_after(r.out, "contacts on the membrane, outward: ") == Approx(applied).epsilon(1e-6));
+  CHECK(std::abs(number_after(r.out, "residual (contacts - confinement - bonds): ")) < 1e-6 * applied);
+  const std::string csv = read_text(stem + ".csv");
+  CHECK(csv.find("element,iz,jt,theta,z,radius,cx,cy,cz,sx,sy,sz,area,fx,fy,fz,contacts,pressure\n") != std::string::npos);
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 3 + 1 + 12 * 5);
+  const std::string vtu = read_text(stem + ".vtu");
+  CHECK(vtu.find("NumberOfPoints=\"72\" NumberOfCells=\"60\"") != std::string::npos);
+
+  const auto given = run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", stem,
+                          "--membrane-species", "0", "--theta-bins", "12", "--z-bins", "6"});
+  REQUIRE_STATUS(given, 0); // the "membrane" is now the inner layer: it is pushed inwards
+  CHECK(number_after(given.out, "average pressure: ") < 0);
+}
+
+TEST_CASE("granulartriax pressure on bad input: the file, line and column, and exit status 1", "[tools][pressure]") {
+  const std::string snap = data("tetrahedron.csv"), stem = in_scratch("never");
+  const auto dup = run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot", snap, "--output", stem});
+  REQUIRE_STATUS(dup, 1);
+  CHECK(dup.err.find("bad_contacts.csv:3: column 'id_j'") != std::string::npos);
+  const auto bad_snapshot = run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot", data("bad_value.csv"),
+                                 "--output", stem});
+  REQUIRE_STATUS(bad_snapshot, 1);
+  CHECK(bad_snapshot.err.find("bad_value.csv:5: column 'x'") != std::string::npos);
+  const std::string good_contacts = in_scratch("one-contact.csv");
+  std::ofstream(good_contacts) << "id_i,id_j,cx,cy,cz,fx,fy,fz\n1,3,0.005,0,0.005,1,0,0\n";
+  const auto no_membrane = run({"pressure", "--contacts", good_contacts, "--snapshot", snap, "--output", stem,
+                                "--membrane-species", "9"});
+  REQUIRE_STATUS(no_membrane, 1);
+  CHECK(no_membrane.err.find("tetrahedron.csv: ") != std::string::npos);
+  CHECK(no_membrane.err.find("no particle of membrane species 9") != std::string::npos);
+  CHECK_FALSE(fs::exists(stem + ".csv"));
+}

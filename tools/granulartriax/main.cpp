@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: MIT
+// The granulartriax command-line tool: one subcommand per file, exit status 0 only on success.
+#include "tool_support.hpp"
+
+#include <granulartriax/core/version.hpp>
+
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+int main(int argc, char** argv) {
+  using namespace granulartriax;
+  CLI::App app{"granulartriax " + std::string(version_string) +
+               ": analysis of DEM triaxial tests (per-particle Green strain, membrane pressure). "
+               "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line."};
+  app.name("granulartriax");
+  app.set_version_flag("--version", std::string(version_string));
+  app.require_subcommand(1);
+  std::vector<tool::command> commands;
+#ifdef GRANULARTRIAX_HAS_CGAL
+  commands.push_back(tool::add_strain_command(app));
+#endif
+  commands.push_back(tool::add_pressure_command(app));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int status = app.exit(e);
+    return status == 0 ? 0 : 2;
+  }
+  for (const auto& c : commands) {
+    if (!c.app->parsed()) continue;
+    const std::string who = "granulartriax " + c.app->get_name();
+    try {
+      c.run(std::cout);
+      std::cout.flush();
+      if (!std::cout) {
+        std::cerr << who << ": error: writing the report to the standard output failed\n";
+        return 1;
+      }
+      return 0;
+    } catch (const tool::usage_error& e) {
+      std::cerr << who << ": " << e.what() << "\nRun with --help for more information.\n";
+      return 2;
+    } catch (const std::exception& e) {
+      std::cerr << who << ": error: " << e.what() << "\n";
+      return 1;
+    }
+  }
+  return 2; // unreachable: require_subcommand(1)
+}

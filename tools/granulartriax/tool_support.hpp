@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: MIT
+// Shared pieces of the granulartriax command-line tool: subcommand registry, input, output, text.
+#pragma once
+
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/io/liggghts_dump.hpp>
+#include <granulartriax/io/snapshot_csv.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdarg>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+namespace granulartriax::tool {
+
+/// A registered subcommand: its CLI11 app, and what runs it once the command line is parsed.
+/// `run` writes its report to `out` and throws (granulartriax::error or another std::exception)
+/// on failure; main turns that into a message on stderr and exit status 1.
+struct command {
+  CLI::App* app = nullptr;
+  std::function<void(std::ostream& out)> run;
+};
+
+/// A command line that parses but asks for something inconsistent (an option that does not apply
+/// to the chosen format, say): reported like a CLI11 parse error, with exit status 2.
+struct usage_error : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Registers `granulartriax strain` (needs CGAL).
+command add_strain_command(CLI::App& parent);
+/// Registers `granulartriax pressure`.
+command add_pressure_command(CLI::App& parent);
+
+/// printf into a std::string.
+[[nodiscard]] inline std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));
+inline std::string format(const char* fmt, ...) {
+  va_list args;
+  va_start(args, fmt);
+  va_list copy;
+  va_copy(copy, args);
+  const int n = std::vsnprintf(nullptr, 0, fmt, copy);
+  va_end(copy);
+  std::string s(n > 0 ? static_cast<std::size_t>(n) : 0, '\0');
+  if (n > 0) std::vsnprintf(s.data(), s.size() + 1, fmt, args);
+  va_end(args);
+  return s;
+}
+
+/// Appends `v` with 17 significant digits, so that a reader gets the same bits back.
+inline void append_real(std::string& out, real v) {
+  char buf[32];
+  const int n = std::snprintf(buf, sizeof buf, "%.17g", v);
+  out.append(buf, static_cast<std::size_t>(n));
+}
+
+/// Writes `content` to `path`, replacing the file. Throws io_error when it cannot.
+inline void write_text_file(const std::string& path, const std::string& content) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw io_error(path, 0, "", "cannot open for writing: it is a directory");
+  std::ofstream out(path, std::ios::out | std::ios::binary | std::ios::trunc);
+  if (!out.is_open()) throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.close();
+  if (out.fail()) throw io_error(path, 0, "", "write failed (disk full?)");
+}
+
+/// Parses a whole field as a finite real; empty on failure.
+[[nodiscard]] inline std::optional<real> parse_real(std::string_view s) {
+  while (!s.empty() && s.front() == ' ') s.remove_prefix(1);
+  while (!s.empty() && s.back() == ' ') s.remove_suffix(1);
+  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+  real v = 0;
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (s.empty() || ec != std::errc{} || ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// Splits at commas.
+[[nodiscard]] inline std::vector<std::string> split_commas(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t start = 0;
+  for (;;) {
+    const auto end = s.find(',', start);
+    out.push_back(s.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) return out;
+    start = end + 1;
+  }
+}
+
+/// `n` comma-separated reals ("0.01,-0.02"); an error message or empty on success.
+inline std::string parse_reals(const std::string& s, std::size_t n, std::vector<real>& out) {
+  out.clear();
+  const auto parts = split_commas(s);
+  if (parts.size() != n) return "expected " + std::to_string(n) + " comma-separated numbers, got '" + s + "'";
+  for (const auto& p : parts) {
+    const auto v = parse_real(p);
+    if (!v) return "'" + p + "' is not a finite number";
+    out.push_back(*v);
+  }
+  return {};
+}
+
+/// A CLI11 validator for `n` comma-separated reals.
+[[nodiscard]] inline CLI::Validator reals_validator(std::size_t n, const std::string& what) {
+  return CLI::Validator(
+      [n](std::string& s) {
+        std::vector<real> v;
+        return parse_reals(s, n, v);
+      },
+      what);
+}
+
+/// Parses "id=ID,x=X,species=" into `m` (keys id, x, y, z, radius, species; an empty species
+/// means: no species column); an error message or empty on success.
+inline std::string parse_columns(const std::string& s, io::column_mapping& m) {
+  for (const auto& item : split_commas(s)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) return "'" + item + "' is not KEY=COLUMN";
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    std::string* field = key == "id" ? &m.id : key == "x" ? &m.x : key == "y" ? &m.y : key == "z" ? &m.z
+                       : key == "radius" ? &m.radius : key == "species" ? &m.species : nullptr;
+    if (!field) return "unknown key '" + key + "' (known: id, x, y, z, radius, species)";
+    if (value.empty() && key != "species") return "key '" + key + "' needs a column name";
+    *field = value;
+  }
+  return {};
+}
+
+/// A CLI11 validator for --columns.
+[[nodiscard]] inline CLI::Validator columns_validator() {
+  return CLI::Validator(
+      [](std::string& s) {
+        io::column_mapping m;
+        return parse_columns(s, m);
+      },
+      "KEY=COLUMN,...");
+}
+
+/// How particle files are read.
+struct particle_input {
+  std::string format = "csv";   ///< "csv" (snapshot CSV, through `columns`) or "liggghts" (dump custom)
+  std::string columns;          ///< --columns text, empty for the defaults
+};
+
+/// Reads the particles of `path`: a snapshot CSV, or one frame of a LIGGGHTS/LAMMPS dump, the
+/// one of `*timestep` when not null, else the first (`last` false) or the last frame. Throws
+/// io_error as the readers do, and when the dump has no such timestep.
+[[nodiscard]] inline io::snapshot read_particles(const std::string& path, const particle_input& in, bool last,
+                                                 const std::int64_t* timestep = nullptr) {
+  if (in.format == "liggghts") {
+    auto frames = io::read_liggghts_dump(path);
+    if (frames.empty()) throw io_error(path, 0, "", "the dump holds no frame");
+    if (timestep) {
+      for (auto& f : frames)
+        if (f.timestep == *timestep) return std::move(f.particles);
+      throw io_error(path, 0, "TIMESTEP",
+                     "no frame of timestep " + std::to_string(*timestep) + " (the dump has " +
+                         std::to_string(frames.size()) + " frames, timesteps " + std::to_string(frames.front().timestep) +
+                         " to " + std::to_string(frames.back().timestep) + ")");
+    }
+    return std::move(last ? frames.back().particles : frames.front().particles);
+  }
+  io::column_mapping m;
+  if (!in.columns.empty()) {
+    if (const auto e = parse_columns(in.columns, m); !e.empty()) throw usage_error("--columns: " + e);
+  }
+  return io::read_snapshot_csv(path, m);
+}
+
+/// Adds --format and --columns to `app`.
+inline void add_input_options(CLI::App& app, particle_input& in) {
+  app.add_option("--format", in.format, "Particle file format: csv (snapshot CSV) or liggghts (LIGGGHTS/LAMMPS dump custom)")
+      ->check(CLI::IsMember({"csv", "liggghts"}))
+      ->capture_default_str();
+  app.add_option("--columns", in.columns,
+                 "Column names of a CSV written by another tool, e.g. id=ID,x=pos_x,y=pos_y,z=pos_z,radius=r,species=type "
+                 "(species= for none; keys not given keep their default names)")
+      ->check(columns_validator());
+}
+
+} // namespace granulartriax::tool
