@@ -10,6 +10,9 @@ if(GRANULARTRIAX_SANITIZE)
   target_compile_options(granulartriax_project_flags INTERFACE
     -fsanitize=${GRANULARTRIAX_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   target_link_options(granulartriax_project_flags INTERFACE -fsanitize=${GRANULARTRIAX_SANITIZE})
+  # GCC 12's flow analysis misfires under the sanitizers' instrumentation (false maybe-uninitialized
+  # reports inside libstdc++'s <regex> and <functional>, which Catch2 includes).
+  target_compile_options(granulartriax_project_flags INTERFACE -Wno-maybe-uninitialized)
 endif()
 if(GRANULARTRIAX_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
