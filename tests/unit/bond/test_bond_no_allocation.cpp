@@ -7,26 +7,10 @@
 
 #include <catch2/catch.hpp>
 
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 
-// The replacement pairs malloc with free on purpose; GCC cannot see that both are replaced.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-namespace {
-std::atomic<long> g_allocations{0};
-std::atomic<bool> g_counting{false};
-} // namespace
-
-void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "allocation_counter.hpp"
 
 using namespace granulartriax;
 
@@ -44,10 +28,10 @@ TEST_CASE("attach: no allocation in a step with bonds, re-sorts included", "[bon
   bond::attach(sim, bonds, bond::linear_bond{.normal_damping = 1e-4});
   sim.run(500);  // containers reach their working size
   const std::size_t rebuilds = sim.neighbours().rebuilds();
-  g_counting = true;
+  test::counting_allocations = true;
   sim.run(1000);
-  g_counting = false;
+  test::counting_allocations = false;
   INFO("rebuilds during the counted steps: " << sim.neighbours().rebuilds() - rebuilds);
   CHECK(sim.neighbours().rebuilds() > rebuilds + 5);
-  CHECK(g_allocations == 0);
+  CHECK(test::allocations == 0);
 }
