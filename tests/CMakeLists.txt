@@ -40,7 +40,7 @@ foreach(folder IN LISTS unit_folders)
 endforeach()
 granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
-granulartriax_add_test_folder(numeric/slow LABEL "numeric;slow")
+granulartriax_add_test_folder(numeric/slow LABEL slow)
 granulartriax_add_test_folder(oracle LABEL oracle)
 granulartriax_add_test_folder(regression LABEL regression)
 if(GRANULARTRIAX_HAS_CGAL)
