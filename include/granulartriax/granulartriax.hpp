@@ -17,4 +17,5 @@
 #include <granulartriax/neighbour/neighbour.hpp>
 #include <granulartriax/simulation/simulation.hpp>
 #include <granulartriax/storage/storage.hpp>
+#include <granulartriax/triaxial/triaxial.hpp>
 // IWYU pragma: end_exports

@@ -436,3 +436,100 @@ TEST_CASE("granulartriax pressure on bad input: the file, line and column, and e
   CHECK(no_membrane.err.find("no particle of membrane species 9") != std::string::npos);
   CHECK_FALSE(fs::exists(stem + ".csv"));
 }
+
+// ---- granulartriax run ----------------------------------------------------------------------
+
+namespace {
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const std::string path = in_scratch(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+} // namespace
+
+TEST_CASE("run: a config file's unknown key, wrong type or impossible value names the file, line and key") {
+  struct bad {
+    std::string text, expect;
+  };
+  const std::vector<bad> cases = {
+      {"[confine]\npressure = 1e5\npresure = 2\n", ":3: unknown key 'confine.presure'"},
+      {"[confine]\npressure = \"high\"\n", ":2: confine.pressure must be a number, got a string"},
+      {"[shear]\n\nstroke = -0.01\n", ":3: shear.stroke must be positive"},
+      {"[confine]\nmodel = \"rubber\"\n", ":2: confine.model must be one of radial_body_force | follower_pressure"},
+      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n", ":5: unknown key 'specimen.layers.size'"},
+      {"[chamber]\nwater = 1\n", ":1: unknown section 'chamber'"},
+      {"[shear\n", ":1:"},
+      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = 0.005\nshare = 0.7\n",
+       "shares add up to 1.4"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string file = write_config("bad" + std::to_string(k) + ".toml", cases[k].text);
+    const result r = run({"run", file, "--output", in_scratch("never")});
+    INFO(cases[k].text);
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("bad" + std::to_string(k) + ".toml") != std::string::npos);
+    CHECK(r.err.find(cases[k].expect) != std::string::npos);
+  }
+  const result r = run({"run", "--specimen", "mono7"});
+  REQUIRE_STATUS(r, 2);
+  CHECK(r.err.find("unknown specimen 'mono7'") != std::string::npos);
+}
+
+TEST_CASE("run: --help lists every config key with its default") {
+  const result r = run({"run", "--help"});
+  REQUIRE_STATUS(r, 0);
+  for (const char* key : {"confine.pressure", "100000", "shear.loading_rate", "8.33333e-05", "membrane.normal_stiffness",
+                          "300", "specimen.mould_radius", "0.019", "[[specimen.layers]]"})
+    CHECK(r.out.find(key) != std::string::npos);
+}
+
+TEST_CASE("run: a tiny test from a config file writes its record, snapshots and contacts") {
+  const std::string out = in_scratch("tiny");
+  const std::string file = write_config("tiny.toml", R"(label = "tiny"
+[specimen]
+mould_radius = 0.005
+amount = 0.01
+[material]
+glass_youngs_scale = 0.01
+[consolidate]
+min_time = 0.03
+[confine]
+ramp_time = 0.02
+hold_time = 0.005
+max_hold_time = 0.5
+equilibrium_ratio = 0.05
+[shear]
+rate_scale = 240
+stroke = 0.0004
+snapshot_strokes = [0, 0.0004]
+records = 20
+)");
+  const result r = run({"run", file, "--output", out});
+  REQUIRE_STATUS(r, 0);
+  CHECK(r.out.find("tiny:") != std::string::npos);
+  CHECK(r.err.find("confined at 100 kPa") != std::string::npos);
+  const io::snapshot s = io::read_snapshot_csv(out + "/particles_stroke_00.40mm.csv");
+  const io::contact_dump d = io::read_contact_csv(out + "/membrane_contacts_stroke_00.40mm.csv");
+  CHECK(d.size() > 10);
+  std::size_t membrane = 0;
+  for (auto sp : s.species) membrane += sp == 100 ? 1 : 0;
+  CHECK(membrane > 100);
+  CHECK(fs::exists(out + "/particles_stroke_00.00mm.vtu"));
+  CHECK(fs::exists(out + "/consolidated.csv"));
+  const std::string record = read_text(out + "/record.csv");
+  CHECK(record.rfind("time,stage,step,stroke", 0) == 0);
+  CHECK(record.find(",shear,") != std::string::npos);
+  CHECK(record.find(",confine,") != std::string::npos);
+
+  // The consolidated specimen is reused: no pour, the same grains.
+  const std::string again = write_config("again.toml", "[specimen]\nmould_radius = 0.005\nconsolidated = \"" + out +
+                                                           "/consolidated.csv\"\n" +
+                                                           read_text(file).substr(read_text(file).find("[material]")));
+  const result r2 = run({"run", again, "--output", in_scratch("tiny2")});
+  REQUIRE_STATUS(r2, 0);
+  const io::snapshot c1 = io::read_snapshot_csv(out + "/consolidated.csv");
+  const io::snapshot c2 = io::read_snapshot_csv(in_scratch("tiny2") + "/consolidated.csv");
+  CHECK(c1.size() == c2.size());
+}

@@ -12,12 +12,14 @@
 int main(int argc, char** argv) {
   using namespace granulartriax;
   CLI::App app{"granulartriax " + std::string(version_string) +
-               ": analysis of DEM triaxial tests (per-particle Green strain, membrane pressure). "
+               ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure). "
                "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line."};
   app.name("granulartriax");
   app.set_version_flag("--version", std::string(version_string));
   app.require_subcommand(1);
   std::vector<tool::command> commands;
+  commands.push_back(tool::add_run_command(app));
+  commands.push_back(tool::add_paper_command(app));
 #ifdef GRANULARTRIAX_HAS_CGAL
   commands.push_back(tool::add_strain_command(app));
 #endif

@@ -46,6 +46,10 @@ struct usage_error : std::runtime_error {
 command add_strain_command(CLI::App& parent);
 /// Registers `granulartriax pressure`.
 command add_pressure_command(CLI::App& parent);
+/// Registers `granulartriax run` (one triaxial test from a config file).
+command add_run_command(CLI::App& parent);
+/// Registers `granulartriax paper` (the paper's five specimens).
+command add_paper_command(CLI::App& parent);
 
 /// printf into a std::string.
 [[nodiscard]] inline std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));

@@ -21,6 +21,10 @@ namespace granulartriax::confinement {
 struct follower_pressure_params {
   real pressure = 100e3;    ///< P [Pa], > 0
   linear_ramp ramp{0, 1};   ///< P grows linearly from 0
+  /// Multiplies the load of every triangle [-], in (0, 1]. The triangles join the particles'
+  /// centres, at R_c from the axis; for the contact pressure on the specimen's surface (the
+  /// membrane's inner side, R_c - r_m) to be P, pass (R_c - r_m) / R_c, as the triaxial test does.
+  real area_scale = 1;
 };
 
 /// Force on each vertex of a triangle (a, b, c) under pressure p [Pa] acting against the
@@ -44,6 +48,8 @@ public:
     if (!(p.pressure > 0) || !std::isfinite(p.pressure))
       throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
     if (triangles.empty()) throw config_error(who + ": no triangles to load");
+    if (!(p.area_scale > 0 && p.area_scale <= 1))
+      throw config_error(who + ": area_scale must lie in (0, 1], got " + std::to_string(p.area_scale));
     p.ramp.validate(who);
     m_state->triangles = std::move(triangles);
   }
@@ -58,7 +64,7 @@ public:
                              " is not a particle (" + std::to_string(n) + " particles)");
     auto st = m_state;
     const follower_pressure_params p = m_p;
-    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure, st->triangles); });
+    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure * p.area_scale, st->triangles); });
     sim.add_permute_hook([st](const std::vector<index_t>& new_to_old) {
       st->old_to_new.resize(new_to_old.size());
       for (std::size_t k = 0; k < new_to_old.size(); ++k) st->old_to_new[new_to_old[k]] = static_cast<index_t>(k);

@@ -21,6 +21,12 @@ struct radial_body_force_params {
   real pressure = 100e3;            ///< P_c [Pa], > 0
   real initial_radius = 0;          ///< r_s^init: radius of the membrane cylinder at the start [m]
   real initial_height = 0;          ///< h_s^init: specimen (platen to platen) height at the start [m]
+  /// Radius of the surface the pressure acts on, the specimen's (the membrane's inner surface,
+  /// initial_radius - r_m) [m]; 0: initial_radius. F_c = P 2 pi loaded_radius h0, so that the
+  /// contact pressure on an undeformed specimen is P; eq. 8's ratio r_t / r0 keeps using the
+  /// centres (initial_radius). With the paper's literal r0 = centre radius, the pressure on the
+  /// specimen's surface is P (R + r_m) / R: 2.6 % high for its 38 mm specimen.
+  real loaded_radius = 0;
   linear_ramp ramp{0, 1};           ///< the force grows linearly over ramp.duration [s] (1 s in the paper)
   real axis_x = 0, axis_y = 0;      ///< the specimen axis [m]
   std::size_t top_platen = 1;       ///< index of the top platen among the simulation's planes
@@ -45,6 +51,8 @@ public:
       throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
     if (!(p.initial_radius > 0))
       throw config_error(who + ": initial_radius must be positive, got " + std::to_string(p.initial_radius) + " m");
+    if (!(p.loaded_radius >= 0) || !(p.loaded_radius <= p.initial_radius))
+      throw config_error(who + ": loaded_radius must lie in [0, initial_radius], got " + std::to_string(p.loaded_radius) + " m");
     if (!(p.initial_height > 0))
       throw config_error(who + ": initial_height must be positive, got " + std::to_string(p.initial_height) + " m");
     p.ramp.validate(who);
@@ -67,9 +75,10 @@ public:
     sim.add_force_hook([shared, p](Sim& x) { apply(x, p, *shared); });
   }
 
-  /// F_c = P 2 pi r0 h0 [N] (eq. 6).
+  /// F_c = P 2 pi r0 h0 [N] (eq. 6), r0 = loaded_radius when given.
   [[nodiscard]] real total_force() const {
-    return m_p.pressure * 2 * std::numbers::pi_v<real> * m_p.initial_radius * m_p.initial_height;
+    const real r = m_p.loaded_radius > 0 ? m_p.loaded_radius : m_p.initial_radius;
+    return m_p.pressure * 2 * std::numbers::pi_v<real> * r * m_p.initial_height;
   }
   /// F_init = F_c / N_p [N] (eq. 7); valid after install().
   [[nodiscard]] real initial_particle_force() const { return m_state->initial_force; }

@@ -11,6 +11,8 @@
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
+#include <array>
+#include <utility>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -162,6 +164,35 @@ public:
         out.push_back(q);
       }
     }
+    return out;
+  }
+
+  /// The lattice's triangles, two per particle and ring interval (2 per_ring (rings - 1)), as
+  /// store slots when the membrane's first particle sits at slot `first` (build_result::first),
+  /// each ordered so that its area vector (b - a) x (c - a) points away from the axis: what
+  /// confinement::follower_pressure loads.
+  [[nodiscard]] std::vector<std::array<index_t, 3>> triangles(index_t first = 0) const {
+    const std::size_t n = m_layout.per_ring;
+    const std::vector<storage::particle_init> ps = particles();
+    auto slot = [&](std::size_t ring, std::size_t j) { return ring * n + j % n; };
+    std::vector<std::array<index_t, 3>> out;
+    out.reserve(2 * n * (m_layout.rings - 1));
+    for (std::size_t k = 0; k + 1 < m_layout.rings; ++k)
+      for (std::size_t j = 0; j < n; ++j) {
+        std::array<std::array<std::size_t, 3>, 2> t;
+        if (k % 2 == 0)  // ring k+1 is turned by half a spacing: its j lies between k's j and j+1
+          t = {{{slot(k, j), slot(k, j + 1), slot(k + 1, j)}, {slot(k + 1, j), slot(k, j + 1), slot(k + 1, j + 1)}}};
+        else             // ring k is the turned one: its j lies between k+1's j and j+1
+          t = {{{slot(k, j), slot(k + 1, j + 1), slot(k + 1, j)}, {slot(k, j), slot(k, j + 1), slot(k + 1, j + 1)}}};
+        for (auto& v : t) {
+          const vec3 &a = ps[v[0]].position, &b = ps[v[1]].position, &c = ps[v[2]].position;
+          const vec3 centroid = (a + b + c) / 3;
+          const vec3 radial(centroid.x() - m_p.centre_x, centroid.y() - m_p.centre_y, 0);
+          if ((b - a).cross(c - a).dot(radial) < 0) std::swap(v[1], v[2]);
+          out.push_back({static_cast<index_t>(first + v[0]), static_cast<index_t>(first + v[1]),
+                         static_cast<index_t>(first + v[2])});
+        }
+      }
     return out;
   }
 

@@ -12,6 +12,7 @@
 #include <granulartriax/integrate/time_step.hpp>
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/simulation/contact_forces.hpp>
 #include <granulartriax/simulation/diagnostics.hpp>
 #include <granulartriax/simulation/policies.hpp>
 #include <granulartriax/storage/particle_store.hpp>
@@ -124,6 +125,8 @@ public:
   }
   [[nodiscard]] geometry::plane_wall& plane(std::size_t k) { return m_planes.at(k); }
   [[nodiscard]] geometry::cylinder_wall& cylinder(std::size_t k) { return m_cylinders.at(k); }
+  [[nodiscard]] const geometry::plane_wall& plane(std::size_t k) const { return m_planes.at(k); }
+  [[nodiscard]] const geometry::cylinder_wall& cylinder(std::size_t k) const { return m_cylinders.at(k); }
   [[nodiscard]] std::size_t planes() const noexcept { return m_planes.size(); }
   [[nodiscard]] std::size_t cylinders() const noexcept { return m_cylinders.size(); }
   /// Force and torque the particles exerted on plane k during the last force evaluation.

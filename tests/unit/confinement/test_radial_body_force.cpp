@@ -50,6 +50,23 @@ TEST_CASE("radial_body_force: after the ramp the forces sum to P 2 pi r0 h0 (eq.
   CHECK(conf.loaded_particles() == 1200);
 }
 
+TEST_CASE("radial_body_force: with loaded_radius the forces sum to P 2 pi r_surface h0", "[confinement]") {
+  // Centres at r0 = 19.5 mm, the specimen's surface (the membrane's inner side) at 19 mm: the
+  // total force must be P times the surface's area, not the centres' cylinder.
+  const double r0 = 0.0195, surface = 0.019, h0 = 0.076, pressure = 100e3;
+  auto sim = membrane_cylinder(r0, h0, 10, 40);
+  confinement::radial_body_force conf({.pressure = pressure, .initial_radius = r0, .initial_height = h0,
+                                       .loaded_radius = surface, .ramp = {-2, 1}});
+  conf.install(sim);
+  sim.prepare();
+  double total = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) total += sim.particles().force(i).norm();
+  CHECK(total == Approx(pressure * 2 * std::numbers::pi * surface * h0).epsilon(1e-12));
+  CHECK_THROWS_WITH(confinement::radial_body_force({.pressure = 1e5, .initial_radius = 0.01, .initial_height = 0.01,
+                                                    .loaded_radius = 0.02}),
+                    Contains("loaded_radius"));
+}
+
 TEST_CASE("radial_body_force: the force scales with r_t/r0 and (h0 - dh)/h0 (eq. 8) and ramps linearly", "[confinement]") {
   const double r0 = 0.019, h0 = 0.076;
   auto sim = membrane_cylinder(r0, h0, 4, 12);

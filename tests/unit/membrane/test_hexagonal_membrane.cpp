@@ -289,3 +289,43 @@ TEST_CASE("tie_rings_to_platens: the rings move with their platens, the membrane
   CHECK_THROWS_WITH(membrane::tie_rings_to_platens(sim, bottom, top), Contains("group_fixed"));
   CHECK(membrane::set_top_ring_velocity(sim.particles(), vec3(0, 0, 1)) == m.layout().per_ring);
 }
+
+TEST_CASE("the membrane's triangles tile the cylinder, pointing outwards") {
+  const membrane::hexagonal_membrane m({.radius = 0.0195, .z_bottom = 0.0005, .z_top = 0.0795});
+  const auto& l = m.layout();
+  const index_t first = 7;
+  const auto tri = m.triangles(first);
+  REQUIRE(tri.size() == 2 * l.per_ring * (l.rings - 1));
+  const auto ps = m.particles();
+  vec3 sum = vec3::Zero();
+  real area = 0;
+  std::vector<int> uses(ps.size(), 0);
+  for (const auto& t : tri) {
+    for (index_t v : t) {
+      REQUIRE(v >= first);
+      REQUIRE(v < first + ps.size());
+      ++uses[v - first];
+    }
+    const vec3 &a = ps[t[0] - first].position, &b = ps[t[1] - first].position, &c = ps[t[2] - first].position;
+    const vec3 an = 0.5 * (b - a).cross(c - a);
+    const vec3 centroid = (a + b + c) / 3;
+    CHECK(an.dot(vec3(centroid.x(), centroid.y(), 0)) > 0);  // outwards
+    // Each triangle joins first neighbours only.
+    CHECK((b - a).norm() < 1.5 * 2 * 0.0005);
+    CHECK((c - a).norm() < 1.5 * 2 * 0.0005);
+    sum += an;
+    area += an.norm();
+  }
+  // A closed tube: the area vectors cancel. Each ring interval is an antiprism band of 2n
+  // triangles of base c = 2 R sin(pi/n) and height sqrt(pitch^2 + (R (1 - cos(pi/n)))^2).
+  CHECK(sum.norm() < 1e-12);
+  const real n = static_cast<real>(l.per_ring), R = 0.0195;
+  const real c = 2 * R * std::sin(std::numbers::pi / n);
+  const real h = std::hypot(l.pitch, R * (1 - std::cos(std::numbers::pi / n)));
+  CHECK(area == Approx(static_cast<real>(l.rings - 1) * n * c * h).epsilon(1e-9));
+  // Inner particles belong to six triangles, the end rings to three.
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    const bool end = k < l.per_ring || k >= ps.size() - l.per_ring;
+    CHECK(uses[k] == (end ? 3 : 6));
+  }
+}

@@ -1,0 +1,623 @@
+// SPDX-License-Identifier: MIT
+// The triaxial test as a staged protocol (paper §3): consolidate in the mould -> membrane ->
+// confine -> shear, with its recorder and snapshots.
+#pragma once
+
+#include <granulartriax/bond/attach.hpp>
+#include <granulartriax/bond/bond_list.hpp>
+#include <granulartriax/bond/linear_bond.hpp>
+#include <granulartriax/confinement/follower_pressure.hpp>
+#include <granulartriax/confinement/radial_body_force.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/integrate/time_step.hpp>
+#include <granulartriax/io/contact_csv.hpp>
+#include <granulartriax/io/snapshot_csv.hpp>
+#include <granulartriax/io/vtu.hpp>
+#include <granulartriax/material/presets.hpp>
+#include <granulartriax/membrane/build.hpp>
+#include <granulartriax/membrane/hexagonal_membrane.hpp>
+#include <granulartriax/membrane/platen_tie.hpp>
+#include <granulartriax/simulation/contact_forces.hpp>
+#include <granulartriax/simulation/diagnostics.hpp>
+#include <granulartriax/simulation/simulation.hpp>
+#include <granulartriax/triaxial/recorder.hpp>
+#include <granulartriax/triaxial/settle.hpp>
+#include <granulartriax/triaxial/specimen.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <numbers>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace granulartriax::triaxial {
+
+/// Which confinement policy the confine stage installs.
+enum class confinement_model {
+  radial_body_force,  ///< the paper's eq. 6-8 on the membrane particles
+  follower_pressure,  ///< P on the membrane's own triangles (beyond the paper)
+};
+
+/// What holds the top platen while the confinement ramps up.
+enum class axial_control {
+  isotropic,  ///< a servo keeps the axial stress equal to the applied pressure (isotropic consolidation)
+  fixed,      ///< the platen stays where it is
+};
+
+/// Species written for the membrane particles in snapshots (the grains carry their layer index).
+inline constexpr std::int32_t membrane_species = 100;
+
+/// Every parameter of a triaxial test. SI units; the defaults are the paper's (§2-3, Table 1).
+struct triaxial_params {
+  specimen_params specimen;        ///< layers, amount, mould (default: 3 mm beads, 80 mm, R = 19 mm)
+  real youngs_scale = 1;           ///< multiplies the glass's Young's modulus (softening; membrane and plate keep theirs) [-]
+  real time_step = 0;              ///< [s]; 0: time_step_fraction of the smallest Rayleigh step
+  real time_step_fraction = 0.4;   ///< [-]
+  real gravity = 9.81;             ///< [m/s^2], along -z
+  int threads = 0;                 ///< OpenMP threads (0: the simulation's default)
+
+  // consolidate: pour under gravity in the mould, then the top platen is laid on the specimen
+  settle_criterion pour{.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 3.0, .check_every = 200};
+  settle_criterion platen_settle{.energy_ratio = 1e-4, .min_time = 0.01, .max_time = 1.0, .check_every = 200};
+
+  // membrane
+  real membrane_particle_radius = 0.5e-3;  ///< r_m [m] (paper: a third of the smallest bead radius)
+  bond::linear_bond bond{};                ///< 300 N/m normal, 150 N/m tangential (paper §3.2)
+
+  // confine
+  confinement_model confinement = confinement_model::radial_body_force;
+  real pressure = 100e3;           ///< P [Pa]
+  real ramp_time = 1.0;            ///< the confinement grows linearly over this time [s] (paper: 1 s)
+  real hold_time = 0.05;           ///< at least this long at full pressure before shearing [s]
+  real max_hold_time = 2.0;        ///< equilibrium must be reached within this time after the ramp [s]
+  real equilibrium_ratio = 0.01;   ///< unbalanced-force ratio below which the specimen is in equilibrium [-]
+  real axial_tolerance = 0.02;     ///< isotropic: |sigma_a - P| / P allowed at the end of the stage [-]
+  axial_control axial = axial_control::isotropic;
+  real platen_max_speed = 5e-3;    ///< the axial servo never moves the platen faster [m/s]
+  real platen_servo_band = 0.1;    ///< the servo reaches max speed at an error of this fraction of P A [-]
+
+  // shear
+  real loading_rate = 5e-3 / 60;   ///< top platen speed [m/s] (paper: 5 mm/min)
+  real rate_scale = 1;             ///< multiplies loading_rate [-]
+  real stroke = 10e-3;             ///< total travel of the top platen [m] (paper: 10 mm)
+
+  // records
+  std::size_t records_per_stage = 200;             ///< rows of the record over confine and over shear
+  std::vector<real> snapshot_strokes{0, 5e-3, 10e-3};  ///< [m]; 0 = the start of shearing
+  std::string output_dir;          ///< where the record and snapshots go ("" = no files)
+  std::string label;               ///< name of the specimen in messages and files
+};
+
+/// What the progress callback receives at every record.
+struct progress_info {
+  stage at = stage::consolidate;
+  real fraction = 0;      ///< of the stage [0, 1]
+  real time = 0;          ///< simulated time [s]
+  real stroke = 0;        ///< [m]
+  const record_row* row = nullptr;  ///< the last record row (confine and shear)
+};
+
+/// What the test measured besides the record.
+struct triaxial_summary {
+  std::size_t grains = 0, membrane_particles = 0, bonds = 0;
+  real time_step = 0;
+  real initial_height = 0;         ///< h0, platen separation after consolidation [m]
+  real initial_radius = 0;         ///< r0 of the specimen (membrane inner surface) [m]
+  real packing_fraction = 0;       ///< grain volume / (pi r0^2 h0) [-]
+  real mean_diameter = 0;          ///< [m]
+  real max_inertial_number = 0;    ///< over the shear stage [-]
+  real peak_deviatoric_load = 0;   ///< [N]
+  std::vector<std::string> warnings;
+  std::vector<std::string> files;  ///< every file written
+};
+
+/// The staged triaxial test. Stages run in order, each once: consolidate() (or
+/// use_consolidated()), build_membrane(), confine(), shear(); run() does them all.
+/// Not copyable or movable: the simulation holds references to its bond list.
+template <class Policies = granulartriax::simulation::default_policies>
+class triaxial_test {
+public:
+  using sim_type = granulartriax::simulation::simulation<Policies>;
+  using progress_callback = std::function<void(const progress_info&)>;
+  static constexpr std::size_t bottom_platen = 0, top_platen = 1;
+
+  explicit triaxial_test(triaxial_params p, progress_callback progress = {})
+      : m_p(std::move(p)), m_progress(std::move(progress)), m_paper(material::paper_table_1(m_p.youngs_scale)),
+        m_plan(plan_specimen(with_material(m_p.specimen, m_paper.glass), m_paper.table)),
+        m_sim(m_paper.table, make_simulation_params()) {
+    validate();
+    m_p.specimen.material = m_paper.glass;
+    // Progress while the pour settles (its length is not known beforehand: a fraction that
+    // approaches 0.8 with the time constant min_time).
+    if (m_progress)
+      m_sim.add_observer(1000, [this](const sim_type& s) {
+        if (m_stage == stage::consolidate)
+          report(stage::consolidate, 0.8 * (1 - std::exp(-s.time() / std::max<real>(m_p.pour.min_time, 1e-3))));
+      });
+    if (!m_p.output_dir.empty()) std::filesystem::create_directories(m_p.output_dir);
+  }
+  triaxial_test(const triaxial_test&) = delete;
+  triaxial_test& operator=(const triaxial_test&) = delete;
+
+  [[nodiscard]] sim_type& sim() noexcept { return m_sim; }
+  [[nodiscard]] const sim_type& sim() const noexcept { return m_sim; }
+  [[nodiscard]] const triaxial_params& params() const noexcept { return m_p; }
+  [[nodiscard]] const triaxial_summary& summary() const noexcept { return m_summary; }
+  [[nodiscard]] const std::vector<record_row>& rows() const noexcept { return m_rows; }
+  [[nodiscard]] const bond::bond_list& bonds() const noexcept { return m_bonds; }
+  [[nodiscard]] stage current_stage() const noexcept { return m_stage; }
+  [[nodiscard]] const material::paper_materials& materials() const noexcept { return m_paper; }
+
+  /// All stages.
+  void run() {
+    if (m_stage == stage::consolidate) consolidate();
+    build_membrane();
+    confine();
+    shear();
+  }
+
+  /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour),
+  /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
+  /// Writes consolidated.csv, reusable through use_consolidated().
+  void consolidate() {
+    expect(stage::consolidate, "consolidate");
+    for (const auto& q : insert_specimen(m_p.specimen, m_paper.table)) m_sim.add_particle(q);
+    add_mould_and_floor();
+    report(stage::consolidate, 0);
+    settle(m_sim, m_p.pour);
+    finish_consolidation();
+  }
+
+  /// Starts from a consolidated specimen (a snapshot CSV written by consolidate(), or any packing
+  /// of grains resting on z = specimen.z_bottom inside the mould): positions, radii and species
+  /// from the file, at rest. Then the top platen is laid on it as in consolidate().
+  void use_consolidated(const io::snapshot& s, const std::string& source = "snapshot") {
+    expect(stage::consolidate, "use_consolidated");
+    if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      storage::particle_init q;
+      q.id = s.id[k];
+      q.position = s.position[k];
+      q.radius = s.radius[k];
+      q.species = s.species[k];
+      q.material = m_paper.glass;
+      q.groups = storage::group_glass;
+      const real rho = std::hypot(q.position.x() - m_p.specimen.centre_x, q.position.y() - m_p.specimen.centre_y);
+      if (rho + q.radius > m_p.specimen.mould_radius * (1 + 1e-3) || q.position.z() - q.radius < m_p.specimen.z_bottom - 1e-3 * q.radius)
+        throw config_error("granulartriax::triaxial: " + source + ": particle " + std::to_string(q.id) +
+                           " lies outside the mould (radius " + std::to_string(m_p.specimen.mould_radius) +
+                           " m, floor " + std::to_string(m_p.specimen.z_bottom) + " m)");
+      m_sim.add_particle(q);
+    }
+    add_mould_and_floor();
+    finish_consolidation();
+  }
+
+  /// Takes the mould away and builds the membrane around the specimen: hexagonal close packing
+  /// of radius-r_m particles on the cylinder just outside the outermost grain, from the bottom
+  /// platen to the top one, bonded to their six neighbours, end rings clamped to the platens.
+  void build_membrane() {
+    expect(stage::membrane, "build_membrane");
+    const auto& s = m_sim.particles();
+    const membrane::specimen_extent e = membrane::measure_specimen(s, m_p.specimen.centre_x, m_p.specimen.centre_y);
+    const real rm = m_p.membrane_particle_radius;
+    const real inner = std::max(m_p.specimen.mould_radius, e.outer_radius);
+    const real z0 = m_sim.plane(bottom_platen).point.z(), z1 = m_sim.plane(top_platen).point.z();
+    m_sim.remove_cylinders();
+    membrane::hexagonal_membrane builder({.radius = inner + rm,
+                                          .z_bottom = z0 + rm,
+                                          .z_top = z1 - rm,
+                                          .particle_radius = rm,
+                                          .centre_x = m_p.specimen.centre_x,
+                                          .centre_y = m_p.specimen.centre_y,
+                                          .material = m_paper.membrane,
+                                          .species = membrane_species});
+    const membrane::build_result b = membrane::build(m_sim, builder, m_bonds);
+    m_triangles = builder.triangles(b.first);
+    bond::attach(m_sim, m_bonds, m_p.bond);
+    membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen);
+    m_membrane_radius0 = inner + rm;
+    m_summary.membrane_particles = b.particles();
+    m_summary.bonds = b.bonds;
+    m_stage = stage::confine;
+    report(stage::membrane, 1);
+  }
+
+  /// Ramps the confinement up over ramp_time, then holds it until the specimen is in equilibrium
+  /// (unbalanced-force ratio <= equilibrium_ratio and, with the isotropic servo, the axial stress
+  /// within axial_tolerance of P) and hold_time has passed. convergence_error after max_hold_time.
+  void confine() {
+    expect(stage::confine, "confine");
+    const real t0 = m_sim.time();
+    const confinement::linear_ramp ramp{t0, m_p.ramp_time};
+    if (m_p.confinement == confinement_model::radial_body_force) {
+      m_confinement.template emplace<confinement::radial_body_force>(confinement::radial_body_force_params{
+          .pressure = m_p.pressure,
+          .initial_radius = m_membrane_radius0,
+          .initial_height = m_summary.initial_height,
+          .loaded_radius = area_radius(),
+          .ramp = ramp,
+          .axis_x = m_p.specimen.centre_x,
+          .axis_y = m_p.specimen.centre_y,
+          .top_platen = top_platen,
+          .bottom_platen = bottom_platen});
+    } else {
+      m_confinement.template emplace<confinement::follower_pressure>(
+          confinement::follower_pressure_params{.pressure = m_p.pressure, .ramp = ramp,
+                                                .area_scale = area_radius() / m_membrane_radius0},
+          m_triangles);
+    }
+    std::visit([&](auto& c) {
+      if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) c.install(m_sim);
+    }, m_confinement);
+    open_recorder();
+    const real dt = m_sim.time_step();
+    const real t_ramp_end = t0 + m_p.ramp_time, t_limit = t_ramp_end + m_p.max_hold_time;
+    const auto every = std::max<std::size_t>(1, static_cast<std::size_t>((m_p.ramp_time + m_p.hold_time) /
+                                                                         dt / static_cast<real>(m_p.records_per_stage)));
+    for (;;) {
+      m_sim.step();
+      if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
+      if (m_sim.step_count() % every != 0) continue;
+      const record_row& r = record(stage::confine, 0);
+      report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
+      if (m_sim.time() < t_ramp_end + m_p.hold_time) continue;
+      const bool balanced = r.unbalanced_force_ratio <= m_p.equilibrium_ratio;
+      const real axial_error = std::abs(r.top_force / area() - m_p.pressure) / m_p.pressure;
+      const bool axial_ok = m_p.axial == axial_control::fixed || axial_error <= m_p.axial_tolerance;
+      if (balanced && axial_ok) break;
+      if (m_sim.time() > t_limit)
+        throw convergence_error("granulartriax::triaxial" + label_suffix() + ": no equilibrium " +
+                                std::to_string(m_p.max_hold_time) + " s after the confinement ramp: unbalanced-force ratio " +
+                                std::to_string(r.unbalanced_force_ratio) + " (bound equilibrium_ratio = " +
+                                std::to_string(m_p.equilibrium_ratio) + "), axial stress off P by " +
+                                std::to_string(100 * axial_error) + " % (bound axial_tolerance = " +
+                                std::to_string(100 * m_p.axial_tolerance) + " %)");
+    }
+    m_sim.plane(top_platen).velocity = vec3::Zero();
+    m_stage = stage::shear;
+  }
+
+  /// Moves the top platen down at loading_rate x rate_scale until the stroke is reached, the
+  /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
+  void shear() {
+    expect(stage::shear, "shear");
+    open_recorder();
+    const real v = m_p.loading_rate * m_p.rate_scale;
+    m_top0 = m_sim.plane(top_platen).point.z();
+    m_shear_height = m_top0 - m_sim.plane(bottom_platen).point.z();
+    m_shear_membrane_radius = measure(stage::confine, 0).membrane_radius;
+    m_sim.plane(top_platen).velocity = vec3(0, 0, -v);
+    const real dt = m_sim.time_step();
+    const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(m_p.stroke / v / dt /
+                                                                         static_cast<real>(m_p.records_per_stage)));
+    std::vector<real> pending = m_p.snapshot_strokes;
+    std::sort(pending.begin(), pending.end());
+    std::size_t next = 0;
+    auto snapshots_due = [&](real stroke) {
+      while (next < pending.size() && stroke >= pending[next] - 0.25 * v * dt) write_snapshot(pending[next++]);
+    };
+    record(stage::shear, v);
+    snapshots_due(0);
+    bool warned = false;
+    for (;;) {
+      m_sim.step();
+      const real stroke = m_top0 - m_sim.plane(top_platen).point.z();
+      const bool end = stroke >= m_p.stroke - 0.5 * v * dt;
+      if (m_sim.step_count() % every == 0 || end) {
+        const record_row& r = record(stage::shear, v);
+        m_summary.max_inertial_number = std::max(m_summary.max_inertial_number, r.inertial_number);
+        m_summary.peak_deviatoric_load = std::max(m_summary.peak_deviatoric_load, r.deviatoric_load);
+        if (r.inertial_number > 1e-3 && !warned) {
+          warned = true;
+          m_summary.warnings.push_back("inertial number " + std::to_string(r.inertial_number) +
+                                       " exceeds 1e-3: the shearing is no longer quasi-static (lower rate_scale)");
+        }
+        report(stage::shear, std::min<real>(1, stroke / m_p.stroke));
+      }
+      if (end) break;
+      snapshots_due(stroke);
+    }
+    while (next < pending.size()) write_snapshot(pending[next++]);  // those at the full stroke
+    m_sim.plane(top_platen).velocity = vec3::Zero();
+    m_stage = stage::done;
+    report(stage::done, 1);
+  }
+
+  /// The record row of the present state (also used by the stages). `platen_speed` [m/s] gives
+  /// the inertial number.
+  [[nodiscard]] record_row measure(stage at, real platen_speed) const {
+    record_row r;
+    r.time = m_sim.time();
+    r.at = at;
+    r.step = m_sim.step_count();
+    r.height = m_sim.plane(top_platen).point.z() - m_sim.plane(bottom_platen).point.z();
+    r.stroke = at == stage::shear ? m_top0 - m_sim.plane(top_platen).point.z() : 0;
+    r.axial_strain = at == stage::shear ? r.stroke / m_shear_height : 0;
+    r.top_force = m_sim.plane_load(top_platen).force.z();
+    r.bottom_force = -m_sim.plane_load(bottom_platen).force.z();
+    r.applied_pressure = applied_pressure();
+    r.deviatoric_load = r.top_force - r.applied_pressure * area();
+    r.deviatoric_stress = r.deviatoric_load / area();
+    const auto& s = m_sim.particles();
+    real rho_sum = 0;
+    std::size_t membrane = 0, grains = 0;
+    real net = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const std::uint32_t g = s.groups[i];
+      if ((g & storage::group_membrane) && !(g & storage::group_fixed)) {
+        rho_sum += radial_distance(s, i);
+        ++membrane;
+      } else if (g & storage::group_glass) {
+        ++grains;
+        net += s.force(i).norm();
+      }
+    }
+    r.membrane_radius = membrane ? rho_sum / static_cast<real>(membrane) : 0;
+    if (membrane) {
+      // Against the stage's reference: the membrane as built (confine), the start of shearing
+      // (shear). The first includes the membrane sinking into the surface voids of the specimen
+      // (membrane penetration, as in a laboratory test), the second is the specimen's own.
+      const real rin = r.membrane_radius - m_p.membrane_particle_radius;
+      const real rin0 = (at == stage::shear ? m_shear_membrane_radius : m_membrane_radius0) - m_p.membrane_particle_radius;
+      const real h0 = at == stage::shear ? m_shear_height : m_summary.initial_height;
+      r.volumetric_strain = 1 - (rin * rin * r.height) / (rin0 * rin0 * h0);
+    }
+    r.kinetic_energy = granulartriax::simulation::kinetic_energy(s);
+    if (platen_speed > 0)
+      r.inertial_number = platen_speed / r.height * m_summary.mean_diameter *
+                          std::sqrt(m_paper.table[m_paper.glass].density / m_p.pressure);
+    real contact_force = 0;
+    std::size_t grain_contacts = 0, contacts_on_grains = 0;
+    granulartriax::simulation::for_each_contact(m_sim, [&](const granulartriax::simulation::contact_view& c) {
+      const bool gi = s.groups[c.i] & storage::group_glass, gj = s.groups[c.j] & storage::group_glass;
+      if (gi && gj) ++grain_contacts;
+      if (gi || gj) {
+        contact_force += c.force.norm() * ((gi ? 1 : 0) + (gj ? 1 : 0));
+        contacts_on_grains += (gi ? 1 : 0) + (gj ? 1 : 0);
+      }
+    });
+    r.contacts = grain_contacts;
+    r.coordination_number = grains ? 2 * static_cast<real>(grain_contacts) / static_cast<real>(grains) : 0;
+    if (contacts_on_grains && grains && contact_force > 0)
+      r.unbalanced_force_ratio = (net / static_cast<real>(grains)) / (contact_force / static_cast<real>(contacts_on_grains));
+    return r;
+  }
+
+  /// The confinement applied now [Pa] (0 before the confine stage).
+  [[nodiscard]] real applied_pressure() const {
+    return std::visit([&](const auto& c) -> real {
+      if constexpr (std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) return 0;
+      else return c.applied_pressure(m_sim);
+    }, m_confinement);
+  }
+
+  /// Cross-section of the specimen, pi r0^2 [m^2] (r0 = the membrane's inner surface at the start).
+  [[nodiscard]] real area() const { return std::numbers::pi_v<real> * area_radius() * area_radius(); }
+
+  /// Throws instability_error naming the grain when one has left the membrane (its centre beyond
+  /// the outermost membrane particle's centre) or the space between the platens.
+  void check_leaks() const {
+    const auto& s = m_sim.particles();
+    real outer = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (s.groups[i] & storage::group_membrane) outer = std::max(outer, radial_distance(s, i));
+    if (outer == 0) return;
+    const real z0 = m_sim.plane(bottom_platen).point.z(), z1 = m_sim.plane(top_platen).point.z();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!(s.groups[i] & storage::group_glass)) continue;
+      const real rho = radial_distance(s, i), z = s.position.z[i];
+      if (rho > outer || z < z0 || z > z1)
+        throw instability_error("granulartriax::triaxial" + label_suffix() + ": grain " + std::to_string(s.id[i]) +
+                                " leaked out of the membrane at step " + std::to_string(m_sim.step_count()) +
+                                " (t = " + std::to_string(m_sim.time()) + " s): at " + std::to_string(1e3 * rho) +
+                                " mm from the axis, z = " + std::to_string(1e3 * z) + " mm; the membrane reaches " +
+                                std::to_string(1e3 * outer) + " mm, the platens " + std::to_string(1e3 * z0) + " and " +
+                                std::to_string(1e3 * z1) + " mm");
+    }
+  }
+
+  /// The membrane-grain contacts now: id_i the membrane particle, force on it.
+  [[nodiscard]] io::contact_dump membrane_contacts() const {
+    io::contact_dump d;
+    const auto& s = m_sim.particles();
+    granulartriax::simulation::for_each_contact(m_sim, [&](const granulartriax::simulation::contact_view& c) {
+      const bool mi = s.groups[c.i] & storage::group_membrane, mj = s.groups[c.j] & storage::group_membrane;
+      if (mi == mj) return;
+      d.id_i.push_back(mi ? s.id[c.i] : s.id[c.j]);
+      d.id_j.push_back(mi ? s.id[c.j] : s.id[c.i]);
+      d.point.push_back(c.point);
+      d.force.push_back(mi ? c.force : vec3(-c.force));
+    });
+    return d;
+  }
+
+private:
+  static specimen_params with_material(specimen_params s, material::material_id m) {
+    s.material = m;
+    return s;
+  }
+
+  granulartriax::simulation::simulation_params make_simulation_params() const {
+    real dt = m_p.time_step;
+    if (dt == 0) {
+      const auto& g = m_paper.table[m_paper.glass];
+      const auto& mm = m_paper.table[m_paper.membrane];
+      real r_min = m_plan.front().radius_min;
+      for (const auto& l : m_plan) r_min = std::min(r_min, l.radius_min);
+      dt = m_p.time_step_fraction *
+           std::min(integrate::rayleigh_time_step(r_min, g.youngs_modulus, g.poisson_ratio, g.density),
+                    integrate::rayleigh_time_step(m_p.membrane_particle_radius, mm.youngs_modulus, mm.poisson_ratio, mm.density));
+    }
+    return {.time_step = dt, .gravity = vec3(0, 0, -m_p.gravity), .threads = m_p.threads};
+  }
+
+  void validate() const {
+    const std::string who = "granulartriax::triaxial: ";
+    auto positive = [&](real x, const char* name, const char* unit) {
+      if (!(x > 0) || !std::isfinite(x))
+        throw config_error(who + name + " must be positive, got " + std::to_string(x) + " " + unit);
+    };
+    positive(m_p.pressure, "pressure", "Pa");
+    positive(m_p.ramp_time, "ramp_time", "s");
+    positive(m_p.loading_rate, "loading_rate", "m/s");
+    positive(m_p.rate_scale, "rate_scale", "");
+    positive(m_p.stroke, "stroke", "m");
+    positive(m_p.membrane_particle_radius, "membrane_particle_radius", "m");
+    positive(m_p.platen_max_speed, "platen_max_speed", "m/s");
+    positive(m_p.platen_servo_band, "platen_servo_band", "");
+    positive(m_p.equilibrium_ratio, "equilibrium_ratio", "");
+    positive(m_p.axial_tolerance, "axial_tolerance", "");
+    positive(m_p.time_step_fraction, "time_step_fraction", "");
+    if (!(m_p.hold_time >= 0)) throw config_error(who + "hold_time must be >= 0");
+    if (!(m_p.max_hold_time >= m_p.hold_time))
+      throw config_error(who + "max_hold_time must be at least hold_time, got " + std::to_string(m_p.max_hold_time) + " s");
+    if (m_p.time_step < 0) throw config_error(who + "time_step must be >= 0 (0: automatic)");
+    if (m_p.records_per_stage == 0) throw config_error(who + "records_per_stage must be >= 1");
+    if (m_p.stroke >= 0.9 * m_p.specimen.amount && m_p.specimen.basis == amount_basis::height)
+      throw config_error(who + "stroke " + std::to_string(m_p.stroke) + " m would crush the specimen of height " +
+                         std::to_string(m_p.specimen.amount) + " m");
+    for (real s : m_p.snapshot_strokes)
+      if (!(s >= 0 && s <= m_p.stroke * (1 + 1e-9)))
+        throw config_error(who + "snapshot stroke " + std::to_string(s) + " m lies outside [0, stroke = " +
+                           std::to_string(m_p.stroke) + " m]");
+    // The paper's rule: larger membrane particles leave gaps through which grains escape.
+    real r_min = m_plan.front().radius_min;
+    for (const auto& l : m_plan) r_min = std::min(r_min, l.radius_min);
+    if (m_p.membrane_particle_radius > r_min / 3 * (1 + 1e-9))
+      throw config_error(who + "membrane_particle_radius " + std::to_string(m_p.membrane_particle_radius) +
+                         " m exceeds a third of the smallest grain radius " + std::to_string(r_min) + " m");
+  }
+
+  void expect(stage s, const char* what) const {
+    if (m_stage != s)
+      throw config_error(std::string("granulartriax::triaxial: ") + what + "() called in stage '" + stage_name(m_stage) +
+                         "', but it belongs to stage '" + stage_name(s) + "'");
+  }
+
+  [[nodiscard]] std::string label_suffix() const { return m_p.label.empty() ? "" : " (" + m_p.label + ")"; }
+
+  void add_mould_and_floor() {
+    const auto& sp = m_p.specimen;
+    m_sim.add_plane({.name = "bottom_platen", .point = vec3(sp.centre_x, sp.centre_y, sp.z_bottom),
+                     .normal = vec3::UnitZ(), .material = m_paper.loading_plate});
+    m_sim.add_cylinder({.name = "mould", .centre_x = sp.centre_x, .centre_y = sp.centre_y,
+                        .radius = sp.mould_radius, .material = m_paper.loading_plate});
+    const auto& s = m_sim.particles();
+    m_summary.grains = s.size();
+    real d = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) d += 2 * s.radius[i];
+    m_summary.mean_diameter = d / static_cast<real>(s.size());
+    m_summary.time_step = m_sim.time_step();
+  }
+
+  /// The top platen on the highest grain, a settle, the consolidated snapshot.
+  void finish_consolidation() {
+    const auto& s = m_sim.particles();
+    real top = m_p.specimen.z_bottom;
+    for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
+    m_sim.add_plane({.name = "top_platen", .point = vec3(m_p.specimen.centre_x, m_p.specimen.centre_y, top),
+                     .normal = -vec3::UnitZ(), .material = m_paper.loading_plate});
+    settle(m_sim, m_p.platen_settle);
+    m_summary.initial_height = top - m_p.specimen.z_bottom;
+    real volume = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
+    const real R = m_p.specimen.mould_radius;
+    m_summary.packing_fraction = volume / (std::numbers::pi_v<real> * R * R * m_summary.initial_height);
+    if (!m_p.output_dir.empty()) {
+      const std::string path = file("consolidated.csv");
+      io::write_snapshot_csv(path, io::snapshot_of(s),
+                             "consolidated specimen" + label_suffix() + ": platens at z = " +
+                                 std::to_string(m_p.specimen.z_bottom) + " and " + std::to_string(top) +
+                                 " m, mould radius " + std::to_string(R) + " m");
+      m_summary.files.push_back(path);
+    }
+    m_stage = stage::membrane;
+    report(stage::consolidate, 1);
+  }
+
+  [[nodiscard]] real area_radius() const { return m_membrane_radius0 - m_p.membrane_particle_radius; }
+
+  [[nodiscard]] real radial_distance(const storage::particle_store& s, std::size_t i) const {
+    return std::hypot(s.position.x[i] - m_p.specimen.centre_x, s.position.y[i] - m_p.specimen.centre_y);
+  }
+
+  /// Sets the top platen's speed from the axial stress error: v = v_max clamp(e / (band P A)),
+  /// upwards when the specimen pushes harder than `pressure` asks.
+  void servo_top_platen(real pressure) {
+    const real target = pressure * area();
+    const real error = m_sim.plane_load(top_platen).force.z() - target;
+    const real band = m_p.platen_servo_band * m_p.pressure * area();
+    m_sim.plane(top_platen).velocity = vec3(0, 0, m_p.platen_max_speed * std::clamp(error / band, real(-1), real(1)));
+  }
+
+  void open_recorder() {
+    if (!m_p.output_dir.empty() && !m_recorder.is_open()) {
+      m_recorder = recorder(file("record.csv"));
+      m_summary.files.push_back(m_recorder.path());
+    }
+  }
+
+  const record_row& record(stage at, real platen_speed) {
+    check_leaks();
+    m_rows.push_back(measure(at, platen_speed));
+    m_recorder.write(m_rows.back());
+    return m_rows.back();
+  }
+
+  void report(stage at, real fraction) {
+    if (!m_progress) return;
+    progress_info i;
+    i.at = at;
+    i.fraction = fraction;
+    i.time = m_sim.time();
+    i.stroke = m_rows.empty() ? 0 : m_rows.back().stroke;
+    i.row = m_rows.empty() ? nullptr : &m_rows.back();
+    m_progress(i);
+  }
+
+  [[nodiscard]] std::string file(const std::string& name) const {
+    return (std::filesystem::path(m_p.output_dir) / name).string();
+  }
+
+  void write_snapshot(real stroke) {
+    if (m_p.output_dir.empty()) return;
+    char stem[64];
+    std::snprintf(stem, sizeof stem, "stroke_%05.2fmm", 1e3 * stroke);
+    const io::snapshot snap = io::snapshot_of(m_sim.particles());
+    const std::string comment = "triaxial test" + label_suffix() + " at stroke " + std::to_string(1e3 * stroke) +
+                                " mm, t = " + std::to_string(m_sim.time()) + " s; membrane species " +
+                                std::to_string(membrane_species);
+    const std::string csv = file(std::string("particles_") + stem + ".csv");
+    const std::string vtu = file(std::string("particles_") + stem + ".vtu");
+    const std::string contacts = file(std::string("membrane_contacts_") + stem + ".csv");
+    io::write_snapshot_csv(csv, snap, comment);
+    io::write_particles_vtu(vtu, snap);
+    io::write_contact_csv(contacts, membrane_contacts(), comment + "; id_i = membrane particle, force on it");
+    m_summary.files.insert(m_summary.files.end(), {csv, vtu, contacts});
+  }
+
+  triaxial_params m_p;
+  progress_callback m_progress;
+  material::paper_materials m_paper;
+  std::vector<layer_plan> m_plan;
+  sim_type m_sim;
+  bond::bond_list m_bonds;
+  std::vector<std::array<index_t, 3>> m_triangles;
+  std::variant<std::monostate, confinement::radial_body_force, confinement::follower_pressure> m_confinement;
+  recorder m_recorder;
+  std::vector<record_row> m_rows;
+  triaxial_summary m_summary;
+  stage m_stage = stage::consolidate;
+  real m_membrane_radius0 = 0;
+  real m_top0 = 0;
+  real m_shear_height = 0, m_shear_membrane_radius = 0;  ///< at the start of shearing [m]
+};
+
+} // namespace granulartriax::triaxial

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+// A small triaxial test end to end (about 100 beads of 3 mm in a 12 mm membrane of 900
+// particles), checked against physics rather than against itself: the confinement reaches P and
+// the specimen equilibrium, the deviatoric load is positive and rises at the start of shearing,
+// the recorded platen force equals the Hertz forces of the particles touching the platen
+// (recomputed here from eq. 1 and 3), and every grain stays inside the membrane.
+#include <granulartriax/triaxial/triaxial_test.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <numbers>
+
+using namespace granulartriax;
+
+namespace {
+
+triaxial::triaxial_params small_test() {
+  triaxial::triaxial_params p;
+  p.specimen.mould_radius = 6e-3;
+  p.specimen.amount = 20e-3;
+  p.specimen.seed = 3;
+  p.youngs_scale = 0.01;
+  p.pour = {.energy_ratio = 1e-4, .min_time = 0.05, .max_time = 1.0, .check_every = 200};
+  p.ramp_time = 0.05;
+  p.hold_time = 0.01;
+  p.max_hold_time = 0.5;
+  p.rate_scale = 120;  // 10 mm/s
+  p.stroke = 1e-3;
+  p.records_per_stage = 50;
+  p.snapshot_strokes = {};
+  p.threads = 1;
+  return p;
+}
+
+/// Normal force of a sphere on a plane from eq. 1 and 3 of the paper, written out here:
+/// F = 4/3 E* sqrt(R d) d - 2 sqrt(5/6) beta sqrt(S_n m) v_n, S_n = 2 E* sqrt(R d),
+/// beta = ln e / sqrt(ln^2 e + pi^2), E* = 1 / ((1 - nu1^2)/E1 + (1 - nu2^2)/E2).
+real hertz_plane_force(real radius, real overlap, real mass, real approach_speed, const material::material& a,
+                       const material::material& b, real restitution) {
+  const real e_star = 1 / ((1 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus +
+                           (1 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus);
+  const real root = std::sqrt(radius * overlap);
+  const real s_n = 2 * e_star * root;
+  const real ln_e = std::log(restitution);
+  const real beta = ln_e / std::sqrt(ln_e * ln_e + std::numbers::pi * std::numbers::pi);
+  return 4.0 / 3.0 * e_star * root * overlap - 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(s_n * mass) * approach_speed;
+}
+
+} // namespace
+
+TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries a rising deviatoric load") {
+  const triaxial::triaxial_params p = small_test();
+  triaxial::triaxial_test<> t(p);
+  t.consolidate();
+  INFO("grains " << t.summary().grains << ", h0 " << t.summary().initial_height);
+  REQUIRE(t.summary().grains > 60);
+  REQUIRE(t.summary().packing_fraction > 0.4);
+  REQUIRE(t.summary().packing_fraction < 0.64);
+  t.build_membrane();
+  REQUIRE(t.summary().membrane_particles > 500);
+  t.confine();  // throws convergence_error without equilibrium
+
+  const auto& rows = t.rows();
+  REQUIRE(!rows.empty());
+  const triaxial::record_row& end_of_confine = rows.back();
+  CHECK(end_of_confine.applied_pressure == Approx(p.pressure));
+  CHECK(end_of_confine.unbalanced_force_ratio <= p.equilibrium_ratio);
+  // Isotropic: the axial stress on the top platen equals P (the servo's tolerance, 2 %).
+  CHECK(end_of_confine.top_force / t.area() == Approx(p.pressure).epsilon(0.02));
+  // The bottom platen carries the same plus the specimen's weight (and the membrane's part).
+  CHECK(end_of_confine.bottom_force > end_of_confine.top_force * 0.98);
+
+  // The recorded platen force is the sum of the Hertz forces of what touches the platen.
+  {
+    const auto& s = t.sim().particles();
+    const auto& top = t.sim().plane(triaxial::triaxial_test<>::top_platen);
+    const auto& mats = t.materials();
+    real sum = 0;
+    std::size_t touching = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const real overlap = s.radius[i] - (top.point.z() - s.position.z[i]);
+      if (overlap <= 0) continue;
+      ++touching;
+      const material::material_id m = s.material[i];
+      const real restitution = 0.5;  // glass-plate and membrane-plate pairs (Table 1)
+      // Approach speed of the particle towards the platen (the platen moves too).
+      const real v_n = s.velocity.z[i] - top.velocity.z();
+      sum += hertz_plane_force(s.radius[i], overlap, s.mass(i), v_n, mats.table[m], mats.table[mats.loading_plate],
+                               restitution);
+    }
+    INFO(touching << " particles touch the top platen");
+    REQUIRE(touching > 5);
+    // The kernel saw the velocities half a kick earlier; at equilibrium the damping part is tiny.
+    CHECK(t.sim().plane_load(triaxial::triaxial_test<>::top_platen).force.z() == Approx(sum).epsilon(0.01));
+  }
+
+  t.shear();
+  std::vector<triaxial::record_row> shear;
+  for (const auto& r : rows)
+    if (r.at == triaxial::stage::shear) shear.push_back(r);
+  REQUIRE(shear.size() >= 20);
+  // The first row is the start of shearing: q about 0 (isotropic); then positive and rising.
+  CHECK(std::abs(shear.front().deviatoric_stress) < 0.05 * p.pressure);
+  const std::size_t early = shear.size() / 5;  // 0.2 mm of stroke, 1 % axial strain
+  CHECK(shear[early].deviatoric_load > 0);
+  CHECK(shear[early].deviatoric_load > shear[early / 2].deviatoric_load);
+  CHECK(shear.back().deviatoric_load > 0.2 * p.pressure * t.area());
+  CHECK(shear.back().stroke == Approx(p.stroke).epsilon(0.01));
+  CHECK(shear.back().inertial_number < 1e-3);
+  // The confinement held at P through the shear.
+  for (const auto& r : shear) CHECK(r.applied_pressure == Approx(p.pressure));
+
+  // No grain outside the membrane: every grain centre lies inside the outermost membrane particle.
+  const auto& s = t.sim().particles();
+  // The lattice held together under the pressure: no bonded pair farther apart than the bond
+  // formation radius, 1.5 (r_i + r_j).
+  REQUIRE(t.bonds().size() == t.summary().bonds);
+  for (std::size_t b = 0; b < t.bonds().size(); ++b) {
+    const index_t i = t.bonds().i(b), j = t.bonds().j(b);
+    REQUIRE((s.position(i) - s.position(j)).norm() <= 1.5 * (s.radius[i] + s.radius[j]));
+  }
+  real outer = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.groups[i] & storage::group_membrane) outer = std::max(outer, std::hypot(s.position.x[i], s.position.y[i]));
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (s.groups[i] & storage::group_glass) REQUIRE(std::hypot(s.position.x[i], s.position.y[i]) < outer);
+}
+
+TEST_CASE("a grain that leaves the membrane stops the run, naming the grain and the step") {
+  triaxial::triaxial_params p = small_test();
+  triaxial::triaxial_test<> t(p);
+  t.consolidate();
+  t.build_membrane();
+  auto& s = t.sim().particles();
+  std::size_t grain = 0;
+  while (!(s.groups[grain] & storage::group_glass)) ++grain;
+  s.position.x[grain] = 0.02;  // far outside the 6.5 mm membrane
+  try {
+    t.check_leaks();
+    FAIL("no leak reported");
+  } catch (const instability_error& e) {
+    const std::string what = e.what();
+    CHECK(what.find("grain " + std::to_string(s.id[grain])) != std::string::npos);
+    CHECK(what.find("at step") != std::string::npos);
+  }
+}

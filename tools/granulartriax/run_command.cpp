@@ -1,0 +1,278 @@
+// SPDX-License-Identifier: MIT
+// `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
+// specimens. A progress bar on a terminal, plain lines otherwise.
+#include "run_config.hpp"
+#include "tool_support.hpp"
+
+#include <granulartriax/io/snapshot_csv.hpp>
+#include <granulartriax/triaxial/triaxial_test.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+namespace granulartriax::tool {
+namespace {
+
+using clock_type = std::chrono::steady_clock;
+
+/// Share of a whole test's wall time each stage takes, roughly, for the time-left estimate.
+real overall_fraction(const triaxial::progress_info& i) {
+  switch (i.at) {
+    case triaxial::stage::consolidate: return 0.10 * i.fraction;
+    case triaxial::stage::membrane: return 0.10;
+    case triaxial::stage::confine: return 0.10 + 0.25 * i.fraction;
+    case triaxial::stage::shear: return 0.35 + 0.65 * i.fraction;
+    case triaxial::stage::done: return 1;
+  }
+  return 0;
+}
+
+std::string duration_text(double s) {
+  if (!(s >= 0) || s > 1e7) return "?";
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) return format("%ldh%02ldm", t / 3600, (t / 60) % 60);
+  if (t >= 60) return format("%ldm%02lds", t / 60, t % 60);
+  return format("%lds", t);
+}
+
+/// Progress of one or several tests on stderr: a bar redrawn in place on a terminal, a plain
+/// line per tenth of each test otherwise.
+class progress_display {
+public:
+  explicit progress_display(std::vector<std::string> labels)
+      : m_tty(::isatty(STDERR_FILENO) == 1), m_jobs(labels.size()) {
+    for (std::size_t k = 0; k < labels.size(); ++k) m_jobs[k].label = std::move(labels[k]);
+  }
+
+  void update(std::size_t job, const triaxial::progress_info& i, real stroke_end) {
+    std::lock_guard lock(m_mutex);
+    job_state& j = m_jobs[job];
+    if (!j.started) {
+      j.started = true;
+      j.start = clock_type::now();
+    }
+    j.at = i.at;
+    j.fraction = overall_fraction(i);
+    j.stroke = i.stroke;
+    j.stroke_end = stroke_end;
+    j.time = i.time;
+    const double elapsed = std::chrono::duration<double>(clock_type::now() - j.start).count();
+    j.left = j.fraction > 0.02 ? elapsed / j.fraction - elapsed : -1;
+    if (m_tty) {
+      const auto now = clock_type::now();
+      if (now - m_last < std::chrono::milliseconds(200) && i.at != triaxial::stage::done) return;
+      m_last = now;
+      draw();
+    } else {
+      const int tenth = static_cast<int>(10 * j.fraction);
+      if (tenth == j.printed && i.at != triaxial::stage::done) return;
+      j.printed = tenth;
+      std::fprintf(stderr, "%s: %-11s %3.0f%%  stroke %.2f/%.2f mm  t = %.4f s  time left %s\n", j.label.c_str(),
+                   triaxial::stage_name(j.at), 100 * j.fraction, 1e3 * j.stroke, 1e3 * j.stroke_end, j.time,
+                   duration_text(j.left).c_str());
+    }
+  }
+
+  void message(const std::string& text) {
+    std::lock_guard lock(m_mutex);
+    if (m_tty) std::fprintf(stderr, "\r\033[K");
+    std::fprintf(stderr, "%s\n", text.c_str());
+    if (m_tty) draw();
+  }
+
+  void finish() {
+    std::lock_guard lock(m_mutex);
+    if (m_tty) {
+      draw();
+      std::fprintf(stderr, "\n");
+    }
+  }
+
+private:
+  struct job_state {
+    std::string label;
+    bool started = false;
+    clock_type::time_point start;
+    triaxial::stage at = triaxial::stage::consolidate;
+    real fraction = 0, stroke = 0, stroke_end = 0, time = 0;
+    double left = -1;
+    int printed = -1;
+  };
+
+  void draw() {
+    std::string line;
+    if (m_jobs.size() == 1) {
+      const job_state& j = m_jobs[0];
+      const int width = 30, filled = static_cast<int>(width * j.fraction);
+      line = format("%s [%s%s] %3.0f%% %-11s stroke %.2f/%.2f mm  t = %.3f s  left %s", j.label.c_str(),
+                    std::string(static_cast<std::size_t>(filled), '#').c_str(),
+                    std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * j.fraction,
+                    triaxial::stage_name(j.at), 1e3 * j.stroke, 1e3 * j.stroke_end, j.time, duration_text(j.left).c_str());
+    } else {
+      for (const job_state& j : m_jobs) {
+        if (!line.empty()) line += " | ";
+        line += j.started ? format("%s %s %.0f%% %s", j.label.c_str(), triaxial::stage_name(j.at), 100 * j.fraction,
+                                   duration_text(j.left).c_str())
+                          : j.label + " waiting";
+      }
+    }
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    std::fflush(stderr);
+  }
+
+  bool m_tty;
+  std::vector<job_state> m_jobs;
+  std::mutex m_mutex;
+  clock_type::time_point m_last{};
+};
+
+std::string read_file_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io_error(path, 0, "", "cannot open the config file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// What one test gave, for the summary.
+struct job_result {
+  std::string label;
+  bool ok = false;
+  std::string error;
+  triaxial::triaxial_summary summary;
+  double wall_seconds = 0;
+  triaxial::record_row last;
+};
+
+job_result run_test(const run_config& c, progress_display& display, std::size_t job) {
+  job_result r;
+  r.label = c.test.label;
+  const auto t0 = clock_type::now();
+  try {
+    const real stroke_end = c.test.stroke;
+    triaxial::triaxial_test<> test(c.test, [&](const triaxial::progress_info& i) { display.update(job, i, stroke_end); });
+    if (c.consolidated.empty()) test.consolidate();
+    else test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
+    const auto& s = test.summary();
+    display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s", r.label.c_str(), s.grains,
+                           1e3 * s.initial_height, s.packing_fraction, s.time_step));
+    test.build_membrane();
+    display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(), test.summary().membrane_particles,
+                           test.summary().bonds));
+    test.confine();
+    display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(), 1e-3 * c.test.pressure,
+                           test.sim().time()));
+    test.shear();
+    r.summary = test.summary();
+    if (!test.rows().empty()) r.last = test.rows().back();
+    for (const auto& w : r.summary.warnings) display.message(r.label + ": warning: " + w);
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  r.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
+  return r;
+}
+
+void print_result(std::ostream& out, const job_result& r) {
+  const auto& s = r.summary;
+  out << format("%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f; peak deviatoric load "
+                "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; wall time %s\n",
+                r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
+                s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain, s.max_inertial_number,
+                duration_text(r.wall_seconds).c_str());
+}
+
+struct run_options {
+  std::string config, specimen = "mono3", size = "paper", output;
+};
+
+struct paper_options {
+  std::string size = "quick", output = "triaxial";
+  std::vector<std::string> only;
+  int jobs = 2;
+};
+
+} // namespace
+
+command add_run_command(CLI::App& parent) {
+  auto o = std::make_shared<run_options>();
+  CLI::App* app = parent.add_subcommand("run", "Run one triaxial test: consolidate, membrane, confine, shear");
+  app->add_option("config", o->config, "Config file (TOML); keys not given keep the preset's value")->check(CLI::ExistingFile);
+  app->add_option("--specimen", o->specimen, "Preset: mono3, mono5, seg4-3, seg4.5-3, seg5-3")->capture_default_str();
+  app->add_option("--size", o->size, "Preset size: paper (its dimensions) or quick")->capture_default_str();
+  app->add_option("--output", o->output, "Output folder (overrides the config's `output`)");
+  app->footer(config_help());
+  return {app, [o](std::ostream& out) {
+            run_config c = preset(o->specimen, o->size);
+            if (!o->config.empty()) apply_config(read_file_text(o->config), o->config, c);
+            if (!o->output.empty()) c.test.output_dir = o->output;
+            if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
+            progress_display display({c.test.label});
+            const job_result r = run_test(c, display, 0);
+            display.finish();
+            if (!r.ok) throw error((o->config.empty() ? std::string() : o->config + ": ") + r.error);
+            print_result(out, r);
+            out << "files in " << c.test.output_dir << "\n";
+          }};
+}
+
+command add_paper_command(CLI::App& parent) {
+  auto o = std::make_shared<paper_options>();
+  CLI::App* app = parent.add_subcommand("paper", "Run the paper's five specimens at 100 kPa (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
+  app->add_option("--size", o->size, "quick (minutes) or paper (the paper's dimensions and rate: days)")->capture_default_str();
+  app->add_option("--output", o->output, "Output folder; one sub-folder per specimen, and summary.csv")->capture_default_str();
+  app->add_option("--jobs", o->jobs, "Specimens run at once (one thread each)")->check(CLI::Range(1, 64))->capture_default_str();
+  app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
+  return {app, [o](std::ostream& out) {
+            std::vector<run_config> configs;
+            for (const auto& name : o->only.empty() ? paper_specimens() : o->only) {
+              run_config c = preset(name, o->size);
+              c.test.output_dir = (std::filesystem::path(o->output) / name).string();
+              c.test.threads = 1;
+              configs.push_back(c);
+            }
+            std::vector<std::string> labels;
+            for (const auto& c : configs) labels.push_back(c.test.label);
+            progress_display display(labels);
+            std::vector<job_result> results(configs.size());
+            std::atomic<std::size_t> next{0};
+            std::vector<std::thread> workers;
+            for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
+              workers.emplace_back([&] {
+                for (std::size_t k; (k = next++) < configs.size();) results[k] = run_test(configs[k], display, k);
+              });
+            for (auto& w : workers) w.join();
+            display.finish();
+            std::string csv = "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
+                              "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,wall_seconds,status\n";
+            std::size_t failed = 0;
+            for (const auto& r : results) {
+              if (r.ok) print_result(out, r);
+              else {
+                ++failed;
+                out << r.label << ": FAILED: " << r.error << "\n";
+              }
+              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.1f,%s\n", r.label.c_str(), r.summary.grains,
+                            r.summary.membrane_particles, r.summary.initial_height, r.summary.packing_fraction,
+                            r.summary.peak_deviatoric_load, r.last.deviatoric_stress, r.last.volumetric_strain,
+                            r.summary.max_inertial_number, r.wall_seconds, r.ok ? "ok" : "failed");
+            }
+            std::filesystem::create_directories(o->output);
+            write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
+            out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
+            if (failed) throw error(std::to_string(failed) + " of " + std::to_string(results.size()) + " specimens failed");
+          }};
+}
+
+} // namespace granulartriax::tool

@@ -1,0 +1,318 @@
+// SPDX-License-Identifier: MIT
+// The config file of `granulartriax run`: every key, its default (from the paper), its unit and
+// its check, the presets of the paper's five specimens in two sizes, and the TOML reader that
+// names the file, line and key of anything wrong.
+#pragma once
+
+#include "tool_support.hpp"
+
+#include <granulartriax/triaxial/triaxial_test.hpp>
+
+#include <toml++/toml.h>
+
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace granulartriax::tool {
+
+/// What a config file describes: the test and where its files go.
+struct run_config {
+  triaxial::triaxial_params test;
+  std::string consolidated;  ///< a consolidated.csv to start from instead of pouring ("" = pour)
+};
+
+/// One key of the config file.
+struct config_key {
+  std::string name;   ///< "section.key"
+  std::string unit;
+  std::string help;
+  std::function<std::string(const run_config&)> show;
+  /// Sets the value from the node; returns an error message ("" when fine).
+  std::function<std::string(run_config&, const toml::node&)> set;
+};
+
+namespace detail {
+
+inline std::string show_real(real v) { return format("%.6g", v); }
+
+enum class check { any, positive, non_negative };
+
+inline const char* type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+inline std::string real_from(const toml::node& n, real& out, check c) {
+  if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) {
+    if (c == check::positive && !(*v > 0)) return "must be positive, got " + show_real(*v);
+    if (c == check::non_negative && !(*v >= 0)) return "must be >= 0, got " + show_real(*v);
+    if (!std::isfinite(*v)) return "must be finite";
+    out = *v;
+    return "";
+  }
+  return std::string("must be a number, got ") + type_name(n);
+}
+
+template <class Get>
+config_key real_key(std::string name, std::string unit, std::string help, Get get, check c = check::positive) {
+  return {std::move(name), std::move(unit), std::move(help),
+          [get](const run_config& r) { return show_real(get(const_cast<run_config&>(r))); },
+          [get, c](run_config& r, const toml::node& n) { return real_from(n, get(r), c); }};
+}
+
+template <class Get>
+config_key count_key(std::string name, std::string help, Get get, long long min) {
+  return {std::move(name), "", std::move(help),
+          [get](const run_config& r) { return std::to_string(get(const_cast<run_config&>(r))); },
+          [get, min](run_config& r, const toml::node& n) -> std::string {
+            auto v = n.value<long long>();
+            if (!n.is_integer() || !v) return "must be an integer";
+            if (*v < min) return "must be >= " + std::to_string(min) + ", got " + std::to_string(*v);
+            get(r) = static_cast<std::remove_reference_t<decltype(get(r))>>(*v);
+            return "";
+          }};
+}
+
+template <class E>
+config_key enum_key(std::string name, std::string help, std::function<E&(run_config&)> get,
+                    std::vector<std::pair<std::string, E>> choices) {
+  std::string list;
+  for (const auto& c : choices) list += (list.empty() ? "" : " | ") + c.first;
+  return {std::move(name), "", help + " (" + list + ")",
+          [get, choices](const run_config& r) {
+            for (const auto& c : choices)
+              if (c.second == get(const_cast<run_config&>(r))) return "\"" + c.first + "\"";
+            return std::string("?");
+          },
+          [get, choices, list](run_config& r, const toml::node& n) -> std::string {
+            auto v = n.value<std::string>();
+            if (!n.is_string() || !v) return "must be a string, one of " + list;
+            for (const auto& c : choices)
+              if (c.first == *v) {
+                get(r) = c.second;
+                return "";
+              }
+            return "must be one of " + list + ", got \"" + *v + "\"";
+          }};
+}
+
+inline config_key string_key(std::string name, std::string help, std::function<std::string&(run_config&)> get) {
+  return {std::move(name), "", std::move(help),
+          [get](const run_config& r) { return "\"" + get(const_cast<run_config&>(r)) + "\""; },
+          [get](run_config& r, const toml::node& n) -> std::string {
+            auto v = n.value<std::string>();
+            if (!n.is_string() || !v) return "must be a string";
+            get(r) = *v;
+            return "";
+          }};
+}
+
+} // namespace detail
+
+/// Every key of the config file, in the order --help lists them.
+inline const std::vector<config_key>& config_keys() {
+  using namespace detail;
+  using triaxial::amount_basis;
+  static const std::vector<config_key> keys = [] {
+    std::vector<config_key> k;
+    k.push_back(string_key("label", "name of the specimen in messages and files", [](run_config& r) -> std::string& { return r.test.label; }));
+    k.push_back(string_key("output", "folder for the record, snapshots and consolidated.csv", [](run_config& r) -> std::string& { return r.test.output_dir; }));
+    k.push_back(count_key("threads", "OpenMP threads (0: automatic)", [](run_config& r) -> int& { return r.test.threads; }, 0));
+    k.push_back(enum_key<amount_basis>("specimen.basis", "what amount measures", [](run_config& r) -> amount_basis& { return r.test.specimen.basis; },
+                                       {{"height", amount_basis::height}, {"mass", amount_basis::mass}, {"count", amount_basis::count}}));
+    k.push_back(real_key("specimen.amount", "m | kg | -", "settled height, total mass or particle count", [](run_config& r) -> real& { return r.test.specimen.amount; }));
+    k.push_back(real_key("specimen.packing_fraction", "-", "assumed to turn a height into a count", [](run_config& r) -> real& { return r.test.specimen.packing_fraction; }));
+    k.push_back(real_key("specimen.mould_radius", "m", "inner radius of the mould (the specimen's radius)", [](run_config& r) -> real& { return r.test.specimen.mould_radius; }));
+    k.push_back(count_key("specimen.seed", "random seed of the insertion", [](run_config& r) -> std::uint64_t& { return r.test.specimen.seed; }, 0));
+    k.push_back(string_key("specimen.consolidated", "consolidated.csv of an earlier run to start from (skips the pour)", [](run_config& r) -> std::string& { return r.consolidated; }));
+    k.push_back(real_key("material.glass_youngs_scale", "-", "multiplies the glass's E = 70 GPa (softening)", [](run_config& r) -> real& { return r.test.youngs_scale; }));
+    k.push_back(real_key("time.time_step", "s", "0: time_step_fraction of the smallest Rayleigh step", [](run_config& r) -> real& { return r.test.time_step; }, check::non_negative));
+    k.push_back(real_key("time.time_step_fraction", "-", "of the smallest Rayleigh step", [](run_config& r) -> real& { return r.test.time_step_fraction; }));
+    k.push_back(real_key("time.gravity", "m/s^2", "along -z", [](run_config& r) -> real& { return r.test.gravity; }, check::non_negative));
+    k.push_back(real_key("consolidate.energy_ratio", "-", "settled: kinetic energy < ratio x sum(m) g d_mean", [](run_config& r) -> real& { return r.test.pour.energy_ratio; }));
+    k.push_back(real_key("consolidate.min_time", "s", "pour at least this long", [](run_config& r) -> real& { return r.test.pour.min_time; }, check::non_negative));
+    k.push_back(real_key("consolidate.max_time", "s", "error when not settled by then", [](run_config& r) -> real& { return r.test.pour.max_time; }));
+    k.push_back(real_key("membrane.particle_radius", "m", "r_m, at most a third of the smallest bead radius", [](run_config& r) -> real& { return r.test.membrane_particle_radius; }));
+    k.push_back(real_key("membrane.normal_stiffness", "N/m", "bond k_n", [](run_config& r) -> real& { return r.test.bond.normal_stiffness; }));
+    k.push_back(real_key("membrane.tangential_stiffness", "N/m", "bond k_t", [](run_config& r) -> real& { return r.test.bond.tangential_stiffness; }, check::non_negative));
+    k.push_back(real_key("membrane.normal_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.normal_damping; }, check::non_negative));
+    k.push_back(real_key("membrane.tangential_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.tangential_damping; }, check::non_negative));
+    k.push_back(enum_key<triaxial::confinement_model>("confine.model", "confinement policy", [](run_config& r) -> triaxial::confinement_model& { return r.test.confinement; },
+                                                      {{"radial_body_force", triaxial::confinement_model::radial_body_force},
+                                                       {"follower_pressure", triaxial::confinement_model::follower_pressure}}));
+    k.push_back(real_key("confine.pressure", "Pa", "confining pressure P", [](run_config& r) -> real& { return r.test.pressure; }));
+    k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time", [](run_config& r) -> real& { return r.test.ramp_time; }));
+    k.push_back(real_key("confine.hold_time", "s", "at least this long at full P before shearing", [](run_config& r) -> real& { return r.test.hold_time; }, check::non_negative));
+    k.push_back(real_key("confine.max_hold_time", "s", "error when not in equilibrium by then", [](run_config& r) -> real& { return r.test.max_hold_time; }));
+    k.push_back(real_key("confine.equilibrium_ratio", "-", "unbalanced-force ratio of equilibrium", [](run_config& r) -> real& { return r.test.equilibrium_ratio; }));
+    k.push_back(enum_key<triaxial::axial_control>("confine.axial", "top platen during the ramp", [](run_config& r) -> triaxial::axial_control& { return r.test.axial; },
+                                                  {{"isotropic", triaxial::axial_control::isotropic}, {"fixed", triaxial::axial_control::fixed}}));
+    k.push_back(real_key("confine.axial_tolerance", "-", "isotropic: |sigma_a - P| / P at the end", [](run_config& r) -> real& { return r.test.axial_tolerance; }));
+    k.push_back(real_key("confine.platen_max_speed", "m/s", "the axial servo's speed limit", [](run_config& r) -> real& { return r.test.platen_max_speed; }));
+    k.push_back(real_key("confine.platen_servo_band", "-", "servo at full speed at this error / (P A)", [](run_config& r) -> real& { return r.test.platen_servo_band; }));
+    k.push_back(real_key("shear.loading_rate", "m/s", "top platen speed (paper: 5 mm/min)", [](run_config& r) -> real& { return r.test.loading_rate; }));
+    k.push_back(real_key("shear.rate_scale", "-", "multiplies loading_rate", [](run_config& r) -> real& { return r.test.rate_scale; }));
+    k.push_back(real_key("shear.stroke", "m", "total travel of the top platen", [](run_config& r) -> real& { return r.test.stroke; }));
+    k.push_back(count_key("shear.records", "record rows over confine and over shear, each", [](run_config& r) -> std::size_t& { return r.test.records_per_stage; }, 1));
+    k.push_back({"shear.snapshot_strokes", "m", "strokes with a particle snapshot, VTU and membrane contacts",
+                 [](const run_config& r) {
+                   std::string s = "[";
+                   for (real v : r.test.snapshot_strokes) s += (s.size() > 1 ? ", " : "") + show_real(v);
+                   return s + "]";
+                 },
+                 [](run_config& r, const toml::node& n) -> std::string {
+                   const toml::array* a = n.as_array();
+                   if (!a) return "must be an array of numbers";
+                   std::vector<real> v;
+                   for (const auto& e : *a) {
+                     real x = 0;
+                     if (std::string m = real_from(e, x, check::non_negative); !m.empty()) return "entries " + m;
+                     v.push_back(x);
+                   }
+                   r.test.snapshot_strokes = v;
+                   return "";
+                 }});
+    return k;
+  }();
+  return keys;
+}
+
+/// Names of the five specimens of the paper (§2), coarse layer at the bottom of the segregated ones.
+inline const std::vector<std::string>& paper_specimens() {
+  static const std::vector<std::string> names{"mono3", "mono5", "seg4-3", "seg4.5-3", "seg5-3"};
+  return names;
+}
+
+/// The preset of one of the paper's specimens in size "paper" (its dimensions, Table 1, 5 mm/min)
+/// or "quick" (half the diameter and height, glass 100x softer, 240x the rate: minutes, not days).
+/// Throws usage_error on an unknown name.
+inline run_config preset(const std::string& specimen, const std::string& size) {
+  run_config c;
+  auto& t = c.test;
+  using L = triaxial::specimen_layer;
+  if (specimen == "mono3") t.specimen.layers = {L{.diameter = 3e-3}};
+  else if (specimen == "mono5") t.specimen.layers = {L{.diameter = 5e-3}};
+  else if (specimen == "seg4-3") t.specimen.layers = {L{.diameter = 4e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else if (specimen == "seg4.5-3") t.specimen.layers = {L{.diameter = 4.5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else if (specimen == "seg5-3") t.specimen.layers = {L{.diameter = 5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else throw usage_error("unknown specimen '" + specimen + "' (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
+  t.label = specimen;
+  if (size == "paper") {
+    // The defaults of triaxial_params are the paper's.
+  } else if (size == "quick") {
+    t.specimen.mould_radius = 9.5e-3;
+    t.specimen.amount = 40e-3;
+    t.youngs_scale = 0.01;
+    t.ramp_time = 0.1;
+    t.hold_time = 0.02;
+    t.max_hold_time = 0.5;
+    t.rate_scale = 240;
+    t.stroke = 5e-3;
+    t.snapshot_strokes = {0, 2.5e-3, 5e-3};
+  } else {
+    throw usage_error("unknown size '" + size + "' (quick, paper)");
+  }
+  return c;
+}
+
+/// The --help text of `run`: every key with its default.
+inline std::string config_help() {
+  const run_config d;
+  std::ostringstream s;
+  s << "Config file keys (TOML; sections before the dot), with their defaults (the paper's):\n";
+  for (const auto& k : config_keys())
+    s << format("  %-32s %-14s %s%s\n", k.name.c_str(), k.show(d).c_str(), k.help.c_str(),
+                k.unit.empty() || k.unit == "-" ? "" : (" [" + k.unit + "]").c_str());
+  s << "  [[specimen.layers]]              bottom to top, each with diameter [m], diameter_max [m]\n"
+       "                                   (0: mono-disperse) and share (of the amount; shares add to 1);\n"
+       "                                   default one layer of 3 mm beads\n";
+  return s.str();
+}
+
+namespace detail {
+
+inline std::string where(const std::string& file, const toml::node& n) {
+  return file + ":" + std::to_string(n.source().begin.line);
+}
+
+inline void read_layers(const std::string& file, const toml::node& n, run_config& c) {
+  const toml::array* a = n.as_array();
+  if (!a || !a->is_array_of_tables())
+    throw config_error(where(file, n) + ": specimen.layers must be an array of tables ([[specimen.layers]])");
+  std::vector<triaxial::specimen_layer> layers;
+  for (const auto& e : *a) {
+    triaxial::specimen_layer l;
+    l.share = a->size() == 1 ? 1 : 0;
+    bool has_share = a->size() == 1, has_diameter = false;
+    for (const auto& [key, value] : *e.as_table()) {
+      const std::string k(key.str());
+      real* target = k == "diameter" ? &l.diameter : k == "diameter_max" ? &l.diameter_max : k == "share" ? &l.share : nullptr;
+      if (!target)
+        throw config_error(where(file, value) + ": unknown key 'specimen.layers." + k + "' (diameter, diameter_max, share)");
+      if (std::string m = real_from(value, *target, k == "diameter_max" ? check::non_negative : check::positive); !m.empty())
+        throw config_error(where(file, value) + ": specimen.layers." + k + " " + m);
+      has_share |= k == "share";
+      has_diameter |= k == "diameter";
+    }
+    if (!has_diameter) throw config_error(where(file, e) + ": a [[specimen.layers]] entry needs a diameter");
+    if (!has_share) throw config_error(where(file, e) + ": with several layers, each needs a share");
+    layers.push_back(l);
+  }
+  if (layers.empty()) throw config_error(where(file, n) + ": specimen.layers is empty");
+  c.test.specimen.layers = layers;
+}
+
+inline void read_table(const std::string& file, const toml::table& t, const std::string& prefix, run_config& c,
+                       const std::map<std::string, const config_key*>& by_name) {
+  for (const auto& [key, value] : t) {
+    const std::string name = prefix + std::string(key.str());
+    if (name == "specimen.layers") {
+      read_layers(file, value, c);
+      continue;
+    }
+    if (const toml::table* sub = value.as_table()) {
+      if (prefix.empty() && (name == "specimen" || name == "material" || name == "time" || name == "consolidate" ||
+                             name == "membrane" || name == "confine" || name == "shear")) {
+        read_table(file, *sub, name + ".", c, by_name);
+        continue;
+      }
+      throw config_error(where(file, value) + ": unknown section '" + name + "'");
+    }
+    const auto it = by_name.find(name);
+    if (it == by_name.end()) throw config_error(where(file, value) + ": unknown key '" + name + "' (see granulartriax run --help)");
+    if (std::string m = it->second->set(c, value); !m.empty()) throw config_error(where(file, value) + ": " + name + " " + m);
+  }
+}
+
+} // namespace detail
+
+/// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
+/// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
+inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
+  toml::table t;
+  try {
+    t = toml::parse(text, file);
+  } catch (const toml::parse_error& e) {
+    throw config_error(file + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+                       ": " + std::string(e.description()));
+  }
+  std::map<std::string, const config_key*> by_name;
+  for (const auto& k : config_keys()) by_name[k.name] = &k;
+  detail::read_table(file, t, "", c, by_name);
+}
+
+} // namespace granulartriax::tool
