@@ -15,23 +15,59 @@
 
 namespace granulartriax::contact {
 
-/// Where a kernel adds forces [N], torques [N m] and rolling-torque magnitudes [N m]: the store's
-/// own arrays for the first thread, a private buffer for each further thread.
-struct force_sink {
-  real *fx, *fy, *fz, *tx, *ty, *tz, *roll;
-
-  void add(std::size_t i, const vec3& f, const vec3& t, real r) const {
-    fx[i] += f.x(); fy[i] += f.y(); fz[i] += f.z();
-    tx[i] += t.x(); ty[i] += t.y(); tz[i] += t.z();
-    roll[i] += r;
-  }
+/// What the contact kernels read of one particle, packed into 96 bytes: a neighbour costs one
+/// cache line for the distance test (the first 32 bytes never straddle two) and one more when it
+/// touches, where the store's one array per field would cost a line (and a pointer register) per
+/// field. pack() fills it every step.
+struct alignas(32) kernel_particle {
+  vec3 position;                    ///< [m]
+  real radius;                      ///< [m]
+  vec3 velocity;                    ///< [m/s]
+  real inv_mass;                    ///< 1/m [1/kg]
+  vec3 angular_velocity;            ///< [rad/s]
+  material::material_id material;
 };
+static_assert(sizeof(kernel_particle) == 96);
+
+/// What the contact kernels add to one particle, one cache line: force [N], torque [N m], and the
+/// magnitude of the rolling-friction torque [N m] that acts along -omega_hat (eq. 5).
+struct alignas(64) kernel_load {
+  vec3 force = vec3::Zero();
+  vec3 torque = vec3::Zero();
+  real rolling = 0;
+};
+static_assert(sizeof(kernel_load) == 64);
+
+/// Copies particles [begin, end) of the store into `out` (indexed like the store).
+inline void pack(const storage::particle_store& s, std::size_t begin, std::size_t end,
+                 kernel_particle* out) {
+  for (std::size_t i = begin; i < end; ++i) {
+    kernel_particle& p = out[i];
+    p.position = s.position(i);
+    p.radius = s.radius[i];
+    p.velocity = s.velocity(i);
+    p.inv_mass = s.inv_mass[i];
+    p.angular_velocity = s.angular_velocity(i);
+    p.material = s.material[i];
+  }
+}
 
 /// What a kernel saw, for diagnostics and fault detection.
 struct kernel_stats {
   std::size_t contacts = 0;        ///< touching pairs (or particle-wall contacts)
   real worst_overlap_ratio = 0;    ///< max over contacts of delta / min(r_i, r_j) [-]
   index_t worst_i = 0, worst_j = 0;
+
+  /// Records a contact of overlap `overlap` [m] between i and j (j = -1 for a wall) whose smaller
+  /// radius is `min_radius` [m]. The ratio is divided out only when it is a new worst.
+  void record(real overlap, real min_radius, index_t i, index_t j) {
+    ++contacts;
+    if (overlap > worst_overlap_ratio * min_radius) {
+      worst_overlap_ratio = overlap / min_radius;
+      worst_i = i;
+      worst_j = j;
+    }
+  }
 
   void merge(const kernel_stats& o) {
     contacts += o.contacts;
@@ -44,136 +80,138 @@ struct kernel_stats {
 };
 
 /// Contacts of rows [row_begin, row_end) of the half list. History of entries that do not touch
-/// is reset, so a contact that opens and closes again starts with a fresh spring.
+/// is reset, so a contact that opens and closes again starts with a fresh spring. Particle i's
+/// sums are kept in registers over its row and added to `out[i]` once; each j receives its share
+/// per contact.
 template <ContactLaw Law>
-void pair_forces(const storage::particle_store& s, neighbour::verlet_list& list,
+void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
                  const material::material_table& materials, const Law& law, real dt,
-                 std::size_t row_begin, std::size_t row_end, const force_sink& out,
+                 std::size_t row_begin, std::size_t row_end, kernel_load* out,
                  kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
-  const real* px = s.position.x.data(); const real* py = s.position.y.data(); const real* pz = s.position.z.data();
-  const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
-  const real* wx = s.angular_velocity.x.data(); const real* wy = s.angular_velocity.y.data(); const real* wz = s.angular_velocity.z.data();
-  const real* rad = s.radius.data();
-  const real* im = s.inv_mass.data();
-  const material::material_id* mat = s.material.data();
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
   const index_t* nb = list.neighbours.data();
   const index_t* off = list.offsets.data();
   real* hist = list.history.data();
+  kernel_stats st = stats;  // a local copy stays in registers
 
   for (std::size_t i = row_begin; i < row_end; ++i) {
-    const vec3 xi(px[i], py[i], pz[i]);
-    const vec3 vi(vx[i], vy[i], vz[i]);
-    const vec3 wi(wx[i], wy[i], wz[i]);
-    const real ri = rad[i];
-    const material::pair_constants* row = table + mat[i] * nmat;
+    const kernel_particle& a = p[i];
+    const material::pair_constants* row = table + a.material * nmat;
+    vec3 force_i = vec3::Zero(), torque_i = vec3::Zero();
+    real rolling_i = 0;
     for (index_t k = off[i]; k < off[i + 1]; ++k) {
       const index_t j = nb[k];
-      const vec3 dx = xi - vec3(px[j], py[j], pz[j]);
+      const kernel_particle& b = p[j];
+      const vec3 dx = a.position - b.position;
       const real d2 = dx.squaredNorm();
-      const real sum = ri + rad[j];
+      const real sum = a.radius + b.radius;
       if (d2 >= sum * sum) {
         for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
         continue;
       }
       const real d = std::sqrt(d2);
+      // One division for three reciprocals: 1/d, 1/(r_i + r_j) and 1/(1/m_i + 1/m_j).
+      const real inv_mass_sum = a.inv_mass + b.inv_mass;
+      const real inv = 1 / (d * sum * inv_mass_sum);
       contact_geometry g;
-      g.normal = dx / d;
+      g.normal = dx * (sum * inv_mass_sum * inv);
       g.overlap = sum - d;
-      g.radius = ri * rad[j] / sum;
-      g.mass = 1 / (im[i] + im[j]);
-      g.lever_i = ri - 0.5 * g.overlap;
-      g.lever_j = rad[j] - 0.5 * g.overlap;
-      const vec3 wj(wx[j], wy[j], wz[j]);
-      const vec3 v_rel = vi - vec3(vx[j], vy[j], vz[j]) - (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
-      const contact_result r = law.evaluate(row[mat[j]], g, v_rel, dt, hist + k * hs);
-      out.add(i, r.force, r.torque_i, r.rolling_i);
-      out.add(j, -r.force, r.torque_j, r.rolling_j);
-      ++stats.contacts;
-      const real ratio = g.overlap / std::min(ri, rad[j]);
-      if (ratio > stats.worst_overlap_ratio) {
-        stats.worst_overlap_ratio = ratio;
-        stats.worst_i = static_cast<index_t>(i);
-        stats.worst_j = j;
-      }
+      g.radius = a.radius * b.radius * (d * inv_mass_sum * inv);  // R* = r_i r_j / (r_i + r_j)
+      g.mass = d * sum * inv;                                     // m* = 1 / (1/m_i + 1/m_j)
+      g.lever_i = a.radius - 0.5 * g.overlap;
+      g.lever_j = b.radius - 0.5 * g.overlap;
+      const vec3 v_rel = a.velocity - b.velocity -
+                         (g.lever_i * a.angular_velocity + g.lever_j * b.angular_velocity).cross(g.normal);
+      const contact_result r = law.evaluate(row[b.material], g, v_rel, dt, hist + k * hs);
+      force_i += r.force;
+      torque_i += r.torque_i;
+      rolling_i += r.rolling_i;
+      kernel_load& lj = out[j];
+      lj.force -= r.force;
+      lj.torque += r.torque_j;
+      lj.rolling += r.rolling_j;
+      st.record(g.overlap, std::min(a.radius, b.radius), static_cast<index_t>(i), j);
     }
+    kernel_load& li = out[i];
+    li.force += force_i;
+    li.torque += torque_i;
+    li.rolling += rolling_i;
   }
+  stats = st;
 }
 
 /// Evaluates the contact of particle i with a wall given the wall's normal at the contact (from
 /// the wall to the particle), the overlap and the wall's velocity at the contact point; adds the
-/// particle's force to `out` and the reaction to `load` (torque about `reference`).
+/// particle's force to `out` and the reaction to `load` (torque about `reference`, and the
+/// magnitude of the normal force to load.normal_force, the radial load of a cylinder).
 template <ContactLaw Law>
-void wall_contact(const storage::particle_store& s, std::size_t i, const vec3& normal,
-                  real overlap, const vec3& wall_velocity, const vec3& reference,
+void wall_contact(const kernel_particle& p, std::size_t i, const vec3& normal, real overlap,
+                  const vec3& wall_velocity, const vec3& reference,
                   const material::pair_constants& c, const Law& law, real dt, real* history,
-                  const force_sink& out, geometry::wall_load& load, kernel_stats& stats) {
+                  kernel_load& out, geometry::wall_load& load, kernel_stats& stats) {
   contact_geometry g;
   g.normal = normal;
   g.overlap = overlap;
-  g.radius = s.radius[i];
-  g.mass = 1 / s.inv_mass[i];
-  g.lever_i = s.radius[i] - 0.5 * overlap;
+  g.radius = p.radius;
+  g.mass = 1 / p.inv_mass;
+  g.lever_i = p.radius - 0.5 * overlap;
   g.lever_j = 0;
-  const vec3 v_rel = s.velocity(i) - g.lever_i * s.angular_velocity(i).cross(normal) - wall_velocity;
+  const vec3 v_rel = p.velocity - g.lever_i * p.angular_velocity.cross(normal) - wall_velocity;
   const contact_result r = law.evaluate(c, g, v_rel, dt, history);
-  out.add(i, r.force, r.torque_i, r.rolling_i);
-  const vec3 point = s.position(i) - g.lever_i * normal;
+  out.force += r.force;
+  out.torque += r.torque_i;
+  out.rolling += r.rolling_i;
+  const vec3 point = p.position - g.lever_i * normal;
   load.force -= r.force;
   load.torque -= (point - reference).cross(r.force);
+  load.normal_force += std::abs(r.force.dot(normal));
   ++load.contacts;
-  ++stats.contacts;
-  const real ratio = overlap / s.radius[i];
-  if (ratio > stats.worst_overlap_ratio) {
-    stats.worst_overlap_ratio = ratio;
-    stats.worst_i = static_cast<index_t>(i);
-    stats.worst_j = static_cast<index_t>(-1);
-  }
+  stats.record(overlap, p.radius, static_cast<index_t>(i), static_cast<index_t>(-1));
 }
 
 /// Contacts of particles [begin, end) with a plane; `history` holds Law::history_size reals per
 /// particle for this wall.
 template <ContactLaw Law>
-void plane_forces(const storage::particle_store& s, const geometry::plane_wall& w,
+void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
-                  real* history, std::size_t begin, std::size_t end, const force_sink& out,
+                  real* history, std::size_t begin, std::size_t end, kernel_load* out,
                   geometry::wall_load& load, kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
   for (std::size_t i = begin; i < end; ++i) {
-    const real overlap = s.radius[i] - w.distance(s.position(i));
+    const real overlap = p[i].radius - w.distance(p[i].position);
     if (overlap <= 0) {
       for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
       continue;
     }
-    wall_contact(s, i, w.normal, overlap, w.velocity, w.point,
-                 materials.constants(s.material[i], w.material), law, dt, history + i * hs, out,
-                 load, stats);
+    wall_contact(p[i], i, w.normal, overlap, w.velocity, w.point,
+                 materials.constants(p[i].material, w.material), law, dt, history + i * hs,
+                 out[i], load, stats);
   }
 }
 
 /// Contacts of particles [begin, end) with the inside of a vertical cylinder.
 template <ContactLaw Law>
-void cylinder_forces(const storage::particle_store& s, const geometry::cylinder_wall& w,
+void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
-                     real* history, std::size_t begin, std::size_t end, const force_sink& out,
+                     real* history, std::size_t begin, std::size_t end, kernel_load* out,
                      geometry::wall_load& load, kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
   const vec3 axis_point(w.centre_x, w.centre_y, 0);
   for (std::size_t i = begin; i < end; ++i) {
-    const real rx = s.position.x[i] - w.centre_x, ry = s.position.y[i] - w.centre_y;
+    const real rx = p[i].position.x() - w.centre_x, ry = p[i].position.y() - w.centre_y;
     const real rho = std::sqrt(rx * rx + ry * ry);
-    const real overlap = rho + s.radius[i] - w.radius;
-    const real z = s.position.z[i];
+    const real overlap = rho + p[i].radius - w.radius;
+    const real z = p[i].position.z();
     if (overlap <= 0 || z < w.z_min || z > w.z_max || rho == 0) {
       for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
       continue;
     }
     const vec3 normal(-rx / rho, -ry / rho, 0);
-    wall_contact(s, i, normal, overlap, -w.radial_velocity * normal, axis_point,
-                 materials.constants(s.material[i], w.material), law, dt, history + i * hs, out,
-                 load, stats);
+    wall_contact(p[i], i, normal, overlap, -w.radial_velocity * normal, axis_point,
+                 materials.constants(p[i].material, w.material), law, dt, history + i * hs,
+                 out[i], load, stats);
   }
 }
 

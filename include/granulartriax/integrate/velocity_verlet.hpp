@@ -31,20 +31,28 @@ struct velocity_verlet {
     const real* im = s.inv_mass.data();
     const real* ii = s.inv_inertia.data();
     const std::uint32_t* g = s.groups.data();
+    // Translation first: a loop without a square root, which the compiler vectorises.
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+    for (std::size_t i = 0; i < n; ++i) {
+      const bool fixed = g[i] & storage::group_fixed;
+      const real k = h * im[i];
+      vx[i] = fixed ? vx[i] : vx[i] + k * fx[i];
+      vy[i] = fixed ? vy[i] : vy[i] + k * fy[i];
+      vz[i] = fixed ? vz[i] : vz[i] + k * fz[i];
+    }
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i) {
       if (g[i] & storage::group_fixed) continue;
-      vx[i] += h * fx[i] * im[i];
-      vy[i] += h * fy[i] * im[i];
-      vz[i] += h * fz[i] * im[i];
       real ax = wx[i] + h * tx[i] * ii[i];
       real ay = wy[i] + h * ty[i] * ii[i];
       real az = wz[i] + h * tz[i] * ii[i];
       // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
-      const real w = std::sqrt(ax * ax + ay * ay + az * az);
-      if (roll[i] > 0 && w > 0) {
-        const real scale = std::max<real>(0, w - h * roll[i] * ii[i]) / w;
-        ax *= scale; ay *= scale; az *= scale;
+      if (roll[i] > 0) {
+        const real w = std::sqrt(ax * ax + ay * ay + az * az);
+        if (w > 0) {
+          const real scale = std::max<real>(0, w - h * roll[i] * ii[i]) / w;
+          ax *= scale; ay *= scale; az *= scale;
+        }
       }
       wx[i] = ax; wy[i] = ay; wz[i] = az;
     }

@@ -42,12 +42,14 @@ public:
     const real* y = s.position.y.data();
     const real* z = s.position.z.data();
     const std::size_t n = s.size();
-    real worst = 0;
+    // Counting the particles beyond the limit is an integer sum, which the compiler vectorises
+    // (a floating-point max is not reassociated).
+    std::size_t beyond = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const real dx = x[i] - m_x0[i], dy = y[i] - m_y0[i], dz = z[i] - m_z0[i];
-      worst = std::max(worst, dx * dx + dy * dy + dz * dz);
+      beyond += dx * dx + dy * dy + dz * dz > limit2;
     }
-    return worst > limit2;
+    return beyond > 0;
   }
 
   /// Rebuilds from the current positions. `new_to_old`, when not null, is the permutation the

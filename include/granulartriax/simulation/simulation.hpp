@@ -17,8 +17,10 @@
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <limits>
 #include <string>
@@ -63,6 +65,8 @@ public:
   static_assert(integrate::Integrator<integrator>,
                 "simulation: Policies::integrator must model granulartriax::integrate::Integrator");
   static constexpr std::size_t history_size = contact_law::history_size;
+  /// Below this many particles the fault scan runs on one thread (a parallel region costs more).
+  static constexpr std::size_t parallel_scan_threshold = 20000;
 
   /// Called every step after gravity, before the contacts: adds body forces to the store.
   using force_hook = std::function<void(simulation&)>;
@@ -163,7 +167,10 @@ public:
 #else
     m_threads = 1;
 #endif
-    m_buffers.assign(static_cast<std::size_t>(m_threads - 1), std::vector<real>(7 * m_store.size()));
+    m_packed.resize(m_store.size());
+    m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
+    m_touched.assign(static_cast<std::size_t>(m_threads), {});
+    update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_plane_loads.assign(static_cast<std::size_t>(m_threads) * m_planes.size(), {});
@@ -263,6 +270,29 @@ private:
     } else {
       m_list.build(m_store);
     }
+    update_touched();
+  }
+
+  /// The first particle of thread t's block of rows [lo, hi) (the same split as compute_forces).
+  [[nodiscard]] std::size_t block_begin(int t) const {
+    return m_store.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(m_threads);
+  }
+
+  /// The particles each thread's kernels write to: its rows and their neighbours. With a half
+  /// list in cell order that is its own block and a little beyond, so the other threads need
+  /// only add that part of its load buffer.
+  void update_touched() {
+    for (int t = 0; t < m_threads; ++t) {
+      std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      for (std::size_t i = block_begin(t); i < block_begin(t + 1); ++i) {
+        const index_t b = m_list.offsets[i], e = m_list.offsets[i + 1];
+        if (b == e) continue;
+        // Rows are sorted: the first and last entries are the smallest and largest j.
+        lo = std::min<std::size_t>(lo, m_list.neighbours[b]);
+        hi = std::max<std::size_t>(hi, m_list.neighbours[e - 1] + std::size_t(1));
+      }
+      m_touched[static_cast<std::size_t>(t)] = {lo, hi};
+    }
   }
 
   /// Re-sorts the store by cell of the grid built at the last rebuild (counting sort), so that
@@ -301,31 +331,35 @@ private:
     }
   }
 
-  [[nodiscard]] contact::force_sink sink(int t) {
-    if (t == 0)
-      return {m_store.force.x.data(), m_store.force.y.data(), m_store.force.z.data(),
-              m_store.torque.x.data(), m_store.torque.y.data(), m_store.torque.z.data(),
-              m_store.rolling_torque.data()};
-    real* b = m_buffers[static_cast<std::size_t>(t - 1)].data();
-    const std::size_t n = m_store.size();
-    return {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n, b + 6 * n};
+  /// Gravity on the particles [begin, end) that are not fixed; torques and rolling torques are
+  /// cleared.
+  void apply_gravity(std::size_t begin, std::size_t end) {
+    const vec3 g = m_params.gravity;
+    for (std::size_t i = begin; i < end; ++i) {
+      const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
+      m_store.force.x[i] = m * g.x();
+      m_store.force.y[i] = m * g.y();
+      m_store.force.z[i] = m * g.z();
+      m_store.torque.x[i] = 0;
+      m_store.torque.y[i] = 0;
+      m_store.torque.z[i] = 0;
+      m_store.rolling_torque[i] = 0;
+    }
   }
 
+  /// Gravity, the force hooks, then the contacts. The contact kernels read a packed copy of the
+  /// particles and add into one load buffer per thread; each thread then adds every buffer's
+  /// share of its own block of particles to the store (in thread order, so a given thread count
+  /// gives bitwise the same result) and clears it for the next step.
   void compute_forces() {
     const std::size_t n = m_store.size();
     const real dt = m_params.time_step;
-    // Clear, then gravity (on every particle not fixed).
-    m_store.force.fill_zero();
-    m_store.torque.fill_zero();
-    std::fill(m_store.rolling_torque.begin(), m_store.rolling_torque.end(), 0.0);
-    for (std::size_t i = 0; i < n; ++i) {
-      if (m_store.groups[i] & storage::group_fixed) continue;
-      const real m = 1 / m_store.inv_mass[i];
-      m_store.force.x[i] = m * m_params.gravity.x();
-      m_store.force.y[i] = m * m_params.gravity.y();
-      m_store.force.z[i] = m * m_params.gravity.z();
+    // Hooks are user code: they run alone, after gravity and before the contacts.
+    const bool hooks = !m_force_hooks.empty();
+    if (hooks) {
+      apply_gravity(0, n);
+      for (auto& h : m_force_hooks) h(*this);
     }
-    for (auto& h : m_force_hooks) h(*this);
 
     const std::size_t np = m_planes.size(), nc = m_cylinders.size();
     for (auto& l : m_thread_plane_loads) l = {};
@@ -337,36 +371,38 @@ private:
 #else
       const int t = 0;
 #endif
-      if (t > 0) std::fill(m_buffers[static_cast<std::size_t>(t - 1)].begin(), m_buffers[static_cast<std::size_t>(t - 1)].end(), 0.0);
-      const contact::force_sink out = sink(t);
+      // Static blocks of rows: the same split for the same thread count.
+      const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      if (!hooks) apply_gravity(lo, hi);
+      contact::pack(m_store, lo, hi, m_packed.data());
+      if (m_threads > 1) {
+#pragma omp barrier
+      }
+      const contact::kernel_particle* p = m_packed.data();
+      contact::kernel_load* out = m_loads[static_cast<std::size_t>(t)].data();
       contact::kernel_stats pair_stats, wall_stats;
-      // Static blocks of rows: the same split for the same thread count, so results are
-      // bitwise reproducible for a given thread count.
-      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(m_threads);
-      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(m_threads);
-      contact::pair_forces(m_store, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
+      contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
       for (std::size_t w = 0; w < np; ++w)
-        contact::plane_forces(m_store, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(), lo, hi, out,
+        contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(), lo, hi, out,
                               m_thread_plane_loads[static_cast<std::size_t>(t) * np + w], wall_stats);
       for (std::size_t w = 0; w < nc; ++w)
-        contact::cylinder_forces(m_store, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(), lo, hi, out,
+        contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(), lo, hi, out,
                                  m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w], wall_stats);
       m_thread_stats[static_cast<std::size_t>(t)] = pair_stats;
       m_thread_wall_stats[static_cast<std::size_t>(t)] = wall_stats;
       if (m_threads > 1) {
 #pragma omp barrier
-        // Sum the private buffers into the store, in thread order.
-        for (std::size_t i = lo; i < hi; ++i)
-          for (int b = 1; b < m_threads; ++b) {
-            const real* buf = m_buffers[static_cast<std::size_t>(b - 1)].data();
-            m_store.force.x[i] += buf[i];
-            m_store.force.y[i] += buf[n + i];
-            m_store.force.z[i] += buf[2 * n + i];
-            m_store.torque.x[i] += buf[3 * n + i];
-            m_store.torque.y[i] += buf[4 * n + i];
-            m_store.torque.z[i] += buf[5 * n + i];
-            m_store.rolling_torque[i] += buf[6 * n + i];
-          }
+      }
+      // This thread's block of the store receives every buffer's share, in thread order.
+      for (int b = 0; b < m_threads; ++b) {
+        contact::kernel_load* l = m_loads[static_cast<std::size_t>(b)].data();
+        const auto [touched_lo, touched_hi] = m_touched[static_cast<std::size_t>(b)];
+        for (std::size_t i = std::max(lo, touched_lo); i < std::min(hi, touched_hi); ++i) {
+          m_store.force.add(i, l[i].force);
+          m_store.torque.add(i, l[i].torque);
+          m_store.rolling_torque[i] += l[i].rolling;
+          l[i] = {};
+        }
       }
     }
     m_pair_stats = {};
@@ -381,6 +417,7 @@ private:
         const auto& l = m_thread_plane_loads[static_cast<std::size_t>(t) * np + w];
         m_plane_loads[w].force += l.force;
         m_plane_loads[w].torque += l.torque;
+        m_plane_loads[w].normal_force += l.normal_force;
         m_plane_loads[w].contacts += l.contacts;
       }
     }
@@ -390,6 +427,7 @@ private:
         const auto& l = m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w];
         m_cylinder_loads[w].force += l.force;
         m_cylinder_loads[w].torque += l.torque;
+        m_cylinder_loads[w].normal_force += l.normal_force;
         m_cylinder_loads[w].contacts += l.contacts;
       }
     }
@@ -407,20 +445,22 @@ private:
                               "; the time step is probably too large or a velocity exploded");
     if (!m_params.check_finite) return;
     const std::size_t n = m_store.size();
-    real sum = 0;
+    // x - x is +0 for a finite x and NaN otherwise: OR-ing the bit patterns over every field is
+    // a reduction the compiler vectorises, and it is zero only if every value is finite.
+    const real* v[9] = {m_store.position.x.data(), m_store.position.y.data(), m_store.position.z.data(),
+                        m_store.velocity.x.data(), m_store.velocity.y.data(), m_store.velocity.z.data(),
+                        m_store.angular_velocity.x.data(), m_store.angular_velocity.y.data(),
+                        m_store.angular_velocity.z.data()};
+    std::uint64_t bits = 0;
+#pragma omp parallel for reduction(| : bits) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      sum += m_store.position.x[i] + m_store.position.y[i] + m_store.position.z[i] + m_store.velocity.x[i] +
-             m_store.velocity.y[i] + m_store.velocity.z[i] + m_store.angular_velocity.x[i] +
-             m_store.angular_velocity.y[i] + m_store.angular_velocity.z[i];
-    if (std::isfinite(sum)) return;
+      for (const real* a : v) bits |= std::bit_cast<std::uint64_t>(a[i] - a[i]);
+    if (bits == 0) return;
     for (std::size_t i = 0; i < n; ++i)
       if (!m_store.position(i).allFinite() || !m_store.velocity(i).allFinite() || !m_store.angular_velocity(i).allFinite())
         throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
                                 " particle " + std::to_string(m_store.id[i]) +
                                 " has a non-finite position or velocity");
-    // The sum overflowed without any single value being infinite: positions beyond 1e300 m.
-    throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
-                            " the state holds values too large to be physical");
   }
 
   material::material_table m_materials;
@@ -443,7 +483,9 @@ private:
   std::size_t m_step = 0;
   std::size_t m_rebuilds_since_sort = 0;
   int m_threads = 1;
-  std::vector<std::vector<real>> m_buffers;
+  storage::aligned_vector<contact::kernel_particle> m_packed;            // the kernels' copy of the particles
+  std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
+  std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
   std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
   contact::kernel_stats m_pair_stats, m_wall_stats;

@@ -5,7 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 using namespace granulartriax;
 using Catch::Matchers::Contains;
@@ -129,4 +131,44 @@ TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[
   }
   CHECK(reordered);
   CHECK(worst < 1e-9);
+}
+
+TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes, merged over threads", "[simulation][walls][threads]") {
+  // Eight glass beads at rest, far apart from each other, each pressed against the inside of the
+  // mould by a known overlap delta_k and onto the floor by a known overlap epsilon_k. At rest
+  // there is no damping and no tangential force, so each contact carries the Hertz force
+  // F = 4/3 E* sqrt(R) delta^1.5, with R = the bead's radius (a wall is a flat body of the same
+  // material: E* = E / (2 (1 - nu^2)), as in LIGGGHTS). The radial load of the mould is the sum
+  // of these magnitudes, whatever the directions (the forces nearly cancel as vectors).
+  const double E = 70e9, nu = 0.22, r = 0.0015, mould = 0.019;
+  const double e_star = E / (2 * (1 - nu * nu));
+  auto hertz = [&](double delta) { return 4.0 / 3.0 * e_star * std::sqrt(r) * std::pow(delta, 1.5); };
+  double radial = 0, floor = 0;
+  for (int k = 0; k < 8; ++k) {
+    radial += hertz(1e-6 * (k + 1));
+    floor += hertz(0.5e-6 * (k + 2));
+  }
+  for (int threads : {1, 2}) {
+    DYNAMIC_SECTION(threads << " thread(s)") {
+      auto p = material::paper_table_1();
+      simulation::simulation<> sim(p.table, {.time_step = 3e-7, .gravity = vec3::Zero(), .threads = threads});
+      for (int k = 0; k < 8; ++k) {
+        const double angle = 2 * std::numbers::pi * k / 8, rho = mould - r + 1e-6 * (k + 1);
+        sim.add_particle({.id = k, .position = vec3(rho * std::cos(angle), rho * std::sin(angle), r - 0.5e-6 * (k + 2)),
+                          .radius = r, .material = p.glass});
+      }
+      sim.add_plane({.name = "floor", .material = p.glass});
+      sim.add_cylinder({.name = "mould", .radius = mould, .material = p.glass});
+      sim.prepare();
+      REQUIRE(sim.threads() == threads);
+      CHECK(sim.pair_stats().contacts == 0);
+      CHECK(sim.cylinder_load(0).contacts == 8);
+      CHECK(sim.plane_load(0).contacts == 8);
+      CHECK(sim.cylinder_load(0).normal_force == Approx(radial).epsilon(1e-9));
+      CHECK(sim.plane_load(0).normal_force == Approx(floor).epsilon(1e-9));
+      // The floor's normal forces all point the same way: there the sum is also |force|.
+      CHECK(sim.plane_load(0).force.norm() == Approx(floor).epsilon(1e-9));
+      CHECK(sim.cylinder_load(0).force.norm() < 0.5 * radial);
+    }
+  }
 }

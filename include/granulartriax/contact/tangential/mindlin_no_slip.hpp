@@ -20,12 +20,22 @@ constexpr Scalar mindlin_stiffness(Scalar effective_shear, Scalar contact_radius
 /// Turns the stored tangential spring `spring` [m] into the tangent plane of the current normal
 /// `n`, keeping its length (the contact frame rotates with the pair; LIGGGHTS and LAMMPS do the
 /// same), then adds the tangential displacement of this step, v_t dt.
+/// The projection s - (s.n) n shortens the spring by the factor sqrt(1 - x), x = (s.n)^2 / |s|^2,
+/// so the length is restored by 1 / sqrt(1 - x). The normal turns by a tiny angle per step
+/// (x ~ 1e-12 or less), and there 1 + x/2 + 3x^2/8 equals that factor to 5x^3/16 < 4e-19
+/// (below double rounding), without a square root; larger turns take the exact form.
 inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v_t, real dt) {
   const real length2 = spring.squaredNorm();
   if (length2 > 0) {
-    vec3 projected = spring - spring.dot(n) * n;
-    const real p2 = projected.squaredNorm();
-    if (p2 > 0) projected *= std::sqrt(length2 / p2);
+    const real along = spring.dot(n);
+    vec3 projected = spring - along * n;
+    const real x = along * along / length2;
+    if (x < real(1e-6)) {
+      projected *= 1 + x * (real(0.5) + real(0.375) * x);
+    } else {
+      const real p2 = projected.squaredNorm();
+      if (p2 > 0) projected *= std::sqrt(length2 / p2);
+    }
     spring = projected;
   }
   spring += v_t * dt;
@@ -56,10 +66,17 @@ struct mindlin_no_slip {
   vec3 evaluate(const material::pair_constants& c, const contact_geometry& g,
                 const normal_state& ns, const vec3& v_t, real dt, const Damping& damping,
                 real* history) const {
+    const real eta = damping.coefficient(c, mindlin_stiffness(c.effective_shear, ns.contact_radius), g.mass);
+    return evaluate_damped(c, g, ns, v_t, dt, eta, history);
+  }
+
+  /// The same, given the tangential damping coefficient eta_t [N s/m] (eq. 4) of this contact.
+  vec3 evaluate_damped(const material::pair_constants& c, const contact_geometry& g,
+                       const normal_state& ns, const vec3& v_t, real dt, real eta,
+                       real* history) const {
     vec3 spring(history[0], history[1], history[2]);
     rotate_and_advance_spring(spring, g.normal, v_t, dt);
     const real stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
-    const real eta = damping.coefficient(c, stiffness, g.mass);
     const real critical = c.static_friction * std::abs(ns.total_force);
     const vec3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
     history[0] = spring.x();
