@@ -9,19 +9,7 @@
 #include <granulartriax/contact/rolling/constant_torque.hpp>
 #include <granulartriax/contact/tangential/mindlin_no_slip.hpp>
 
-#include <type_traits>
-
 namespace granulartriax::contact {
-
-namespace detail {
-/// Whether the tangential damping (eq. 4) can reuse the square root of the normal one (eq. 3):
-/// restitution damping grows as sqrt(S), and the Mindlin stiffness is a fixed multiple of the
-/// Hertz one, so eta_t = eta_n sqrt(S_t / S_n) (pair_constants::tangential_damping_ratio).
-template <class Normal, class Damping, class Tangential>
-inline constexpr bool shares_damping_root = std::is_same_v<Normal, hertz> &&
-                                            std::is_same_v<Damping, restitution_damping> &&
-                                            std::is_same_v<Tangential, mindlin_no_slip>;
-} // namespace detail
 
 /// Contact law = normal + damping + tangential + rolling, each a value type chosen at compile
 /// time (the roles of LAMMPS's granular sub-models). Evaluation order, fixed: geometry (given),
@@ -48,20 +36,16 @@ struct contact_model {
 
   /// Evaluates one contact. `v_rel` is the velocity of i relative to j at the contact point
   /// [m/s]; `history` points to `history_size` reals of this contact's history.
+  /// Always inlined: in the pair loop, a call per contact costs about a tenth of the step.
   [[nodiscard, gnu::always_inline]] contact_result evaluate(const material::pair_constants& c,
-                                        const contact_geometry& g, const vec3& v_rel, real dt,
-                                        real* history) const {
+                                                            const contact_geometry& g, const vec3& v_rel,
+                                                            real dt, real* history) const {
     normal_state ns = normal.evaluate(c, g);
     const real v_n = v_rel.dot(g.normal);
-    const real eta_n = damping.coefficient(c, ns.stiffness, g.mass);
-    ns.total_force = ns.elastic_force - eta_n * v_n;
+    ns.total_force = ns.elastic_force - damping.coefficient(c, ns.stiffness, g.mass) * v_n;
     contact_result r;
     const vec3 v_t = v_rel - v_n * g.normal;
-    vec3 f_t;
-    if constexpr (detail::shares_damping_root<Normal, Damping, Tangential>)
-      f_t = tangential.evaluate_damped(c, g, ns, v_t, dt, eta_n * c.tangential_damping_ratio, history);
-    else
-      f_t = tangential.evaluate(c, g, ns, v_t, dt, damping, history);
+    const vec3 f_t = tangential.evaluate(c, g, ns, v_t, dt, damping, history);
     r.force = ns.total_force * g.normal + f_t;
     // The tangential force acts at the contact point: x_i - lever_i n on i, x_j + lever_j n on j.
     const vec3 n_x_ft = g.normal.cross(f_t);

@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <cstdint>
-#include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -44,11 +43,6 @@ struct pair_constants {
   real static_friction = 0;   ///< mu_s [-]
   real rolling_friction = 0;  ///< mu_r [-]
   real restitution = 1;       ///< e [-]
-  /// sqrt(S_t / S_n) = sqrt(8 G* / (2 E*)) [-]: Hertz (S_n = 2 E* a) and Mindlin (S_t = 8 G* a)
-  /// stiffnesses share a = sqrt(R* delta), so the restitution damping of eq. 4 is that of eq. 3
-  /// times this factor, and one square root serves both. Set by material_table (NaN until then,
-  /// so that a hand-made pair_constants that forgets it fails loudly).
-  real tangential_damping_ratio = std::numeric_limits<real>::quiet_NaN();
 };
 
 /// Damping ratio beta = ln e / sqrt(ln^2 e + pi^2) of the restitution damping (paper eq. 3-4;
@@ -149,7 +143,6 @@ private:
         c.static_friction = p.static_friction;
         c.rolling_friction = p.rolling_friction;
         c.restitution = p.restitution;
-        c.tangential_damping_ratio = std::sqrt(4 * c.effective_shear / c.effective_youngs);
       }
   }
 

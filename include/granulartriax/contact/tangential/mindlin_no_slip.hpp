@@ -66,17 +66,10 @@ struct mindlin_no_slip {
   vec3 evaluate(const material::pair_constants& c, const contact_geometry& g,
                 const normal_state& ns, const vec3& v_t, real dt, const Damping& damping,
                 real* history) const {
-    const real eta = damping.coefficient(c, mindlin_stiffness(c.effective_shear, ns.contact_radius), g.mass);
-    return evaluate_damped(c, g, ns, v_t, dt, eta, history);
-  }
-
-  /// The same, given the tangential damping coefficient eta_t [N s/m] (eq. 4) of this contact.
-  vec3 evaluate_damped(const material::pair_constants& c, const contact_geometry& g,
-                       const normal_state& ns, const vec3& v_t, real dt, real eta,
-                       real* history) const {
     vec3 spring(history[0], history[1], history[2]);
     rotate_and_advance_spring(spring, g.normal, v_t, dt);
     const real stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
+    const real eta = damping.coefficient(c, stiffness, g.mass);
     const real critical = c.static_friction * std::abs(ns.total_force);
     const vec3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
     history[0] = spring.x();
