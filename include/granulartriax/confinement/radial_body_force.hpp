@@ -33,7 +33,7 @@ struct radial_body_force_params {
   std::size_t bottom_platen = 0;    ///< index of the bottom platen
 };
 
-/// F_c = P 2 pi r0 h0 (eq. 6) shared among the N_p free membrane particles, F_init = F_c / N_p
+/// F_c = P 2 pi r0 h0 (eq. 6) shared among the N_p membrane particles, F_init = F_c / N_p
 /// (eq. 7), and at time t (eq. 8)
 ///   F = ramp(t) (h0 - dh)/h0 (r_t/r0) F_init,
 /// horizontal, towards the axis: r_t is the particle's current distance from the axis, h0 - dh the
@@ -41,8 +41,12 @@ struct radial_body_force_params {
 /// larger piece of an imaginary cylinder, and shrinks with the height because the membrane
 /// shortens. The paper states the model's limits: it assumes axisymmetric deformation
 /// (non-rotatable platens) and a radial area vector, so large lateral bulging over-confines.
-/// N_p counts the membrane particles that are not fixed (the clamped rings carry no force), so
-/// that the forces on an undeformed membrane add up to exactly F_c.
+/// N_p counts every membrane particle, the clamped end rings included, as the paper defines it;
+/// the rings get no force (the platens hold them). So each free particle carries the pressure
+/// on its own share of the cylinder, P (2 pi r0 h0) / N_p, and the local pressure on the
+/// specimen is P up to a ring pitch in h0 (0.2 % for the paper's 80 mm; with the free particles
+/// alone as N_p it would be h0 / (h0 - 2 r_m - pitch) P, 2.4 % high). The forces then add up to
+/// F_c (N_p - N_rings) / N_p; without clamped particles, to F_c.
 class radial_body_force {
 public:
   explicit radial_body_force(radial_body_force_params p) : m_p(p) {
@@ -58,13 +62,16 @@ public:
     p.ramp.validate(who);
   }
 
-  /// Counts the free membrane particles and registers the body force as a force hook.
+  /// Counts the membrane particles (N_p) and registers the body force as a force hook.
   template <class Sim>
   void install(Sim& sim) {
     const auto& s = sim.particles();
-    std::size_t n = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) n += is_loaded(s.groups[i]) ? 1 : 0;
-    if (n == 0)
+    std::size_t n = 0, free = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      n += (s.groups[i] & storage::group_membrane) ? 1 : 0;
+      free += is_loaded(s.groups[i]) ? 1 : 0;
+    }
+    if (free == 0)
       throw config_error("granulartriax::radial_body_force: the simulation has no free membrane particle to load");
     if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
       throw config_error("granulartriax::radial_body_force: top_platen/bottom_platen name planes the simulation does not have");
@@ -82,6 +89,7 @@ public:
   }
   /// F_init = F_c / N_p [N] (eq. 7); valid after install().
   [[nodiscard]] real initial_particle_force() const { return m_state->initial_force; }
+  /// N_p: the membrane particles counted in eq. 7, clamped rings included; valid after install().
   [[nodiscard]] std::size_t loaded_particles() const { return m_state->loaded; }
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   /// The nominal pressure applied now, ramp(t) P [Pa].

@@ -25,10 +25,15 @@ struct servo_cylinder_params {
   std::size_t cylinder = 0;     ///< index of the controlled wall among the simulation's cylinders
   std::size_t top_platen = 1;   ///< the loaded height is the platen separation
   std::size_t bottom_platen = 0;
+  /// The surface the pressure is meant for lies this far inside the wall [m], >= 0: pushing a
+  /// membrane of particles of radius r_m onto a specimen, 2 r_m, so that the wall's force is
+  /// divided by the specimen's area 2 pi (R - 2 r_m) h, not its own, and the specimen feels P.
+  real surface_offset = 0;
 };
 
 /// Each step, before the contacts: the pressure the particles exerted on the wall in the last
-/// step, p = sum of normal contact forces / (2 pi R h), with h the platen separation, is compared
+/// step, p = sum of normal contact forces / (2 pi (R - surface_offset) h), h the platen separation
+/// or the part of it between the wall's z_min and z_max (keep the wall off clamped rings), is compared
 /// with the (ramped) target, and the wall's radial speed is set to
 ///   dR/dt = clamp(G (p - P_target), -v_max, v_max):
 /// too much pressure opens the wall, too little closes it. The speed limit is a hard maximum. The
@@ -45,6 +50,8 @@ public:
       throw config_error(who + ": gain must be positive, got " + std::to_string(p.gain) + " m/(s Pa)");
     if (!(p.max_speed > 0) || !std::isfinite(p.max_speed))
       throw config_error(who + ": max_speed must be positive, got " + std::to_string(p.max_speed) + " m/s");
+    if (!(p.surface_offset >= 0) || !std::isfinite(p.surface_offset))
+      throw config_error(who + ": surface_offset must be >= 0, got " + std::to_string(p.surface_offset) + " m");
     p.ramp.validate(who);
   }
 
@@ -77,8 +84,11 @@ private:
   template <class Sim>
   static void control(Sim& sim, const servo_cylinder_params& p, state& st) {
     auto& wall = sim.cylinder(p.cylinder);
-    const real height = sim.plane(p.top_platen).point.z() - sim.plane(p.bottom_platen).point.z();
-    st.measured = pressure_on(sim.cylinder_load(p.cylinder).normal_force, wall.radius, height);
+    // The loaded height: the platen separation, or the part of it the wall covers.
+    const real top = std::min(sim.plane(p.top_platen).point.z(), wall.z_max);
+    const real bottom = std::max(sim.plane(p.bottom_platen).point.z(), wall.z_min);
+    const real height = top - bottom;
+    st.measured = pressure_on(sim.cylinder_load(p.cylinder).normal_force, wall.radius - p.surface_offset, height);
     const real target = p.ramp(sim.time()) * p.pressure;
     wall.radial_velocity = std::clamp(p.gain * (st.measured - target), -p.max_speed, p.max_speed);
   }

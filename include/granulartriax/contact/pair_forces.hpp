@@ -191,7 +191,7 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
   }
 }
 
-/// Contacts of particles [begin, end) with the inside of a vertical cylinder.
+/// Contacts of particles [begin, end) with a vertical cylinder, on the side the wall says.
 template <ContactLaw Law>
 void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
@@ -199,17 +199,20 @@ void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      geometry::wall_load& load, kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
   const vec3 axis_point(w.centre_x, w.centre_y, 0);
+  // +1 inside (overlap rho + r - R, normal towards the axis), -1 outside (R + r - rho, away).
+  const real side = w.side == geometry::cylinder_side::inside ? 1 : -1;
   for (std::size_t i = begin; i < end; ++i) {
     const real rx = p[i].position.x() - w.centre_x, ry = p[i].position.y() - w.centre_y;
     const real rho = std::sqrt(rx * rx + ry * ry);
-    const real overlap = rho + p[i].radius - w.radius;
+    const real overlap = side * (rho - w.radius) + p[i].radius;
     const real z = p[i].position.z();
     if (overlap <= 0 || z < w.z_min || z > w.z_max || rho == 0) {
       for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
       continue;
     }
-    const vec3 normal(-rx / rho, -ry / rho, 0);
-    wall_contact(p[i], i, normal, overlap, -w.radial_velocity * normal, axis_point,
+    const vec3 normal(-side * rx / rho, -side * ry / rho, 0);
+    // The wall's surface moves along e_r = (rx, ry) / rho at d(radius)/dt.
+    wall_contact(p[i], i, normal, overlap, vec3(w.radial_velocity * rx / rho, w.radial_velocity * ry / rho, 0), axis_point,
                  materials.constants(p[i].material, w.material), law, dt, history + i * hs,
                  out[i], load, stats);
   }

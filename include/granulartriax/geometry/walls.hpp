@@ -26,8 +26,15 @@ struct plane_wall {
   [[nodiscard]] real distance(const vec3& x) const { return (x - point).dot(normal); }
 };
 
-/// The inside of a cylinder with a vertical axis through (`centre_x`, `centre_y`), between
-/// `z_min` and `z_max`: particles inside are pushed towards the axis when they reach the wall.
+/// Which side of a cylinder_wall the particles are on.
+enum class cylinder_side {
+  inside,   ///< a mould: particles inside, pushed towards the axis
+  outside,  ///< a rigid core: particles outside, pushed away from the axis
+};
+
+/// A cylinder with a vertical axis through (`centre_x`, `centre_y`), between `z_min` and
+/// `z_max`: by default its inside (a mould, particles pushed towards the axis when they reach
+/// it), with side = outside a rigid core (particles pushed away from the axis).
 struct cylinder_wall {
   std::string name;
   real centre_x = 0, centre_y = 0;  ///< axis position [m]
@@ -35,6 +42,7 @@ struct cylinder_wall {
   real z_min = -1e30, z_max = 1e30; ///< axial extent [m]
   real radial_velocity = 0;         ///< d(radius)/dt [m/s] (a servo-controlled wall moves it)
   material::material_id material = 0;
+  cylinder_side side = cylinder_side::inside;
 };
 
 /// Force and torque that the particles exert on one wall in the last step.
