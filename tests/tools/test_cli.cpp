@@ -457,7 +457,7 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
       {"[confine]\npressure = 1e5\npresure = 2\n", ":3: unknown key 'confine.presure'"},
       {"[confine]\npressure = \"high\"\n", ":2: confine.pressure must be a number, got a string"},
       {"[shear]\n\nstroke = -0.01\n", ":3: shear.stroke must be positive"},
-      {"[confine]\nmodel = \"rubber\"\n", ":2: confine.model must be one of radial_body_force | follower_pressure"},
+      {"[confine]\nmodel = \"rubber\"\n", ":2: confine.model must be one of radial_body_force | follower_pressure | servo_cylinder"},
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n", ":5: unknown key 'specimen.layers.size'"},
       {"[chamber]\nwater = 1\n", ":1: unknown section 'chamber'"},
       {"[shear\n", ":1:"},

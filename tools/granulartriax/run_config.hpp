@@ -153,7 +153,8 @@ inline const std::vector<config_key>& config_keys() {
     k.push_back(real_key("membrane.tangential_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.tangential_damping; }, check::non_negative));
     k.push_back(enum_key<triaxial::confinement_model>("confine.model", "confinement policy", [](run_config& r) -> triaxial::confinement_model& { return r.test.confinement; },
                                                       {{"radial_body_force", triaxial::confinement_model::radial_body_force},
-                                                       {"follower_pressure", triaxial::confinement_model::follower_pressure}}));
+                                                       {"follower_pressure", triaxial::confinement_model::follower_pressure},
+                                                       {"servo_cylinder", triaxial::confinement_model::servo_cylinder}}));
     k.push_back(real_key("confine.pressure", "Pa", "confining pressure P", [](run_config& r) -> real& { return r.test.pressure; }));
     k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time", [](run_config& r) -> real& { return r.test.ramp_time; }));
     k.push_back(real_key("confine.hold_time", "s", "at least this long at full P before shearing", [](run_config& r) -> real& { return r.test.hold_time; }, check::non_negative));
@@ -164,6 +165,8 @@ inline const std::vector<config_key>& config_keys() {
     k.push_back(real_key("confine.axial_tolerance", "-", "isotropic: |sigma_a - P| / P at the end", [](run_config& r) -> real& { return r.test.axial_tolerance; }));
     k.push_back(real_key("confine.platen_max_speed", "m/s", "the axial servo's speed limit", [](run_config& r) -> real& { return r.test.platen_max_speed; }));
     k.push_back(real_key("confine.platen_servo_band", "-", "servo at full speed at this error / (P A)", [](run_config& r) -> real& { return r.test.platen_servo_band; }));
+    k.push_back(real_key("confine.wall_servo_gain", "m/(s Pa)", "servo_cylinder: wall speed per pascal of error", [](run_config& r) -> real& { return r.test.wall_servo_gain; }));
+    k.push_back(real_key("confine.wall_max_speed", "m/s", "servo_cylinder: the wall's speed limit", [](run_config& r) -> real& { return r.test.wall_max_speed; }));
     k.push_back(real_key("shear.loading_rate", "m/s", "top platen speed (paper: 5 mm/min)", [](run_config& r) -> real& { return r.test.loading_rate; }));
     k.push_back(real_key("shear.rate_scale", "-", "multiplies loading_rate", [](run_config& r) -> real& { return r.test.rate_scale; }));
     k.push_back(real_key("shear.stroke", "m", "total travel of the top platen", [](run_config& r) -> real& { return r.test.stroke; }));

@@ -8,6 +8,7 @@
 #include <granulartriax/bond/linear_bond.hpp>
 #include <granulartriax/confinement/follower_pressure.hpp>
 #include <granulartriax/confinement/radial_body_force.hpp>
+#include <granulartriax/confinement/servo_cylinder.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/integrate/time_step.hpp>
@@ -42,6 +43,7 @@ namespace granulartriax::triaxial {
 enum class confinement_model {
   radial_body_force,  ///< the paper's eq. 6-8 on the membrane particles
   follower_pressure,  ///< P on the membrane's own triangles (beyond the paper)
+  servo_cylinder,     ///< a rigid cylinder around the membrane, its radius servo-controlled to hold P
 };
 
 /// What holds the top platen while the confinement ramps up.
@@ -81,6 +83,8 @@ struct triaxial_params {
   axial_control axial = axial_control::isotropic;
   real platen_max_speed = 5e-3;    ///< the axial servo never moves the platen faster [m/s]
   real platen_servo_band = 0.1;    ///< the servo reaches max speed at an error of this fraction of P A [-]
+  real wall_servo_gain = 4e-8;     ///< servo_cylinder: wall speed per pascal of pressure error [m/(s Pa)]
+  real wall_max_speed = 0.01;      ///< servo_cylinder: the wall never moves faster [m/s]
 
   // shear
   real loading_rate = 5e-3 / 60;   ///< top platen speed [m/s] (paper: 5 mm/min)
@@ -220,6 +224,7 @@ public:
                                           .species = membrane_species});
     const membrane::build_result b = membrane::build(m_sim, builder, m_bonds);
     m_triangles = builder.triangles(b.first);
+    m_membrane_pitch = builder.layout().pitch;
     bond::attach(m_sim, m_bonds, m_p.bond);
     membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen);
     m_membrane_radius0 = inner + rm;
@@ -230,8 +235,9 @@ public:
   }
 
   /// Ramps the confinement up over ramp_time, then holds it until the specimen is in equilibrium
-  /// (unbalanced-force ratio <= equilibrium_ratio and, with the isotropic servo, the axial stress
-  /// within axial_tolerance of P) and hold_time has passed. convergence_error after max_hold_time.
+  /// (unbalanced-force ratio <= equilibrium_ratio; with the isotropic servo, the axial stress
+  /// within axial_tolerance of P; with servo_cylinder, the wall's pressure too) and hold_time has
+  /// passed. convergence_error after max_hold_time.
   void confine() {
     expect(stage::confine, "confine");
     const real t0 = m_sim.time();
@@ -247,6 +253,20 @@ public:
           .axis_y = m_p.specimen.centre_y,
           .top_platen = top_platen,
           .bottom_platen = bottom_platen});
+    } else if (m_p.confinement == confinement_model::servo_cylinder) {
+      // Around the membrane's outer side, off the clamped rings (they would carry its load).
+      m_sim.add_cylinder({.name = "servo_wall", .centre_x = m_p.specimen.centre_x, .centre_y = m_p.specimen.centre_y,
+                          .radius = m_membrane_radius0 + m_p.membrane_particle_radius, .material = m_paper.loading_plate});
+      follow_platens_with_wall();
+      m_confinement.template emplace<confinement::servo_cylinder>(confinement::servo_cylinder_params{
+          .pressure = m_p.pressure,
+          .gain = m_p.wall_servo_gain,
+          .max_speed = m_p.wall_max_speed,
+          .ramp = ramp,
+          .cylinder = m_sim.cylinders() - 1,
+          .top_platen = top_platen,
+          .bottom_platen = bottom_platen,
+          .surface_offset = 2 * m_p.membrane_particle_radius});
     } else {
       m_confinement.template emplace<confinement::follower_pressure>(
           confinement::follower_pressure_params{.pressure = m_p.pressure, .ramp = ramp,
@@ -264,6 +284,7 @@ public:
     for (;;) {
       m_sim.step();
       if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
+      follow_platens_with_wall();
       if (m_sim.step_count() % every != 0) continue;
       const record_row& r = record(stage::confine, 0);
       report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
@@ -271,14 +292,18 @@ public:
       const bool balanced = r.unbalanced_force_ratio <= m_p.equilibrium_ratio;
       const real axial_error = std::abs(r.top_force / area() - m_p.pressure) / m_p.pressure;
       const bool axial_ok = m_p.axial == axial_control::fixed || axial_error <= m_p.axial_tolerance;
-      if (balanced && axial_ok) break;
+      // A servo wall holds P only as well as its control: wait until it does.
+      const bool radial_ok = m_p.confinement != confinement_model::servo_cylinder ||
+                             std::abs(r.applied_pressure - m_p.pressure) <= m_p.axial_tolerance * m_p.pressure;
+      if (balanced && axial_ok && radial_ok) break;
       if (m_sim.time() > t_limit)
         throw convergence_error("granulartriax::triaxial" + label_suffix() + ": no equilibrium " +
                                 std::to_string(m_p.max_hold_time) + " s after the confinement ramp: unbalanced-force ratio " +
                                 std::to_string(r.unbalanced_force_ratio) + " (bound equilibrium_ratio = " +
                                 std::to_string(m_p.equilibrium_ratio) + "), axial stress off P by " +
                                 std::to_string(100 * axial_error) + " % (bound axial_tolerance = " +
-                                std::to_string(100 * m_p.axial_tolerance) + " %)");
+                                std::to_string(100 * m_p.axial_tolerance) + " %), applied pressure " +
+                                std::to_string(r.applied_pressure) + " Pa");
     }
     m_sim.plane(top_platen).velocity = vec3::Zero();
     m_stage = stage::shear;
@@ -308,6 +333,7 @@ public:
     bool warned = false;
     for (;;) {
       m_sim.step();
+      follow_platens_with_wall();
       const real stroke = m_top0 - m_sim.plane(top_platen).point.z();
       const bool end = stroke >= m_p.stroke - 0.5 * v * dt;
       if (m_sim.step_count() % every == 0 || end) {
@@ -472,6 +498,8 @@ private:
     positive(m_p.membrane_particle_radius, "membrane_particle_radius", "m");
     positive(m_p.platen_max_speed, "platen_max_speed", "m/s");
     positive(m_p.platen_servo_band, "platen_servo_band", "");
+    positive(m_p.wall_servo_gain, "wall_servo_gain", "m/(s Pa)");
+    positive(m_p.wall_max_speed, "wall_max_speed", "m/s");
     positive(m_p.equilibrium_ratio, "equilibrium_ratio", "");
     positive(m_p.axial_tolerance, "axial_tolerance", "");
     positive(m_p.time_step_fraction, "time_step_fraction", "");
@@ -557,6 +585,16 @@ private:
     m_sim.plane(top_platen).velocity = vec3(0, 0, m_p.platen_max_speed * std::clamp(error / band, real(-1), real(1)));
   }
 
+  /// A servo wall spans the free membrane rings: from half a pitch above the bottom ring to half a
+  /// pitch below the top one, which moves with the top platen.
+  void follow_platens_with_wall() {
+    if (m_p.confinement != confinement_model::servo_cylinder || m_sim.cylinders() == 0) return;
+    auto& w = m_sim.cylinder(m_sim.cylinders() - 1);
+    const real edge = m_p.membrane_particle_radius + 0.5 * m_membrane_pitch;
+    w.z_min = m_sim.plane(bottom_platen).point.z() + edge;
+    w.z_max = m_sim.plane(top_platen).point.z() - edge;
+  }
+
   void open_recorder() {
     if (!m_p.output_dir.empty() && !m_recorder.is_open()) {
       m_recorder = recorder(file("record.csv"));
@@ -610,12 +648,15 @@ private:
   sim_type m_sim;
   bond::bond_list m_bonds;
   std::vector<std::array<index_t, 3>> m_triangles;
-  std::variant<std::monostate, confinement::radial_body_force, confinement::follower_pressure> m_confinement;
+  std::variant<std::monostate, confinement::radial_body_force, confinement::follower_pressure,
+               confinement::servo_cylinder>
+      m_confinement;
   recorder m_recorder;
   std::vector<record_row> m_rows;
   triaxial_summary m_summary;
   stage m_stage = stage::consolidate;
   real m_membrane_radius0 = 0;
+  real m_membrane_pitch = 0;  ///< axial distance between membrane rings [m]
   real m_top0 = 0;
   real m_shear_height = 0, m_shear_membrane_radius = 0;  ///< at the start of shearing [m]
 };

@@ -152,3 +152,21 @@ TEST_CASE("a grain that leaves the membrane stops the run, naming the grain and 
     CHECK(what.find("at step") != std::string::npos);
   }
 }
+
+TEST_CASE("the small triaxial test confines with the follower pressure and with the servo cylinder too") {
+  for (const auto model : {triaxial::confinement_model::follower_pressure, triaxial::confinement_model::servo_cylinder}) {
+    triaxial::triaxial_params p = small_test();
+    p.confinement = model;
+    triaxial::triaxial_test<> t(p);
+    t.consolidate();
+    t.build_membrane();
+    t.confine();
+    const triaxial::record_row& r = t.rows().back();
+    INFO((model == triaxial::confinement_model::servo_cylinder ? "servo_cylinder" : "follower_pressure")
+         << ": applied " << r.applied_pressure << " Pa, axial " << r.top_force / t.area() << " Pa");
+    // The servo reports the pressure its wall measures; the follower pressure the ramped target.
+    CHECK(r.applied_pressure == Approx(p.pressure).epsilon(0.02));
+    CHECK(r.top_force / t.area() == Approx(p.pressure).epsilon(0.02));
+    CHECK(r.unbalanced_force_ratio <= p.equilibrium_ratio);
+  }
+}
