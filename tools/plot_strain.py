@@ -12,18 +12,17 @@ OUTDIR/table2.csv and table2.md (mean +- standard error of E_zz, E_zx and |E_zx|
 layer, the paper's Table 2). Reads the snapshot's species through the strain file's ids when
 particles_stroke_00.00mm.csv is beside it.
 """
-import argparse
 import csv
 import math
 import os
-import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-ORDER = ["mono3", "mono5", "seg4-3", "seg4.5-3", "seg5-3"]
+from figure_support import specimen_folders  # noqa: E402
+
 LAYERS = {
     "mono3": ["3 mm"],
     "mono5": ["5 mm"],
@@ -57,19 +56,11 @@ def mean_se(v):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("dir")
-    ap.add_argument("--out", default=None)
-    a = ap.parse_args()
-    out = a.out or a.dir
-    found = [d for d in sorted(os.listdir(a.dir)) if os.path.isfile(os.path.join(a.dir, d, "strain.csv"))]
-    if not found:
-        sys.exit(f"plot_strain.py: no */strain.csv under {a.dir}")
-    found.sort(key=lambda d: ORDER.index(d) if d in ORDER else len(ORDER))
+    root, out, found = specimen_folders(__doc__, "strain.csv")
 
     table = []
     for d in found:
-        folder = os.path.join(a.dir, d)
+        folder = os.path.join(root, d)
         sp = species_of(folder)
         by_layer = {}
         for r in rows(os.path.join(folder, "strain.csv")):
@@ -97,11 +88,11 @@ def main():
             f.write("| {} | {} | {} | {:.4f} ± {:.4f} | {:.4f} ± {:.4f} | {:.4f} ± {:.4f} |\n".format(
                 e["specimen"], e["layer"], e["n"], *e["E_zz"], *e["E_zx"], *e["|E_zx|"]))
 
-    hist = [d for d in found if os.path.isfile(os.path.join(a.dir, d, "strain_zx_histogram.csv"))]
+    hist = [d for d in found if os.path.isfile(os.path.join(root, d, "strain_zx_histogram.csv"))]
     if hist:
         fig, axes = plt.subplots(1, len(hist), figsize=(3.2 * len(hist), 3.2), squeeze=False)
         for ax, d in zip(axes[0], hist):
-            h = rows(os.path.join(a.dir, d, "strain_zx_histogram.csv"))
+            h = rows(os.path.join(root, d, "strain_zx_histogram.csv"))
             mids = [0.5 * (float(r["bin_lo"]) + float(r["bin_hi"])) for r in h]
             width = float(h[0]["bin_hi"]) - float(h[0]["bin_lo"])
             cols = [c for c in h[0] if c.startswith("fraction_")]
@@ -118,11 +109,11 @@ def main():
         fig.savefig(os.path.join(out, "strain_histograms.png"), dpi=150)
         plt.close(fig)
 
-    sl = [d for d in found if os.path.isfile(os.path.join(a.dir, d, "strain_zx_slice.csv"))]
+    sl = [d for d in found if os.path.isfile(os.path.join(root, d, "strain_zx_slice.csv"))]
     if sl:
         fig, axes = plt.subplots(1, len(sl), figsize=(2.6 * len(sl) + 1.2, 4.2), squeeze=False, constrained_layout=True)
         for ax, d in zip(axes[0], sl):
-            s = rows(os.path.join(a.dir, d, "strain_zx_slice.csv"))
+            s = rows(os.path.join(root, d, "strain_zx_slice.csv"))
             x = [1e3 * float(r["x"]) for r in s]
             z = [1e3 * float(r["z"]) for r in s]
             v = [float(r["E_zx"]) for r in s]
