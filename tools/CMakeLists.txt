@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
-# The `granulartriax` command-line tool (subcommands run, paper, strain, pressure). Needs CLI11 2 and
-# toml++ 3; the strain subcommand needs CGAL (the strain component) and is left out, with a message, without it.
+# The `granulartriax` command-line tool (subcommands run, paper, strain, pressure, report). Needs CLI11 2 and
+# toml++ 3; the strain and report subcommands need CGAL (the strain component) and is left out, with a message, without it.
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(tomlplusplus 3 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
@@ -10,10 +10,19 @@ add_executable(granulartriax_tool
   granulartriax/pressure_command.cpp
   granulartriax/run_command.cpp)
 if(GRANULARTRIAX_HAS_CGAL)
-  target_sources(granulartriax_tool PRIVATE granulartriax/strain_command.cpp)
+  target_sources(granulartriax_tool PRIVATE granulartriax/strain_command.cpp granulartriax/report_command.cpp)
 else()
   message(STATUS "granulartriax tool: CGAL not found, the `strain` subcommand is left out")
 endif()
+# `report` draws its figures with the scripts of this folder and Debian's python3 (python3-matplotlib):
+# installed in share/granulartriax/scripts, found there beside bin/, else in this source tree.
+find_program(GRANULARTRIAX_TOOL_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRANULARTRIAX_TOOL_PYTHON)
+  find_program(GRANULARTRIAX_TOOL_PYTHON python3)
+endif()
+target_compile_definitions(granulartriax_tool PRIVATE
+  GRANULARTRIAX_SOURCE_SCRIPTS="${CMAKE_CURRENT_SOURCE_DIR}"
+  $<$<BOOL:${GRANULARTRIAX_TOOL_PYTHON}>:GRANULARTRIAX_PYTHON="${GRANULARTRIAX_TOOL_PYTHON}">)
 set_target_properties(granulartriax_tool PROPERTIES OUTPUT_NAME granulartriax)
 target_link_libraries(granulartriax_tool PRIVATE granulartriax::strain CLI11::CLI11 tomlplusplus::tomlplusplus Threads::Threads)
 if(TARGET granulartriax_project_flags)
@@ -22,4 +31,6 @@ endif()
 
 if(GRANULARTRIAX_INSTALL)
   install(TARGETS granulartriax_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(FILES figure_support.py plot_triaxial.py plot_strain.py
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/granulartriax/scripts)
 endif()

@@ -10,19 +10,24 @@ ORDER = ["mono3", "mono5", "seg4-3", "seg4.5-3", "seg5-3"]
 
 
 def specimen_folders(doc, marker):
-    """Parses `SCRIPT DIR [--out OUTDIR]` (usage from `doc`) and returns (dir, out, folders): the
-    sub-folders of DIR holding `marker`, the paper's specimens first and in its order."""
+    """Parses `SCRIPT DIR [--out OUTDIR] [--component zx]` (usage from `doc`) and returns (root,
+    out, folders, component): the folders under root holding `marker` (DIR itself when it holds
+    it, else its sub-folders), the paper's specimens first and in its order."""
     ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--out", default=None)
+    ap.add_argument("--component", default="zx", choices=["xx", "yy", "zz", "xy", "yz", "zx"])
     a = ap.parse_args()
     out = a.out or a.dir
     os.makedirs(out, exist_ok=True)
+    if os.path.isfile(os.path.join(a.dir, marker)):  # one test folder
+        root = os.path.dirname(os.path.abspath(a.dir))
+        return root, out, [os.path.basename(os.path.abspath(a.dir))], a.component
     found = sorted(d for d in os.listdir(a.dir) if os.path.isfile(os.path.join(a.dir, d, marker)))
     if not found:
-        sys.exit(f"{os.path.basename(sys.argv[0])}: no */{marker} under {a.dir}")
+        sys.exit(f"{os.path.basename(sys.argv[0])}: no {marker} in {a.dir} or its sub-folders")
     found.sort(key=lambda d: ORDER.index(d) if d in ORDER else len(ORDER))
-    return a.dir, out, found
+    return a.dir, out, found, a.component
 
 
 def finish(fig, ax, path, xlabel, ylabel, title=None, legend_size=None):

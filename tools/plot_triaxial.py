@@ -4,10 +4,13 @@
 
     plot_triaxial.py DIR [--out OUTDIR]
 
-DIR holds one folder per specimen, each with record.csv (as `granulartriax paper` writes).
-Writes OUTDIR/load_response.png (deviatoric load against stroke, every specimen on one plot: the
-paper's load-response figure), OUTDIR/confinement.png (applied confinement and axial stress
-against time) and OUTDIR/volumetric_strain.png. OUTDIR defaults to DIR.
+DIR is a test folder with record.csv (as `granulartriax run` writes) or holds one such folder per
+specimen (as `granulartriax paper` writes). Writes OUTDIR/load_response.png (deviatoric load
+against stroke, every specimen on one plot: the paper's load-response figure),
+OUTDIR/confinement.png (applied confinement and axial stress against time),
+OUTDIR/volumetric_strain.png and, where `granulartriax report` wrote pressure_evolution.csv,
+OUTDIR/confinement_pressure.png (the membrane pressure reconstructed from the contacts against
+stroke: the paper's confinement-validation figure). OUTDIR defaults to DIR.
 """
 import csv
 import os
@@ -42,8 +45,13 @@ def read_record(path):
     return out
 
 
+def read_rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
 def main():
-    root, out, found = specimen_folders(__doc__, "record.csv")
+    root, out, found, _ = specimen_folders(__doc__, "record.csv")
     records = {d: read_record(os.path.join(root, d, "record.csv")) for d in found}
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -74,7 +82,24 @@ def main():
         ax.plot([100 * r["axial_strain"][i] for i in s], [100 * r["volumetric_strain"][i] for i in s], label=NAMES.get(d, d))
     finish(fig, ax, os.path.join(out, "volumetric_strain.png"), "axial strain [%]",
            "volumetric strain (from the membrane) [%], compression > 0")
-    for f in ("load_response.png", "confinement.png", "volumetric_strain.png"):
+    names = ["load_response.png", "confinement.png", "volumetric_strain.png"]
+
+    evolution = {d: read_rows(os.path.join(root, d, "pressure_evolution.csv")) for d in found
+                 if os.path.isfile(os.path.join(root, d, "pressure_evolution.csv"))}
+    if evolution:
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        target = None
+        for d, rows in evolution.items():
+            ax.plot([float(r["stroke_mm"]) for r in rows], [1e-3 * float(r["mean_pressure"]) for r in rows], "o-",
+                    label=NAMES.get(d, d))
+            target = float(rows[0]["target_pressure"])
+        if target:
+            ax.axhline(1e-3 * target, color="k", lw=0.8)
+            ax.axhspan(0.95e-3 * target, 1.05e-3 * target, color="0.85", zorder=0, label="target ± 5 %")
+        finish(fig, ax, os.path.join(out, "confinement_pressure.png"), "stroke [mm]",
+               "membrane pressure from the contacts [kPa]", "Confinement validation (membrane reconstruction)")
+        names.append("confinement_pressure.png")
+    for f in names:
         print(os.path.join(out, f))
 
 

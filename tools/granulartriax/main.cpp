@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   using namespace granulartriax;
   CLI::App app{"granulartriax " + std::string(version_string) +
-               ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure). "
+               ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure, report). "
                "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line."};
   app.name("granulartriax");
   app.set_version_flag("--version", std::string(version_string));
@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
   commands.push_back(tool::add_strain_command(app));
 #endif
   commands.push_back(tool::add_pressure_command(app));
+#ifdef GRANULARTRIAX_HAS_CGAL
+  commands.push_back(tool::add_report_command(app));
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `granulartriax pressure`: membrane-pressure reconstruction (paper §3.4) and the radial force balance.
-#include "tool_support.hpp"
+#include "analysis_commands.hpp"
 
 #include <granulartriax/analysis/force_balance.hpp>
 #include <granulartriax/analysis/membrane_contacts.hpp>
@@ -20,20 +20,26 @@ namespace granulartriax::tool {
 
 namespace {
 
+/// The command line of `granulartriax pressure`: the request, and the options that say what was given.
 struct pressure_options {
-  std::string contacts, snapshot, output;
-  particle_input input;
+  pressure_request r;
   std::int32_t membrane_species = 0;
-  CLI::Option* membrane_species_option = nullptr;
-  std::int64_t timestep = 0;
-  CLI::Option* timestep_option = nullptr;
-  std::size_t theta_bins = 24, z_bins = 12;
-  std::string axis, z_range;
-  real theta_origin = 0;
+  std::int64_t timestep = 0, contact_timestep = 0;
   real confinement_force = 0, bond_pull = 0, target_pressure = 0;
-  CLI::Option* confinement_option = nullptr;
-  CLI::Option* bond_option = nullptr;
-  CLI::Option* target_option = nullptr;
+  CLI::Option *membrane_species_option = nullptr, *timestep_option = nullptr, *contact_timestep_option = nullptr,
+              *confinement_option = nullptr, *bond_option = nullptr, *target_option = nullptr;
+
+  [[nodiscard]] pressure_request request() const {
+    pressure_request q = r;
+    auto given = [](const CLI::Option* o) { return o->count() > 0; };
+    if (given(membrane_species_option)) q.membrane_species = membrane_species;
+    if (given(timestep_option)) q.timestep = timestep;
+    if (given(contact_timestep_option)) q.contact_timestep = contact_timestep;
+    if (given(confinement_option)) q.confinement_force = confinement_force;
+    if (given(bond_option)) q.bond_pull = bond_pull;
+    if (given(target_option)) q.target_pressure = target_pressure;
+    return q;
+  }
 };
 
 void write_element_csv(const std::string& path, const analysis::membrane_pressure& m, const std::string& comment) {
@@ -78,13 +84,15 @@ void write_element_vtu(const std::string& path, const analysis::membrane_pressur
   io::write_quad_mesh_vtu(path, m.node, m.quad, cells, points);
 }
 
-void run_pressure(const pressure_options& o, std::ostream& out) {
-  const std::int64_t* step = o.timestep_option->count() ? &o.timestep : nullptr;
-  const io::snapshot particles = read_particles(o.snapshot, o.input, true, step);
-  const io::contact_dump dump = io::read_contact_csv(o.contacts);
+} // namespace
 
-  std::int32_t species = o.membrane_species;
-  if (o.membrane_species_option->count()) {
+pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
+  const io::snapshot particles = read_particles(o.snapshot, o.input, true, o.timestep ? &*o.timestep : nullptr);
+  const io::contact_dump dump =
+      read_contacts(o.contacts, o.contact_format, o.contact_timestep ? &*o.contact_timestep : nullptr, out);
+
+  std::int32_t species = o.membrane_species.value_or(0);
+  if (o.membrane_species) {
     out << "membrane: species " << species << "\n";
   } else {
     try {
@@ -129,8 +137,7 @@ void run_pressure(const pressure_options& o, std::ostream& out) {
   const auto m = analysis::reconstruct_membrane_pressure(mc.point, mc.force, po);
 
   const auto balance = analysis::make_radial_force_balance(
-      mc.point, mc.force, po.axis, o.confinement_option->count() ? std::optional(o.confinement_force) : std::nullopt,
-      o.bond_option->count() ? std::optional(o.bond_pull) : std::nullopt);
+      mc.point, mc.force, po.axis, o.confinement_force, o.bond_pull);
 
   real p_min = m.pressure[0], p_max = m.pressure[0];
   for (const real p : m.pressure) {
@@ -163,9 +170,9 @@ void run_pressure(const pressure_options& o, std::ostream& out) {
   out << format("for comparison, the same radial force over the smooth cylinder of the mean radius: %.6g Pa (area "
                 "%.6g m^2)\n",
                 m.smooth_cylinder_pressure, m.smooth_cylinder_area);
-  if (o.target_option->count())
-    out << format("against the target %.6g Pa: %+.2f %%\n", o.target_pressure,
-                  100 * (m.mean_pressure - o.target_pressure) / o.target_pressure);
+  if (o.target_pressure)
+    out << format("against the target %.6g Pa: %+.2f %%\n", *o.target_pressure,
+                  100 * (m.mean_pressure - *o.target_pressure) / *o.target_pressure);
   out << "radial force balance of the membrane (outward from the specimen against inward applied):\n";
   out << format("  contacts on the membrane, outward: %.8g N (all %zu membrane-specimen contacts)\n",
                 balance.contact_outward, mc.size());
@@ -179,9 +186,9 @@ void run_pressure(const pressure_options& o, std::ostream& out) {
     out << (balance.bond_inward ? "\n" : "; the bond pull is not given, so the residual includes it\n");
   }
   out << "per-element mesh written to " << o.output << ".csv and " << o.output << ".vtu\n";
+  return {m, p_min, p_max, mc.size(), balance.contact_outward};
 }
 
-} // namespace
 
 command add_pressure_command(CLI::App& parent) {
   auto o = std::make_shared<pressure_options>();
@@ -193,26 +200,31 @@ command add_pressure_command(CLI::App& parent) {
       "force on the membrane along its area vector by its area (paper 3.4, docs/pressure.md). Writes STEM.csv (one "
       "row per element) and STEM.vtu (ParaView), prints the average pressure and the radial force balance of the "
       "membrane. Exit status 0 on success, 1 for a bad file, 2 for a bad command line.");
-  app->add_option("--contacts", o->contacts, "Contact dump CSV (id_i,id_j,cx,cy,cz,fx,fy,fz; force on body id_i)")
+  app->add_option("--contacts", o->r.contacts,
+                  "Contact dump: CSV (id_i,id_j,cx,cy,cz,fx,fy,fz; force on body id_i) or, with --contact-format "
+                  "liggghts, a LIGGGHTS dump local of compute pair/gran/local")
       ->required();
-  app->add_option("--snapshot", o->snapshot, "Particle snapshot of the same instant, to tell membrane from specimen")
+  app->add_option("--snapshot", o->r.snapshot, "Particle snapshot of the same instant, to tell membrane from specimen")
       ->required();
-  app->add_option("--output", o->output, "Stem of the output files: STEM.csv and STEM.vtu")->required();
-  add_input_options(*app, o->input);
+  app->add_option("--output", o->r.output, "Stem of the output files: STEM.csv and STEM.vtu")->required();
+  add_input_options(*app, o->r.input);
+  add_contact_input_options(*app, o->r.contact_format);
+  o->contact_timestep_option = app->add_option(
+      "--contact-timestep", o->contact_timestep, "With --contact-format liggghts: the frame of the contact dump (default: its last frame)");
   o->timestep_option = app->add_option("--timestep", o->timestep,
                                        "With --format liggghts: the frame of the snapshot dump (default: its last frame)");
   o->membrane_species_option =
       app->add_option("--membrane-species", o->membrane_species,
                       "Species of the membrane particles (default: the species lying farthest from the axis)");
-  app->add_option("--theta-bins", o->theta_bins, "Rectangles around the membrane (>= 3)")
+  app->add_option("--theta-bins", o->r.theta_bins, "Rectangles around the membrane (>= 3)")
       ->check(CLI::Range(3, 100000))
       ->capture_default_str();
-  app->add_option("--z-bins", o->z_bins, "Rectangles along the axis (>= 2)")->check(CLI::Range(2, 100000))->capture_default_str();
-  app->add_option("--axis", o->axis, "Specimen axis X,Y [m] (default: mean horizontal position of the membrane particles)")
+  app->add_option("--z-bins", o->r.z_bins, "Rectangles along the axis (>= 2)")->check(CLI::Range(2, 100000))->capture_default_str();
+  app->add_option("--axis", o->r.axis, "Specimen axis X,Y [m] (default: mean horizontal position of the membrane particles)")
       ->check(reals_validator(2, "X,Y"));
-  app->add_option("--z-range", o->z_range, "Tiled height ZMIN,ZMAX [m] (default: the range of the contact points)")
+  app->add_option("--z-range", o->r.z_range, "Tiled height ZMIN,ZMAX [m] (default: the range of the contact points)")
       ->check(reals_validator(2, "ZMIN,ZMAX"));
-  app->add_option("--theta-origin", o->theta_origin, "Azimuth of the first rectangle edge [rad]")->capture_default_str();
+  app->add_option("--theta-origin", o->r.theta_origin, "Azimuth of the first rectangle edge [rad]")->capture_default_str();
   o->confinement_option = app->add_option(
       "--confinement-force", o->confinement_force,
       "Applied confinement force, sum of the inward radial components over the membrane particles [N]");
@@ -220,13 +232,15 @@ command add_pressure_command(CLI::App& parent) {
                                    "Radial pull of the stretched bonds, sum of the inward radial components [N]");
   o->target_option = app->add_option("--target-pressure", o->target_pressure, "Target confinement pressure [Pa], to compare with");
   return {app, [o](std::ostream& out) {
-            if (o->input.format != "liggghts" && o->timestep_option->count())
-              throw usage_error("--timestep needs --format liggghts");
-            if (o->input.format == "liggghts" && !o->input.columns.empty())
+            const pressure_request r = o->request();
+            if (r.input.format != "liggghts" && r.timestep) throw usage_error("--timestep needs --format liggghts");
+            if (r.input.format == "liggghts" && !r.input.columns.empty())
               throw usage_error("--columns applies to --format csv only");
-            if (o->target_option->count() && !(o->target_pressure > 0))
-              throw usage_error("--target-pressure must be positive");
-            run_pressure(*o, out);
+            if (r.contact_format.format != "liggghts" &&
+                (r.contact_timestep || !r.contact_format.compute.empty() || !r.contact_format.columns.empty()))
+              throw usage_error("--contact-timestep, --contact-compute and --contact-columns need --contact-format liggghts");
+            if (r.target_pressure && !(*r.target_pressure > 0)) throw usage_error("--target-pressure must be positive");
+            (void)run_pressure(r, out);
           }};
 }
 

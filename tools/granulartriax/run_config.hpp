@@ -214,8 +214,13 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
   else if (specimen == "seg5-3") t.specimen.layers = {L{.diameter = 5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
   else throw usage_error("unknown specimen '" + specimen + "' (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
   t.label = specimen;
+  // Snapshots every tenth of the stroke: the confinement validation over the stroke (`report`).
+  auto every_tenth = [&t] {
+    t.snapshot_strokes.clear();
+    for (int k = 0; k <= 10; ++k) t.snapshot_strokes.push_back(t.stroke * k / 10);
+  };
   if (size == "paper") {
-    // The defaults of triaxial_params are the paper's.
+    every_tenth();  // the other defaults of triaxial_params are the paper's
   } else if (size == "quick") {
     t.specimen.mould_radius = 9.5e-3;
     t.specimen.amount = 40e-3;
@@ -225,7 +230,7 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     t.max_hold_time = 0.5;
     t.rate_scale = 240;
     t.stroke = 5e-3;
-    t.snapshot_strokes = {0, 2.5e-3, 5e-3};
+    every_tenth();
   } else {
     throw usage_error("unknown size '" + size + "' (quick, paper)");
   }

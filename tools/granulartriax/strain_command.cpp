@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // `granulartriax strain`: per-particle Green strain between two snapshots, and its statistics.
-#include "tool_support.hpp"
+#include "analysis_commands.hpp"
 
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/analysis/species_histogram.hpp>
@@ -21,23 +21,19 @@ namespace granulartriax::tool {
 
 namespace {
 
+/// The command line of `granulartriax strain`: the request, and the options that say what was given.
 struct strain_options {
-  std::string reference, current, output;
-  particle_input input;
-  real max_aspect_ratio = 5;
-  std::string estimator = "element-average";
-  std::string weighting = "unweighted";
-  std::vector<std::int32_t> exclude_species;
+  strain_request r;
   std::int64_t reference_timestep = 0, current_timestep = 0;
   CLI::Option* reference_timestep_option = nullptr;
   CLI::Option* current_timestep_option = nullptr;
-  std::string component = "zx";
-  std::string histogram;
-  std::size_t histogram_bins = 40;
-  std::string histogram_of = "signed";
-  std::string histogram_range;
-  std::string slice;
-  std::string slice_grid = "101x101";
+
+  [[nodiscard]] strain_request request() const {
+    strain_request q = r;
+    if (reference_timestep_option->count()) q.reference_timestep = reference_timestep;
+    if (current_timestep_option->count()) q.current_timestep = current_timestep;
+    return q;
+  }
 };
 
 /// Drops the particles of the given species (membrane particles, say) from `s`.
@@ -63,8 +59,8 @@ std::string summary_line(const analysis::sample_summary& s) {
   return format("%.6g +- %.2g (sd %.4g)", s.mean, s.standard_error, s.standard_deviation);
 }
 
-void print_statistics(std::ostream& out, const io::snapshot& ref, const strain::particle_strain& e,
-                      analysis::tensor_component c) {
+std::vector<analysis::species_summary> print_statistics(std::ostream& out, const io::snapshot& ref,
+                                                       const strain::particle_strain& e, analysis::tensor_component c) {
   const std::vector<real> v = analysis::component_values(e.green, c);
   const auto by = analysis::summarise_by_species(v, ref.species, ref.radius);
   const std::string name = "E_" + std::string(analysis::name(c));
@@ -80,9 +76,10 @@ void print_statistics(std::ostream& out, const io::snapshot& ref, const strain::
     out << format("    signed    %s: %.6g +- %.2g\n", name.c_str(), d->signed_values.value, d->signed_values.standard_error);
     out << format("    magnitude |%s|: %.6g +- %.2g\n", name.c_str(), d->magnitudes.value, d->magnitudes.standard_error);
   }
+  return by;
 }
 
-void write_strain_csv(const strain_options& o, const strain::particle_strain& e, const std::string& estimator_name,
+void write_strain_csv(const strain_request& o, const strain::particle_strain& e, const std::string& estimator_name,
                       std::size_t flagged) {
   std::string text;
   text += "# granulartriax strain: Green strain E = 1/2 (F^T F - I) of " + o.current + " relative to " + o.reference + "\n";
@@ -105,7 +102,7 @@ void write_strain_csv(const strain_options& o, const strain::particle_strain& e,
   write_text_file(o.output, text);
 }
 
-void write_histogram(const strain_options& o, const io::snapshot& ref, const strain::particle_strain& e,
+void write_histogram(const strain_request& o, const io::snapshot& ref, const strain::particle_strain& e,
                      analysis::tensor_component c, std::ostream& out) {
   std::vector<real> v = analysis::component_values(e.green, c);
   if (o.histogram_of == "magnitude")
@@ -154,7 +151,7 @@ void write_histogram(const strain_options& o, const io::snapshot& ref, const str
       << "]) written to " << o.histogram << "\n";
 }
 
-void write_slice(const strain_options& o, const strain::delaunay_mesh& mesh, const strain::particle_strain& e,
+void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, const strain::particle_strain& e,
                  analysis::tensor_component c, std::ostream& out) {
   const auto x = o.slice_grid.find('x');
   const auto nx = std::stoul(o.slice_grid.substr(0, x)), nz = std::stoul(o.slice_grid.substr(x + 1));
@@ -184,10 +181,12 @@ void write_slice(const strain_options& o, const strain::delaunay_mesh& mesh, con
       << grid.size() << " grid points inside the mesh) written to " << o.slice << "\n";
 }
 
-void run_strain(const strain_options& o, std::ostream& out) {
+} // namespace
+
+strain_outcome run_strain(const strain_request& o, std::ostream& out) {
   const auto component = *analysis::parse_tensor_component(o.component);
-  const std::int64_t* ref_step = o.reference_timestep_option->count() ? &o.reference_timestep : nullptr;
-  const std::int64_t* cur_step = o.current_timestep_option->count() ? &o.current_timestep : nullptr;
+  const std::int64_t* ref_step = o.reference_timestep ? &*o.reference_timestep : nullptr;
+  const std::int64_t* cur_step = o.current_timestep ? &*o.current_timestep : nullptr;
   const io::snapshot ref = without_species(read_particles(o.reference, o.input, false, ref_step), o.exclude_species);
   const io::snapshot cur = without_species(read_particles(o.current, o.input, true, cur_step), o.exclude_species);
   if (!o.exclude_species.empty())
@@ -231,12 +230,11 @@ void run_strain(const strain_options& o, std::ostream& out) {
   out << format("strain of %zu particles written to %s", e.size() - flagged, o.output.c_str());
   if (flagged > 0) out << format("; %zu particles without an estimate (no kept element) are not listed", flagged);
   out << "\n";
-  print_statistics(out, ref, e, component);
+  const auto by_species = print_statistics(out, ref, e, component);
   if (!o.histogram.empty()) write_histogram(o, ref, e, component, out);
   if (!o.slice.empty()) write_slice(o, *mesh, e, component, out);
+  return {estimator_name, e.size(), flagged, by_species};
 }
-
-} // namespace
 
 command add_strain_command(CLI::App& parent) {
   auto o = std::make_shared<strain_options>();
@@ -250,49 +248,49 @@ command add_strain_command(CLI::App& parent) {
       "the estimator used and the per-species mean +- standard error of --component, signed and magnitude, and "
       "small minus large (docs/statistics.md). Exit status 0 on success, 1 for a bad file, 2 for a bad command "
       "line.");
-  app->add_option("--reference", o->reference, "Reference configuration (snapshot CSV or dump)")->required();
-  app->add_option("--current", o->current, "Current configuration")->required();
-  app->add_option("--output", o->output, "Output CSV of the per-particle strain")->required();
-  app->add_option("--max-aspect-ratio", o->max_aspect_ratio,
+  app->add_option("--reference", o->r.reference, "Reference configuration (snapshot CSV or dump)")->required();
+  app->add_option("--current", o->r.current, "Current configuration")->required();
+  app->add_option("--output", o->r.output, "Output CSV of the per-particle strain")->required();
+  app->add_option("--max-aspect-ratio", o->r.max_aspect_ratio,
                   "Drop reference tetrahedra whose aspect ratio R/(3r) exceeds this (1 = regular; the paper used 5)")
       ->check(CLI::Range(1.0, std::numeric_limits<double>::max()))
       ->capture_default_str();
-  app->add_option("--estimator", o->estimator,
+  app->add_option("--estimator", o->r.estimator,
                   "element-average (mean of element Green strains, the paper's) or gradient-average (Green strain of "
                   "the mean deformation gradient, less biased by non-affine motion)")
       ->check(CLI::IsMember({"element-average", "gradient-average"}))
       ->capture_default_str();
-  app->add_option("--weighting", o->weighting, "Element weights in the per-particle average: unweighted or volume")
+  app->add_option("--weighting", o->r.weighting, "Element weights in the per-particle average: unweighted or volume")
       ->check(CLI::IsMember({"unweighted", "volume"}))
       ->capture_default_str();
-  add_input_options(*app, o->input);
+  add_input_options(*app, o->r.input);
   o->reference_timestep_option =
       app->add_option("--reference-timestep", o->reference_timestep,
                       "With --format liggghts: the frame of the reference dump to use (default: its first frame)");
   o->current_timestep_option =
       app->add_option("--current-timestep", o->current_timestep,
                       "With --format liggghts: the frame of the current dump to use (default: its last frame)");
-  app->add_option("--exclude-species", o->exclude_species,
+  app->add_option("--exclude-species", o->r.exclude_species,
                   "Leave the particles of these species out of the mesh (e.g. the membrane's), comma-separated")
       ->delimiter(',');
-  app->add_option("--component", o->component, "Strain component of the statistics, histogram and slice")
+  app->add_option("--component", o->r.component, "Strain component of the statistics, histogram and slice")
       ->check(CLI::Validator(
           [](std::string& s) {
             return analysis::parse_tensor_component(s) ? std::string{} : "not one of xx, yy, zz, xy, yz, zx";
           },
           "xx|yy|zz|xy|yz|zx"))
       ->capture_default_str();
-  app->add_option("--histogram", o->histogram, "Also write a per-species histogram of the component to this CSV");
-  app->add_option("--bins", o->histogram_bins, "Histogram bins")->check(CLI::Range(1, 1000000))->capture_default_str();
-  app->add_option("--histogram-of", o->histogram_of, "Histogram of signed values or of magnitudes")
+  app->add_option("--histogram", o->r.histogram, "Also write a per-species histogram of the component to this CSV");
+  app->add_option("--bins", o->r.histogram_bins, "Histogram bins")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app->add_option("--histogram-of", o->r.histogram_of, "Histogram of signed values or of magnitudes")
       ->check(CLI::IsMember({"signed", "magnitude"}))
       ->capture_default_str();
-  app->add_option("--range", o->histogram_range, "Histogram range LO,HI (default: the range of the values)")
+  app->add_option("--range", o->r.histogram_range, "Histogram range LO,HI (default: the range of the values)")
       ->check(reals_validator(2, "LO,HI"));
-  app->add_option("--slice", o->slice,
+  app->add_option("--slice", o->r.slice,
                   "Also write the component on the y-normal plane through the axis (middle of the reference bounding "
                   "box), interpolated in the reference tetrahedra, to this CSV");
-  app->add_option("--slice-grid", o->slice_grid, "Slice grid points NXxNZ")
+  app->add_option("--slice-grid", o->r.slice_grid, "Slice grid points NXxNZ")
       ->check(CLI::Validator(
           [](std::string& s) {
             const auto x = s.find('x');
@@ -307,11 +305,12 @@ command add_strain_command(CLI::App& parent) {
           "NXxNZ"))
       ->capture_default_str();
   return {app, [o](std::ostream& out) {
-            if (o->input.format != "liggghts" && (o->reference_timestep_option->count() || o->current_timestep_option->count()))
+            const strain_request r = o->request();
+            if (r.input.format != "liggghts" && (r.reference_timestep || r.current_timestep))
               throw usage_error("--reference-timestep and --current-timestep need --format liggghts");
-            if (o->input.format == "liggghts" && !o->input.columns.empty())
+            if (r.input.format == "liggghts" && !r.input.columns.empty())
               throw usage_error("--columns applies to --format csv only");
-            run_strain(*o, out);
+            (void)run_strain(r, out);
           }};
 }
 

@@ -4,6 +4,8 @@
 
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/io/contact_csv.hpp>
+#include <granulartriax/io/liggghts_contact_dump.hpp>
 #include <granulartriax/io/liggghts_dump.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
@@ -46,6 +48,8 @@ struct usage_error : std::runtime_error {
 command add_strain_command(CLI::App& parent);
 /// Registers `granulartriax pressure`.
 command add_pressure_command(CLI::App& parent);
+/// Registers `granulartriax report` (analyses and figures of finished tests).
+command add_report_command(CLI::App& parent);
 /// Registers `granulartriax run` (one triaxial test from a config file).
 command add_run_command(CLI::App& parent);
 /// Registers `granulartriax paper` (the paper's five specimens).
@@ -196,6 +200,98 @@ inline void add_input_options(CLI::App& app, particle_input& in) {
                  "Column names of a CSV written by another tool, e.g. id=ID,x=pos_x,y=pos_y,z=pos_z,radius=r,species=type "
                  "(species= for none; keys not given keep their default names)")
       ->check(columns_validator());
+}
+
+/// How contact files are read.
+struct contact_input {
+  std::string format = "csv";  ///< "csv" (contact CSV) or "liggghts" (dump local of compute pair/gran/local)
+  std::string keywords = "pos,id,force,contactPoint";  ///< the compute's keywords, with --contact-format liggghts
+  std::string compute;         ///< the compute's id; empty: from the dump's first column
+  std::string columns;         ///< id_i=NAME,... naming the columns instead of the keywords
+};
+
+/// Parses "id_i=c_1[7],cx=..." (keys id_i, id_j, cx, cy, cz, fx, fy, fz, all needed) into `c`;
+/// an error message or empty on success.
+inline std::string parse_contact_columns(const std::string& s, io::contact_columns& c) {
+  const char* keys[] = {"id_i", "id_j", "cx", "cy", "cz", "fx", "fy", "fz"};
+  std::string* fields[] = {&c.id_i, &c.id_j, &c.point[0], &c.point[1], &c.point[2], &c.force[0], &c.force[1], &c.force[2]};
+  for (const auto& item : split_commas(s)) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos) return "'" + item + "' is not KEY=COLUMN";
+    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
+    std::size_t k = 0;
+    while (k < 8 && key != keys[k]) ++k;
+    if (k == 8) return "unknown key '" + key + "' (known: id_i, id_j, cx, cy, cz, fx, fy, fz)";
+    if (value.empty()) return "key '" + key + "' needs a column name";
+    *fields[k] = value;
+  }
+  for (std::size_t k = 0; k < 8; ++k)
+    if (fields[k]->empty()) return std::string("key '") + keys[k] + "' is not given (all of id_i, id_j, cx, cy, cz, fx, fy, fz are needed)";
+  return {};
+}
+
+/// Reads the contacts of `path`: a contact CSV, or one frame of a LIGGGHTS dump local, the one of
+/// `*timestep` when not null, else the last. Prints which columns were read to `log`.
+[[nodiscard]] inline io::contact_dump read_contacts(const std::string& path, const contact_input& in,
+                                                    const std::int64_t* timestep, std::ostream& log) {
+  if (in.format != "liggghts") return io::read_contact_csv(path);
+  io::contact_columns cols;
+  if (!in.columns.empty()) {
+    if (const auto e = parse_contact_columns(in.columns, cols); !e.empty()) throw usage_error("--contact-columns: " + e);
+  } else {
+    const auto keywords = split_commas(in.keywords);
+    std::string compute = in.compute;
+    if (compute.empty()) {
+      const io::local_compute c = io::first_local_compute(path);
+      compute = c.id;
+      // A dump of all the compute's values shows its width: it must be what the keywords give.
+      if (const std::size_t w = io::pair_gran_local_width(keywords); c.max_index > w)
+        throw io_error(path, c.line, "c_" + c.id + "[" + std::to_string(c.max_index) + "]",
+                       "the dump has " + std::to_string(c.max_index) + " values of compute " + c.id +
+                           " per contact, but the keywords " + in.keywords + " give " + std::to_string(w) +
+                           ": give the compute's keywords with --contact-keywords (or the columns with --contact-columns)");
+    }
+    try {
+      cols = io::pair_gran_local_columns(compute, keywords);
+    } catch (const config_error& e) {
+      throw usage_error(std::string("--contact-keywords: ") + e.what());
+    }
+  }
+  log << "contact columns: id " << cols.id_i << " " << cols.id_j << ", point " << cols.point[0] << " " << cols.point[1]
+      << " " << cols.point[2] << ", force on the first body " << cols.force[0] << " " << cols.force[1] << " "
+      << cols.force[2] << "\n";
+  auto frames = io::read_liggghts_contact_dump(path, cols);
+  if (frames.empty()) throw io_error(path, 0, "", "the dump holds no frame");
+  if (!timestep) return std::move(frames.back().contacts);
+  for (auto& f : frames)
+    if (f.timestep == *timestep) return std::move(f.contacts);
+  throw io_error(path, 0, "TIMESTEP",
+                 "no frame of timestep " + std::to_string(*timestep) + " (the dump has " + std::to_string(frames.size()) +
+                     " frames, timesteps " + std::to_string(frames.front().timestep) + " to " +
+                     std::to_string(frames.back().timestep) + ")");
+}
+
+/// Adds --contact-format, --contact-keywords, --contact-compute and --contact-columns to `app`.
+inline void add_contact_input_options(CLI::App& app, contact_input& in) {
+  app.add_option("--contact-format", in.format,
+                 "Contact file format: csv (contact CSV) or liggghts (dump local of LIGGGHTS' compute pair/gran/local)")
+      ->check(CLI::IsMember({"csv", "liggghts"}))
+      ->capture_default_str();
+  app.add_option("--contact-keywords", in.keywords,
+                 "With --contact-format liggghts: the keywords of the compute pair/gran/local command, any order "
+                 "(id, force and contactPoint needed)")
+      ->capture_default_str();
+  app.add_option("--contact-compute", in.compute,
+                 "With --contact-format liggghts: the compute's id (default: from the first column c_ID[1] of ITEM: ENTRIES)");
+  app.add_option("--contact-columns", in.columns,
+                 "With --contact-format liggghts: the columns by name instead, id_i=..,id_j=..,cx=..,cy=..,cz=..,fx=..,fy=..,fz=.. "
+                 "(force on id_i)")
+      ->check(CLI::Validator(
+          [](std::string& s) {
+            io::contact_columns c;
+            return parse_contact_columns(s, c);
+          },
+          "KEY=COLUMN,..."));
 }
 
 } // namespace granulartriax::tool

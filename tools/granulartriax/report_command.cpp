@@ -1,0 +1,431 @@
+// SPDX-License-Identifier: MIT
+// `granulartriax report`: the paper's analyses of finished triaxial tests (confinement validation
+// at every snapshot, §3.4; per-particle Green strain over the stroke, §4.2; Table 2) and their
+// figures (load-stroke, confinement pressure against stroke, E_zx histograms and slices).
+#include "analysis_commands.hpp"
+
+#include <granulartriax/analysis/sample_statistics.hpp>
+#include <granulartriax/io/detail/csv_table.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <regex>
+#include <spawn.h>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
+
+extern char** environ;
+
+namespace granulartriax::tool {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct report_options {
+  std::string folder, output;
+  std::int32_t membrane_species = 100;  // what `granulartriax run` writes
+  real target_pressure = 0;
+  CLI::Option* target_option = nullptr;
+  std::size_t theta_bins = 24, z_bins = 12;
+  real max_aspect_ratio = 5;
+  std::string estimator = "element-average";
+  std::string component = "zx";
+  std::string python, scripts;
+  bool no_figures = false;
+};
+
+// The paper's five specimens (granulartriax paper's names), in the order of its figures, and the
+// rows of its Table 2 (mean E_zx +- standard error: small, large, small - large).
+const std::vector<std::string> paper_order{"mono3", "mono5", "seg4-3", "seg4.5-3", "seg5-3"};
+struct paper_row {
+  const char* label;
+  real small, small_se, large, large_se, diff, diff_se;
+};
+const std::map<std::string, paper_row> paper_table_2{
+    {"mono", {"Mono-sized (5 mm / 3 mm)", 0.026, 0.0005, 0.032, 0.0015, -0.006, 0.0016}},
+    {"seg4-3", {"Segregated (4 mm / 3 mm)", 0.035, 0.0008, 0.022, 0.0014, 0.013, 0.0016}},
+    {"seg4.5-3", {"Segregated (4.5 mm / 3 mm)", 0.035, 0.0008, 0.026, 0.0015, 0.009, 0.0017}},
+    {"seg5-3", {"Segregated (5 mm / 3 mm)", 0.033, 0.0007, 0.027, 0.0015, 0.006, 0.0017}}};
+
+/// One snapshot of a test: its stroke [mm] and the stem "stroke_02.50mm".
+struct snapshot_file {
+  real stroke_mm = 0;
+  std::string stem;
+};
+
+/// A test folder and what the report found in it.
+struct test_result {
+  std::string name;  ///< folder name
+  fs::path folder;
+  std::vector<snapshot_file> snapshots;
+  real target_pressure = 0;  ///< [Pa]
+  std::optional<strain_outcome> strain;
+};
+
+/// The test folders of `dir`: itself when it holds record.csv, else its sub-folders that do, the
+/// paper's specimens first and in its order.
+std::vector<fs::path> test_folders(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw io_error(dir.string(), 0, "", "not a folder");
+  if (fs::is_regular_file(dir / "record.csv", ec)) return {dir};
+  std::vector<fs::path> found;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_directory() && fs::is_regular_file(e.path() / "record.csv", ec)) found.push_back(e.path());
+  if (ec) throw io_error(dir.string(), 0, "", "cannot list the folder: " + ec.message());
+  auto rank = [](const fs::path& p) {
+    const auto it = std::find(paper_order.begin(), paper_order.end(), p.filename().string());
+    return static_cast<std::size_t>(it - paper_order.begin());
+  };
+  std::sort(found.begin(), found.end(), [&](const fs::path& a, const fs::path& b) {
+    return rank(a) != rank(b) ? rank(a) < rank(b) : a.filename() < b.filename();
+  });
+  if (found.empty())
+    throw io_error(dir.string(), 0, "",
+                   "no record.csv in the folder or in its sub-folders: give a folder written by granulartriax run or "
+                   "granulartriax paper");
+  return found;
+}
+
+/// The particle snapshots particles_stroke_SS.SSmm.csv of `folder`, by increasing stroke.
+std::vector<snapshot_file> snapshots_of(const fs::path& folder) {
+  static const std::regex pattern(R"(particles_(stroke_([0-9]+\.[0-9]+)mm)\.csv)");
+  std::vector<snapshot_file> out;
+  for (const auto& e : fs::directory_iterator(folder)) {
+    std::smatch m;
+    const std::string name = e.path().filename().string();
+    if (std::regex_match(name, m, pattern)) out.push_back({std::stod(m[2].str()), m[1].str()});
+  }
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.stroke_mm < b.stroke_mm; });
+  return out;
+}
+
+/// The confinement pressure asked for in `record.csv`: its applied_pressure in the last row [Pa].
+real target_pressure_of(const fs::path& record) {
+  io::detail::csv_table t(record.string(), "time,stage,...,applied_pressure,...");
+  const std::size_t c = t.require("applied_pressure");
+  std::optional<real> last;
+  while (t.next()) last = t.real_at(c);
+  if (!last || !(*last > 0))
+    throw io_error(record.string(), t.line(), "applied_pressure", "no row with a positive applied pressure");
+  return *last;
+}
+
+std::string mean_se(real m, real se) {
+  if (std::isnan(m)) return "–";
+  return std::isnan(se) ? format("%.4f", m) : format("%.4f ± %.4f", m, se);
+}
+
+/// The small and large sides of one row of Table 2.
+struct table_row {
+  std::string key;    ///< "mono" or the test's name
+  std::string label;  ///< "Mono-sized (5 mm / 3 mm)", "seg5-3 (5 mm / 3 mm)"
+  const analysis::species_summary* small = nullptr;
+  const analysis::species_summary* large = nullptr;
+};
+
+std::string diameter_mm(const analysis::species_summary& s) { return format("%.3g mm", 2e3 * s.mean_radius); }
+
+/// Table 2's rows: the mono-disperse tests paired (smallest against largest grains), then every
+/// test with more than one species (its smallest against its largest).
+std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
+  std::vector<table_row> rows;
+  const analysis::species_summary *mono_small = nullptr, *mono_large = nullptr;
+  for (const auto& t : tests) {
+    if (!t.strain || t.strain->by_species.size() != 1) continue;
+    const auto* s = &t.strain->by_species.front();
+    if (std::isnan(s->mean_radius)) continue;
+    if (!mono_small || s->mean_radius < mono_small->mean_radius) mono_small = s;
+    if (!mono_large || s->mean_radius > mono_large->mean_radius) mono_large = s;
+  }
+  if (mono_small && mono_large && mono_small->mean_radius < mono_large->mean_radius)
+    rows.push_back({"mono", "Mono-sized (" + diameter_mm(*mono_large) + " / " + diameter_mm(*mono_small) + ")",
+                    mono_small, mono_large});
+  for (const auto& t : tests) {
+    if (!t.strain || t.strain->by_species.size() < 2) continue;
+    const analysis::species_summary *small = nullptr, *large = nullptr;
+    for (const auto& s : t.strain->by_species) {
+      if (std::isnan(s.mean_radius)) continue;
+      if (!small || s.mean_radius < small->mean_radius) small = &s;
+      if (!large || s.mean_radius > large->mean_radius) large = &s;
+    }
+    if (small && large && small->mean_radius < large->mean_radius)
+      rows.push_back({t.name, t.name + " (" + diameter_mm(*large) + " / " + diameter_mm(*small) + ")", small, large});
+  }
+  return rows;
+}
+
+/// Writes table2.md and table2.csv: the paper's Table 2 from the tests, signed means and means
+/// of magnitudes, with the paper's values beside the rows that match its specimens.
+void write_table_2(const std::vector<test_result>& tests, const std::string& component, const fs::path& out_dir,
+                   std::ostream& out) {
+  const auto rows = table_rows(tests);
+  const std::string E = "E_" + component;
+  std::string md = "# Table 2: mean " + E + " of the small and the large grains\n\n";
+  md += "Mean ± standard error (standard deviation / sqrt(n)) over the particles with a strain estimate; the "
+        "difference's error is the root sum of squares. `granulartriax report` on the tests' snapshots, from the "
+        "start of shearing to the last snapshot.\n";
+  std::string csv = "assembly,statistic,small_mean,small_se,large_mean,large_se,difference,difference_se,small_particles,"
+                    "large_particles\n";
+  for (const bool magnitude : {false, true}) {
+    md += magnitude ? "\n## Means of |" + E + "|\n\n" : "\n## Means of signed " + E + "\n\n";
+    md += "| assembly | " + E + " small | " + E + " large | difference (small - large) |";
+    const bool with_paper = component == "zx";
+    md += with_paper ? " paper: small | paper: large | paper: difference |\n|---|---|---|---|---|---|---|\n"
+                     : "\n|---|---|---|---|\n";
+    for (const auto& r : rows) {
+      const auto& s = magnitude ? r.small->magnitudes : r.small->signed_values;
+      const auto& l = magnitude ? r.large->magnitudes : r.large->signed_values;
+      const auto d = analysis::difference(s, l);
+      md += "| " + r.label + " | " + mean_se(s.mean, s.standard_error) + " | " + mean_se(l.mean, l.standard_error) +
+            " | " + mean_se(d.value, d.standard_error) + " |";
+      if (with_paper) {
+        if (const auto p = paper_table_2.find(r.key); p != paper_table_2.end())
+          md += " " + mean_se(p->second.small, p->second.small_se) + " | " + mean_se(p->second.large, p->second.large_se) +
+                " | " + mean_se(p->second.diff, p->second.diff_se) + " |";
+        else md += " | | |";
+      }
+      md += "\n";
+      csv += r.label + (magnitude ? ",magnitude," : ",signed,");
+      for (const real v : {s.mean, s.standard_error, l.mean, l.standard_error, d.value, d.standard_error}) {
+        append_real(csv, v);
+        csv += ',';
+      }
+      csv += std::to_string(s.count) + ',' + std::to_string(l.count) + '\n';
+    }
+  }
+  md += "\n## Per test and species\n\n| test | species | mean diameter | particles | signed " + E + " | |" + E +
+        "| |\n|---|---|---|---|---|---|\n";
+  for (const auto& t : tests) {
+    if (!t.strain) continue;
+    for (const auto& s : t.strain->by_species)
+      md += "| " + t.name + " | " + std::to_string(s.species) + " | " + diameter_mm(s) + " | " +
+            std::to_string(s.signed_values.count) + " | " + mean_se(s.signed_values.mean, s.signed_values.standard_error) +
+            " | " + mean_se(s.magnitudes.mean, s.magnitudes.standard_error) + " |\n";
+  }
+  if (rows.empty())
+    md += "\n(No row: Table 2 needs two mono-disperse tests of different grain sizes or a test with two sizes.)\n";
+  write_text_file((out_dir / "table2.md").string(), md);
+  write_text_file((out_dir / "table2.csv").string(), csv);
+  out << "Table 2 (" << rows.size() << " rows) written to " << (out_dir / "table2.md").string() << " and table2.csv\n";
+}
+
+/// The folder of the figure scripts: --scripts, $GRANULARTRIAX_SCRIPTS, the installed
+/// share/granulartriax/scripts beside the executable's bin/, then the source tree it was built from.
+fs::path scripts_folder(const std::string& given) {
+  auto has = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(p / "plot_triaxial.py", ec) && fs::is_regular_file(p / "plot_strain.py", ec);
+  };
+  std::vector<fs::path> tried;
+  if (!given.empty()) {
+    if (!has(given)) throw usage_error("--scripts " + given + ": no plot_triaxial.py and plot_strain.py there");
+    return given;
+  }
+  if (const char* env = std::getenv("GRANULARTRIAX_SCRIPTS"); env && *env) tried.emplace_back(env);
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "granulartriax" / "scripts");
+#ifdef GRANULARTRIAX_SOURCE_SCRIPTS
+  tried.emplace_back(GRANULARTRIAX_SOURCE_SCRIPTS);
+#endif
+  for (const auto& p : tried)
+    if (has(p)) return p;
+  std::string list;
+  for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
+  throw config_error("the figure scripts (plot_triaxial.py, plot_strain.py) are not found (looked in: " + list +
+                     "); give --scripts DIR, or --no-figures");
+}
+
+/// Runs `argv` (no shell), its output going to ours; returns its exit status (or 128 + signal).
+int run_program(const std::vector<std::string>& argv) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return 127;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0)
+    if (errno != EINTR) return 127;
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 127;
+}
+
+void draw_figures(const report_options& o, const fs::path& data_dir, const fs::path& out_dir, std::ostream& out) {
+  const fs::path scripts = scripts_folder(o.scripts);
+  const std::string python = o.python;
+  if (run_program({python, "-c", "import matplotlib"}) != 0)
+    throw config_error(python + " cannot import matplotlib (Debian: apt-get install python3-matplotlib; or give --python "
+                                "PATH, or --no-figures). The analyses above are written; only the figures are missing");
+  out.flush();
+  for (const char* script : {"plot_triaxial.py", "plot_strain.py"}) {
+    const std::vector<std::string> argv{python,          (scripts / script).string(), data_dir.string(), "--out",
+                                        out_dir.string(), "--component",               o.component};
+    if (const int st = run_program(argv); st != 0)
+      throw config_error(python + " " + (scripts / script).string() + " failed with exit status " + std::to_string(st) +
+                         "; the analyses are written, the figures are not complete");
+  }
+}
+
+void run_report(const report_options& o, std::ostream& out) {
+  const fs::path dir = o.folder;
+  const auto folders = test_folders(dir);
+  const fs::path out_dir = o.output.empty() ? dir : fs::path(o.output);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw io_error(out_dir.string(), 0, "", "cannot create the output folder: " + ec.message());
+
+  std::vector<test_result> tests;
+  for (const auto& folder : folders) {
+    test_result t;
+    t.folder = folder;
+    t.name = folder == dir ? fs::weakly_canonical(folder).filename().string() : folder.filename().string();
+    t.snapshots = snapshots_of(folder);
+    t.target_pressure = o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
+    const std::string log_path = (folder / "report.log").string();
+    std::ofstream log(log_path, std::ios::trunc);
+    if (!log) throw io_error(log_path, 0, "", "cannot open for writing");
+    out << t.name << ": " << t.snapshots.size() << " snapshots, confinement " << format("%.6g", t.target_pressure)
+        << " Pa (details in " << log_path << ")\n";
+
+    // Confinement validation (paper §3.4) at every snapshot with its membrane contacts.
+    std::string evolution =
+        "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each snapshot "
+        "(docs/pressure.md)\n"
+        "stroke_mm,mean_pressure,area_weighted_pressure,smooth_cylinder_pressure,min_pressure,max_pressure,"
+        "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts\n";
+    real worst = 0;
+    std::size_t done = 0;
+    for (const auto& s : t.snapshots) {
+      const fs::path contacts = folder / ("membrane_contacts_" + s.stem + ".csv");
+      if (!fs::is_regular_file(contacts, ec)) continue;
+      pressure_request r;
+      r.contacts = contacts.string();
+      r.snapshot = (folder / ("particles_" + s.stem + ".csv")).string();
+      r.output = (folder / ("pressure_" + s.stem)).string();
+      r.membrane_species = o.membrane_species;
+      r.theta_bins = o.theta_bins;
+      r.z_bins = o.z_bins;
+      r.target_pressure = t.target_pressure;
+      log << "== granulartriax pressure on " << r.contacts << "\n";
+      const pressure_outcome p = run_pressure(r, log);
+      const real dev = 100 * (p.mesh.mean_pressure - t.target_pressure) / t.target_pressure;
+      if (std::abs(dev) > std::abs(worst)) worst = dev;
+      append_real(evolution, s.stroke_mm);
+      for (const real v : {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
+                           p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
+        evolution += ',';
+        append_real(evolution, v);
+      }
+      evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' + std::to_string(p.mesh.contacts_in_elements) + ',' +
+                   std::to_string(p.membrane_contacts) + '\n';
+      out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)\n", s.stroke_mm,
+                    p.mesh.mean_pressure, dev);
+      ++done;
+    }
+    if (done > 0) {
+      write_text_file((folder / "pressure_evolution.csv").string(), evolution);
+      out << format("  confinement validation: %zu snapshots, largest deviation %+.2f %% (the paper: within 5 %%)\n", done,
+                    worst);
+    } else {
+      out << "  no membrane_contacts_stroke_*.csv: no confinement validation\n";
+    }
+
+    // Per-particle Green strain (§4.2) from the start of shearing to the last snapshot.
+    if (t.snapshots.size() >= 2) {
+      strain_request r;
+      r.reference = (folder / ("particles_" + t.snapshots.front().stem + ".csv")).string();
+      r.current = (folder / ("particles_" + t.snapshots.back().stem + ".csv")).string();
+      r.output = (folder / "strain.csv").string();
+      r.exclude_species = {o.membrane_species};
+      r.max_aspect_ratio = o.max_aspect_ratio;
+      r.estimator = o.estimator;
+      r.component = o.component;
+      r.histogram = (folder / ("strain_" + o.component + "_histogram.csv")).string();
+      r.slice = (folder / ("strain_" + o.component + "_slice.csv")).string();
+      log << "== granulartriax strain " << r.reference << " -> " << r.current << "\n";
+      t.strain = run_strain(r, log);
+      out << format("  strain from %.2f to %.2f mm: %zu grains, %zu without an estimate; mean |E_%s|", t.snapshots.front().stroke_mm,
+                    t.snapshots.back().stroke_mm, t.strain->particles, t.strain->flagged, o.component.c_str());
+      for (const auto& s : t.strain->by_species)
+        out << format(" %s %.4f", diameter_mm(s).c_str(), s.magnitudes.mean);
+      out << "\n";
+    } else {
+      out << "  fewer than two snapshots: no strain\n";
+    }
+    log.close();
+    if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
+    tests.push_back(std::move(t));
+  }
+  write_table_2(tests, o.component, out_dir, out);
+  if (o.no_figures) return;
+  draw_figures(o, dir, out_dir, out);
+}
+
+} // namespace
+
+command add_report_command(CLI::App& parent) {
+  auto o = std::make_shared<report_options>();
+#ifdef GRANULARTRIAX_PYTHON
+  o->python = GRANULARTRIAX_PYTHON;
+#else
+  o->python = "python3";
+#endif
+  CLI::App* app = parent.add_subcommand(
+      "report", "Analyses and figures of finished triaxial tests: confinement validation over the stroke, Green strain, "
+                "Table 2");
+  app->footer(
+      "FOLDER is a test folder written by `granulartriax run` (record.csv, particles_stroke_*.csv, "
+      "membrane_contacts_stroke_*.csv) or a folder of them (`granulartriax paper`). For every test: the membrane "
+      "pressure reconstructed at every snapshot (pressure_stroke_*.csv/.vtu, pressure_evolution.csv), the "
+      "per-particle Green strain from the first to the last snapshot without the membrane (strain.csv, histogram "
+      "and slice of --component), the details in report.log. Then table2.md and table2.csv (the paper's Table 2, "
+      "signed and magnitudes, with the paper's values beside), and with python3 and matplotlib the figures "
+      "load_response.png, confinement_pressure.png, confinement.png, volumetric_strain.png, strain_histograms.png "
+      "and strain_slices.png in OUTPUT. Exit status 0 on success, 1 for a bad file, 2 for a bad command line.");
+  app->add_option("folder", o->folder, "Test folder, or a folder of test folders")->required();
+  app->add_option("--output", o->output, "Where the table and figures go (default: FOLDER)");
+  app->add_option("--membrane-species", o->membrane_species, "Species of the membrane particles in the snapshots")
+      ->capture_default_str();
+  o->target_option = app->add_option("--target-pressure", o->target_pressure,
+                                     "Confinement pressure to compare with [Pa] (default: record.csv's applied_pressure "
+                                     "at the end)");
+  app->add_option("--theta-bins", o->theta_bins, "Pressure mesh: rectangles around the membrane")
+      ->check(CLI::Range(3, 100000))
+      ->capture_default_str();
+  app->add_option("--z-bins", o->z_bins, "Pressure mesh: rectangles along the axis")
+      ->check(CLI::Range(2, 100000))
+      ->capture_default_str();
+  app->add_option("--max-aspect-ratio", o->max_aspect_ratio, "Strain: drop tetrahedra with R/(3r) above this")
+      ->check(CLI::Range(1.0, 1e300))
+      ->capture_default_str();
+  app->add_option("--estimator", o->estimator, "Strain estimator: element-average (the paper's) or gradient-average")
+      ->check(CLI::IsMember({"element-average", "gradient-average"}))
+      ->capture_default_str();
+  app->add_option("--component", o->component, "Strain component of the histograms, slices and Table 2")
+      ->check(CLI::IsMember({"xx", "yy", "zz", "xy", "yz", "zx"}))
+      ->capture_default_str();
+  app->add_option("--python", o->python, "Python 3 with matplotlib, for the figures")->capture_default_str();
+  app->add_option("--scripts", o->scripts,
+                  "Folder of plot_triaxial.py and plot_strain.py (default: $GRANULARTRIAX_SCRIPTS, the installed "
+                  "share/granulartriax/scripts, the source tree)");
+  app->add_flag("--no-figures", o->no_figures, "Write the analyses and the table only");
+  return {app, [o](std::ostream& out) {
+            if (o->target_option->count() && !(o->target_pressure > 0))
+              throw usage_error("--target-pressure must be positive");
+            run_report(*o, out);
+          }};
+}
+
+} // namespace granulartriax::tool
