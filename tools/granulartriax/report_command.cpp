@@ -111,6 +111,35 @@ std::vector<snapshot_file> snapshots_of(const fs::path& folder) {
   return out;
 }
 
+/// One row of membrane_balance.csv (written by the run at each snapshot) [N].
+struct balance_row {
+  real contact_outward = 0, confinement_inward = 0, bond_inward = 0, self_contact_inward = 0, residual = 0,
+       ring_contact_outward = 0;
+};
+
+/// membrane_balance.csv of a test folder, by stroke [mm]; empty when the run did not write it.
+std::map<real, balance_row> balance_of(const fs::path& folder) {
+  std::map<real, balance_row> out;
+  std::error_code ec;
+  const fs::path path = folder / "membrane_balance.csv";
+  if (!fs::is_regular_file(path, ec)) return out;
+  io::detail::csv_table t(path.string(), "stroke_mm,time,contact_outward,confinement_inward,bond_inward,...");
+  const std::size_t c[] = {t.require("stroke_mm"),   t.require("contact_outward"),     t.require("confinement_inward"),
+                           t.require("bond_inward"), t.require("self_contact_inward"), t.require("residual"),
+                           t.require("ring_contact_outward")};
+  while (t.next())
+    out[t.real_at(c[0])] = {t.real_at(c[1]), t.real_at(c[2]), t.real_at(c[3]),
+                            t.real_at(c[4]), t.real_at(c[5]), t.real_at(c[6])};
+  return out;
+}
+
+/// The row of `rows` at `stroke_mm` (the snapshot names round to 0.01 mm), or null.
+const balance_row* balance_at(const std::map<real, balance_row>& rows, real stroke_mm) {
+  for (const auto& [s, r] : rows)
+    if (std::abs(s - stroke_mm) < 0.006) return &r;
+  return nullptr;
+}
+
 /// The confinement pressure asked for in `record.csv`: its applied_pressure in the last row [Pa].
 real target_pressure_of(const fs::path& record) {
   io::detail::csv_table t(record.string(), "time,stage,...,applied_pressure,...");
@@ -304,7 +333,10 @@ void run_report(const report_options& o, std::ostream& out) {
         "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each snapshot "
         "(docs/pressure.md)\n"
         "stroke_mm,mean_pressure,area_weighted_pressure,smooth_cylinder_pressure,min_pressure,max_pressure,"
-        "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts\n";
+        "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts,"
+        "balance_contact_outward,balance_confinement_inward,balance_bond_inward,balance_self_contact_inward,"
+        "balance_residual,balance_ring_contact_outward\n";
+    const auto balance = balance_of(folder);
     real worst = 0;
     std::size_t done = 0;
     for (const auto& s : t.snapshots) {
@@ -329,9 +361,22 @@ void run_report(const report_options& o, std::ostream& out) {
         append_real(evolution, v);
       }
       evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' + std::to_string(p.mesh.contacts_in_elements) + ',' +
-                   std::to_string(p.membrane_contacts) + '\n';
-      out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)\n", s.stroke_mm,
+                   std::to_string(p.membrane_contacts);
+      const balance_row* b = balance_at(balance, s.stroke_mm);
+      for (const real v : {b ? b->contact_outward : 0, b ? b->confinement_inward : 0, b ? b->bond_inward : 0,
+                           b ? b->self_contact_inward : 0, b ? b->residual : 0, b ? b->ring_contact_outward : 0}) {
+        evolution += ',';
+        if (b) append_real(evolution, v);
+      }
+      evolution += '\n';
+      out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)", s.stroke_mm,
                     p.mesh.mean_pressure, dev);
+      if (b)
+        out << format("\n      free membrane [N]: grains push out %.4g = confinement %.4g + bonds %.4g + own contacts "
+                      "%.4g (residual %+.2g); grains on the clamped rings %.4g",
+                      b->contact_outward, b->confinement_inward, b->bond_inward, b->self_contact_inward, b->residual,
+                      b->ring_contact_outward);
+      out << "\n";
       ++done;
     }
     if (done > 0) {

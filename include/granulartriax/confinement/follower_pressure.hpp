@@ -76,6 +76,25 @@ public:
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   template <class Sim>
   [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
+
+  /// The sum of the inward radial components (about the vertical axis through (axis_x, axis_y)
+  /// [m]) of the forces it applies now to the free (not group_fixed) vertices [N]: the
+  /// confinement term of the membrane's force balance.
+  template <class Sim>
+  [[nodiscard]] real radial_inward_force(const Sim& sim, real axis_x, real axis_y) const {
+    const auto& s = sim.particles();
+    const real p = m_p.ramp(sim.time()) * m_p.pressure * m_p.area_scale;
+    real sum = 0;
+    for (const auto& t : m_state->triangles) {
+      const vec3 f = triangle_vertex_force(s.position(t[0]), s.position(t[1]), s.position(t[2]), p);
+      for (index_t v : t) {
+        if (s.groups[v] & storage::group_fixed) continue;
+        const real dx = s.position.x[v] - axis_x, dy = s.position.y[v] - axis_y, rho = std::hypot(dx, dy);
+        if (rho > 0) sum -= (f.x() * dx + f.y() * dy) / rho;
+      }
+    }
+    return sum;
+  }
   [[nodiscard]] const std::vector<std::array<index_t, 3>>& triangles() const { return m_state->triangles; }
 
   /// Adds -p A n / 3 to the three vertices of every triangle.

@@ -96,6 +96,20 @@ public:
   template <class Sim>
   [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
 
+  /// The sum of the inward radial components of the forces it applies now [N], eq. 8 summed over
+  /// the loaded (free) membrane particles: the confinement term of the membrane's force balance.
+  template <class Sim>
+  [[nodiscard]] real radial_inward_force(const Sim& sim) const {
+    const real height = sim.plane(m_p.top_platen).point.z() - sim.plane(m_p.bottom_platen).point.z();
+    const real scale =
+        m_p.ramp(sim.time()) * (height / m_p.initial_height) * m_state->initial_force / m_p.initial_radius;
+    const auto& s = sim.particles();
+    real sum = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (is_loaded(s.groups[i])) sum += scale * std::hypot(s.position.x[i] - m_p.axis_x, s.position.y[i] - m_p.axis_y);
+    return sum;
+  }
+
 private:
   struct state {
     std::size_t loaded = 0;

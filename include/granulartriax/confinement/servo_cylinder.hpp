@@ -71,6 +71,11 @@ public:
   /// The pressure the wall measured in the last step [Pa].
   template <class Sim>
   [[nodiscard]] real applied_pressure(const Sim&) const { return m_state->measured; }
+
+  /// The wall's radial load on the particles it touches now (its normal contact forces) [N]: the
+  /// confinement term of the membrane's force balance.
+  template <class Sim>
+  [[nodiscard]] real radial_inward_force(const Sim& sim) const { return sim.cylinder_load(m_p.cylinder).normal_force; }
   /// The pressure on a wall of radius R [m] over height h [m] from a total normal force [N].
   static real pressure_on(real normal_force, real radius, real height) {
     return normal_force / (2 * std::numbers::pi_v<real> * radius * height);

@@ -30,6 +30,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <numbers>
 #include <optional>
@@ -50,6 +51,25 @@ enum class confinement_model {
 enum class axial_control {
   isotropic,  ///< a servo keeps the axial stress equal to the applied pressure (isotropic consolidation)
   fixed,      ///< the platen stays where it is
+};
+
+/// The radial force balance of the free (not clamped) membrane particles at one instant, each
+/// term the sum over them of the radial components of one kind of force [N] (docs/pressure.md).
+/// Quasi-statically contact_outward = confinement_inward + bond_inward + self_contact_inward; the
+/// residual is the membrane's inertia. What the grains feel (contact_outward) falls short of the
+/// applied confinement by the membrane's own load: stretched bonds pull in (> 0), a hoop
+/// compressed until its particles touch pushes out (self_contact_inward < 0). Contacts on the
+/// clamped end rings are listed apart: the platens hold them.
+struct membrane_balance {
+  real contact_outward = 0;       ///< membrane-grain contact forces on the free particles, outward
+  real confinement_inward = 0;    ///< the confinement policy's forces on them, inward
+  real bond_inward = 0;           ///< the bonds' forces on them, inward
+  real self_contact_inward = 0;   ///< membrane-membrane contact forces on them, inward
+  real ring_contact_outward = 0;  ///< membrane-grain contact forces on the clamped rings, outward
+  std::size_t free_particles = 0;
+  std::size_t ring_particles = 0;
+  /// contact_outward - confinement_inward - bond_inward - self_contact_inward [N].
+  [[nodiscard]] real residual() const { return contact_outward - confinement_inward - bond_inward - self_contact_inward; }
 };
 
 /// Species written for the membrane particles in snapshots (the grains carry their layer index).
@@ -464,6 +484,52 @@ public:
     return d;
   }
 
+  /// The radial force balance of the free membrane now (after build_membrane(); the confinement
+  /// term is 0 before confine()). Uses the forces of the last step: the bonds' as the bond list
+  /// keeps them, the contacts re-evaluated on a copy of the history, the policy's recomputed.
+  [[nodiscard]] membrane_balance membrane_force_balance() const {
+    membrane_balance b;
+    const auto& s = m_sim.particles();
+    const real ax = m_p.specimen.centre_x, ay = m_p.specimen.centre_y;
+    auto outward = [&](std::size_t i, const vec3& f) {  // radial component of f at particle i
+      const real dx = s.position.x[i] - ax, dy = s.position.y[i] - ay, rho = std::hypot(dx, dy);
+      return rho > 0 ? (f.x() * dx + f.y() * dy) / rho : 0;
+    };
+    auto is_free = [&](std::size_t i) {
+      return (s.groups[i] & storage::group_membrane) && !(s.groups[i] & storage::group_fixed);
+    };
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (!(s.groups[i] & storage::group_membrane)) continue;
+      ++(is_free(i) ? b.free_particles : b.ring_particles);
+    }
+    granulartriax::simulation::for_each_contact(m_sim, [&](const granulartriax::simulation::contact_view& c) {
+      const bool mi = s.groups[c.i] & storage::group_membrane, mj = s.groups[c.j] & storage::group_membrane;
+      if (mi && mj) {  // the membrane touching itself; c.force acts on i
+        if (is_free(c.i)) b.self_contact_inward -= outward(c.i, c.force);
+        if (is_free(c.j)) b.self_contact_inward += outward(c.j, c.force);
+        return;
+      }
+      if (!mi && !mj) return;
+      const std::size_t m = mi ? c.i : c.j;
+      const real f = outward(m, mi ? c.force : vec3(-c.force));
+      (is_free(m) ? b.contact_outward : b.ring_contact_outward) += f;
+    });
+    const index_t* bi = m_bonds.first_data();
+    const index_t* bj = m_bonds.second_data();
+    for (std::size_t k = 0; k < m_bonds.size(); ++k) {
+      const vec3 f = m_bonds.force(k);  // on i; j feels -f
+      if (is_free(bi[k])) b.bond_inward -= outward(bi[k], f);
+      if (is_free(bj[k])) b.bond_inward += outward(bj[k], f);
+    }
+    b.confinement_inward = std::visit([&](const auto& c) -> real {
+      using C = std::decay_t<decltype(c)>;
+      if constexpr (std::is_same_v<C, std::monostate>) return 0;
+      else if constexpr (std::is_same_v<C, confinement::follower_pressure>) return c.radial_inward_force(m_sim, ax, ay);
+      else return c.radial_inward_force(m_sim);
+    }, m_confinement);
+    return b;
+  }
+
 private:
   static specimen_params with_material(specimen_params s, material::material_id m) {
     s.material = m;
@@ -639,6 +705,31 @@ private:
     io::write_particles_vtu(vtu, snap);
     io::write_contact_csv(contacts, membrane_contacts(), comment + "; id_i = membrane particle, force on it");
     m_summary.files.insert(m_summary.files.end(), {csv, vtu, contacts});
+    append_balance(stroke);
+  }
+
+  /// One row of membrane_balance.csv (written with its header at the first snapshot).
+  void append_balance(real stroke) {
+    const std::string path = file("membrane_balance.csv");
+    const bool first = m_balance_rows++ == 0;
+    const membrane_balance b = membrane_force_balance();
+    std::string row;
+    if (first) {
+      row = "# triaxial test" + label_suffix() +
+            ": radial force balance of the free membrane particles at each snapshot [N] (docs/pressure.md)\n"
+            "stroke_mm,time,contact_outward,confinement_inward,bond_inward,self_contact_inward,residual,"
+            "ring_contact_outward,free_particles,ring_particles\n";
+      m_summary.files.push_back(path);
+    }
+    char buf[512];
+    std::snprintf(buf, sizeof buf, "%.6f,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%zu,%zu\n", 1e3 * stroke,
+                  m_sim.time(), b.contact_outward, b.confinement_inward, b.bond_inward, b.self_contact_inward,
+                  b.residual(), b.ring_contact_outward, b.free_particles, b.ring_particles);
+    row += buf;
+    std::ofstream out(path, first ? std::ios::trunc : std::ios::app);
+    out << row;
+    out.close();
+    if (!out) throw io_error(path, 0, "", "write failed (disk full?)");
   }
 
   triaxial_params m_p;
@@ -654,6 +745,7 @@ private:
   recorder m_recorder;
   std::vector<record_row> m_rows;
   triaxial_summary m_summary;
+  std::size_t m_balance_rows = 0;
   stage m_stage = stage::consolidate;
   real m_membrane_radius0 = 0;
   real m_membrane_pitch = 0;  ///< axial distance between membrane rings [m]

@@ -71,6 +71,30 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries 
   // The bottom platen carries the same plus the specimen's weight (and the membrane's part).
   CHECK(end_of_confine.bottom_force > end_of_confine.top_force * 0.98);
 
+  // The free membrane is in equilibrium: the grains pushing it out balance the body force, the
+  // bonds and the membrane's own contacts (its inertia is the residual); and the body force is
+  // eq. 6-8 written out here: F = (h/h0) (r_t/r_s) F_c / N_p on each free particle, F_c = P 2 pi
+  // r_0 h0 (r_0 the specimen's surface, r_s = r_0 + r_m the membrane centres), N_p all of them.
+  {
+    const triaxial::membrane_balance b = t.membrane_force_balance();
+    INFO("grain contacts " << b.contact_outward << " N, confinement " << b.confinement_inward << " N, bonds "
+                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward << " N, rings "
+                           << b.ring_contact_outward << " N; " << b.free_particles << " free, " << b.ring_particles
+                           << " clamped");
+    REQUIRE(b.free_particles > 0);
+    CHECK(std::abs(b.residual()) < 0.01 * b.contact_outward);
+    const auto& s = t.sim().particles();
+    real rho = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if ((s.groups[i] & storage::group_membrane) && !(s.groups[i] & storage::group_fixed))
+        rho += std::hypot(s.position.x[i] - p.specimen.centre_x, s.position.y[i] - p.specimen.centre_y);
+    const real h = t.sim().plane(triaxial::triaxial_test<>::top_platen).point.z() -
+                   t.sim().plane(triaxial::triaxial_test<>::bottom_platen).point.z();
+    const real r0 = std::sqrt(t.area() / std::numbers::pi_v<real>), rs = r0 + p.membrane_particle_radius;
+    const real n_p = static_cast<real>(b.free_particles + b.ring_particles);
+    CHECK(b.confinement_inward == Approx(p.pressure * 2 * std::numbers::pi_v<real> * r0 * h * rho / (rs * n_p)).epsilon(1e-9));
+  }
+
   // The recorded platen force is the sum of the Hertz forces of what touches the platen.
   {
     const auto& s = t.sim().particles();
@@ -168,5 +192,10 @@ TEST_CASE("the small triaxial test confines with the follower pressure and with 
     CHECK(r.applied_pressure == Approx(p.pressure).epsilon(0.02));
     CHECK(r.top_force / t.area() == Approx(p.pressure).epsilon(0.02));
     CHECK(r.unbalanced_force_ratio <= p.equilibrium_ratio);
+    const triaxial::membrane_balance b = t.membrane_force_balance();
+    INFO("grain contacts " << b.contact_outward << " N, confinement " << b.confinement_inward << " N, bonds "
+                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward << " N");
+    CHECK(b.confinement_inward > 0);
+    CHECK(std::abs(b.residual()) < 0.01 * b.contact_outward);
   }
 }
