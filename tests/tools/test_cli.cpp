@@ -707,4 +707,30 @@ TEST_CASE("granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) 
   const auto csv_only = run({"pressure", "--contacts", contacts, "--contact-timestep", "4000", "--snapshot", particles,
                              "--format", "liggghts", "--output", in_scratch("lig-never")});
   REQUIRE_STATUS(csv_only, 2);
+
+  // A contact CSV of another tool, its columns named (EDEM-like names with blanks).
+  const std::string other = in_scratch("other-contacts.csv");
+  {
+    std::ofstream o(other);
+    o.precision(17);
+    o << "Contact ID,Particle A,Particle B,Position X,Position Y,Position Z,Force X,Force Y,Force Z\n";
+    for (std::size_t k = 0; k < c.contacts.size(); ++k) {
+      o << k << ',' << c.contacts.id_i[k] << ',' << c.contacts.id_j[k];
+      for (int a = 0; a < 3; ++a) o << ',' << c.contacts.point[k][a];
+      for (int a = 0; a < 3; ++a) o << ',' << c.contacts.force[k][a];
+      o << '\n';
+    }
+  }
+  const auto named = run({"pressure", "--contacts", other, "--contact-columns",
+                          "id_i=Particle A,id_j=Particle B,cx=Position X,cy=Position Y,cz=Position Z,fx=Force X,fy=Force "
+                          "Y,fz=Force Z",
+                          "--snapshot", particles, "--format", "liggghts", "--membrane-species", "1", "--output",
+                          in_scratch("other-mesh"), "--theta-bins", "12", "--z-bins", "6", "--z-range",
+                          "0," + std::to_string(H)});
+  REQUIRE_STATUS(named, 0);
+  CHECK(number_after(named.out, "average pressure: ") == Approx(number_after(r.out, "average pressure: ")).epsilon(1e-12));
+  const auto unnamed = run({"pressure", "--contacts", other, "--snapshot", particles, "--format", "liggghts", "--output",
+                            in_scratch("lig-never")});
+  REQUIRE_STATUS(unnamed, 1);
+  CHECK(unnamed.err.find("other-contacts.csv:1: column 'id_i'") != std::string::npos);
 }

@@ -236,9 +236,8 @@ command add_pressure_command(CLI::App& parent) {
             if (r.input.format != "liggghts" && r.timestep) throw usage_error("--timestep needs --format liggghts");
             if (r.input.format == "liggghts" && !r.input.columns.empty())
               throw usage_error("--columns applies to --format csv only");
-            if (r.contact_format.format != "liggghts" &&
-                (r.contact_timestep || !r.contact_format.compute.empty() || !r.contact_format.columns.empty()))
-              throw usage_error("--contact-timestep, --contact-compute and --contact-columns need --contact-format liggghts");
+            if (r.contact_format.format != "liggghts" && (r.contact_timestep || !r.contact_format.compute.empty()))
+              throw usage_error("--contact-timestep and --contact-compute need --contact-format liggghts");
             if (r.target_pressure && !(*r.target_pressure > 0)) throw usage_error("--target-pressure must be positive");
             (void)run_pressure(r, out);
           }};

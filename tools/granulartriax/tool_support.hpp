@@ -207,11 +207,11 @@ struct contact_input {
   std::string format = "csv";  ///< "csv" (contact CSV) or "liggghts" (dump local of compute pair/gran/local)
   std::string keywords = "pos,id,force,contactPoint";  ///< the compute's keywords, with --contact-format liggghts
   std::string compute;         ///< the compute's id; empty: from the dump's first column
-  std::string columns;         ///< id_i=NAME,... naming the columns instead of the keywords
+  std::string columns;         ///< id_i=NAME,...: columns by name (the others: defaults or keywords)
 };
 
-/// Parses "id_i=c_1[7],cx=..." (keys id_i, id_j, cx, cy, cz, fx, fy, fz, all needed) into `c`;
-/// an error message or empty on success.
+/// Parses "id_i=c_1[7],cx=..." (keys id_i, id_j, cx, cy, cz, fx, fy, fz; keys not given keep
+/// what `c` holds) into `c`; an error message or empty on success.
 inline std::string parse_contact_columns(const std::string& s, io::contact_columns& c) {
   const char* keys[] = {"id_i", "id_j", "cx", "cy", "cz", "fx", "fy", "fz"};
   std::string* fields[] = {&c.id_i, &c.id_j, &c.point[0], &c.point[1], &c.point[2], &c.force[0], &c.force[1], &c.force[2]};
@@ -225,8 +225,6 @@ inline std::string parse_contact_columns(const std::string& s, io::contact_colum
     if (value.empty()) return "key '" + key + "' needs a column name";
     *fields[k] = value;
   }
-  for (std::size_t k = 0; k < 8; ++k)
-    if (fields[k]->empty()) return std::string("key '") + keys[k] + "' is not given (all of id_i, id_j, cx, cy, cz, fx, fy, fz are needed)";
   return {};
 }
 
@@ -234,10 +232,17 @@ inline std::string parse_contact_columns(const std::string& s, io::contact_colum
 /// `*timestep` when not null, else the last. Prints which columns were read to `log`.
 [[nodiscard]] inline io::contact_dump read_contacts(const std::string& path, const contact_input& in,
                                                     const std::int64_t* timestep, std::ostream& log) {
-  if (in.format != "liggghts") return io::read_contact_csv(path);
   io::contact_columns cols;
-  if (!in.columns.empty()) {
+  auto apply_given = [&] {
+    if (in.columns.empty()) return;
     if (const auto e = parse_contact_columns(in.columns, cols); !e.empty()) throw usage_error("--contact-columns: " + e);
+  };
+  if (in.format != "liggghts") {
+    apply_given();
+    return io::read_contact_csv(path, cols);
+  }
+  if (!in.columns.empty()) {
+    apply_given();  // every column by name (the csv defaults would not exist in a dump local)
   } else {
     const auto keywords = split_commas(in.keywords);
     std::string compute = in.compute;
@@ -284,8 +289,9 @@ inline void add_contact_input_options(CLI::App& app, contact_input& in) {
   app.add_option("--contact-compute", in.compute,
                  "With --contact-format liggghts: the compute's id (default: from the first column c_ID[1] of ITEM: ENTRIES)");
   app.add_option("--contact-columns", in.columns,
-                 "With --contact-format liggghts: the columns by name instead, id_i=..,id_j=..,cx=..,cy=..,cz=..,fx=..,fy=..,fz=.. "
-                 "(force on id_i)")
+                 "Columns by name, id_i=..,id_j=..,cx=..,cy=..,cz=..,fx=..,fy=..,fz=.. (force on id_i): for a contact CSV "
+                 "of another tool (keys not given keep their default names), or instead of --contact-keywords for a "
+                 "dump local (all eight)")
       ->check(CLI::Validator(
           [](std::string& s) {
             io::contact_columns c;

@@ -12,6 +12,7 @@
 #include <granulartriax/core/types.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -38,6 +39,15 @@ struct contact_dump {
 
   /// Number of contacts (rows).
   [[nodiscard]] std::size_t size() const { return id_i.size(); }
+};
+
+/// Which column holds each field of a contact, by name: for a contact CSV written by another tool
+/// (EDEM exports, say) or a LIGGGHTS `dump local` ("c_cpgl[13]"). The defaults are this
+/// library's contact CSV.
+struct contact_columns {
+  std::string id_i = "id_i", id_j = "id_j";
+  std::array<std::string, 3> point{"cx", "cy", "cz"};  ///< contact point x, y, z [m]
+  std::array<std::string, 3> force{"fx", "fy", "fz"};  ///< force on body id_i [N]
 };
 
 namespace detail {
@@ -100,9 +110,13 @@ inline void validate_contacts(const contact_dump& d, const std::string& who) {
 /// read, an empty file, an empty or repeated column name, a missing required column, a row with
 /// the wrong number of fields, a value that is not a number or not finite (ids must be integers),
 /// a body in contact with itself, a pair of bodies that appears twice (in either order).
-[[nodiscard]] inline contact_dump read_contact_csv(const std::string& path) {
-  detail::csv_table table(path, "id_i,id_j,cx,cy,cz,fx,fy,fz");
-  const char* required[] = {"id_i", "id_j", "cx", "cy", "cz", "fx", "fy", "fz"};
+/// `columns` names the eight required columns when they are not the default ones.
+[[nodiscard]] inline contact_dump read_contact_csv(const std::string& path, const contact_columns& columns = {}) {
+  const std::string required[] = {columns.id_i,     columns.id_j,     columns.point[0], columns.point[1],
+                                  columns.point[2], columns.force[0], columns.force[1], columns.force[2]};
+  std::string expected;
+  for (const auto& r : required) expected += (expected.empty() ? "" : ",") + r;
+  detail::csv_table table(path, expected);
   std::size_t col[8];
   for (std::size_t k = 0; k < 8; ++k) col[k] = table.require(required[k]);
   contact_dump d;

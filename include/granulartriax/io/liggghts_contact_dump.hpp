@@ -25,14 +25,6 @@
 
 namespace granulartriax::io {
 
-/// Which column of a `dump local` holds each field of a contact: the names as they stand after
-/// ITEM: ENTRIES (e.g. "c_cpgl[13]"). LIGGGHTS writes the force on the atom of id_i.
-struct contact_columns {
-  std::string id_i, id_j;
-  std::array<std::string, 3> point;  ///< contact point x, y, z [m]
-  std::array<std::string, 3> force;  ///< force on id_i [N]
-};
-
 /// Width of each keyword of LIGGGHTS 3.8's `compute pair/gran/local`, in the fixed order in which
 /// it writes them whatever the order on the command line (checked against LIGGGHTS 3.8: see
 /// tests/unit/io/test_liggghts_contact_dump.cpp). `history` and `heatFlux` are left out: their
