@@ -18,8 +18,9 @@
 //                     element average, matching by id);
 //   pipeline_memory/N the same without reading the files (snapshots in memory);
 //   read_csv/N        reading the two CSVs alone.
-// Each is timed in wall-clock seconds, one iteration per repetition (3 repetitions by default);
-// at the end a table gives the medians, the ratios to bare_cgal and the seconds per particle.
+// Each is timed in wall-clock seconds, one iteration per repetition (3 repetitions by default;
+// add --benchmark_enable_random_interleaving=true on a shared machine); at the end two tables
+// give the medians (wall-clock and CPU time), the ratios to bare_cgal and the time per particle.
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/strain/strain.hpp>
 
@@ -173,7 +174,7 @@ void read_csv(benchmark::State& state) {
 /// The console output, plus the median wall time of every benchmark for the closing table.
 class table_reporter : public benchmark::ConsoleReporter {
 public:
-  std::map<std::string, std::map<std::size_t, double>> median; // case -> N -> s
+  std::map<std::string, std::map<std::size_t, double>> median, median_cpu; // case -> N -> s
 
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs) {
@@ -182,26 +183,33 @@ public:
       const auto slash = r.run_name.args.find('/');
       const std::string arg = r.run_name.args.substr(0, slash);
       median[name][std::stoul(arg)] = r.GetAdjustedRealTime(); // in the benchmark's unit (s)
+      median_cpu[name][std::stoul(arg)] = r.GetAdjustedCPUTime();
     }
     ConsoleReporter::ReportRuns(runs);
   }
 
   void print_table() const {
+    print_table(median, "wall-clock");
+    print_table(median_cpu, "CPU");
+  }
+
+  static void print_table(const std::map<std::string, std::map<std::size_t, double>>& t, const char* clock) {
     const auto get = [&](const char* c, std::size_t n) {
-      const auto it = median.find(c);
-      if (it == median.end()) return std::nan("");
+      const auto it = t.find(c);
+      if (it == t.end()) return std::nan("");
       const auto jt = it->second.find(n);
       return jt == it->second.end() ? std::nan("") : jt->second;
     };
     std::map<std::size_t, int> sizes;
-    for (const auto& [c, m] : median)
-      for (const auto& [n, t] : m) sizes[n] = 1;
-    std::printf("\nmedians [s]   N | bare CGAL | pipeline (CSV) | ratio | pipeline (memory) | ratio | "
-                "read CSVs | bare CGAL us/particle | pipeline (CSV) us/particle\n");
+    for (const auto& [c, m] : t)
+      for (const auto& [n, s] : m) sizes[n] = 1;
+    std::printf("\nmedian %s seconds\n      N | bare CGAL | pipeline (CSV) | ratio | pipeline (memory) | ratio | "
+                "read CSVs | bare CGAL us/particle | pipeline (CSV) us/particle\n",
+                clock);
     for (const auto& [n, unused] : sizes) {
       const double a = get("bare_cgal", n), b = get("pipeline_csv", n), c = get("pipeline_memory", n),
                    r = get("read_csv", n);
-      std::printf("%17zu | %9.3f | %14.3f | %5.2f | %17.3f | %5.2f | %9.3f | %21.3f | %26.3f\n", n, a, b, b / a, c,
+      std::printf("%7zu | %9.3f | %14.3f | %5.2f | %17.3f | %5.2f | %9.3f | %21.3f | %26.3f\n", n, a, b, b / a, c,
                   c / a, r, 1e6 * a / static_cast<double>(n), 1e6 * b / static_cast<double>(n));
     }
   }

@@ -32,24 +32,36 @@ particle_strain per_particle_average(const delaunay_mesh& mesh, std::span<const 
     throw config_error(std::string(who) + ": " + std::to_string(current.size()) +
                        " current positions for a mesh of " + std::to_string(n) +
                        " nodes (rearrange them with delaunay_mesh::match)");
-  std::vector<mat3> sum(n, mat3::Zero());
-  std::vector<real> weight_sum(n, 0);
+  // The sums accumulate in out.green; the weights need their own array only when they are not
+  // the element counts (every array here is written once, and fresh memory is not free).
+  const bool by_volume = weight == element_weight::volume;
   particle_strain out;
   out.id.assign(mesh.ids().begin(), mesh.ids().end());
   out.elements.assign(n, 0);
+  out.green.assign(n, mat3::Zero());
+  std::vector<real> weight_sum(by_volume ? n : 0, 0);
   for (std::size_t e = 0; e < mesh.num_elements(); ++e) {
-    const real w = weight == element_weight::volume ? mesh.volume(e) : 1;
-    const mat3 value = w * of_element(mesh.deformation_gradient(e, current));
-    for (const index_t k : mesh.nodes(e)) {
-      sum[k] += value;
-      weight_sum[k] += w;
-      ++out.elements[k];
+    const auto& nodes = mesh.nodes(e);
+    if (by_volume) {
+      const real w = mesh.volume(e);
+      const mat3 value = w * of_element(mesh.deformation_gradient(e, current));
+      for (const index_t k : nodes) {
+        out.green[k] += value;
+        weight_sum[k] += w;
+        ++out.elements[k];
+      }
+    } else {
+      const mat3 value = of_element(mesh.deformation_gradient(e, current));
+      for (const index_t k : nodes) {
+        out.green[k] += value;
+        ++out.elements[k];
+      }
     }
   }
-  out.green.resize(n);
   for (std::size_t k = 0; k < n; ++k)
-    out.green[k] = out.elements[k] > 0 ? finish(mat3(sum[k] / weight_sum[k]))
-                                       : mat3::Constant(std::numeric_limits<real>::quiet_NaN());
+    out.green[k] = out.elements[k] == 0
+                       ? mat3::Constant(std::numeric_limits<real>::quiet_NaN())
+                       : finish(mat3(out.green[k] / (by_volume ? weight_sum[k] : real(out.elements[k]))));
   return out;
 }
 
