@@ -137,16 +137,13 @@ void bare_cgal(benchmark::State& state) {
 void pipeline_csv(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
   (void)snapshots(n); // makes the files
-  std::size_t flagged = 0;
   for (auto _ : state) {
     const io::snapshot ref = io::read_snapshot_csv(csv_path("reference", n));
     const io::snapshot cur = io::read_snapshot_csv(csv_path("current", n));
     const strain::particle_strain e = strain::compute_strain(ref, cur);
-    flagged = e.num_flagged();
     benchmark::DoNotOptimize(e.green.data());
   }
-  set_counters(state, n);
-  state.counters["flagged"] = static_cast<double>(flagged);
+  set_counters(state, n); // the same counters in every case: the CSV reporter needs that
 }
 
 void pipeline_memory(benchmark::State& state) {

@@ -55,7 +55,8 @@ t_def = time.perf_counter() - t0
 n = len(ref_ids)
 step = max(1, n // 2000)
 sample = range(0, n, step)
-diag = ['%.5f' % (sum(TW.deformation(b, k, k) for b in sample) / len(sample)) for k in range(3)]
+# deformation(id, i, j) indexes Yade's Tenseur3, which counts from 1 (0 reads as zero).
+diag = ['%.5f' % (sum(TW.deformation(b, k, k) for b in sample) / len(sample)) for k in (1, 2, 3)]
 print('yade_tw N=%d load_s=%.3f setState0_s=%.3f setState1_s=%.3f computeDeformations_s=%.3f '
       'tessellation_deformation_s=%.3f mean_def_diagonal=%s' %
       (n, t_load, t_state0, t_state1, t_def, t_state0 + t_state1 + t_def, ','.join(diag)))

@@ -12,13 +12,19 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <iterator>
+#include <limits>
+#include <numeric>
+#include <optional>
 #include <string>
 #include <string_view>
-#include <unordered_map>
+#include <system_error>
+#include <utility>
 #include <unordered_set>
 #include <vector>
 
@@ -52,6 +58,38 @@ struct column_mapping {
 };
 
 namespace detail {
+
+/// The first repetition in `ids`, in order: the rows (first, second) of the earliest row whose id
+/// an earlier row already has, or nothing when the ids are unique. A direct table when the ids
+/// are dense (as 1..N), a sort of the row numbers otherwise; linear in memory either way.
+[[nodiscard]] inline std::optional<std::pair<std::size_t, std::size_t>>
+first_repeated(const std::vector<particle_id>& ids) {
+  const std::size_t n = ids.size();
+  if (n < 2) return std::nullopt;
+  const auto [lo, hi] = std::minmax_element(ids.begin(), ids.end());
+  const std::uint64_t span = static_cast<std::uint64_t>(*hi) - static_cast<std::uint64_t>(*lo);
+  constexpr auto none = std::numeric_limits<std::uint32_t>::max();
+  if (span < 2 * static_cast<std::uint64_t>(n) + 1024 && n < none) {
+    std::vector<std::uint32_t> row_of(static_cast<std::size_t>(span) + 1, none);
+    for (std::size_t i = 0; i < n; ++i) {
+      auto& first = row_of[static_cast<std::size_t>(static_cast<std::uint64_t>(ids[i]) - static_cast<std::uint64_t>(*lo))];
+      if (first != none) return std::pair{std::size_t{first}, i};
+      first = static_cast<std::uint32_t>(i);
+    }
+    return std::nullopt;
+  }
+  std::vector<std::size_t> rows(n);
+  std::iota(rows.begin(), rows.end(), std::size_t{0});
+  std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
+    return ids[a] != ids[b] ? ids[a] < ids[b] : a < b;
+  });
+  std::optional<std::pair<std::size_t, std::size_t>> best;
+  for (std::size_t k = 1; k < n; ++k)
+    if (ids[rows[k]] == ids[rows[k - 1]] && (k < 2 || ids[rows[k - 2]] != ids[rows[k]]) &&
+        (!best || rows[k] < best->second))
+      best = std::pair{rows[k - 1], rows[k]}; // the group's first row and its second one
+  return best;
+}
 
 /// Checks that `s` is a consistent snapshot that write_snapshot_csv can write and
 /// read_snapshot_csv reads back unchanged: equal sizes, unique plain extra names that do not
@@ -139,24 +177,49 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
     }
   s.extra.resize(extra_cols.size());
 
-  std::unordered_map<particle_id, std::size_t> line_of_id;
-  while (table.next()) {
-    const auto id = table.integer_at<particle_id>(c_id, "an integer id");
-    if (const auto [it, inserted] = line_of_id.emplace(id, table.line()); !inserted)
-      throw table.error(c_id, "duplicate id " + std::to_string(id) + " (first on line " +
-                                  std::to_string(it->second) + ")");
-    const vec3 x{table.real_at(c_x), table.real_at(c_y), table.real_at(c_z)};
-    const real r = table.real_at(c_r);
-    if (!(r > 0))
-      throw table.error(c_r, "radius must be positive, got '" + std::string(table.field(c_r)) + "'");
-    const auto species =
-        c_species == n_cols ? std::int32_t{0} : table.integer_at<std::int32_t>(c_species, "a 32-bit integer species");
-    s.id.push_back(id);
-    s.position.push_back(x);
-    s.radius.push_back(r);
-    s.species.push_back(species);
-    for (std::size_t e = 0; e < extra_cols.size(); ++e) s.extra[e].push_back(table.real_at(extra_cols[e]));
+  // Duplicate ids are found after the rows are read (a hash map of the ids cost more than the
+  // rest of the reading at 10^6 rows), or, when a later row is at fault, before that error is
+  // thrown, so that the first error in file order is the one reported, as a streaming check would.
+  std::vector<std::size_t> line_of_row; // 1-based line of each row read
+  const auto throw_first_duplicate = [&] {
+    if (const auto dup = detail::first_repeated(s.id))
+      throw io_error(table.path(), line_of_row[dup->second], table.header()[c_id],
+                     "duplicate id " + std::to_string(s.id[dup->second]) + " (first on line " +
+                         std::to_string(line_of_row[dup->first]) + ")");
+  };
+  try {
+    while (table.next()) {
+      if (line_of_row.empty()) {
+        // About as many rows as the file has bytes per first row; a guess (untouched capacity
+        // costs no memory), not a limit.
+        std::error_code ec;
+        const auto bytes = std::filesystem::file_size(path, ec);
+        const std::size_t rows = ec ? 0 : static_cast<std::size_t>(bytes / (table.row_bytes() + 1)) + 16;
+        line_of_row.reserve(rows);
+        s.id.reserve(rows);
+        s.position.reserve(rows);
+        s.radius.reserve(rows);
+        s.species.reserve(rows);
+        for (auto& column : s.extra) column.reserve(rows);
+      }
+      s.id.push_back(table.integer_at<particle_id>(c_id, "an integer id"));
+      line_of_row.push_back(table.line());
+      const vec3 x{table.real_at(c_x), table.real_at(c_y), table.real_at(c_z)};
+      const real r = table.real_at(c_r);
+      if (!(r > 0))
+        throw table.error(c_r, "radius must be positive, got '" + std::string(table.field(c_r)) + "'");
+      const auto species = c_species == n_cols ? std::int32_t{0}
+                                               : table.integer_at<std::int32_t>(c_species, "a 32-bit integer species");
+      s.position.push_back(x);
+      s.radius.push_back(r);
+      s.species.push_back(species);
+      for (std::size_t e = 0; e < extra_cols.size(); ++e) s.extra[e].push_back(table.real_at(extra_cols[e]));
+    }
+  } catch (const io_error&) {
+    throw_first_duplicate(); // an earlier duplicate id comes first
+    throw;
   }
+  throw_first_duplicate();
   return s;
 }
 

@@ -195,6 +195,23 @@ TEST_CASE("snapshot CSV reader: every malformed input names file, line and colum
     const auto what = malformed(header + "5,0,0,0,1,0,0\n6,0,0,0,1,0,0\n5,1,1,1,1,0,0\n", 5, "id");
     CHECK(what.find("duplicate id 5 (first on line 3)") != std::string::npos);
   }
+  SECTION("the first error in file order wins: a duplicate id before a bad field") {
+    const auto what = malformed(header + "5,0,0,0,1,0,0\n5,1,1,1,1,0,0\n7,abc,0,0,1,0,0\n", 4, "id");
+    CHECK(what.find("duplicate id 5 (first on line 3)") != std::string::npos);
+    // a duplicate id and a bad field in the same row: the id is read first
+    malformed(header + "5,0,0,0,1,0,0\n5,abc,0,0,1,0,0\n", 4, "id");
+    // ... but a row with too few fields fails before its id is read
+    malformed(header + "5,0,0,0,1,0,0\n5,0,0\n", 4, "z");
+  }
+  SECTION("the first error in file order wins: a bad field before a duplicate id") {
+    malformed(header + "5,0,0,0,1,0,0\n6,abc,0,0,1,0,0\n5,1,1,1,1,0,0\n", 4, "x");
+  }
+  SECTION("duplicate ids far apart (sparse ids), the earliest repetition named") {
+    const auto what = malformed(header + "-9000000000,0,0,0,1,0,0\n8000000000,0,0,0,1,0,0\n3,0,0,0,1,0,0\n" +
+                                    "8000000000,1,1,1,1,0,0\n-9000000000,1,1,1,1,0,0\n",
+                                6, "id");
+    CHECK(what.find("duplicate id 8000000000 (first on line 4)") != std::string::npos);
+  }
   SECTION("id not an integer") {
     malformed(header + "1.5,0,0,0,1,0,0\n", 3, "id");
     malformed(header + "99999999999999999999,0,0,0,1,0,0\n", 3, "id");

@@ -86,6 +86,9 @@ public:
     return false;
   }
 
+  /// Length in bytes of the current row's line (as read, without its line break).
+  [[nodiscard]] std::size_t row_bytes() const noexcept { return m_line.size(); }
+
   /// The raw (trimmed) field of column c in the current row.
   [[nodiscard]] std::string_view field(std::size_t c) const { return m_fields[c]; }
 
