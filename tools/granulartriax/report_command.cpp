@@ -197,14 +197,18 @@ std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
 
 /// Writes table2.md and table2.csv: the paper's Table 2 from the tests, signed means and means
 /// of magnitudes, with the paper's values beside the rows that match its specimens.
-void write_table_2(const std::vector<test_result>& tests, const std::string& component, const fs::path& out_dir,
-                   std::ostream& out) {
+void write_table_2(const std::vector<test_result>& tests, const std::string& component, const std::string& estimator,
+                   const fs::path& out_dir, std::ostream& out) {
   const auto rows = table_rows(tests);
   const std::string E = "E_" + component;
   std::string md = "# Table 2: mean " + E + " of the small and the large grains\n\n";
   md += "Mean ± standard error (standard deviation / sqrt(n)) over the particles with a strain estimate; the "
         "difference's error is the root sum of squares. `granulartriax report` on the tests' snapshots, from the "
-        "start of shearing to the last snapshot.\n";
+        "start of shearing to the last snapshot; strain estimator " +
+        estimator +
+        (estimator == "element-average" ? " (the mean of the element Green strains, the paper's)"
+                                        : " (the Green strain of the mean deformation gradient)") +
+        ".\n";
   std::string csv = "assembly,statistic,small_mean,small_se,large_mean,large_se,difference,difference_se,small_particles,"
                     "large_particles\n";
   for (const bool magnitude : {false, true}) {
@@ -413,7 +417,7 @@ void run_report(const report_options& o, std::ostream& out) {
     if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
     tests.push_back(std::move(t));
   }
-  write_table_2(tests, o.component, out_dir, out);
+  write_table_2(tests, o.component, o.estimator, out_dir, out);
   if (o.no_figures) return;
   draw_figures(o, dir, out_dir, out);
 }
