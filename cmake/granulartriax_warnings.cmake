@@ -3,12 +3,6 @@
 add_library(granulartriax_project_flags INTERFACE)
 target_compile_options(granulartriax_project_flags INTERFACE -Wall -Wextra -Wpedantic -Wshadow
   -Wconversion -Wno-sign-conversion $<$<BOOL:${GRANULARTRIAX_WERROR}>:-Werror>)
-# The pair kernel's contact loop vectorises only when std::sqrt is an instruction (no errno to
-# set) and Eigen does not put its own 2-wide packets into the 3-vector arithmetic (which the
-# loop vectoriser cannot widen). Neither changes a result: the library never reads errno, and
-# Eigen's layout does not depend on EIGEN_UNALIGNED_VECTORIZE.
-target_compile_options(granulartriax_project_flags INTERFACE -fno-math-errno)
-target_compile_definitions(granulartriax_project_flags INTERFACE EIGEN_UNALIGNED_VECTORIZE=0)
 if(GRANULARTRIAX_NATIVE)
   target_compile_options(granulartriax_project_flags INTERFACE -march=native)
 endif()

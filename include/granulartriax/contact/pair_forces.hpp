@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <vector>
 
 namespace granulartriax::contact {
 
@@ -80,79 +79,28 @@ struct kernel_stats {
   }
 };
 
-/// Per-thread work space of pair_forces: the touching pairs of this step, compacted, with
-/// what the law reads of them one array per component (contiguous loads for the vector loop).
-/// Sized by reserve() (at a rebuild) so that a step never allocates.
-struct pair_scratch {
-  /// Components of `input`: x_i - x_j (3), r_i, r_j, 1/m_i, 1/m_j, v_i - v_j (3), omega_i (3),
-  /// omega_j (3), then the six fields of the pair's material::pair_constants.
-  static constexpr std::size_t input_components = 22;
-  /// Components of `result`: force, torque_i, torque_j (3 each), rolling_i, rolling_j, overlap,
-  /// the smaller radius.
-  static constexpr std::size_t result_components = 13;
-
-  std::vector<index_t> entry;   ///< list entry k of each touching pair
-  std::vector<index_t> row;     ///< its i
-  std::vector<index_t> column;  ///< its j
-  std::vector<real> history;    ///< its history, compact (history_size reals per pair)
-  std::vector<real> input;      ///< component q of pair c at input[q * stride() + c]
-  std::vector<real> result;     ///< component q of pair c at result[q * stride() + c]
-
-  [[nodiscard]] std::size_t capacity() const noexcept { return entry.size(); }
-  /// Distance between two components' arrays: the capacity rounded up to 4 KiB plus one cache
-  /// line, so that the arrays start in different cache sets (a multiple of 4 KiB would put the
-  /// 22 streams of the collecting loop into one set and evict each other).
-  [[nodiscard]] std::size_t stride() const noexcept { return (capacity() + 511) / 512 * 512 + 8; }
-
-  /// Room for `n` touching pairs of `hs` reals of history; allocates only when n grows.
-  void reserve(std::size_t n, std::size_t hs) {
-    if (entry.size() >= n && history.size() >= n * hs) return;
-    entry.resize(n);
-    row.resize(n);
-    column.resize(n);
-    history.resize(n * hs);
-    input.resize(stride() * input_components);
-    result.resize(stride() * result_components);
-  }
-};
-
-/// Contacts of rows [row_begin, row_end) of the half list, in three passes. (1) The distance
-/// test over the list: the touching pairs are collected into `scratch` with their history and
-/// what the law reads of them; the history of entries that do not touch is reset (a contact
-/// that opens and closes again starts with a fresh spring). (2) The contact law over the
-/// touching pairs only: a loop without a distance branch over contiguous arrays, which the
-/// compiler vectorises (the law is inlined and branch-free; needs -fno-math-errno and Eigen's
-/// EIGEN_UNALIGNED_VECTORIZE=0, see bench/README.md, else it runs scalar, with the same
-/// results). (3) The history goes back to the list and the loads are added in list order:
-/// particle i's sums over its row first, then once to `out[i]`; each j receives its share per
-/// contact (the order of the one-pass kernel, so the sums are the same).
-/// `scratch` must have room for every entry of the rows (pair_scratch::reserve).
+/// Contacts of rows [row_begin, row_end) of the half list. History of entries that do not touch
+/// is reset, so a contact that opens and closes again starts with a fresh spring. Particle i's
+/// sums are kept in registers over its row and added to `out[i]` once; each j receives its share
+/// per contact.
 template <ContactLaw Law>
 void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
                  const material::material_table& materials, const Law& law, real dt,
                  std::size_t row_begin, std::size_t row_end, kernel_load* out,
-                 kernel_stats& stats, pair_scratch& scratch) {
+                 kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
   const index_t* nb = list.neighbours.data();
   const index_t* off = list.offsets.data();
   real* hist = list.history.data();
-  const std::size_t cap = scratch.stride();
-  real* in[pair_scratch::input_components];
-  for (std::size_t q = 0; q < pair_scratch::input_components; ++q) in[q] = scratch.input.data() + q * cap;
-  real* res[pair_scratch::result_components];
-  for (std::size_t q = 0; q < pair_scratch::result_components; ++q) res[q] = scratch.result.data() + q * cap;
+  kernel_stats st = stats;  // a local copy stays in registers
 
-  // (1) Distance test and compaction.
-  index_t* entry = scratch.entry.data();
-  index_t* row = scratch.row.data();
-  index_t* column = scratch.column.data();
-  real* h = scratch.history.data();
-  std::size_t n = 0;
   for (std::size_t i = row_begin; i < row_end; ++i) {
     const kernel_particle& a = p[i];
-    const material::pair_constants* row_constants = table + a.material * nmat;
+    const material::pair_constants* row = table + a.material * nmat;
+    vec3 force_i = vec3::Zero(), torque_i = vec3::Zero();
+    real rolling_i = 0;
     for (index_t k = off[i]; k < off[i + 1]; ++k) {
       const index_t j = nb[k];
       const kernel_particle& b = p[j];
@@ -163,102 +111,28 @@ void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
         for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
         continue;
       }
-      entry[n] = k;
-      row[n] = static_cast<index_t>(i);
-      column[n] = j;
-      for (std::size_t c = 0; c < hs; ++c) h[n * hs + c] = hist[k * hs + c];
-      const vec3 dv = a.velocity - b.velocity;
-      const material::pair_constants& pc = row_constants[b.material];
-      // One store per component (a loop over the components is vectorised into a scatter).
-      in[0][n] = dx.x();
-      in[1][n] = dx.y();
-      in[2][n] = dx.z();
-      in[3][n] = a.radius;
-      in[4][n] = b.radius;
-      in[5][n] = a.inv_mass;
-      in[6][n] = b.inv_mass;
-      in[7][n] = dv.x();
-      in[8][n] = dv.y();
-      in[9][n] = dv.z();
-      in[10][n] = a.angular_velocity.x();
-      in[11][n] = a.angular_velocity.y();
-      in[12][n] = a.angular_velocity.z();
-      in[13][n] = b.angular_velocity.x();
-      in[14][n] = b.angular_velocity.y();
-      in[15][n] = b.angular_velocity.z();
-      in[16][n] = pc.effective_youngs;
-      in[17][n] = pc.effective_shear;
-      in[18][n] = pc.beta;
-      in[19][n] = pc.static_friction;
-      in[20][n] = pc.rolling_friction;
-      in[21][n] = pc.restitution;
-      ++n;
-    }
-  }
-
-  // (2) The law over the touching pairs.
-#pragma GCC ivdep
-  for (std::size_t c = 0; c < n; ++c) {
-    const vec3 dx(in[0][c], in[1][c], in[2][c]);
-    const real ra = in[3][c], rb = in[4][c];
-    const real sum = ra + rb;
-    const real d = std::sqrt(dx.squaredNorm());
-    // One division for three reciprocals: 1/d, 1/(r_i + r_j) and 1/(1/m_i + 1/m_j).
-    const real inv_mass_sum = in[5][c] + in[6][c];
-    const real inv = 1 / (d * sum * inv_mass_sum);
-    contact_geometry g;
-    g.normal = dx * (sum * inv_mass_sum * inv);
-    g.overlap = sum - d;
-    g.radius = ra * rb * (d * inv_mass_sum * inv);  // R* = r_i r_j / (r_i + r_j)
-    g.mass = d * sum * inv;                         // m* = 1 / (1/m_i + 1/m_j)
-    g.lever_i = ra - 0.5 * g.overlap;
-    g.lever_j = rb - 0.5 * g.overlap;
-    const vec3 dv(in[7][c], in[8][c], in[9][c]);
-    const vec3 wa(in[10][c], in[11][c], in[12][c]);
-    const vec3 wb(in[13][c], in[14][c], in[15][c]);
-    const vec3 v_rel = dv - (g.lever_i * wa + g.lever_j * wb).cross(g.normal);
-    material::pair_constants pc;
-    pc.effective_youngs = in[16][c];
-    pc.effective_shear = in[17][c];
-    pc.beta = in[18][c];
-    pc.static_friction = in[19][c];
-    pc.rolling_friction = in[20][c];
-    pc.restitution = in[21][c];
-    const contact_result r = law.evaluate(pc, g, v_rel, dt, h + c * hs);
-    res[0][c] = r.force.x();
-    res[1][c] = r.force.y();
-    res[2][c] = r.force.z();
-    res[3][c] = r.torque_i.x();
-    res[4][c] = r.torque_i.y();
-    res[5][c] = r.torque_i.z();
-    res[6][c] = r.torque_j.x();
-    res[7][c] = r.torque_j.y();
-    res[8][c] = r.torque_j.z();
-    res[9][c] = r.rolling_i;
-    res[10][c] = r.rolling_j;
-    res[11][c] = g.overlap;
-    res[12][c] = ra < rb ? ra : rb;
-  }
-
-  // (3) History back, loads in list order.
-  kernel_stats st = stats;  // a local copy stays in registers
-  std::size_t c = 0;
-  while (c < n) {
-    const index_t i = row[c];
-    vec3 force_i = vec3::Zero(), torque_i = vec3::Zero();
-    real rolling_i = 0;
-    for (; c < n && row[c] == i; ++c) {
-      const index_t j = column[c];
-      for (std::size_t q = 0; q < hs; ++q) hist[entry[c] * hs + q] = h[c * hs + q];
-      const vec3 force(res[0][c], res[1][c], res[2][c]);
-      force_i += force;
-      torque_i += vec3(res[3][c], res[4][c], res[5][c]);
-      rolling_i += res[9][c];
+      const real d = std::sqrt(d2);
+      // One division for three reciprocals: 1/d, 1/(r_i + r_j) and 1/(1/m_i + 1/m_j).
+      const real inv_mass_sum = a.inv_mass + b.inv_mass;
+      const real inv = 1 / (d * sum * inv_mass_sum);
+      contact_geometry g;
+      g.normal = dx * (sum * inv_mass_sum * inv);
+      g.overlap = sum - d;
+      g.radius = a.radius * b.radius * (d * inv_mass_sum * inv);  // R* = r_i r_j / (r_i + r_j)
+      g.mass = d * sum * inv;                                     // m* = 1 / (1/m_i + 1/m_j)
+      g.lever_i = a.radius - 0.5 * g.overlap;
+      g.lever_j = b.radius - 0.5 * g.overlap;
+      const vec3 v_rel = a.velocity - b.velocity -
+                         (g.lever_i * a.angular_velocity + g.lever_j * b.angular_velocity).cross(g.normal);
+      const contact_result r = law.evaluate(row[b.material], g, v_rel, dt, hist + k * hs);
+      force_i += r.force;
+      torque_i += r.torque_i;
+      rolling_i += r.rolling_i;
       kernel_load& lj = out[j];
-      lj.force -= force;
-      lj.torque += vec3(res[6][c], res[7][c], res[8][c]);
-      lj.rolling += res[10][c];
-      st.record(res[11][c], res[12][c], i, j);
+      lj.force -= r.force;
+      lj.torque += r.torque_j;
+      lj.rolling += r.rolling_j;
+      st.record(g.overlap, std::min(a.radius, b.radius), static_cast<index_t>(i), j);
     }
     kernel_load& li = out[i];
     li.force += force_i;

@@ -31,10 +31,8 @@ struct velocity_verlet {
     const real* im = s.inv_mass.data();
     const real* ii = s.inv_inertia.data();
     const std::uint32_t* g = s.groups.data();
-    // "simd": the arrays are distinct (more than the 10 run-time alias checks the compiler
-    // would make before vectorising), and the loops have no dependences between particles.
     // Translation first: a loop without a square root, which the compiler vectorises.
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i) {
       const bool fixed = g[i] & storage::group_fixed;
       const real k = h * im[i];
@@ -42,23 +40,21 @@ struct velocity_verlet {
       vy[i] = fixed ? vy[i] : vy[i] + k * fy[i];
       vz[i] = fixed ? vz[i] : vz[i] + k * fz[i];
     }
-    // Rotation, branch-free so that it vectorises too: every particle computes the rolling
-    // scale and a select keeps the old spin for fixed particles and the unscaled one where no
-    // rolling torque acts (a scale of exactly 1 would change nothing either, but w = 0 gives
-    // 0/0 there). The same arithmetic as a branch per particle, bit for bit.
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i) {
-      const bool fixed = g[i] & storage::group_fixed;
-      const real ax = wx[i] + h * tx[i] * ii[i];
-      const real ay = wy[i] + h * ty[i] * ii[i];
-      const real az = wz[i] + h * tz[i] * ii[i];
+      if (g[i] & storage::group_fixed) continue;
+      real ax = wx[i] + h * tx[i] * ii[i];
+      real ay = wy[i] + h * ty[i] * ii[i];
+      real az = wz[i] + h * tz[i] * ii[i];
       // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
-      const real w = std::sqrt(ax * ax + ay * ay + az * az);
-      const real reduced = std::max<real>(0, w - h * roll[i] * ii[i]) / w;
-      const bool rolls = roll[i] > 0 && w > 0;
-      wx[i] = fixed ? wx[i] : rolls ? ax * reduced : ax;
-      wy[i] = fixed ? wy[i] : rolls ? ay * reduced : ay;
-      wz[i] = fixed ? wz[i] : rolls ? az * reduced : az;
+      if (roll[i] > 0) {
+        const real w = std::sqrt(ax * ax + ay * ay + az * az);
+        if (w > 0) {
+          const real scale = std::max<real>(0, w - h * roll[i] * ii[i]) / w;
+          ax *= scale; ay *= scale; az *= scale;
+        }
+      }
+      wx[i] = ax; wy[i] = ay; wz[i] = az;
     }
   }
 
@@ -67,7 +63,7 @@ struct velocity_verlet {
     const std::size_t n = s.size();
     real* x = s.position.x.data(); real* y = s.position.y.data(); real* z = s.position.z.data();
     const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
-#pragma omp parallel for simd schedule(static) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i) {
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];

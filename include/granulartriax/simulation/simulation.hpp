@@ -173,7 +173,6 @@ public:
     m_packed.resize(m_store.size());
     m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
-    m_pair_scratch.assign(static_cast<std::size_t>(m_threads), {});
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
@@ -296,8 +295,6 @@ private:
         hi = std::max<std::size_t>(hi, m_list.neighbours[e - 1] + std::size_t(1));
       }
       m_touched[static_cast<std::size_t>(t)] = {lo, hi};
-      // Room for every entry of the list (its capacity: this allocates only when the list did).
-      m_pair_scratch[static_cast<std::size_t>(t)].reserve(m_list.neighbours.capacity(), history_size);
     }
   }
 
@@ -387,8 +384,7 @@ private:
       const contact::kernel_particle* p = m_packed.data();
       contact::kernel_load* out = m_loads[static_cast<std::size_t>(t)].data();
       contact::kernel_stats pair_stats, wall_stats;
-      contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats,
-                           m_pair_scratch[static_cast<std::size_t>(t)]);
+      contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
       for (std::size_t w = 0; w < np; ++w)
         contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(), lo, hi, out,
                               m_thread_plane_loads[static_cast<std::size_t>(t) * np + w], wall_stats);
@@ -493,7 +489,6 @@ private:
   storage::aligned_vector<contact::kernel_particle> m_packed;            // the kernels' copy of the particles
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
-  std::vector<contact::pair_scratch> m_pair_scratch;                  // the touching pairs, per thread
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
   std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
   contact::kernel_stats m_pair_stats, m_wall_stats;

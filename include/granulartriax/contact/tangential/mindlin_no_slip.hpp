@@ -23,39 +23,36 @@ constexpr Scalar mindlin_stiffness(Scalar effective_shear, Scalar contact_radius
 /// The projection s - (s.n) n shortens the spring by the factor sqrt(1 - x), x = (s.n)^2 / |s|^2,
 /// so the length is restored by 1 / sqrt(1 - x). The normal turns by a tiny angle per step
 /// (x ~ 1e-12 or less), and there 1 + x/2 + 3x^2/8 equals that factor to 5x^3/16 < 4e-19
-/// (below double rounding); larger turns take the exact form sqrt(|s|^2 / |projected|^2).
-/// Branch-free, so that a loop over contacts vectorises: both factors are computed and one is
-/// selected (a spring of zero length, x = NaN, and a projection of zero length keep the factor
-/// 1, which leaves them as they are, as the branches did).
+/// (below double rounding), without a square root; larger turns take the exact form.
 inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v_t, real dt) {
   const real length2 = spring.squaredNorm();
-  const real along = spring.dot(n);
-  const vec3 projected = spring - along * n;
-  const real x = along * along / length2;
-  const real p2 = projected.squaredNorm();
-  const real exact = std::sqrt(length2 / p2);
-  const real series = 1 + x * (real(0.5) + real(0.375) * x);
-  const real scale = x < real(1e-6) ? series : (p2 > 0 ? exact : real(1));
-  spring = projected * scale + v_t * dt;
+  if (length2 > 0) {
+    const real along = spring.dot(n);
+    vec3 projected = spring - along * n;
+    const real x = along * along / length2;
+    if (x < real(1e-6)) {
+      projected *= 1 + x * (real(0.5) + real(0.375) * x);
+    } else {
+      const real p2 = projected.squaredNorm();
+      if (p2 > 0) projected *= std::sqrt(length2 / p2);
+    }
+    spring = projected;
+  }
+  spring += v_t * dt;
 }
 
 /// Tangential force F_t = -S_t xi - eta_t v_t, capped at |F_t| <= F_crit = mu_s |F_n| (Coulomb).
 /// When the cap acts, the spring is rescaled so that it is consistent with the capped force:
 /// xi = -(F_t + eta_t v_t) / S_t (as LAMMPS pair granular does), so sliding does not store
-/// elastic energy that would spring back. Branch-free (both outcomes computed, one selected
-/// per component), so that a loop over contacts vectorises.
+/// elastic energy that would spring back.
 inline vec3 coulomb_capped_force(vec3& spring, const vec3& v_t, real stiffness, real damping,
                                  real critical_force) {
-  const vec3 elastic = -stiffness * spring - damping * v_t;
-  const real f2 = elastic.squaredNorm();
-  const bool capped = f2 > critical_force * critical_force;
-  const real cap = critical_force / std::sqrt(f2);
-  const vec3 f = elastic * (capped ? cap : real(1));
-  const vec3 sliding = -(f + damping * v_t) / stiffness;
-  const bool rescale = capped && stiffness > 0;
-  spring.x() = rescale ? sliding.x() : capped ? real(0) : spring.x();
-  spring.y() = rescale ? sliding.y() : capped ? real(0) : spring.y();
-  spring.z() = rescale ? sliding.z() : capped ? real(0) : spring.z();
+  vec3 f = -stiffness * spring - damping * v_t;
+  const real f2 = f.squaredNorm();
+  if (f2 > critical_force * critical_force) {
+    f *= critical_force / std::sqrt(f2);
+    spring = stiffness > 0 ? vec3(-(f + damping * v_t) / stiffness) : vec3::Zero();
+  }
   return f;
 }
 
