@@ -462,6 +462,10 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n", ":5: unknown key 'specimen.layers.size'"},
       {"[chamber]\nwater = 1\n", ":1: unknown section 'chamber'"},
       {"[shear\n", ":1:"},
+      // Found by fuzz/fuzz_run_config.cpp: headers that broke toml++ 3.3's parser (see detail::bad_table_header).
+      {"[= ecimeshear.snapshss\n", ":1:2: a table header needs a key"},
+      {"label = \"[=\"\n[[[1]]]\n", ":2:3: a table header needs a key"},
+      {"[shear]\n  [ \n", ":2:5: a table header needs a key"},
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = 0.005\nshare = 0.7\n",
        "shares add up to 1.4"},
   };

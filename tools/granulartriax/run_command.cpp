@@ -136,14 +136,6 @@ private:
   clock_type::time_point m_last{};
 };
 
-std::string read_file_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, 0, "", "cannot open the config file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 /// What one test gave, for the summary.
 struct job_result {
   std::string label;
@@ -215,7 +207,7 @@ command add_run_command(CLI::App& parent) {
   app->footer(config_help());
   return {app, [o](std::ostream& out) {
             run_config c = preset(o->specimen, o->size);
-            if (!o->config.empty()) apply_config(read_file_text(o->config), o->config, c);
+            if (!o->config.empty()) apply_config_file(o->config, c);
             if (!o->output.empty()) c.test.output_dir = o->output;
             if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
             progress_display display({c.test.label});

@@ -10,11 +10,13 @@
 
 #include <toml++/toml.h>
 
+#include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace granulartriax::tool {
@@ -306,11 +308,81 @@ inline void read_table(const std::string& file, const toml::table& t, const std:
   }
 }
 
+/// The "LINE:COLUMN" of a table header whose key does not start with a key character ("[=",
+/// "[[[1]]]", "[" at the end of a line), or "" when there is none. toml++ 3.3 (Debian 12) enters
+/// its key parser on such a header in violation of the parser's own precondition: an assertion
+/// failure when toml++ is built without NDEBUG, undefined behaviour (__builtin_assume) when built
+/// by clang with NDEBUG. Fixed upstream in toml++ (pull request 301, parse_table_header checks
+/// the character first); until Debian ships that, apply_config rejects such headers itself.
+/// Found by fuzz/fuzz_run_config.cpp. Strings, comments and the brackets of array values are
+/// skipped, so that a '[' inside them is not taken for a header.
+inline std::string bad_table_header(std::string_view text) {
+  enum class in { none, basic, literal, ml_basic, ml_literal, comment } state = in::none;
+  std::size_t line = 1, column = 1, depth = 0;  // depth: open '[' and '{' of values
+  bool line_start = true;                        // only blanks so far on this line
+  auto is_key_start = [](char k) {
+    return (k >= 'A' && k <= 'Z') || (k >= 'a' && k <= 'z') || (k >= '0' && k <= '9') || k == '_' || k == '-' ||
+           k == '"' || k == '\'' || k == ']';
+  };
+  for (std::size_t i = 0; i < text.size(); ++i, ++column) {
+    const char ch = text[i];
+    const std::string_view rest = text.substr(i);
+    if (ch == '\n') {
+      ++line;
+      column = 0;
+      line_start = true;
+      if (state == in::comment || state == in::basic || state == in::literal) state = in::none;
+      continue;
+    }
+    switch (state) {
+      case in::comment: continue;
+      case in::basic:
+        if (ch == '\\') ++i, ++column;
+        else if (ch == '"') state = in::none;
+        continue;
+      case in::literal:
+        if (ch == '\'') state = in::none;
+        continue;
+      case in::ml_basic:
+        if (ch == '\\') ++i, ++column;
+        else if (rest.starts_with("\"\"\"")) state = in::none, i += 2, column += 2;
+        continue;
+      case in::ml_literal:
+        if (rest.starts_with("\'\'\'")) state = in::none, i += 2, column += 2;
+        continue;
+      case in::none: break;
+    }
+    if (ch == ' ' || ch == '\t' || ch == '\r') continue;
+    const bool header = line_start && depth == 0 && ch == '[';
+    line_start = false;
+    if (header) {
+      std::size_t j = i + 1;
+      if (j < text.size() && text[j] == '[') ++j;
+      while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
+      if (j < text.size() && !is_key_start(text[j]))
+        return std::to_string(line) + ":" + std::to_string(column + (j - i));
+      column += j - 1 - i;  // the key, with its quotes, is read by the loop
+      i = j - 1;
+      continue;
+    }
+    if (rest.starts_with("\"\"\"")) state = in::ml_basic, i += 2, column += 2;
+    else if (rest.starts_with("\'\'\'")) state = in::ml_literal, i += 2, column += 2;
+    else if (ch == '"') state = in::basic;
+    else if (ch == '\'') state = in::literal;
+    else if (ch == '#') state = in::comment;
+    else if (ch == '[' || ch == '{') ++depth;
+    else if ((ch == ']' || ch == '}') && depth > 0) --depth;
+  }
+  return "";
+}
+
 } // namespace detail
 
 /// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
 /// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
 inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
+  if (const std::string at = detail::bad_table_header(text); !at.empty())
+    throw config_error(file + ":" + at + ": a table header needs a key: [section] or [[section.array]]");
   toml::table t;
   try {
     t = toml::parse(text, file);
@@ -321,6 +393,16 @@ inline void apply_config(const std::string& text, const std::string& file, run_c
   std::map<std::string, const config_key*> by_name;
   for (const auto& k : config_keys()) by_name[k.name] = &k;
   detail::read_table(file, t, "", c, by_name);
+}
+
+/// Applies the config file `path` to `c` (what `granulartriax run CONFIG` does). Throws io_error
+/// when the file cannot be read, config_error as apply_config.
+inline void apply_config_file(const std::string& path, run_config& c) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io_error(path, 0, "", "cannot open the config file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  apply_config(s.str(), path, c);
 }
 
 } // namespace granulartriax::tool

@@ -160,7 +160,10 @@ struct contact_frame {
     real r = 0;  // LIGGGHTS writes ids through a double array: "12" or "12.0"
     const auto st = detail::parse_real(field, r);
     if (st != detail::parse_status::ok) throw fail(column, detail::describe(st, field, "an integer"));
-    if (r != static_cast<real>(static_cast<std::int64_t>(r)) || std::abs(r) > 9.007199254740992e15)
+    // The range first: converting a double beyond int64 (1e300, say) is undefined behaviour.
+    if (std::abs(r) > 9.007199254740992e15)
+      throw fail(column, "'" + std::string(field) + "' is out of range for an integer written as a real (|v| <= 2^53)");
+    if (r != static_cast<real>(static_cast<std::int64_t>(r)))
       throw fail(column, "'" + std::string(field) + "' is not an integer");
     return static_cast<std::int64_t>(r);
   };

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -216,7 +217,11 @@ struct dump_frame {
       vec3 x;
       for (int a = 0; a < 3; ++a) {
         x[a] = as_real(tokens[c_x[a]], columns[c_x[a]]);
-        if (scaled[a]) x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
+        if (scaled[a]) {
+          x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
+          if (!std::isfinite(x[a]))  // finite scaled value, finite box, but not a finite position
+            throw fail(columns[c_x[a]], "'" + std::string(tokens[c_x[a]]) + "' scaled by the box gives a position that is not finite");
+        }
       }
       real r = as_real(tokens[c_size], columns[c_size]);
       if (c_size == c_d) r /= 2;

@@ -195,3 +195,11 @@ TEST_CASE("LIGGGHTS dump: malformed input names file, line and item or column", 
   malformed(replace_line(triclinic, 6, "0 1"), 6, "BOX BOUNDS x"); // triclinic bounds have 3 values
   require_io_error([] { (void)io::read_liggghts_dump("/nonexistent-granulartriax-dir/d.dump"); });
 }
+
+TEST_CASE("read_liggghts_dump: scaled coordinates that the box turns into a non-finite position", "[io]") {
+  // Each value is finite, but 1e308 + 0.9 * (1e308 - -1e308) is not: an io_error, not an inf position.
+  const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+                           "-1e308 1e308\n0 1\n0 1\nITEM: ATOMS id xs ys zs radius\n1 0.9 0.5 0.5 0.1\n";
+  const std::string what = malformed(text, 10, "xs");
+  CHECK(what.find("not finite") != std::string::npos);
+}
