@@ -462,10 +462,13 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n", ":5: unknown key 'specimen.layers.size'"},
       {"[chamber]\nwater = 1\n", ":1: unknown section 'chamber'"},
       {"[shear\n", ":1:"},
-      // Found by fuzz/fuzz_run_config.cpp: headers that broke toml++ 3.3's parser (see detail::bad_table_header).
+      // Found by fuzz/fuzz_run_config.cpp: input that broke toml++ 3.3's parser (see detail::toml_precheck).
       {"[= ecimeshear.snapshss\n", ":1:2: a table header needs a key"},
       {"label = \"[=\"\n[[[1]]]\n", ":2:3: a table header needs a key"},
       {"[shear]\n  [ \n", ":2:5: a table header needs a key"},
+      {"[specimen]\nmould_radius = 9.\xc6\x9a-3\n", ":2:18: a non-ASCII character outside a string or a comment"},
+      {"label = \"\xc3\xa9t\xc3\xa9\" # \xc3\xa9\nthreads = 1 \xc3\xa9\n", ":2:13: a non-ASCII character outside"},
+      {"label = \"\"\"a \\\n  \xc3\xa9\"\"\"\n", ":2:3: a non-ASCII character after a line-ending backslash"},
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = 0.005\nshare = 0.7\n",
        "shares add up to 1.4"},
   };

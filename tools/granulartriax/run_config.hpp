@@ -308,28 +308,41 @@ inline void read_table(const std::string& file, const toml::table& t, const std:
   }
 }
 
-/// The "LINE:COLUMN" of a table header whose key does not start with a key character ("[=",
-/// "[[[1]]]", "[" at the end of a line), or "" when there is none. toml++ 3.3 (Debian 12) enters
-/// its key parser on such a header in violation of the parser's own precondition: an assertion
-/// failure when toml++ is built without NDEBUG, undefined behaviour (__builtin_assume) when built
-/// by clang with NDEBUG. Fixed upstream in toml++ (pull request 301, parse_table_header checks
-/// the character first); until Debian ships that, apply_config rejects such headers itself.
-/// Found by fuzz/fuzz_run_config.cpp. Strings, comments and the brackets of array values are
-/// skipped, so that a '[' inside them is not taken for a header.
-inline std::string bad_table_header(std::string_view text) {
+/// The first place in `text` where toml++ 3.3 (Debian 12) would break, as "LINE:COLUMN: what",
+/// or "" when there is none. Two defects of that version's parser, both found by
+/// fuzz/fuzz_run_config.cpp, are kept from it this way:
+///  - a table header whose key does not start with a key character ("[=", "[[[1]]]", "[" at the
+///    end of a line) enters its key parser in violation of the parser's precondition: an
+///    assertion failure without NDEBUG, __builtin_assume(false) under clang (fixed upstream in
+///    toml++ pull request 301);
+///  - a non-ASCII character where the parser asks whether it is whitespace (after a value, in a
+///    bare value such as `x = 9.ƚ`, after a line-ending backslash in a multi-line string) reaches
+///    a TOML_UNREACHABLE (__builtin_unreachable) in is_non_ascii_horizontal_whitespace for most
+///    code points from U+00A1: undefined behaviour in every build.
+/// TOML allows non-ASCII characters only in strings and comments, so rejecting them elsewhere
+/// turns away no valid file. Strings, comments and the brackets of array values are skipped, so
+/// that a '[' inside them is not taken for a header.
+inline std::string toml_precheck(std::string_view text) {
   enum class in { none, basic, literal, ml_basic, ml_literal, comment } state = in::none;
-  std::size_t line = 1, column = 1, depth = 0;  // depth: open '[' and '{' of values
-  bool line_start = true;                        // only blanks so far on this line
+  std::size_t depth = 0;   // open '[' and '{' of values
+  bool line_start = true;  // only blanks so far on this line
+  auto at = [&](std::size_t j, const std::string& what) {
+    std::size_t line = 1, start = 0;
+    for (std::size_t k = 0; k < j; ++k)
+      if (text[k] == '\n') ++line, start = k + 1;
+    return std::to_string(line) + ":" + std::to_string(j - start + 1) + ": " + what;
+  };
   auto is_key_start = [](char k) {
     return (k >= 'A' && k <= 'Z') || (k >= 'a' && k <= 'z') || (k >= '0' && k <= '9') || k == '_' || k == '-' ||
            k == '"' || k == '\'' || k == ']';
   };
-  for (std::size_t i = 0; i < text.size(); ++i, ++column) {
+  auto is_blank = [](char k) { return k == ' ' || k == '\t' || k == '\r'; };
+  auto non_ascii = [](char k) { return static_cast<unsigned char>(k) >= 0x80; };
+  const std::size_t n = text.size();
+  for (std::size_t i = text.starts_with("\xEF\xBB\xBF") ? 3 : 0; i < n; ++i) {
     const char ch = text[i];
     const std::string_view rest = text.substr(i);
     if (ch == '\n') {
-      ++line;
-      column = 0;
       line_start = true;
       if (state == in::comment || state == in::basic || state == in::literal) state = in::none;
       continue;
@@ -337,36 +350,45 @@ inline std::string bad_table_header(std::string_view text) {
     switch (state) {
       case in::comment: continue;
       case in::basic:
-        if (ch == '\\') ++i, ++column;
+        if (ch == '\\') ++i;
         else if (ch == '"') state = in::none;
         continue;
       case in::literal:
         if (ch == '\'') state = in::none;
         continue;
       case in::ml_basic:
-        if (ch == '\\') ++i, ++column;
-        else if (rest.starts_with("\"\"\"")) state = in::none, i += 2, column += 2;
+        if (ch == '\\') {  // a line-ending backslash: toml++ skips the whitespace that follows
+          std::size_t j = i + 1;
+          while (j < n && is_blank(text[j])) ++j;
+          if (j < n && text[j] == '\n') {
+            while (j < n && (is_blank(text[j]) || text[j] == '\n')) ++j;
+            if (j < n && non_ascii(text[j]))
+              return at(j, "a non-ASCII character after a line-ending backslash (toml++ 3.3 cannot read it there)");
+          }
+          ++i;
+        } else if (rest.starts_with("\"\"\"")) {
+          state = in::none, i += 2;
+        }
         continue;
       case in::ml_literal:
-        if (rest.starts_with("\'\'\'")) state = in::none, i += 2, column += 2;
+        if (rest.starts_with("\'\'\'")) state = in::none, i += 2;
         continue;
       case in::none: break;
     }
-    if (ch == ' ' || ch == '\t' || ch == '\r') continue;
+    if (is_blank(ch)) continue;
+    if (non_ascii(ch)) return at(i, "a non-ASCII character outside a string or a comment");
     const bool header = line_start && depth == 0 && ch == '[';
     line_start = false;
     if (header) {
       std::size_t j = i + 1;
-      if (j < text.size() && text[j] == '[') ++j;
-      while (j < text.size() && (text[j] == ' ' || text[j] == '\t')) ++j;
-      if (j < text.size() && !is_key_start(text[j]))
-        return std::to_string(line) + ":" + std::to_string(column + (j - i));
-      column += j - 1 - i;  // the key, with its quotes, is read by the loop
-      i = j - 1;
+      if (j < n && text[j] == '[') ++j;
+      while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
+      if (j < n && !is_key_start(text[j])) return at(j, "a table header needs a key: [section] or [[section.array]]");
+      i = j - 1;  // the key, with its quotes, is read by the loop
       continue;
     }
-    if (rest.starts_with("\"\"\"")) state = in::ml_basic, i += 2, column += 2;
-    else if (rest.starts_with("\'\'\'")) state = in::ml_literal, i += 2, column += 2;
+    if (rest.starts_with("\"\"\"")) state = in::ml_basic, i += 2;
+    else if (rest.starts_with("\'\'\'")) state = in::ml_literal, i += 2;
     else if (ch == '"') state = in::basic;
     else if (ch == '\'') state = in::literal;
     else if (ch == '#') state = in::comment;
@@ -381,8 +403,7 @@ inline std::string bad_table_header(std::string_view text) {
 /// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
 /// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
 inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
-  if (const std::string at = detail::bad_table_header(text); !at.empty())
-    throw config_error(file + ":" + at + ": a table header needs a key: [section] or [[section.array]]");
+  if (const std::string at = detail::toml_precheck(text); !at.empty()) throw config_error(file + ":" + at);
   toml::table t;
   try {
     t = toml::parse(text, file);
