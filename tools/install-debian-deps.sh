@@ -11,6 +11,7 @@ packages=(
   libbenchmark-dev            # Google Benchmark 1.7: bench/
   libtomlplusplus-dev libcli11-dev  # toml++ 3 and CLI11 2: the command-line tool
   python3-matplotlib          # figures
+  clang libclang-rt-14-dev    # clang++ 14 and its libFuzzer (-fsanitize=fuzzer): the fuzz preset, fuzz/
 )
 missing=()
 for p in "${packages[@]}"; do
