@@ -187,7 +187,9 @@ struct dump_frame {
       }
     s.extra.resize(extra_cols.size());
     const auto n = static_cast<std::size_t>(count);
-    const std::size_t guess = std::min<std::size_t>(n, 1u << 20); // a corrupt count must not exhaust memory
+    // A corrupt count must not exhaust memory: at most 2^22 values reserved over all columns (a
+    // 3.5 kB file with 700 columns and a count of 1e9 reserved 5.6 GB before this bound).
+    const std::size_t guess = std::min<std::size_t>(n, (std::size_t{1} << 22) / (nc + 1));
     s.id.reserve(guess);
     s.position.reserve(guess);
     s.radius.reserve(guess);

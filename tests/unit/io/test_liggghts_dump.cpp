@@ -203,3 +203,14 @@ TEST_CASE("read_liggghts_dump: scaled coordinates that the box turns into a non-
   const std::string what = malformed(text, 10, "xs");
   CHECK(what.find("not finite") != std::string::npos);
 }
+
+TEST_CASE("read_liggghts_dump: a huge NUMBER OF ATOMS with many columns reserves little memory", "[io]") {
+  // 700 extra columns and 1e9 atoms announced in 3.5 kB: the reader used to reserve 2^20 rows of
+  // every column (5.6 GB) before reading the first atom line; now 2^22 values in all.
+  std::string columns = "id x y z radius";
+  for (int k = 0; k < 700; ++k) columns += " c" + std::to_string(k);
+  const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1000000000\nITEM: BOX BOUNDS ff ff ff\n"
+                           "0 1\n0 1\n0 1\nITEM: ATOMS " + columns + "\n";
+  const std::string what = malformed(text, 9, "");
+  CHECK(what.find("file ends after 0 of the 1000000000 atom lines") != std::string::npos);
+}
