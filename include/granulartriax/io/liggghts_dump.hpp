@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
@@ -186,7 +187,9 @@ struct dump_frame {
       }
     s.extra.resize(extra_cols.size());
     const auto n = static_cast<std::size_t>(count);
-    const std::size_t guess = std::min<std::size_t>(n, 1u << 20); // a corrupt count must not exhaust memory
+    // A corrupt count must not exhaust memory: at most 2^22 values reserved over all columns (a
+    // 3.5 kB file with 700 columns and a count of 1e9 reserved 5.6 GB before this bound).
+    const std::size_t guess = std::min<std::size_t>(n, (std::size_t{1} << 22) / (nc + 1));
     s.id.reserve(guess);
     s.position.reserve(guess);
     s.radius.reserve(guess);
@@ -216,7 +219,11 @@ struct dump_frame {
       vec3 x;
       for (int a = 0; a < 3; ++a) {
         x[a] = as_real(tokens[c_x[a]], columns[c_x[a]]);
-        if (scaled[a]) x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
+        if (scaled[a]) {
+          x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
+          if (!std::isfinite(x[a]))  // finite scaled value, finite box, but not a finite position
+            throw fail(columns[c_x[a]], "'" + std::string(tokens[c_x[a]]) + "' scaled by the box gives a position that is not finite");
+        }
       }
       real r = as_real(tokens[c_size], columns[c_size]);
       if (c_size == c_d) r /= 2;

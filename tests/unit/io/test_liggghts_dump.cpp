@@ -195,3 +195,22 @@ TEST_CASE("LIGGGHTS dump: malformed input names file, line and item or column", 
   malformed(replace_line(triclinic, 6, "0 1"), 6, "BOX BOUNDS x"); // triclinic bounds have 3 values
   require_io_error([] { (void)io::read_liggghts_dump("/nonexistent-granulartriax-dir/d.dump"); });
 }
+
+TEST_CASE("read_liggghts_dump: scaled coordinates that the box turns into a non-finite position", "[io]") {
+  // Each value is finite, but 1e308 + 0.9 * (1e308 - -1e308) is not: an io_error, not an inf position.
+  const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n"
+                           "-1e308 1e308\n0 1\n0 1\nITEM: ATOMS id xs ys zs radius\n1 0.9 0.5 0.5 0.1\n";
+  const std::string what = malformed(text, 10, "xs");
+  CHECK(what.find("not finite") != std::string::npos);
+}
+
+TEST_CASE("read_liggghts_dump: a huge NUMBER OF ATOMS with many columns reserves little memory", "[io]") {
+  // 700 extra columns and 1e9 atoms announced in 3.5 kB: the reader used to reserve 2^20 rows of
+  // every column (5.6 GB) before reading the first atom line; now 2^22 values in all.
+  std::string columns = "id x y z radius";
+  for (int k = 0; k < 700; ++k) columns += " c" + std::to_string(k);
+  const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1000000000\nITEM: BOX BOUNDS ff ff ff\n"
+                           "0 1\n0 1\n0 1\nITEM: ATOMS " + columns + "\n";
+  const std::string what = malformed(text, 9, "");
+  CHECK(what.find("file ends after 0 of the 1000000000 atom lines") != std::string::npos);
+}
