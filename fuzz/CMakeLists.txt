@@ -20,7 +20,7 @@ if(NOT GRANULARTRIAX_HAS_LIBFUZZER)
 endif()
 
 set(GRANULARTRIAX_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-set(GRANULARTRIAX_FUZZ_TARGETS snapshot_csv contact_csv liggghts_dump liggghts_contact_dump)
+set(GRANULARTRIAX_FUZZ_TARGETS snapshot_csv contact_csv liggghts_dump liggghts_contact_dump checkpoint)
 find_package(CLI11 2 CONFIG QUIET)
 find_package(tomlplusplus 3 CONFIG QUIET)
 if(CLI11_FOUND AND tomlplusplus_FOUND)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # The test suite: unit/ (one file per header), numeric/ (against analytic and published values),
-# oracle/ (against brute force), regression/ (one file per bug), package/ (packaging tests).
+# oracle/ (against brute force), reliability/ (checkpoints, restarts, faults), regression/ (one file per bug), package/ (packaging tests).
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
 
@@ -42,6 +42,8 @@ granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
 granulartriax_add_test_folder(numeric/slow LABEL slow)
 granulartriax_add_test_folder(oracle LABEL oracle)
+# Checkpoints, restarts and faults (issue 8): small runs, also under the sanitizers.
+granulartriax_add_test_folder(reliability LABEL reliability)
 granulartriax_add_test_folder(regression LABEL regression)
 if(GRANULARTRIAX_HAS_CGAL)
   granulartriax_add_test_folder(numeric/strain LABEL numeric LIBRARIES granulartriax::strain)

@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev  # toml++ 3 and CLI11 2: the command-line tool
   python3-matplotlib          # figures
   clang libclang-rt-14-dev    # clang++ 14 and its libFuzzer (-fsanitize=fuzzer): the fuzz preset, fuzz/
+  libomp-14-dev               # LLVM OpenMP with Archer (ThreadSanitizer-aware OpenMP): the tsan preset
 )
 missing=()
 for p in "${packages[@]}"; do

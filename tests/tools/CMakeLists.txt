@@ -3,7 +3,7 @@
 # and on the malformed files of data/, and checks outputs, messages and exit statuses.
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
-add_executable(test_tools main.cpp test_cli.cpp)
+add_executable(test_tools main.cpp test_cli.cpp test_resume.cpp)
 target_link_libraries(test_tools PRIVATE granulartriax Catch2::Catch2)
 if(TARGET granulartriax_project_flags)
   target_link_libraries(test_tools PRIVATE granulartriax_project_flags)

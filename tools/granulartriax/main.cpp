@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   using namespace granulartriax;
   CLI::App app{"granulartriax " + std::string(version_string) +
                ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure, report). "
-               "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line."};
+               "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line, "
+               "128 + the signal when SIGINT or SIGTERM stopped a run (after writing a checkpoint to resume from)."};
   app.name("granulartriax");
   app.set_version_flag("--version", std::string(version_string));
   app.require_subcommand(1);
@@ -44,6 +45,9 @@ int main(int argc, char** argv) {
         return 1;
       }
       return 0;
+    } catch (const tool::interrupted& e) {
+      std::cerr << who << ": " << e.what() << "\n";
+      return e.status;
     } catch (const tool::usage_error& e) {
       std::cerr << who << ": " << e.what() << "\nRun with --help for more information.\n";
       return 2;

@@ -1,21 +1,25 @@
 // SPDX-License-Identifier: MIT
 // `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
 // specimens. A progress bar on a terminal, plain lines otherwise.
+#include "checkpointing.hpp"
 #include "run_config.hpp"
 #include "tool_support.hpp"
 
+#include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/triaxial/triaxial_test.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 #include <unistd.h>
@@ -140,40 +144,93 @@ private:
 struct job_result {
   std::string label;
   bool ok = false;
+  bool interrupted = false;  ///< stopped by a signal, its checkpoint written
+  bool not_started = false;  ///< a signal came before it began
   std::string error;
+  std::string output_dir;
   triaxial::triaxial_summary summary;
   double wall_seconds = 0;
   triaxial::record_row last;
 };
 
-job_result run_test(const run_config& c, progress_display& display, std::size_t job) {
+/// How often checkpoints are written, and the invocation they record.
+struct checkpoint_plan {
+  double minutes = 30;     ///< wall time between checkpoints (0: not by time)
+  std::size_t steps = 0;   ///< steps between checkpoints (0: not by steps)
+  run_invocation invocation;
+  const io::good_checkpoint* resume = nullptr;  ///< continue from this one
+};
+
+job_result run_test(const run_config& c, progress_display& display, std::size_t job, const checkpoint_plan& plan) {
   job_result r;
   r.label = c.test.label;
+  r.output_dir = c.test.output_dir;
   const auto t0 = clock_type::now();
   try {
     const real stroke_end = c.test.stroke;
     triaxial::triaxial_test<> test(c.test, [&](const triaxial::progress_info& i) { display.update(job, i, stroke_end); });
-    if (c.consolidated.empty()) test.consolidate();
-    else test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
-    const auto& s = test.summary();
-    display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s", r.label.c_str(), s.grains,
-                           1e3 * s.initial_height, s.packing_fraction, s.time_step));
-    test.build_membrane();
-    display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(), test.summary().membrane_particles,
-                           test.summary().bonds));
-    test.confine();
-    display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(), 1e-3 * c.test.pressure,
-                           test.sim().time()));
-    test.shear();
+    triaxial::checkpoint_options checkpoints;
+    checkpoints.every_steps = plan.steps;
+    checkpoints.every_seconds = 60 * plan.minutes;
+    checkpoints.note = encode(plan.invocation);
+    checkpoints.stop_requested = [] { return stop_signal() != 0; };
+    test.set_checkpoints(std::move(checkpoints));
+    if (plan.resume) {
+      for (const auto& why : plan.resume->rejected) display.message(r.label + ": skipped a bad checkpoint: " + why);
+      test.resume(plan.resume->payload, plan.resume->path);
+      display.message(format("%s: resumed from %s at step %zu (t = %.4f s, stage %s)", r.label.c_str(),
+                             plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
+                             triaxial::stage_name(test.current_stage())));
+    }
+    if (test.current_stage() == triaxial::stage::consolidate) {
+      if (c.consolidated.empty() || test.resumed()) test.consolidate();
+      else test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
+      const auto& s = test.summary();
+      display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s", r.label.c_str(), s.grains,
+                             1e3 * s.initial_height, s.packing_fraction, s.time_step));
+    }
+    if (test.current_stage() == triaxial::stage::membrane) {
+      test.build_membrane();
+      display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(), test.summary().membrane_particles,
+                             test.summary().bonds));
+    }
+    if (test.current_stage() == triaxial::stage::confine) {
+      test.confine();
+      display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(), 1e-3 * c.test.pressure,
+                             test.sim().time()));
+    }
+    if (test.current_stage() == triaxial::stage::shear) test.shear();
     r.summary = test.summary();
     if (!test.rows().empty()) r.last = test.rows().back();
     for (const auto& w : r.summary.warnings) display.message(r.label + ": warning: " + w);
     r.ok = true;
+  } catch (const interrupted_error& e) {
+    r.interrupted = true;
+    r.error = e.what();
   } catch (const std::exception& e) {
     r.error = e.what();
   }
   r.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
   return r;
+}
+
+/// The message and exit status of runs stopped by a signal.
+[[noreturn]] void throw_interrupted(const std::vector<job_result>& results) {
+  std::string text = std::string("stopped by ") + (stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
+  for (const auto& r : results) {
+    if (r.interrupted) text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir;
+    if (r.not_started) text += "\n  " + r.label + ": not started (granulartriax paper --only " + r.label + ")";
+  }
+  throw interrupted(text, 128 + (stop_signal() != 0 ? stop_signal() : SIGINT));
+}
+
+/// Reads the text of a config file (kept in the checkpoints, so that --resume rebuilds it).
+std::string config_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io_error(path, 0, "", "cannot open the config file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 void print_result(std::ostream& out, const job_result& r) {
@@ -186,13 +243,26 @@ void print_result(std::ostream& out, const job_result& r) {
 }
 
 struct run_options {
-  std::string config, specimen = "mono3", size = "paper", output;
+  std::string config, specimen = "mono3", size = "paper", output, resume;
+  double checkpoint_minutes = 30;
+  std::size_t checkpoint_steps = 0;
 };
+
+void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) {
+  app->add_option("--checkpoint-minutes", minutes,
+                  "Write a checkpoint (OUTPUT/checkpoints) every so many minutes of wall time; 0: not by time")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app->add_option("--checkpoint-steps", steps, "Write a checkpoint every so many steps; 0: not by steps")
+      ->capture_default_str();
+}
 
 struct paper_options {
   std::string size = "quick", output = "triaxial";
   std::vector<std::string> only;
   int jobs = 2;
+  double checkpoint_minutes = 30;
+  std::size_t checkpoint_steps = 0;
 };
 
 } // namespace
@@ -204,15 +274,51 @@ command add_run_command(CLI::App& parent) {
   app->add_option("--specimen", o->specimen, "Preset: mono3, mono5, seg4-3, seg4.5-3, seg5-3")->capture_default_str();
   app->add_option("--size", o->size, "Preset size: paper (its dimensions) or quick")->capture_default_str();
   app->add_option("--output", o->output, "Output folder (overrides the config's `output`)");
+  auto* resume = app->add_option("--resume", o->resume,
+                                 "Continue the run whose output folder this is from its newest good checkpoint "
+                                 "(the config is the one the checkpoint recorded)")
+                     ->check(CLI::ExistingDirectory);
+  resume->excludes(app->get_option("config"))->excludes(app->get_option("--specimen"))
+      ->excludes(app->get_option("--size"))->excludes(app->get_option("--output"));
+  add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   app->footer(config_help());
   return {app, [o](std::ostream& out) {
-            run_config c = preset(o->specimen, o->size);
-            if (!o->config.empty()) apply_config_file(o->config, c);
-            if (!o->output.empty()) c.test.output_dir = o->output;
-            if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
+            checkpoint_plan plan;
+            plan.minutes = o->checkpoint_minutes;
+            plan.steps = o->checkpoint_steps;
+            std::optional<io::good_checkpoint> found;
+            run_config c;
+            if (!o->resume.empty()) {
+              const std::string dir = (std::filesystem::path(o->resume) / "checkpoints").string();
+              std::vector<std::string> why;
+              found = io::newest_good_checkpoint(dir, &why);
+              if (!found) {
+                std::string text = "no good checkpoint in " + dir + " to resume from";
+                for (const auto& w : why) text += "\n  " + w;
+                throw error(text);
+              }
+              plan.invocation = decode_invocation(triaxial::triaxial_test<>::checkpoint_note(found->payload, found->path),
+                                                  found->path);
+              plan.resume = &*found;
+              c = config_of(plan.invocation);
+              c.test.output_dir = o->resume;
+            } else {
+              c = preset(o->specimen, o->size);
+              plan.invocation.specimen = o->specimen;
+              plan.invocation.size = o->size;
+              plan.invocation.config_path = o->config;
+              if (!o->config.empty()) {
+                plan.invocation.config_text = config_text(o->config);
+                apply_config(plan.invocation.config_text, o->config, c);
+              }
+              if (!o->output.empty()) c.test.output_dir = o->output;
+              if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
+            }
+            install_stop_handlers();
             progress_display display({c.test.label});
-            const job_result r = run_test(c, display, 0);
+            const job_result r = run_test(c, display, 0, plan);
             display.finish();
+            if (r.interrupted) throw_interrupted({r});
             if (!r.ok) throw error((o->config.empty() ? std::string() : o->config + ": ") + r.error);
             print_result(out, r);
             out << "files in " << c.test.output_dir << "\n";
@@ -226,14 +332,23 @@ command add_paper_command(CLI::App& parent) {
   app->add_option("--output", o->output, "Output folder; one sub-folder per specimen, and summary.csv")->capture_default_str();
   app->add_option("--jobs", o->jobs, "Specimens run at once (one thread each)")->check(CLI::Range(1, 64))->capture_default_str();
   app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
+  add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   return {app, [o](std::ostream& out) {
             std::vector<run_config> configs;
+            std::vector<checkpoint_plan> plans;
             for (const auto& name : o->only.empty() ? paper_specimens() : o->only) {
               run_config c = preset(name, o->size);
               c.test.output_dir = (std::filesystem::path(o->output) / name).string();
               c.test.threads = 1;
               configs.push_back(c);
+              checkpoint_plan& plan = plans.emplace_back();
+              plan.minutes = o->checkpoint_minutes;
+              plan.steps = o->checkpoint_steps;
+              plan.invocation.specimen = name;
+              plan.invocation.size = o->size;
+              plan.invocation.threads = 1;
             }
+            install_stop_handlers();
             std::vector<std::string> labels;
             for (const auto& c : configs) labels.push_back(c.test.label);
             progress_display display(labels);
@@ -242,10 +357,19 @@ command add_paper_command(CLI::App& parent) {
             std::vector<std::thread> workers;
             for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
               workers.emplace_back([&] {
-                for (std::size_t k; (k = next++) < configs.size();) results[k] = run_test(configs[k], display, k);
+                for (std::size_t k; (k = next++) < configs.size();) {
+                  if (stop_signal() != 0) {  // stopped before this specimen began
+                    results[k].label = configs[k].test.label;
+                    results[k].not_started = true;
+                    continue;
+                  }
+                  results[k] = run_test(configs[k], display, k, plans[k]);
+                }
               });
             for (auto& w : workers) w.join();
             display.finish();
+            if (stop_signal() != 0)
+              throw_interrupted(results);
             std::string csv = "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
                               "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,wall_seconds,status\n";
             std::size_t failed = 0;

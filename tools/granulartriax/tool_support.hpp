@@ -44,6 +44,13 @@ struct usage_error : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A run stopped on a signal after writing its checkpoints: main prints the message (how to
+/// resume) and exits with `status` (128 + the signal, as a shell reports a killed command).
+struct interrupted : std::runtime_error {
+  interrupted(const std::string& what, int exit_status) : std::runtime_error(what), status(exit_status) {}
+  int status;
+};
+
 /// Registers `granulartriax strain` (needs CGAL).
 command add_strain_command(CLI::App& parent);
 /// Registers `granulartriax pressure`.

@@ -35,6 +35,13 @@ public:
   using error::error;
 };
 
+/// A run stopped because it was asked to (a signal, stop_requested), after writing a checkpoint
+/// from which it can resume. The message names the step and the checkpoint.
+class interrupted_error : public error {
+public:
+  using error::error;
+};
+
 /// A file could not be read or written, or its content is malformed. Carries the file and, when
 /// known, the 1-based line and the column (field) name.
 class io_error : public error {

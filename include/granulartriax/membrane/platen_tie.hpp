@@ -36,9 +36,10 @@ inline std::size_t set_top_ring_velocity(storage::particle_store& s, const vec3&
 /// of plane `top_plane`, so they follow a platen whose speed changes (a servo). A platen speed
 /// changed between steps reaches its ring one step later, a position lag of dv dt in all.
 /// Throws config_error on a plane index out of range, a missing ring, or a ring particle that is
-/// not group_fixed (the integrator would move it by its forces instead).
+/// not group_fixed (the integrator would move it by its forces instead). `apply_now = false`
+/// only installs the hook (a simulation restored from a checkpoint has its velocities already).
 template <class Sim>
-void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_plane) {
+void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_plane, bool apply_now = true) {
   const std::string who = "granulartriax::membrane::tie_rings_to_platens: ";
   if (bottom_plane >= sim.planes() || top_plane >= sim.planes())
     throw config_error(who + "plane index " + std::to_string(bottom_plane >= sim.planes() ? bottom_plane : top_plane) +
@@ -60,7 +61,7 @@ void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_pl
     set_group_velocity(sm.particles(), storage::group_bottom_ring, sm.plane(bottom_plane).velocity);
     set_group_velocity(sm.particles(), storage::group_top_ring, sm.plane(top_plane).velocity);
   };
-  tie(sim);
+  if (apply_now) tie(sim);
   sim.add_force_hook(tie);
 }
 

@@ -2,11 +2,13 @@
 // Half Verlet list in CSR form with a skin, and per-pair contact history carried over rebuilds.
 #pragma once
 
+#include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/cell_grid.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -96,6 +98,62 @@ public:
     m_y0.assign(s.position.y.begin(), s.position.y.end());
     m_z0.assign(s.position.z.begin(), s.position.z.end());
     ++m_rebuilds;
+  }
+
+  /// Writes the list as it stands: rows, history and the positions of the last build (so that
+  /// the next rebuild comes at the same step after a restart).
+  void save(binary_writer& w) const {
+    w.tag("NBRS");
+    w.put(m_skin);
+    w.put<std::uint64_t>(m_history_size);
+    w.put<std::uint64_t>(m_rebuilds);
+    w.put_array(offsets);
+    w.put_array(neighbours);
+    w.put_array(history);
+    w.put_array(m_x0);
+    w.put_array(m_y0);
+    w.put_array(m_z0);
+  }
+
+  /// Replaces the list by what save() wrote for the store `s` (the store as it was saved). The
+  /// cell grid of the last build is rebuilt from the saved build positions: the next re-sort
+  /// orders the particles as the uninterrupted run would. Throws io_error on rows that do not
+  /// fit `s` or a skin or history size other than this list's.
+  void load(binary_reader& r, const storage::particle_store& s) {
+    r.expect_tag("NBRS");
+    const real skin = r.get<real>("neighbour skin");
+    const auto h = static_cast<std::size_t>(r.get<std::uint64_t>("history size"));
+    if (h != m_history_size) r.fail("history size", "the checkpoint keeps " + std::to_string(h) +
+                                                       " history values per contact, this contact law " +
+                                                       std::to_string(m_history_size));
+    if (!(skin > 0)) r.fail("neighbour skin", "not positive");
+    const auto rebuilds = static_cast<std::size_t>(r.get<std::uint64_t>("rebuilds"));
+    const std::size_t n = s.size();
+    verlet_list l(skin, h);
+    r.get_array(l.offsets, "neighbour offsets", n + 1);
+    r.get_array(l.neighbours, "neighbours");
+    r.get_array(l.history, "contact history", l.neighbours.size() * h);
+    r.get_array(l.m_x0, "build positions", n);
+    r.get_array(l.m_y0, "build positions", n);
+    r.get_array(l.m_z0, "build positions", n);
+    if (l.offsets.front() != 0 || l.offsets.back() != l.neighbours.size())
+      r.fail("neighbour offsets", "rows do not cover the neighbours");
+    for (std::size_t i = 0; i < n; ++i)
+      if (l.offsets[i] > l.offsets[i + 1]) r.fail("neighbour offsets", "row " + std::to_string(i) + " ends before it begins");
+    for (index_t j : l.neighbours)
+      if (j >= n) r.fail("neighbours", "entry " + std::to_string(j) + " is not a particle");
+    for (std::size_t i = 0; i < n; ++i)
+      if (!std::isfinite(l.m_x0[i]) || !std::isfinite(l.m_y0[i]) || !std::isfinite(l.m_z0[i]))
+        r.fail("build positions", "not finite");
+    for (real value : l.history)
+      if (!std::isfinite(value)) r.fail("contact history", "not finite");
+    storage::particle_store at_build = s;
+    at_build.position.x.assign(l.m_x0.begin(), l.m_x0.end());
+    at_build.position.y.assign(l.m_y0.begin(), l.m_y0.end());
+    at_build.position.z.assign(l.m_z0.begin(), l.m_z0.end());
+    l.m_grid.build(at_build, skin);
+    l.m_rebuilds = rebuilds;
+    *this = std::move(l);
   }
 
 private:

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -22,6 +23,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <string>
@@ -45,6 +47,12 @@ struct simulation_params {
   std::size_t resort_interval = 20;       ///< neighbour rebuilds between spatial re-sorts (0: never)
   int threads = 0;                        ///< OpenMP threads; 0: the OpenMP default, or 1 below 2,000 particles
   bool check_finite = true;               ///< stop at the first step that produces a NaN or infinity
+  /// The domain [m]: a particle whose centre leaves the box [domain_min, domain_max] stops the run
+  /// at that step (infinite bounds: no check).
+  vec3 domain_min = vec3::Constant(-std::numeric_limits<real>::infinity());
+  vec3 domain_max = vec3::Constant(std::numeric_limits<real>::infinity());
+  /// A particle faster than this stops the run at that step: a velocity that exploded [m/s].
+  real max_speed = std::numeric_limits<real>::infinity();
 };
 
 /// A DEM simulation of spheres and walls, assembled from a policy bundle.
@@ -88,6 +96,13 @@ public:
       throw config_error("granulartriax::simulation: skin must be >= 0, got " + std::to_string(m_params.skin) + " m");
     if (!(m_params.max_time_step_fraction > 0))
       throw config_error("granulartriax::simulation: max_time_step_fraction must be positive");
+    for (int a = 0; a < 3; ++a)
+      if (!(m_params.domain_min[a] < m_params.domain_max[a]))
+        throw config_error("granulartriax::simulation: domain_min must lie below domain_max on every axis, got " +
+                           std::to_string(m_params.domain_min[a]) + " and " + std::to_string(m_params.domain_max[a]) +
+                           " m on axis " + std::to_string(a));
+    if (!(m_params.max_speed > 0))
+      throw config_error("granulartriax::simulation: max_speed must be positive, got " + std::to_string(m_params.max_speed) + " m/s");
   }
 
   [[nodiscard]] storage::particle_store& particles() noexcept { return m_store; }
@@ -164,20 +179,7 @@ public:
     m_rebuilds_since_sort = 0;
     for (auto& h : m_plane_history) h.assign(m_store.size() * history_size, 0.0);
     for (auto& h : m_cylinder_history) h.assign(m_store.size() * history_size, 0.0);
-#ifdef _OPENMP
-    m_threads = m_params.threads > 0 ? m_params.threads
-                : (m_store.size() < 2000 ? 1 : omp_get_max_threads());
-#else
-    m_threads = 1;
-#endif
-    m_packed.resize(m_store.size());
-    m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
-    m_touched.assign(static_cast<std::size_t>(m_threads), {});
-    update_touched();
-    m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
-    m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
-    m_thread_plane_loads.assign(static_cast<std::size_t>(m_threads) * m_planes.size(), {});
-    m_thread_cylinder_loads.assign(static_cast<std::size_t>(m_threads) * m_cylinders.size(), {});
+    allocate_work_buffers();
     compute_forces();
     if (m_pair_stats.worst_overlap_ratio > m_params.max_initial_overlap ||
         m_wall_stats.worst_overlap_ratio > m_params.max_initial_overlap) {
@@ -226,6 +228,126 @@ public:
     return false;
   }
 
+  /// Writes the whole dynamic state to `w`: particles (forces included), walls with their
+  /// contact histories and loads, the neighbour list with its contact history, time, step and
+  /// the re-sort counter. Hooks and observers are code, not state: whoever installed them
+  /// installs them again before load_state() (in the same order, for bitwise identity).
+  void save_state(binary_writer& w) const {
+    w.tag("SIMU");
+    w.put(m_params.time_step);
+    w.put<std::uint64_t>(m_materials.size());
+    w.put(m_time);
+    w.put<std::uint64_t>(m_step);
+    w.put<std::uint64_t>(m_rebuilds_since_sort);
+    w.put(m_skin);
+    w.put<std::uint8_t>(m_prepared ? 1 : 0);
+    m_store.save(w);
+    w.tag("WALL");
+    w.put<std::uint64_t>(m_planes.size());
+    for (std::size_t k = 0; k < m_planes.size(); ++k) {
+      const auto& p = m_planes[k];
+      w.put_string(p.name);
+      w.put_vec3(p.point); w.put_vec3(p.normal); w.put_vec3(p.velocity); w.put(p.material);
+      put_load(w, m_plane_loads[k]);
+      w.put_array(m_plane_history[k]);
+    }
+    w.put<std::uint64_t>(m_cylinders.size());
+    for (std::size_t k = 0; k < m_cylinders.size(); ++k) {
+      const auto& c = m_cylinders[k];
+      w.put_string(c.name);
+      w.put(c.centre_x); w.put(c.centre_y); w.put(c.radius); w.put(c.z_min); w.put(c.z_max);
+      w.put(c.radial_velocity); w.put(c.material); w.put(c.side);
+      put_load(w, m_cylinder_loads[k]);
+      w.put_array(m_cylinder_history[k]);
+    }
+    w.put(m_pair_stats);
+    w.put(m_wall_stats);
+    // Not prepared (particles or walls added since): the next step builds the list afresh.
+    if (m_prepared) m_list.save(w);
+  }
+
+  /// Replaces the state by what save_state() wrote; the next step() continues exactly as the
+  /// saved run would have (bitwise, for the same thread count and the same hooks). The
+  /// simulation must have been made with the same materials and time step. Throws io_error
+  /// naming the field on a stream that does not fit.
+  void load_state(binary_reader& r) {
+    r.expect_tag("SIMU");
+    const real dt = r.get<real>("time step");
+    if (std::bit_cast<std::uint64_t>(dt) != std::bit_cast<std::uint64_t>(m_params.time_step))
+      r.fail("time step", "the checkpoint was made with dt = " + format_real(dt) + " s, this simulation has " +
+                              format_real(m_params.time_step) + " s");
+    const auto materials = r.get<std::uint64_t>("material count");
+    if (materials != m_materials.size())
+      r.fail("material count", "the checkpoint has " + std::to_string(materials) + " materials, this simulation " +
+                                   std::to_string(m_materials.size()));
+    const real time = r.get<real>("time");
+    const auto step = static_cast<std::size_t>(r.get<std::uint64_t>("step"));
+    const auto since_sort = static_cast<std::size_t>(r.get<std::uint64_t>("rebuilds since re-sort"));
+    const real skin = r.get<real>("skin");
+    const auto prepared = r.get<std::uint8_t>("prepared");
+    if (prepared > 1) r.fail("prepared", "neither 0 nor 1");
+    storage::particle_store store;
+    store.load(r, m_materials.size());
+    r.expect_tag("WALL");
+    std::vector<geometry::plane_wall> planes;
+    std::vector<geometry::cylinder_wall> cylinders;
+    std::vector<geometry::wall_load> plane_loads, cylinder_loads;
+    std::vector<std::vector<real>> plane_history, cylinder_history;
+    const std::size_t wall_history = prepared ? store.size() * history_size : binary_reader::npos;
+    const auto np = r.get<std::uint64_t>("plane count");
+    if (np > 1024) r.fail("plane count", std::to_string(np) + " planes is implausible");
+    for (std::uint64_t k = 0; k < np; ++k) {
+      geometry::plane_wall p;
+      p.name = r.get_string("plane name", 4096);
+      p.point = r.get_vec3("plane point"); p.normal = r.get_vec3("plane normal");
+      p.velocity = r.get_vec3("plane velocity"); p.material = r.get<material::material_id>("plane material");
+      check_loaded_wall_material(r, p.material, p.name);
+      validate_loaded_wall(r, p, "plane");
+      plane_loads.push_back(get_load(r, "plane load"));
+      r.get_array(plane_history.emplace_back(), "plane contact history", wall_history);
+      planes.push_back(std::move(p));
+    }
+    const auto nc = r.get<std::uint64_t>("cylinder count");
+    if (nc > 1024) r.fail("cylinder count", std::to_string(nc) + " cylinders is implausible");
+    for (std::uint64_t k = 0; k < nc; ++k) {
+      geometry::cylinder_wall c;
+      c.name = r.get_string("cylinder name", 4096);
+      c.centre_x = r.get<real>("cylinder axis"); c.centre_y = r.get<real>("cylinder axis");
+      c.radius = r.get<real>("cylinder radius"); c.z_min = r.get<real>("cylinder z_min"); c.z_max = r.get<real>("cylinder z_max");
+      c.radial_velocity = r.get<real>("cylinder radial velocity");
+      c.material = r.get<material::material_id>("cylinder material");
+      c.side = r.get<geometry::cylinder_side>("cylinder side");
+      if (c.side != geometry::cylinder_side::inside && c.side != geometry::cylinder_side::outside)
+        r.fail("cylinder side", "neither inside nor outside");
+      check_loaded_wall_material(r, c.material, c.name);
+      validate_loaded_wall(r, c, "cylinder");
+      cylinder_loads.push_back(get_load(r, "cylinder load"));
+      r.get_array(cylinder_history.emplace_back(), "cylinder contact history", wall_history);
+      cylinders.push_back(std::move(c));
+    }
+    const auto pair_stats = r.get<contact::kernel_stats>("pair statistics");
+    const auto wall_stats = r.get<contact::kernel_stats>("wall statistics");
+    neighbour::verlet_list list(skin, history_size);
+    if (prepared) list.load(r, store);
+    // Everything read and checked: now replace the state.
+    m_store = std::move(store);
+    m_planes = std::move(planes);
+    m_cylinders = std::move(cylinders);
+    m_plane_loads = std::move(plane_loads);
+    m_cylinder_loads = std::move(cylinder_loads);
+    m_plane_history = std::move(plane_history);
+    m_cylinder_history = std::move(cylinder_history);
+    m_pair_stats = pair_stats;
+    m_wall_stats = wall_stats;
+    m_list = std::move(list);
+    m_time = time;
+    m_step = step;
+    m_rebuilds_since_sort = since_sort;
+    m_skin = skin;
+    m_prepared = prepared == 1;
+    if (m_prepared) allocate_work_buffers();
+  }
+
   /// Smallest Rayleigh step over the particles [s] (integrate::rayleigh_time_step).
   [[nodiscard]] real rayleigh_time_step() const {
     real best = std::numeric_limits<real>::infinity();
@@ -237,6 +359,60 @@ public:
   }
 
 private:
+  /// The thread count and the buffers sized by it and by the store (prepare, load_state).
+  void allocate_work_buffers() {
+#ifdef _OPENMP
+    m_threads = m_params.threads > 0 ? m_params.threads
+                : (m_store.size() < 2000 ? 1 : omp_get_max_threads());
+#else
+    m_threads = 1;
+#endif
+    m_packed.resize(m_store.size());
+    m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
+    m_touched.assign(static_cast<std::size_t>(m_threads), {});
+    update_touched();
+    m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_plane_loads.assign(static_cast<std::size_t>(m_threads) * m_planes.size(), {});
+    m_thread_cylinder_loads.assign(static_cast<std::size_t>(m_threads) * m_cylinders.size(), {});
+  }
+
+  static void put_load(binary_writer& w, const geometry::wall_load& l) {
+    w.put_vec3(l.force);
+    w.put_vec3(l.torque);
+    w.put(l.normal_force);
+    w.put<std::uint64_t>(l.contacts);
+  }
+  static geometry::wall_load get_load(binary_reader& r, const char* field) {
+    geometry::wall_load l;
+    l.force = r.get_vec3(field);
+    l.torque = r.get_vec3(field);
+    l.normal_force = r.get<real>(field);
+    l.contacts = static_cast<std::size_t>(r.get<std::uint64_t>(field));
+    return l;
+  }
+
+  static std::string format_real(real v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+  }
+
+  template <class Wall>
+  static void validate_loaded_wall(const binary_reader& r, const Wall& w, const char* field) {
+    try {
+      geometry::validate(w);
+    } catch (const config_error& e) {
+      r.fail(field, e.what());
+    }
+  }
+
+  void check_loaded_wall_material(const binary_reader& r, material::material_id m, const std::string& wall) const {
+    if (m >= m_materials.size())
+      r.fail("wall material", "wall '" + wall + "' refers to material " + std::to_string(m) + " of " +
+                                  std::to_string(m_materials.size()));
+  }
+
   void check_material(material::material_id m, const std::string& who) const {
     if (m >= m_materials.size())
       throw config_error("granulartriax::simulation: " + who + " refers to material " + std::to_string(m) +
@@ -458,12 +634,42 @@ private:
 #pragma omp parallel for reduction(| : bits) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
     for (std::size_t i = 0; i < n; ++i)
       for (const real* a : v) bits |= std::bit_cast<std::uint64_t>(a[i] - a[i]);
-    if (bits == 0) return;
+    if (bits != 0)
+      for (std::size_t i = 0; i < n; ++i)
+        if (!m_store.position(i).allFinite() || !m_store.velocity(i).allFinite() || !m_store.angular_velocity(i).allFinite())
+          throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
+                                  " particle " + std::to_string(m_store.id[i]) +
+                                  " has a non-finite position or velocity");
+    check_bounds();
+  }
+
+  /// Domain and speed limits (simulation_params::domain_min/max, max_speed): a count of the
+  /// particles beyond them, an integer sum that vectorises; the culprit is looked up only then.
+  void check_bounds() const {
+    const vec3 lo = m_params.domain_min, hi = m_params.domain_max;
+    const real v2 = m_params.max_speed * m_params.max_speed;
+    if (!lo.allFinite() && !hi.allFinite() && !std::isfinite(v2)) return;
+    const std::size_t n = m_store.size();
+    const real *x = m_store.position.x.data(), *y = m_store.position.y.data(), *z = m_store.position.z.data();
+    const real *vx = m_store.velocity.x.data(), *vy = m_store.velocity.y.data(), *vz = m_store.velocity.z.data();
+    std::size_t beyond = 0;
+#pragma omp parallel for reduction(+ : beyond) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      if (!m_store.position(i).allFinite() || !m_store.velocity(i).allFinite() || !m_store.angular_velocity(i).allFinite())
-        throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
-                                " particle " + std::to_string(m_store.id[i]) +
-                                " has a non-finite position or velocity");
+      beyond += static_cast<std::size_t>((x[i] < lo.x()) | (x[i] > hi.x()) | (y[i] < lo.y()) | (y[i] > hi.y()) |
+                                         (z[i] < lo.z()) | (z[i] > hi.z()) |
+                                         (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > v2));
+    if (beyond == 0) return;
+    for (std::size_t i = 0; i < n; ++i) {
+      const vec3 p = m_store.position(i), v = m_store.velocity(i);
+      const std::string at = "granulartriax::simulation: at step " + std::to_string(m_step) + " (t = " +
+                             std::to_string(m_time) + " s) particle " + std::to_string(m_store.id[i]);
+      if ((p.array() < lo.array()).any() || (p.array() > hi.array()).any())
+        throw instability_error(at + " left the domain: at (" + std::to_string(p.x()) + ", " + std::to_string(p.y()) +
+                                ", " + std::to_string(p.z()) + ") m");
+      if (v.squaredNorm() > v2)
+        throw instability_error(at + " moves at " + std::to_string(v.norm()) + " m/s, above max_speed = " +
+                                std::to_string(m_params.max_speed) + " m/s: the velocities exploded (time step too large?)");
+    }
   }
 
   material::material_table m_materials;

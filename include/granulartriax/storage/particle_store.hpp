@@ -2,6 +2,7 @@
 // Structure-of-arrays store of spherical particles: one aligned array per scalar field.
 #pragma once
 
+#include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/material/material_table.hpp>
@@ -134,6 +135,65 @@ public:
   /// Every 3-vector field, for code that treats them alike (permutation, checkpoints).
   [[nodiscard]] std::array<vec3_field*, 5> vec3_fields() {
     return {&position, &velocity, &angular_velocity, &force, &torque};
+  }
+  [[nodiscard]] std::array<const vec3_field*, 5> vec3_fields() const {
+    return {&position, &velocity, &angular_velocity, &force, &torque};
+  }
+
+  /// Writes every field, forces included (velocity Verlet's next half kick uses them).
+  void save(binary_writer& w) const {
+    w.tag("PART");
+    w.put<std::uint64_t>(size());
+    w.put(m_next_id);
+    for (const vec3_field* f : vec3_fields()) {
+      w.put_array(f->x);
+      w.put_array(f->y);
+      w.put_array(f->z);
+    }
+    w.put_array(rolling_torque); w.put_array(radius); w.put_array(inv_mass); w.put_array(inv_inertia);
+    w.put_array(material); w.put_array(groups); w.put_array(species); w.put_array(id);
+  }
+
+  /// Replaces the store by what save() wrote. Throws io_error naming the field on a stream that
+  /// does not hold a store, and on values no store can hold (a radius or mass that is not
+  /// positive, a material beyond `material_count`, an id seen twice).
+  void load(binary_reader& r, std::size_t material_count) {
+    r.expect_tag("PART");
+    const auto n = static_cast<std::size_t>(r.get<std::uint64_t>("particle count"));
+    particle_store s;
+    s.m_next_id = r.get<particle_id>("next id");
+    static constexpr const char* names[5] = {"position", "velocity", "angular velocity", "force", "torque"};
+    for (std::size_t k = 0; k < 5; ++k) {
+      vec3_field* f = s.vec3_fields()[k];
+      r.get_array(f->x, names[k], n);
+      r.get_array(f->y, names[k], n);
+      r.get_array(f->z, names[k], n);
+    }
+    r.get_array(s.rolling_torque, "rolling torque", n);
+    r.get_array(s.radius, "radius", n);
+    r.get_array(s.inv_mass, "inverse mass", n);
+    r.get_array(s.inv_inertia, "inverse inertia", n);
+    r.get_array(s.material, "material", n);
+    r.get_array(s.groups, "groups", n);
+    r.get_array(s.species, "species", n);
+    r.get_array(s.id, "id", n);
+    std::vector<particle_id> ids(s.id.begin(), s.id.end());
+    std::sort(ids.begin(), ids.end());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+      r.fail("id", "particle id " + std::to_string(*std::adjacent_find(ids.begin(), ids.end())) + " appears twice");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!s.position(i).allFinite() || !s.velocity(i).allFinite() || !s.angular_velocity(i).allFinite() ||
+          !s.force(i).allFinite() || !s.torque(i).allFinite() || !std::isfinite(s.rolling_torque[i]))
+        r.fail("position", "particle " + std::to_string(s.id[i]) + " has a non-finite position, velocity or load");
+      if (!(s.radius[i] > 0) || !(s.inv_mass[i] > 0) || !(s.inv_inertia[i] > 0) || !std::isfinite(s.radius[i]) ||
+          !std::isfinite(s.inv_mass[i]) || !std::isfinite(s.inv_inertia[i]))
+        r.fail("radius", "particle " + std::to_string(s.id[i]) + " has a radius, mass or inertia that is not positive");
+      if (s.material[i] >= material_count)
+        r.fail("material", "particle " + std::to_string(s.id[i]) + " refers to material " + std::to_string(s.material[i]) +
+                               " of " + std::to_string(material_count));
+      if (s.id[i] >= s.m_next_id) r.fail("next id", "particle id " + std::to_string(s.id[i]) + " is not below the next free id");
+    }
+    *this = std::move(s);
   }
 
 private:

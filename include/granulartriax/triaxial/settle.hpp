@@ -30,9 +30,19 @@ struct settle_result {
   real threshold = 0;       ///< the energy the criterion compared with [J]
 };
 
-/// Runs `sim` until the criterion holds. Throws convergence_error after max_time.
-template <class Simulation>
-settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
+/// Where a settle began: a settle interrupted by a checkpoint continues from it.
+struct settle_start {
+  real time = 0;          ///< simulated time at the start [s]
+  std::size_t step = 0;   ///< step count at the start
+};
+
+/// Runs `sim` until the criterion holds, counting time and checks from `from` (the state at
+/// the start of this settle, earlier than now when it is resumed), and calls `after_step()`
+/// after every step that did not end it (a checkpoint opportunity). Throws convergence_error
+/// after max_time.
+template <class Simulation, class AfterStep>
+settle_result settle(Simulation& sim, const settle_criterion& c, settle_start from, AfterStep&& after_step) {
+  if (c.check_every == 0) throw config_error("granulartriax::settle: check_every must be >= 1 step");
   const auto& s = sim.particles();
   if (s.size() == 0) return {};
   real mass = 0, diameter = 0;
@@ -44,20 +54,30 @@ settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
   const real g = sim.params().gravity.norm() > 0 ? sim.params().gravity.norm() : real(9.81);
   // N times (energy_ratio m g d) of a mean particle = energy_ratio (sum m) g d_mean.
   const real threshold = c.energy_ratio * mass * g * diameter;
-  const real t0 = sim.time();
-  const std::size_t step0 = sim.step_count();
   const auto max_steps = static_cast<std::size_t>(std::ceil(c.max_time / sim.time_step()));
-  const bool ok = sim.run_until(
-      [&](const Simulation& x) {
-        return x.time() - t0 >= c.min_time && simulation::kinetic_energy(x.particles()) < threshold;
-      },
-      max_steps, c.check_every);
-  settle_result r{sim.time() - t0, sim.step_count() - step0, simulation::kinetic_energy(s), threshold};
+  bool ok = false;
+  for (std::size_t done = sim.step_count() - from.step; done < max_steps;) {
+    sim.step();
+    ++done;
+    if (done % c.check_every == 0 && sim.time() - from.time >= c.min_time &&
+        simulation::kinetic_energy(s) < threshold) {
+      ok = true;
+      break;
+    }
+    after_step();
+  }
+  settle_result r{sim.time() - from.time, sim.step_count() - from.step, simulation::kinetic_energy(s), threshold};
   if (!ok)
     throw convergence_error("granulartriax::settle: kinetic energy " + std::to_string(r.kinetic_energy) +
                             " J still above " + std::to_string(threshold) + " J after " +
                             std::to_string(c.max_time) + " s");
   return r;
+}
+
+/// Runs `sim` until the criterion holds. Throws convergence_error after max_time.
+template <class Simulation>
+settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
+  return settle(sim, c, settle_start{sim.time(), sim.step_count()}, [] {});
 }
 
 } // namespace granulartriax::triaxial

@@ -12,6 +12,7 @@
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/integrate/time_step.hpp>
+#include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/io/contact_csv.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/io/vtu.hpp>
@@ -27,13 +28,17 @@
 #include <granulartriax/triaxial/specimen.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
+#include <sstream>
+#include <unordered_map>
 #include <string>
 #include <variant>
 #include <vector>
@@ -83,6 +88,9 @@ struct triaxial_params {
   real time_step_fraction = 0.4;   ///< [-]
   real gravity = 9.81;             ///< [m/s^2], along -z
   int threads = 0;                 ///< OpenMP threads (0: the simulation's default)
+  /// A particle faster than this stops the test at that step (an explosion; the pour reaches
+  /// about sqrt(2 g h), 1.5 m/s for the paper's specimens) [m/s].
+  real max_speed = 50;
 
   // consolidate: pour under gravity in the mould, then the top platen is laid on the specimen
   settle_criterion pour{.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 3.0, .check_every = 200};
@@ -141,6 +149,18 @@ struct triaxial_summary {
   std::vector<std::string> files;  ///< every file written
 };
 
+/// When and where a test writes checkpoints, and how it is asked to stop (docs/checkpoints.md).
+struct checkpoint_options {
+  std::string directory;        ///< "" : output_dir/checkpoints (no checkpoints without either)
+  std::size_t every_steps = 0;  ///< a checkpoint every so many steps (0: not by step count)
+  double every_seconds = 0;     ///< a checkpoint every so many seconds of wall time (0: not by time)
+  std::size_t keep = 2;         ///< newest checkpoints kept (>= 1); older ones are deleted
+  std::string note;             ///< stored in every checkpoint (the tool keeps its command line there)
+  /// Polled after every step (keep it cheap: an atomic flag). When it returns true the test
+  /// writes a checkpoint and throws interrupted_error.
+  std::function<bool()> stop_requested;
+};
+
 /// The staged triaxial test. Stages run in order, each once: consolidate() (or
 /// use_consolidated()), build_membrane(), confine(), shear(); run() does them all.
 /// Not copyable or movable: the simulation holds references to its bond list.
@@ -178,23 +198,159 @@ public:
   [[nodiscard]] stage current_stage() const noexcept { return m_stage; }
   [[nodiscard]] const material::paper_materials& materials() const noexcept { return m_paper; }
 
-  /// All stages.
+  /// All stages (or, after resume(), the rest of them).
   void run() {
     if (m_stage == stage::consolidate) consolidate();
-    build_membrane();
-    confine();
-    shear();
+    if (m_stage == stage::membrane) build_membrane();
+    if (m_stage == stage::confine) confine();
+    if (m_stage == stage::shear) shear();
   }
+
+  /// Sets when and where checkpoints are written; they are written from within the stages'
+  /// loops (the settles of consolidate, confine, shear) at the end of a step. Throws
+  /// config_error on keep = 0 or a negative interval.
+  void set_checkpoints(checkpoint_options o) {
+    if (o.keep == 0) throw config_error("granulartriax::triaxial: checkpoint keep must be >= 1");
+    if (!(o.every_seconds >= 0)) throw config_error("granulartriax::triaxial: checkpoint every_seconds must be >= 0");
+    m_ckpt = std::move(o);
+    m_ckpt_last = std::chrono::steady_clock::now();
+  }
+  /// Where checkpoints go ("" when nowhere).
+  [[nodiscard]] std::string checkpoint_directory() const {
+    if (!m_ckpt.directory.empty()) return m_ckpt.directory;
+    return m_p.output_dir.empty() ? std::string() : file("checkpoints");
+  }
+
+  /// Writes a checkpoint of the whole test now and returns its path (keeping the newest
+  /// checkpoint_options::keep). Valid between stages and, through the stages' own calls, inside
+  /// their loops. Throws io_error when it cannot be written; older checkpoints stay.
+  std::string write_checkpoint() {
+    const std::string dir = checkpoint_directory();
+    if (dir.empty()) throw config_error("granulartriax::triaxial: no checkpoint directory (no output_dir either)");
+    if (m_stage == stage::consolidate && m_phase == consolidation::not_started)
+      throw config_error("granulartriax::triaxial: nothing to checkpoint before consolidate()");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw io_error(dir, 0, "", "cannot create the checkpoint folder: " + ec.message());
+    const std::string path = io::checkpoint_path(dir, m_sim.step_count());
+    io::write_checkpoint_file(path, checkpoint_payload());
+    const auto all = io::list_checkpoints(dir);
+    for (std::size_t k = m_ckpt.keep; k < all.size(); ++k) std::filesystem::remove(all[k], ec);
+    // Temporary files of writes a kill interrupted.
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.path().extension() == ".tmp" && e.path().stem().extension() == ".gtxc") std::filesystem::remove(e.path(), ec);
+    m_ckpt_last = std::chrono::steady_clock::now();
+    ++m_checkpoints_written;
+    return path;
+  }
+  /// Checkpoints written by this object.
+  [[nodiscard]] std::size_t checkpoints_written() const noexcept { return m_checkpoints_written; }
+
+  /// The note stored in a checkpoint payload (what checkpoint_options::note held), read without
+  /// restoring anything: the tool rebuilds its parameters from it before resume().
+  [[nodiscard]] static std::string checkpoint_note(const std::string& payload, const std::string& source) {
+    binary_reader r(payload, source);
+    r.expect_tag("TRIX");
+    (void)r.get<std::uint32_t>("triaxial layout");
+    return r.get_string("note");
+  }
+
+  /// Continues from a checkpoint payload (io::read_checkpoint_file): call it on a test made
+  /// with the same parameters, before any stage, then run() (or the stages still to come). With
+  /// the same thread count the rest of the run is bitwise the one the checkpoint interrupted;
+  /// record.csv is rewritten to the rows recorded up to the checkpoint and membrane_balance.csv
+  /// cut back to them, so neither has a duplicate or missing row. Throws config_error naming
+  /// the first parameter that differs, io_error on a payload that does not fit.
+  void resume(const std::string& payload, const std::string& source) {
+    if (m_stage != stage::consolidate || m_phase != consolidation::not_started || m_sim.particles().size() != 0)
+      throw config_error("granulartriax::triaxial: resume() must come before any stage");
+    binary_reader r(payload, source);
+    r.expect_tag("TRIX");
+    if (r.get<std::uint32_t>("triaxial layout") != triaxial_layout) r.fail("triaxial layout", "another layout of the test's state");
+    (void)r.get_string("note");
+    const std::string saved = r.get_string("parameters");
+    compare_parameters(saved, parameter_text(), source);
+    const int threads = r.get<int>("thread count");
+    m_stage = r.get<stage>("stage");
+    if (static_cast<int>(m_stage) < 0 || m_stage > stage::done) r.fail("stage", "not a stage");
+    m_loop_started = flag(r, "loop started");
+    m_phase = r.get<consolidation>("consolidation phase");
+    if (m_phase > consolidation::platen) r.fail("consolidation phase", "not a phase");
+    m_settle_from = r.get<settle_start>("settle start");
+    m_confine_t0 = r.get<real>("confinement start");
+    m_top0 = r.get<real>("top platen at the start of shearing");
+    m_shear_height = r.get<real>("height at the start of shearing");
+    m_shear_membrane_radius = r.get<real>("membrane radius at the start of shearing");
+    m_snapshot_next = static_cast<std::size_t>(r.get<std::uint64_t>("next snapshot"));
+    m_warned = flag(r, "inertia warning");
+    m_membrane_radius0 = r.get<real>("membrane radius");
+    m_membrane_pitch = r.get<real>("membrane pitch");
+    read_summary(r);
+    r.get_array(m_rows, "record rows");
+    m_balance_rows = static_cast<std::size_t>(r.get<std::uint64_t>("balance rows"));
+    const auto balance_bytes = r.get<std::uint64_t>("balance file size");
+    const bool recorder_open = flag(r, "recorder open");
+    m_sim.load_state(r);
+    r.expect_tag("BOND");
+    std::vector<particle_id> bond_i, bond_j;
+    std::vector<real> bond_rest, bond_spring;
+    r.get_array(bond_i, "bonds");
+    r.get_array(bond_j, "bonds", bond_i.size());
+    r.get_array(bond_rest, "bond rest lengths", bond_i.size());
+    r.get_array(bond_spring, "bond springs", 3 * bond_i.size());
+    std::vector<bond::bond_state> bonds(bond_i.size());
+    for (std::size_t k = 0; k < bonds.size(); ++k)
+      bonds[k] = {bond_i[k], bond_j[k], bond_rest[k], vec3(bond_spring[3 * k], bond_spring[3 * k + 1], bond_spring[3 * k + 2])};
+    m_bonds.restore(m_sim.particles(), bonds);
+    r.expect_tag("TRIS");
+    std::vector<std::array<particle_id, 3>> triangle_ids;
+    r.get_array(triangle_ids, "membrane triangles");
+    m_triangles = slots_of(triangle_ids, r);
+    r.expect_end();
+
+    // The hooks, in the order the stages installed them.
+    if (m_stage > stage::membrane) {
+      bond::attach(m_sim, m_bonds, m_p.bond);
+      membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen, false);
+    }
+    if ((m_stage == stage::confine && m_loop_started) || m_stage > stage::confine) install_confinement();
+    if (m_sim.threads() != threads)
+      m_summary.warnings.push_back("resumed with " + std::to_string(m_sim.threads()) + " threads from a checkpoint of " +
+                                   std::to_string(threads) + ": not bitwise the uninterrupted run");
+    // The files as they were at the checkpoint.
+    if (!m_p.output_dir.empty()) {
+      if (recorder_open) {
+        open_recorder(false);
+        for (const auto& row : m_rows) m_recorder.write(row);
+      }
+      const std::string balance = file("membrane_balance.csv");
+      std::error_code ec;
+      if (m_balance_rows > 0) {
+        if (!std::filesystem::exists(balance) || std::filesystem::file_size(balance) < balance_bytes)
+          throw io_error(balance, 0, "", "shorter than at the checkpoint " + source + ": was the folder changed?");
+        std::filesystem::resize_file(balance, balance_bytes);
+      } else {
+        std::filesystem::remove(balance, ec);
+      }
+    }
+    m_resumed = true;
+  }
+  /// Whether this test continues a checkpoint.
+  [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
 
   /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour),
   /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
   /// Writes consolidated.csv, reusable through use_consolidated().
   void consolidate() {
     expect(stage::consolidate, "consolidate");
-    for (const auto& q : insert_specimen(m_p.specimen, m_paper.table)) m_sim.add_particle(q);
-    add_mould_and_floor();
-    report(stage::consolidate, 0);
-    settle(m_sim, m_p.pour);
+    if (m_phase == consolidation::not_started) {
+      for (const auto& q : insert_specimen(m_p.specimen, m_paper.table)) m_sim.add_particle(q);
+      add_mould_and_floor();
+      report(stage::consolidate, 0);
+      m_phase = consolidation::pour;
+      m_settle_from = {m_sim.time(), m_sim.step_count()};
+    }
+    if (m_phase == consolidation::pour) settle(m_sim, m_p.pour, m_settle_from, [this] { checkpoint_point(); });
     finish_consolidation();
   }
 
@@ -203,6 +359,8 @@ public:
   /// from the file, at rest. Then the top platen is laid on it as in consolidate().
   void use_consolidated(const io::snapshot& s, const std::string& source = "snapshot") {
     expect(stage::consolidate, "use_consolidated");
+    if (m_phase != consolidation::not_started)
+      throw config_error("granulartriax::triaxial: use_consolidated() after the consolidation began");
     if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
     for (std::size_t k = 0; k < s.size(); ++k) {
       storage::particle_init q;
@@ -220,6 +378,7 @@ public:
       m_sim.add_particle(q);
     }
     add_mould_and_floor();
+    m_phase = consolidation::pour;  // (none: the file is the poured specimen)
     finish_consolidation();
   }
 
@@ -260,62 +419,34 @@ public:
   /// passed. convergence_error after max_hold_time.
   void confine() {
     expect(stage::confine, "confine");
-    const real t0 = m_sim.time();
-    const confinement::linear_ramp ramp{t0, m_p.ramp_time};
-    if (m_p.confinement == confinement_model::radial_body_force) {
-      m_confinement.template emplace<confinement::radial_body_force>(confinement::radial_body_force_params{
-          .pressure = m_p.pressure,
-          .initial_radius = m_membrane_radius0,
-          .initial_height = m_summary.initial_height,
-          .loaded_radius = area_radius(),
-          .ramp = ramp,
-          .axis_x = m_p.specimen.centre_x,
-          .axis_y = m_p.specimen.centre_y,
-          .top_platen = top_platen,
-          .bottom_platen = bottom_platen});
-    } else if (m_p.confinement == confinement_model::servo_cylinder) {
-      // Around the membrane's outer side, off the clamped rings (they would carry its load).
-      m_sim.add_cylinder({.name = "servo_wall", .centre_x = m_p.specimen.centre_x, .centre_y = m_p.specimen.centre_y,
-                          .radius = m_membrane_radius0 + m_p.membrane_particle_radius, .material = m_paper.loading_plate});
+    if (!m_loop_started) {
+      m_confine_t0 = m_sim.time();
+      if (m_p.confinement == confinement_model::servo_cylinder)
+        // Around the membrane's outer side, off the clamped rings (they would carry its load).
+        m_sim.add_cylinder({.name = "servo_wall", .centre_x = m_p.specimen.centre_x, .centre_y = m_p.specimen.centre_y,
+                            .radius = m_membrane_radius0 + m_p.membrane_particle_radius, .material = m_paper.loading_plate});
       follow_platens_with_wall();
-      m_confinement.template emplace<confinement::servo_cylinder>(confinement::servo_cylinder_params{
-          .pressure = m_p.pressure,
-          .gain = m_p.wall_servo_gain,
-          .max_speed = m_p.wall_max_speed,
-          .ramp = ramp,
-          .cylinder = m_sim.cylinders() - 1,
-          .top_platen = top_platen,
-          .bottom_platen = bottom_platen,
-          .surface_offset = 2 * m_p.membrane_particle_radius});
-    } else {
-      m_confinement.template emplace<confinement::follower_pressure>(
-          confinement::follower_pressure_params{.pressure = m_p.pressure, .ramp = ramp,
-                                                .area_scale = area_radius() / m_membrane_radius0},
-          m_triangles);
+      install_confinement();
+      open_recorder(true);
+      m_loop_started = true;
     }
-    std::visit([&](auto& c) {
-      if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) c.install(m_sim);
-    }, m_confinement);
-    open_recorder();
+    const real t0 = m_confine_t0;
     const real dt = m_sim.time_step();
     const real t_ramp_end = t0 + m_p.ramp_time, t_limit = t_ramp_end + m_p.max_hold_time;
     const auto every = std::max<std::size_t>(1, static_cast<std::size_t>((m_p.ramp_time + m_p.hold_time) /
                                                                          dt / static_cast<real>(m_p.records_per_stage)));
-    for (;;) {
-      m_sim.step();
-      if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
-      follow_platens_with_wall();
-      if (m_sim.step_count() % every != 0) continue;
+    // Whether the record of this step shows the specimen in equilibrium.
+    auto equilibrated = [&] {
       const record_row& r = record(stage::confine, 0);
       report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
-      if (m_sim.time() < t_ramp_end + m_p.hold_time) continue;
+      if (m_sim.time() < t_ramp_end + m_p.hold_time) return false;
       const bool balanced = r.unbalanced_force_ratio <= m_p.equilibrium_ratio;
       const real axial_error = std::abs(r.top_force / area() - m_p.pressure) / m_p.pressure;
       const bool axial_ok = m_p.axial == axial_control::fixed || axial_error <= m_p.axial_tolerance;
       // A servo wall holds P only as well as its control: wait until it does.
       const bool radial_ok = m_p.confinement != confinement_model::servo_cylinder ||
                              std::abs(r.applied_pressure - m_p.pressure) <= m_p.axial_tolerance * m_p.pressure;
-      if (balanced && axial_ok && radial_ok) break;
+      if (balanced && axial_ok && radial_ok) return true;
       if (m_sim.time() > t_limit)
         throw convergence_error("granulartriax::triaxial" + label_suffix() + ": no equilibrium " +
                                 std::to_string(m_p.max_hold_time) + " s after the confinement ramp: unbalanced-force ratio " +
@@ -324,33 +455,47 @@ public:
                                 std::to_string(100 * axial_error) + " % (bound axial_tolerance = " +
                                 std::to_string(100 * m_p.axial_tolerance) + " %), applied pressure " +
                                 std::to_string(r.applied_pressure) + " Pa");
+      return false;
+    };
+    for (;;) {
+      m_sim.step();
+      if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
+      follow_platens_with_wall();
+      if (m_sim.step_count() % every == 0 && equilibrated()) break;
+      checkpoint_point();
     }
     m_sim.plane(top_platen).velocity = vec3::Zero();
     m_stage = stage::shear;
+    m_loop_started = false;
   }
 
   /// Moves the top platen down at loading_rate x rate_scale until the stroke is reached, the
   /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
   void shear() {
     expect(stage::shear, "shear");
-    open_recorder();
     const real v = m_p.loading_rate * m_p.rate_scale;
-    m_top0 = m_sim.plane(top_platen).point.z();
-    m_shear_height = m_top0 - m_sim.plane(bottom_platen).point.z();
-    m_shear_membrane_radius = measure(stage::confine, 0).membrane_radius;
-    m_sim.plane(top_platen).velocity = vec3(0, 0, -v);
     const real dt = m_sim.time_step();
     const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(m_p.stroke / v / dt /
                                                                          static_cast<real>(m_p.records_per_stage)));
     std::vector<real> pending = m_p.snapshot_strokes;
     std::sort(pending.begin(), pending.end());
-    std::size_t next = 0;
+    std::size_t& next = m_snapshot_next;
     auto snapshots_due = [&](real stroke) {
       while (next < pending.size() && stroke >= pending[next] - 0.25 * v * dt) write_snapshot(pending[next++]);
     };
-    record(stage::shear, v);
-    snapshots_due(0);
-    bool warned = false;
+    bool& warned = m_warned;
+    if (!m_loop_started) {
+      open_recorder(true);
+      m_top0 = m_sim.plane(top_platen).point.z();
+      m_shear_height = m_top0 - m_sim.plane(bottom_platen).point.z();
+      m_shear_membrane_radius = measure(stage::confine, 0).membrane_radius;
+      m_sim.plane(top_platen).velocity = vec3(0, 0, -v);
+      next = 0;
+      warned = false;
+      record(stage::shear, v);
+      snapshots_due(0);
+      m_loop_started = true;
+    }
     for (;;) {
       m_sim.step();
       follow_platens_with_wall();
@@ -369,10 +514,12 @@ public:
       }
       if (end) break;
       snapshots_due(stroke);
+      checkpoint_point();
     }
     while (next < pending.size()) write_snapshot(pending[next++]);  // those at the full stroke
     m_sim.plane(top_platen).velocity = vec3::Zero();
     m_stage = stage::done;
+    m_loop_started = false;
     report(stage::done, 1);
   }
 
@@ -547,7 +694,16 @@ private:
            std::min(integrate::rayleigh_time_step(r_min, g.youngs_modulus, g.poisson_ratio, g.density),
                     integrate::rayleigh_time_step(m_p.membrane_particle_radius, mm.youngs_modulus, mm.poisson_ratio, mm.density));
     }
-    return {.time_step = dt, .gravity = vec3(0, 0, -m_p.gravity), .threads = m_p.threads};
+    // A grain that leaves the mould's neighbourhood sideways or falls through the floor stops the
+    // test at that step (a grain leaking out of the membrane is caught at the next record row).
+    const auto& sp = m_p.specimen;
+    const real reach = 2 * sp.mould_radius;
+    granulartriax::simulation::simulation_params sp_out{.time_step = dt, .gravity = vec3(0, 0, -m_p.gravity),
+                                                        .threads = m_p.threads};
+    sp_out.domain_min = vec3(sp.centre_x - reach, sp.centre_y - reach, sp.z_bottom - reach);
+    sp_out.domain_max = vec3(sp.centre_x + reach, sp.centre_y + reach, std::numeric_limits<real>::infinity());
+    sp_out.max_speed = m_p.max_speed;
+    return sp_out;
   }
 
   void validate() const {
@@ -569,6 +725,7 @@ private:
     positive(m_p.equilibrium_ratio, "equilibrium_ratio", "");
     positive(m_p.axial_tolerance, "axial_tolerance", "");
     positive(m_p.time_step_fraction, "time_step_fraction", "");
+    positive(m_p.max_speed, "max_speed", "m/s");
     if (!(m_p.hold_time >= 0)) throw config_error(who + "hold_time must be >= 0");
     if (!(m_p.max_hold_time >= m_p.hold_time))
       throw config_error(who + "max_hold_time must be at least hold_time, got " + std::to_string(m_p.max_hold_time) + " s");
@@ -614,11 +771,16 @@ private:
   /// The top platen on the highest grain, a settle, the consolidated snapshot.
   void finish_consolidation() {
     const auto& s = m_sim.particles();
-    real top = m_p.specimen.z_bottom;
-    for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
-    m_sim.add_plane({.name = "top_platen", .point = vec3(m_p.specimen.centre_x, m_p.specimen.centre_y, top),
-                     .normal = -vec3::UnitZ(), .material = m_paper.loading_plate});
-    settle(m_sim, m_p.platen_settle);
+    if (m_phase != consolidation::platen) {
+      real top = m_p.specimen.z_bottom;
+      for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
+      m_sim.add_plane({.name = "top_platen", .point = vec3(m_p.specimen.centre_x, m_p.specimen.centre_y, top),
+                       .normal = -vec3::UnitZ(), .material = m_paper.loading_plate});
+      m_phase = consolidation::platen;
+      m_settle_from = {m_sim.time(), m_sim.step_count()};
+    }
+    settle(m_sim, m_p.platen_settle, m_settle_from, [this] { checkpoint_point(); });
+    const real top = m_sim.plane(top_platen).point.z();  // the platen stays where it was laid
     m_summary.initial_height = top - m_p.specimen.z_bottom;
     real volume = 0;
     for (std::size_t i = 0; i < s.size(); ++i) volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
@@ -661,10 +823,254 @@ private:
     w.z_max = m_sim.plane(top_platen).point.z() - edge;
   }
 
-  void open_recorder() {
+  /// Creates record.csv (`listed`: and adds it to the summary's files).
+  void open_recorder(bool listed) {
     if (!m_p.output_dir.empty() && !m_recorder.is_open()) {
       m_recorder = recorder(file("record.csv"));
-      m_summary.files.push_back(m_recorder.path());
+      if (listed) m_summary.files.push_back(m_recorder.path());
+    }
+  }
+
+  /// Emplaces and installs the chosen confinement, its ramp starting at m_confine_t0.
+  void install_confinement() {
+    const confinement::linear_ramp ramp{m_confine_t0, m_p.ramp_time};
+    if (m_p.confinement == confinement_model::radial_body_force) {
+      m_confinement.template emplace<confinement::radial_body_force>(confinement::radial_body_force_params{
+          .pressure = m_p.pressure,
+          .initial_radius = m_membrane_radius0,
+          .initial_height = m_summary.initial_height,
+          .loaded_radius = area_radius(),
+          .ramp = ramp,
+          .axis_x = m_p.specimen.centre_x,
+          .axis_y = m_p.specimen.centre_y,
+          .top_platen = top_platen,
+          .bottom_platen = bottom_platen});
+    } else if (m_p.confinement == confinement_model::servo_cylinder) {
+      m_confinement.template emplace<confinement::servo_cylinder>(confinement::servo_cylinder_params{
+          .pressure = m_p.pressure,
+          .gain = m_p.wall_servo_gain,
+          .max_speed = m_p.wall_max_speed,
+          .ramp = ramp,
+          .cylinder = m_sim.cylinders() - 1,
+          .top_platen = top_platen,
+          .bottom_platen = bottom_platen,
+          .surface_offset = 2 * m_p.membrane_particle_radius});
+    } else {
+      m_confinement.template emplace<confinement::follower_pressure>(
+          confinement::follower_pressure_params{.pressure = m_p.pressure, .ramp = ramp,
+                                                .area_scale = area_radius() / m_membrane_radius0},
+          m_triangles);
+    }
+    std::visit([&](auto& c) {
+      if constexpr (!std::is_same_v<std::decay_t<decltype(c)>, std::monostate>) c.install(m_sim);
+    }, m_confinement);
+  }
+
+  /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
+  /// was asked for (then interrupted_error).
+  void checkpoint_point() {
+    const bool stop = m_ckpt.stop_requested && m_ckpt.stop_requested();
+    bool due = stop;
+    if (m_ckpt.every_steps > 0 && m_sim.step_count() % m_ckpt.every_steps == 0) due = true;
+    if (m_ckpt.every_seconds > 0 && m_sim.step_count() % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - m_ckpt_last).count() >= m_ckpt.every_seconds)
+      due = true;
+    if (!due) return;
+    if (checkpoint_directory().empty()) {
+      if (stop)
+        throw interrupted_error("granulartriax::triaxial" + label_suffix() + ": stopped on request at step " +
+                                std::to_string(m_sim.step_count()) + " (no output folder: no checkpoint written)");
+      return;
+    }
+    const std::string path = write_checkpoint();
+    if (stop)
+      throw interrupted_error("granulartriax::triaxial" + label_suffix() + ": stopped on request at step " +
+                              std::to_string(m_sim.step_count()) + " (t = " + std::to_string(m_sim.time()) +
+                              " s, stage " + stage_name(m_stage) + "); checkpoint " + path);
+  }
+
+  static bool flag(binary_reader& r, const char* field) {
+    const auto v = r.get<std::uint8_t>(field);
+    if (v > 1) r.fail(field, "neither 0 nor 1");
+    return v == 1;
+  }
+
+  /// Layout of the test's part of a checkpoint (io::checkpoint_version covers the file).
+  static constexpr std::uint32_t triaxial_layout = 1;
+
+  std::string checkpoint_payload() const {
+    binary_writer w;
+    w.tag("TRIX");
+    w.put(triaxial_layout);
+    w.put_string(m_ckpt.note);
+    w.put_string(parameter_text());
+    w.put(m_sim.threads());
+    w.put(m_stage);
+    w.put<std::uint8_t>(m_loop_started ? 1 : 0);
+    w.put(m_phase);
+    w.put(m_settle_from);
+    w.put(m_confine_t0);
+    w.put(m_top0);
+    w.put(m_shear_height);
+    w.put(m_shear_membrane_radius);
+    w.put<std::uint64_t>(m_snapshot_next);
+    w.put<std::uint8_t>(m_warned ? 1 : 0);
+    w.put(m_membrane_radius0);
+    w.put(m_membrane_pitch);
+    write_summary(w);
+    w.put_array(m_rows);
+    w.put<std::uint64_t>(m_balance_rows);
+    std::error_code ec;
+    const std::string balance = m_p.output_dir.empty() ? std::string() : file("membrane_balance.csv");
+    w.put<std::uint64_t>(m_balance_rows > 0 ? std::filesystem::file_size(balance, ec) : 0);
+    w.put<std::uint8_t>(m_recorder.is_open() ? 1 : 0);
+    m_sim.save_state(w);
+    w.tag("BOND");
+    std::vector<particle_id> bond_i, bond_j;
+    std::vector<real> bond_rest, bond_spring;
+    for (const bond::bond_state& b : m_bonds.state()) {
+      bond_i.push_back(b.id_i);
+      bond_j.push_back(b.id_j);
+      bond_rest.push_back(b.rest_length);
+      bond_spring.insert(bond_spring.end(), {b.spring.x(), b.spring.y(), b.spring.z()});
+    }
+    w.put_array(bond_i);
+    w.put_array(bond_j);
+    w.put_array(bond_rest);
+    w.put_array(bond_spring);
+    w.tag("TRIS");
+    // The triangles in use: the follower's (kept right through re-sorts) once installed.
+    const auto* follower = std::get_if<confinement::follower_pressure>(&m_confinement);
+    const auto& triangles = follower ? follower->triangles() : m_triangles;
+    std::vector<std::array<particle_id, 3>> ids;
+    const auto& st = m_sim.particles();
+    if (follower || (m_stage == stage::confine && !m_loop_started))
+      for (const auto& t : triangles) ids.push_back({st.id[t[0]], st.id[t[1]], st.id[t[2]]});
+    w.put_array(ids);
+    return w.take();
+  }
+
+  void write_summary(binary_writer& w) const {
+    const triaxial_summary& m = m_summary;
+    w.put<std::uint64_t>(m.grains); w.put<std::uint64_t>(m.membrane_particles); w.put<std::uint64_t>(m.bonds);
+    for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.mean_diameter,
+                   m.max_inertial_number, m.peak_deviatoric_load})
+      w.put(x);
+    for (const auto* list : {&m.warnings, &m.files}) {
+      w.put<std::uint64_t>(list->size());
+      for (const auto& t : *list) w.put_string(t);
+    }
+  }
+  void read_summary(binary_reader& r) {
+    triaxial_summary& m = m_summary;
+    m.grains = r.get<std::uint64_t>("summary");
+    m.membrane_particles = r.get<std::uint64_t>("summary");
+    m.bonds = r.get<std::uint64_t>("summary");
+    for (real* x : {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.mean_diameter,
+                    &m.max_inertial_number, &m.peak_deviatoric_load})
+      *x = r.get<real>("summary");
+    for (auto* list : {&m.warnings, &m.files}) {
+      const auto n = r.get<std::uint64_t>("summary lists");
+      if (n > 100000) r.fail("summary lists", "implausibly long");
+      list->clear();
+      for (std::uint64_t k = 0; k < n; ++k) list->push_back(r.get_string("summary lists"));
+    }
+  }
+
+  /// Membrane triangles by particle ids -> slots of the restored store.
+  std::vector<std::array<index_t, 3>> slots_of(const std::vector<std::array<particle_id, 3>>& ids,
+                                               const binary_reader& r) const {
+    const auto& s = m_sim.particles();
+    std::unordered_map<particle_id, index_t> slot;
+    for (std::size_t k = 0; k < s.size(); ++k) slot.emplace(s.id[k], static_cast<index_t>(k));
+    std::vector<std::array<index_t, 3>> out;
+    out.reserve(ids.size());
+    for (const auto& t : ids) {
+      std::array<index_t, 3> v{};
+      for (int c = 0; c < 3; ++c) {
+        const auto it = slot.find(t[c]);
+        if (it == slot.end()) r.fail("membrane triangles", "particle " + std::to_string(t[c]) + " is not in the store");
+        v[c] = it->second;
+      }
+      out.push_back(v);
+    }
+    return out;
+  }
+
+  /// Every parameter that shapes the run, one `name = value` line each (%.17g): a checkpoint
+  /// keeps it, and resume() refuses parameters that differ. Output folder and threads excluded.
+  std::string parameter_text() const {
+    std::string t;
+    auto line = [&](const std::string& name, double v) {
+      char b[64];
+      std::snprintf(b, sizeof b, "%.17g", v);
+      t += name + " = " + b + "\n";
+    };
+    const auto& sp = m_p.specimen;
+    for (std::size_t k = 0; k < sp.layers.size(); ++k) {
+      const std::string l = "specimen.layers[" + std::to_string(k) + "].";
+      line(l + "diameter", sp.layers[k].diameter);
+      line(l + "diameter_max", sp.layers[k].diameter_max);
+      line(l + "share", sp.layers[k].share);
+    }
+    line("specimen.basis", static_cast<int>(sp.basis));
+    line("specimen.amount", sp.amount);
+    line("specimen.packing_fraction", sp.packing_fraction);
+    line("specimen.mould_radius", sp.mould_radius);
+    line("specimen.centre_x", sp.centre_x);
+    line("specimen.centre_y", sp.centre_y);
+    line("specimen.z_bottom", sp.z_bottom);
+    line("specimen.spacing", sp.spacing);
+    line("specimen.jitter", sp.jitter);
+    line("specimen.speed", sp.speed);
+    line("specimen.seed", static_cast<double>(sp.seed));
+    line("youngs_scale", m_p.youngs_scale);
+    line("max_speed", m_p.max_speed);
+    line("time_step", m_sim.time_step());
+    line("gravity", m_p.gravity);
+    for (const auto& [name, c] : {std::pair{"pour", m_p.pour}, std::pair{"platen_settle", m_p.platen_settle}}) {
+      line(std::string(name) + ".energy_ratio", c.energy_ratio);
+      line(std::string(name) + ".min_time", c.min_time);
+      line(std::string(name) + ".max_time", c.max_time);
+      line(std::string(name) + ".check_every", static_cast<double>(c.check_every));
+    }
+    line("membrane_particle_radius", m_p.membrane_particle_radius);
+    line("bond.normal_stiffness", m_p.bond.normal_stiffness);
+    line("bond.tangential_stiffness", m_p.bond.tangential_stiffness);
+    line("bond.normal_damping", m_p.bond.normal_damping);
+    line("bond.tangential_damping", m_p.bond.tangential_damping);
+    line("confinement", static_cast<int>(m_p.confinement));
+    line("pressure", m_p.pressure);
+    line("ramp_time", m_p.ramp_time);
+    line("hold_time", m_p.hold_time);
+    line("max_hold_time", m_p.max_hold_time);
+    line("equilibrium_ratio", m_p.equilibrium_ratio);
+    line("axial_tolerance", m_p.axial_tolerance);
+    line("axial", static_cast<int>(m_p.axial));
+    line("platen_max_speed", m_p.platen_max_speed);
+    line("platen_servo_band", m_p.platen_servo_band);
+    line("wall_servo_gain", m_p.wall_servo_gain);
+    line("wall_max_speed", m_p.wall_max_speed);
+    line("loading_rate", m_p.loading_rate);
+    line("rate_scale", m_p.rate_scale);
+    line("stroke", m_p.stroke);
+    line("records_per_stage", static_cast<double>(m_p.records_per_stage));
+    for (std::size_t k = 0; k < m_p.snapshot_strokes.size(); ++k)
+      line("snapshot_strokes[" + std::to_string(k) + "]", m_p.snapshot_strokes[k]);
+    t += "label = " + m_p.label + "\n";
+    return t;
+  }
+
+  static void compare_parameters(const std::string& saved, const std::string& now, const std::string& source) {
+    if (saved == now) return;
+    std::istringstream a(saved), b(now);
+    std::string la, lb;
+    while (true) {
+      const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
+      if (!ga && !gb) break;
+      if (ga && gb && la == lb) continue;
+      throw config_error("granulartriax::triaxial: " + source + " was written with other parameters: checkpoint has '" +
+                         (ga ? la : std::string("(nothing)")) + "', this run '" + (gb ? lb : std::string("(nothing)")) + "'");
     }
   }
 
@@ -747,6 +1153,18 @@ private:
   triaxial_summary m_summary;
   std::size_t m_balance_rows = 0;
   stage m_stage = stage::consolidate;
+  /// Where consolidate() is: a checkpoint inside it resumes the right settle.
+  enum class consolidation : std::uint8_t { not_started, pour, platen };
+  consolidation m_phase = consolidation::not_started;
+  settle_start m_settle_from;
+  bool m_loop_started = false;   ///< the current stage's set-up is done and its loop is running
+  real m_confine_t0 = 0;         ///< start of the confinement ramp [s]
+  std::size_t m_snapshot_next = 0;
+  bool m_warned = false;
+  checkpoint_options m_ckpt;
+  std::chrono::steady_clock::time_point m_ckpt_last = std::chrono::steady_clock::now();
+  std::size_t m_checkpoints_written = 0;
+  bool m_resumed = false;
   real m_membrane_radius0 = 0;
   real m_membrane_pitch = 0;  ///< axial distance between membrane rings [m]
   real m_top0 = 0;

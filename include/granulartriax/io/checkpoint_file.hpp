@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: MIT
+// Checkpoint files: a versioned header, the payload and its checksum, written atomically (a
+// temporary file, flushed to disk, then renamed), and the search for the newest good one.
+#pragma once
+
+#include <granulartriax/core/error.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <vector>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+namespace granulartriax::io {
+
+/// Layout version of the checkpoint payload; a file of another version is refused.
+inline constexpr std::uint32_t checkpoint_version = 1;
+/// The first eight bytes of every checkpoint file.
+inline constexpr char checkpoint_magic[9] = "GRTXCKPT";
+/// magic[8], version u32, byte-order mark u32, payload size u64, checksum u64.
+inline constexpr std::size_t checkpoint_header_size = 32;
+
+/// FNV-1a, 64 bits, over 8-byte words (then the tail bytes): detects flipped bits and cut files.
+[[nodiscard]] inline std::uint64_t checksum64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const std::uint64_t prime = 0x100000001b3ull;
+  std::size_t k = 0;
+  for (; k + 8 <= bytes.size(); k += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, bytes.data() + k, 8);
+    h = (h ^ w) * prime;
+  }
+  for (; k < bytes.size(); ++k) h = (h ^ static_cast<unsigned char>(bytes[k])) * prime;
+  return h;
+}
+
+namespace detail {
+[[noreturn]] inline void fail_errno(const std::string& path, const std::string& what, int err) {
+  throw io_error(path, 0, "", what + ": " + std::strerror(err));
+}
+
+/// Writes all of `data` to file descriptor fd.
+inline void write_all(int fd, const char* data, std::size_t n, const std::string& path) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, data, n);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      fail_errno(path, "writing the checkpoint failed", errno);
+    }
+    data += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+} // namespace detail
+
+/// Writes `payload` to `path` atomically: to `path`.tmp, flushed to the disk (fsync), renamed
+/// over `path`, the folder flushed too. On any failure (disk full, unwritable folder) throws
+/// io_error and removes the temporary file: an older checkpoint is never touched.
+inline void write_checkpoint_file(const std::string& path, std::string_view payload) {
+  const std::string tmp = path + ".tmp";
+  char header[checkpoint_header_size];
+  std::memcpy(header, checkpoint_magic, 8);
+  const std::uint32_t version = checkpoint_version, bom = 0x01020304u;
+  const std::uint64_t size = payload.size(), sum = checksum64(payload);
+  std::memcpy(header + 8, &version, 4);
+  std::memcpy(header + 12, &bom, 4);
+  std::memcpy(header + 16, &size, 8);
+  std::memcpy(header + 24, &sum, 8);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) detail::fail_errno(tmp, "cannot create the checkpoint file", errno);
+  try {
+    detail::write_all(fd, header, sizeof header, tmp);
+    detail::write_all(fd, payload.data(), payload.size(), tmp);
+    if (::fsync(fd) != 0) detail::fail_errno(tmp, "flushing the checkpoint to disk failed", errno);
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    throw;
+  }
+  if (::close(fd) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    detail::fail_errno(tmp, "closing the checkpoint failed", err);
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    ::unlink(tmp.c_str());
+    detail::fail_errno(path, "renaming the new checkpoint into place failed", err);
+  }
+  // The rename is durable only once the folder is flushed.
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  const int dfd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
+}
+
+/// Reads a checkpoint file and returns its payload. Throws io_error naming the file and what is
+/// wrong: not a checkpoint, another version or byte order, cut short, checksum mismatch.
+[[nodiscard]] inline std::string read_checkpoint_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw io_error(path, 0, "", "cannot open the checkpoint");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw io_error(path, 0, "", "reading the checkpoint failed");
+  if (bytes.size() < checkpoint_header_size || std::memcmp(bytes.data(), checkpoint_magic, 8) != 0)
+    throw io_error(path, 0, "header", "not a granulartriax checkpoint (no GRTXCKPT header)");
+  std::uint32_t version, bom;
+  std::uint64_t size, sum;
+  std::memcpy(&version, bytes.data() + 8, 4);
+  std::memcpy(&bom, bytes.data() + 12, 4);
+  std::memcpy(&size, bytes.data() + 16, 8);
+  std::memcpy(&sum, bytes.data() + 24, 8);
+  if (bom != 0x01020304u) throw io_error(path, 0, "header", "written on a machine of the other byte order");
+  if (version != checkpoint_version)
+    throw io_error(path, 0, "version", "checkpoint version " + std::to_string(version) + ", this build reads version " +
+                                           std::to_string(checkpoint_version));
+  if (size != bytes.size() - checkpoint_header_size)
+    throw io_error(path, 0, "size", "the header announces " + std::to_string(size) + " bytes of payload, the file holds " +
+                                        std::to_string(bytes.size() - checkpoint_header_size) + " (cut short?)");
+  std::string payload = bytes.substr(checkpoint_header_size);
+  if (checksum64(payload) != sum) throw io_error(path, 0, "checksum", "checksum mismatch: the checkpoint is corrupt");
+  return payload;
+}
+
+/// The checkpoint files of folder `dir` named checkpoint_<step>.gtxc, newest (largest step) first.
+[[nodiscard]] inline std::vector<std::filesystem::path> list_checkpoints(const std::string& dir) {
+  std::vector<std::pair<std::uint64_t, std::filesystem::path>> found;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return {};
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || e.path().extension() != ".gtxc") continue;
+    const std::string digits = name.substr(11, name.size() - 11 - 5);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    found.emplace_back(std::stoull(digits), e.path());
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<std::filesystem::path> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
+}
+
+/// The file name of the checkpoint at `step` in `dir`.
+[[nodiscard]] inline std::string checkpoint_path(const std::string& dir, std::uint64_t step) {
+  char name[48];
+  std::snprintf(name, sizeof name, "checkpoint_%012llu.gtxc", static_cast<unsigned long long>(step));
+  return (std::filesystem::path(dir) / name).string();
+}
+
+/// The newest checkpoint of `dir` that reads back whole, with what was wrong with each newer one.
+struct good_checkpoint {
+  std::string path;
+  std::string payload;
+  std::vector<std::string> rejected;  ///< one message per newer file that failed its checks
+};
+
+/// Finds the newest good checkpoint in `dir`; std::nullopt when there is none (`rejected` of
+/// the returned value, or `why_none`, says why the others were refused).
+[[nodiscard]] inline std::optional<good_checkpoint> newest_good_checkpoint(const std::string& dir,
+                                                                           std::vector<std::string>* why_none = nullptr) {
+  good_checkpoint g;
+  for (const auto& p : list_checkpoints(dir)) {
+    try {
+      g.payload = read_checkpoint_file(p.string());
+      g.path = p.string();
+      return g;
+    } catch (const io_error& e) {
+      g.rejected.push_back(e.what());
+    }
+  }
+  if (why_none) *why_none = std::move(g.rejected);
+  return std::nullopt;
+}
+
+} // namespace granulartriax::io

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+// The tool's side of checkpoints: SIGINT/SIGTERM ask the runs to stop at the end of a step
+// (a second signal exits at once), and the note a checkpoint carries to rebuild the run's config.
+#pragma once
+
+#include "run_config.hpp"
+#include "tool_support.hpp"
+
+#include <atomic>
+#include <csignal>
+#include <sstream>
+#include <string>
+
+namespace granulartriax::tool {
+
+namespace detail {
+inline std::atomic<int> stop_signal{0};
+
+inline void on_stop_signal(int sig) {
+  if (stop_signal.exchange(sig) != 0) {
+    // The second signal: no more waiting for the end of a step.
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+  }
+}
+} // namespace detail
+
+/// From now on SIGINT and SIGTERM set the stop flag instead of killing the process; SIGXFSZ is
+/// ignored so that a file-size limit shows as a write error, not a silent death.
+inline void install_stop_handlers() {
+  static_assert(std::atomic<int>::is_always_lock_free, "the stop flag must be lock-free to be set in a signal handler");
+  std::signal(SIGINT, detail::on_stop_signal);
+  std::signal(SIGTERM, detail::on_stop_signal);
+  std::signal(SIGXFSZ, SIG_IGN);
+}
+
+/// The signal that asked to stop, 0 while none did.
+[[nodiscard]] inline int stop_signal() { return detail::stop_signal.load(std::memory_order_relaxed); }
+
+/// What `run` needs to rebuild a run's config from its checkpoint.
+struct run_invocation {
+  std::string specimen = "mono3", size = "paper";
+  std::string config_path;  ///< as given (for messages)
+  std::string config_text;  ///< the file's content at the start of the run
+  int threads = 0;          ///< as run (the paper command runs one thread per specimen)
+};
+
+inline std::string encode(const run_invocation& r) {
+  return "granulartriax run 1\nspecimen=" + r.specimen + "\nsize=" + r.size + "\nconfig=" + r.config_path +
+         "\nthreads=" + std::to_string(r.threads) + "\n---\n" + r.config_text;
+}
+
+/// Throws error when `note` was not written by encode().
+inline run_invocation decode_invocation(const std::string& note, const std::string& source) {
+  std::istringstream in(note);
+  std::string line;
+  if (!std::getline(in, line) || line != "granulartriax run 1")
+    throw error(source + ": the checkpoint was not written by `granulartriax run` or `paper`");
+  run_invocation r;
+  while (std::getline(in, line) && line != "---") {
+    const auto eq = line.find('=');
+    const std::string key = line.substr(0, eq), value = eq == std::string::npos ? "" : line.substr(eq + 1);
+    if (key == "specimen") r.specimen = value;
+    else if (key == "size") r.size = value;
+    else if (key == "config") r.config_path = value;
+    else if (key == "threads") r.threads = std::stoi(value);
+  }
+  const std::size_t at = note.find("\n---\n");
+  if (at == std::string::npos) throw error(source + ": the checkpoint's run note is incomplete");
+  r.config_text = note.substr(at + 5);
+  return r;
+}
+
+/// The config of an invocation, as `run` builds it.
+inline run_config config_of(const run_invocation& r) {
+  run_config c = preset(r.specimen, r.size);
+  if (!r.config_path.empty()) apply_config(r.config_text, r.config_path, c);
+  if (r.threads != 0) c.test.threads = r.threads;
+  return c;
+}
+
+} // namespace granulartriax::tool
