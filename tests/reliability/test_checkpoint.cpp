@@ -251,38 +251,41 @@ TEST_CASE("checkpoint files: a full disk leaves the last good checkpoint and no 
   fs::remove_all(d);
 }
 
-TEST_CASE("triaxial test: interrupted in every stage and resumed, it writes the files of the uninterrupted run",
-          "[checkpoint][triaxial]") {
-  const fs::path ref_dir = fresh_dir("reference");
-  std::vector<std::size_t> stage_steps;  // the first step of each stage, to interrupt in each
+namespace {
+
+/// The uninterrupted run in `dir`: its files, its final state, and the first step of the
+/// membrane, confine (after consolidation), shear and done stages.
+struct reference_run {
+  std::map<std::string, std::string> files;
   std::string final_state;
+  std::vector<std::size_t> stage_steps;
+};
+
+reference_run run_reference(const triaxial::triaxial_params& p) {
+  reference_run ref;
   {
-    triaxial::triaxial_test<> t(tiny_test(ref_dir), [&](const triaxial::progress_info&) {});
+    triaxial::triaxial_test<> t(p);
     t.consolidate();
-    stage_steps.push_back(t.sim().step_count());
+    ref.stage_steps.push_back(t.sim().step_count());
     t.build_membrane();
     t.confine();
-    stage_steps.push_back(t.sim().step_count());
+    ref.stage_steps.push_back(t.sim().step_count());
     t.shear();
-    stage_steps.push_back(t.sim().step_count());
+    ref.stage_steps.push_back(t.sim().step_count());
     binary_writer w;
     t.sim().save_state(w);
-    final_state = w.take();
+    ref.final_state = w.take();
   }
-  const auto reference = written_files(ref_dir);
-  REQUIRE(reference.count("record.csv") == 1);
-  REQUIRE(reference.count("particles_stroke_00.40mm.csv") == 1);
+  ref.files = written_files(p.output_dir);
+  return ref;
+}
 
-  // Stops: in the pour, in the platen's settle (just after the pour ends, judged from the
-  // reference), in the confinement ramp, at its end, in the shear; each resumed from disk.
-  const std::size_t pour_end = stage_steps[0];
-  const std::vector<std::size_t> stops = {pour_end / 3, pour_end - 50, stage_steps[0] + (stage_steps[1] - stage_steps[0]) / 2,
-                                          stage_steps[1] - 30, (stage_steps[1] + stage_steps[2]) / 2};
-  const fs::path dir = fresh_dir("resumed");
+/// Runs `p` stopping (stop_requested) at each of `stops`, resuming from disk each time in a new
+/// test object; returns the final state.
+std::string run_with_stops(const triaxial::triaxial_params& p, const std::vector<std::size_t>& stops) {
   std::size_t next_stop = 0, resumes = 0;
-  std::string resumed_state;
   for (;;) {
-    triaxial::triaxial_test<> t(tiny_test(dir));
+    triaxial::triaxial_test<> t(p);
     triaxial::checkpoint_options o;
     o.every_steps = 997;  // periodic ones too, which the resume must skip past
     o.keep = 2;
@@ -305,23 +308,139 @@ TEST_CASE("triaxial test: interrupted in every stage and resumed, it writes the 
       continue;
     }
     REQUIRE(t.current_stage() == triaxial::stage::done);
+    REQUIRE(resumes == stops.size());
+    REQUIRE(t.summary().warnings.empty());
     binary_writer w;
     t.sim().save_state(w);
-    resumed_state = w.take();
-    break;
+    return w.take();
   }
-  REQUIRE(resumes == stops.size());
-  const bool same_final_state = resumed_state == final_state;  // (not printed: binary)
-  REQUIRE(same_final_state);
+}
+
+void require_same_files(const reference_run& ref, const fs::path& dir) {
   const auto files = written_files(dir);
-  REQUIRE(files.size() == reference.size());
-  for (const auto& [name, text] : reference) {
+  REQUIRE(files.size() == ref.files.size());
+  for (const auto& [name, text] : ref.files) {
     CAPTURE(name);
     REQUIRE(files.count(name) == 1);
-    const bool same = files.at(name) == text;
+    const bool same = files.at(name) == text;  // (not printed: long)
     REQUIRE(same);
   }
+}
+
+} // namespace
+
+TEST_CASE("triaxial test: interrupted in every stage and resumed, it writes the files of the uninterrupted run",
+          "[checkpoint][triaxial]") {
+  const fs::path ref_dir = fresh_dir("reference");
+  const reference_run ref = run_reference(tiny_test(ref_dir));
+  REQUIRE(ref.files.count("record.csv") == 1);
+  REQUIRE(ref.files.count("particles_stroke_00.40mm.csv") == 1);
+  REQUIRE(ref.files.count("membrane_balance.csv") == 1);
+
+  // Stops: in the pour, in the platen's settle (just after the pour ends, judged from the
+  // reference), in the confinement ramp, at its end, in the shear; each resumed from disk.
+  const auto& at = ref.stage_steps;
+  const std::vector<std::size_t> stops = {at[0] / 3, at[0] - 50, at[0] + (at[1] - at[0]) / 2, at[1] - 30, (at[1] + at[2]) / 2};
+  const fs::path dir = fresh_dir("resumed");
+  const bool same_final_state = run_with_stops(tiny_test(dir), stops) == ref.final_state;  // (not printed: binary)
+  REQUIRE(same_final_state);
+  require_same_files(ref, dir);
   fs::remove_all(ref_dir);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("triaxial test: resumed bitwise under the follower pressure and the servo-controlled wall",
+          "[checkpoint][triaxial]") {
+  for (const auto model : {triaxial::confinement_model::follower_pressure, triaxial::confinement_model::servo_cylinder}) {
+    CAPTURE(static_cast<int>(model));
+    const fs::path ref_dir = fresh_dir("reference_model");
+    auto p = tiny_test(ref_dir);
+    p.confinement = model;
+    const reference_run ref = run_reference(p);
+    const auto& at = ref.stage_steps;
+    const fs::path dir = fresh_dir("resumed_model");
+    p.output_dir = dir.string();
+    const bool same_final_state = run_with_stops(p, {at[0] + (at[1] - at[0]) / 3, (at[1] + at[2]) / 2}) == ref.final_state;
+    REQUIRE(same_final_state);
+    require_same_files(ref, dir);
+    fs::remove_all(ref_dir);
+    fs::remove_all(dir);
+  }
+}
+
+TEST_CASE("triaxial test: checkpoints written between stages resume bitwise too", "[checkpoint][triaxial]") {
+  for (const auto model : {triaxial::confinement_model::radial_body_force, triaxial::confinement_model::servo_cylinder}) {
+    CAPTURE(static_cast<int>(model));
+    const fs::path ref_dir = fresh_dir("reference_between");
+    auto p = tiny_test(ref_dir);
+    p.confinement = model;
+    const reference_run ref = run_reference(p);
+    const fs::path dir = fresh_dir("between");
+    p.output_dir = dir.string();
+    std::string payload;
+    auto newest = [&](const triaxial::triaxial_test<>& t) {
+      const auto g = io::newest_good_checkpoint(t.checkpoint_directory());
+      REQUIRE(g);
+      return g->payload;
+    };
+    {
+      triaxial::triaxial_test<> t(p);
+      t.consolidate();
+      t.write_checkpoint();  // before the membrane
+    }
+    {
+      triaxial::triaxial_test<> t(p);
+      t.resume(newest(t), "before the membrane");
+      t.build_membrane();
+      t.write_checkpoint();  // membrane built, confinement not yet
+    }
+    {
+      triaxial::triaxial_test<> t(p);
+      t.resume(newest(t), "before the confinement");
+      t.confine();
+      t.write_checkpoint();  // confined, shear not yet begun
+    }
+    std::string final_state;
+    {
+      triaxial::triaxial_test<> t(p);
+      t.resume(newest(t), "before the shear");
+      REQUIRE(t.current_stage() == triaxial::stage::shear);
+      t.run();
+      REQUIRE(t.summary().warnings.empty());
+      binary_writer w;
+      t.sim().save_state(w);
+      final_state = w.take();
+    }
+    const bool same_final_state = final_state == ref.final_state;
+    REQUIRE(same_final_state);
+    require_same_files(ref, dir);
+    fs::remove_all(ref_dir);
+    fs::remove_all(dir);
+  }
+}
+
+TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoints; a failed resume leaves the test unusable",
+          "[checkpoint][triaxial]") {
+  const fs::path dir = fresh_dir("earlier");
+  {
+    triaxial::triaxial_test<> t(tiny_test(dir));
+    triaxial::checkpoint_options o;
+    o.stop_requested = [&] { return t.sim().step_count() >= 300; };
+    t.set_checkpoints(o);
+    REQUIRE_THROWS_AS(t.run(), interrupted_error);
+  }
+  triaxial::triaxial_test<> t(tiny_test(dir));
+  triaxial::checkpoint_options o;
+  o.every_steps = 100;
+  t.set_checkpoints(o);
+  REQUIRE_THROWS_WITH(t.run(), Catch::Contains("holds checkpoints of an earlier run") &&
+                                   Catch::Contains("checkpoint_000000000300.gtxc"));
+  // A payload cut in the middle: resume throws, and the half-restored test refuses to run.
+  const auto g = io::newest_good_checkpoint((dir / "checkpoints").string());
+  REQUIRE(g);
+  triaxial::triaxial_test<> u(tiny_test(dir));
+  REQUIRE_THROWS_AS(u.resume(g->payload.substr(0, g->payload.size() / 2), "cut"), io_error);
+  REQUIRE_THROWS_WITH(u.run(), Catch::Contains("resume() failed"));
   fs::remove_all(dir);
 }
 

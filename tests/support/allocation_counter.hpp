@@ -24,6 +24,17 @@ inline void* counted_malloc(std::size_t n, std::size_t alignment) {
 }
 } // namespace granulartriax::test
 
+// ThreadSanitizer's runtime defines operator new and delete itself (no replacement links):
+// there the counter stays at zero, and the allocation tests are left out of the tsan preset.
+#if defined(__SANITIZE_THREAD__)
+#define GRANULARTRIAX_TEST_THREAD_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define GRANULARTRIAX_TEST_THREAD_SANITIZER 1
+#endif
+#endif
+
+#ifndef GRANULARTRIAX_TEST_THREAD_SANITIZER
 // The replacements pair malloc with free on purpose; GCC cannot see that both are replaced.
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
@@ -55,3 +66,4 @@ void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::fre
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, const std::nothrow_t&) noexcept { std::free(p); }
 void operator delete[](void* p, const std::nothrow_t&) noexcept { std::free(p); }
+#endif

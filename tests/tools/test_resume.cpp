@@ -241,6 +241,7 @@ TEST_CASE("resume: a corrupt newest checkpoint is reported and the previous one 
   CHECK(err.find("skipped a bad checkpoint") != std::string::npos);
   CHECK(err.find("checksum mismatch") != std::string::npos);
   CHECK(err.find("resumed from " + files.front().string()) != std::string::npos);
+  CHECK(fs::exists(files.back().string() + ".rejected"));
   require_same_as_reference(dir);
 
   // Both cut short: the run refuses, naming each file and what is wrong, and loads nothing.
@@ -287,4 +288,17 @@ TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with th
   REQUIRE(run_to_end({"run", "--resume", empty.string()}, "empty", &err) == 1);
   CHECK(err.find("no good checkpoint in " + (empty / "checkpoints").string()) != std::string::npos);
   REQUIRE(run_to_end({"run", config_file(), "--resume", empty.string()}, "both", &err) == 2);
+}
+
+TEST_CASE("resume: a new run refuses a folder holding an earlier run's checkpoints, before it starts") {
+  const fs::path dir = scratch() / "earlier";
+  fs::create_directories(dir / "checkpoints");
+  std::ofstream(dir / "checkpoints" / "checkpoint_000000001234.gtxc") << "an earlier run's";
+  std::string err;
+  const auto t0 = std::chrono::steady_clock::now();
+  REQUIRE(run_to_end({"run", config_file(), "--output", dir.string()}, "earlier", &err) == 1);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));  // refused, not run
+  CHECK(err.find("holds checkpoints of an earlier run (checkpoint_000000001234.gtxc)") != std::string::npos);
+  CHECK(err.find("granulartriax run --resume " + dir.string()) != std::string::npos);
+  CHECK(fs::exists(dir / "checkpoints" / "checkpoint_000000001234.gtxc"));  // nothing removed
 }

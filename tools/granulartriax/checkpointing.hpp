@@ -6,8 +6,12 @@
 #include "run_config.hpp"
 #include "tool_support.hpp"
 
+#include <granulartriax/io/checkpoint_file.hpp>
+
 #include <atomic>
 #include <csignal>
+#include <filesystem>
+#include <signal.h>
 #include <sstream>
 #include <string>
 
@@ -29,9 +33,26 @@ inline void on_stop_signal(int sig) {
 /// ignored so that a file-size limit shows as a write error, not a silent death.
 inline void install_stop_handlers() {
   static_assert(std::atomic<int>::is_always_lock_free, "the stop flag must be lock-free to be set in a signal handler");
-  std::signal(SIGINT, detail::on_stop_signal);
-  std::signal(SIGTERM, detail::on_stop_signal);
-  std::signal(SIGXFSZ, SIG_IGN);
+  struct sigaction a {};
+  a.sa_handler = detail::on_stop_signal;
+  sigemptyset(&a.sa_mask);
+  a.sa_flags = SA_RESTART;  // a write interrupted by the signal goes on
+  sigaction(SIGINT, &a, nullptr);
+  sigaction(SIGTERM, &a, nullptr);
+  struct sigaction ignore {};
+  ignore.sa_handler = SIG_IGN;
+  sigemptyset(&ignore.sa_mask);
+  sigaction(SIGXFSZ, &ignore, nullptr);
+}
+
+/// A new run refuses an output folder holding an earlier run's checkpoints (they would be
+/// mixed): resume that run, or remove them.
+inline void refuse_earlier_checkpoints(const std::string& output_dir) {
+  const std::string dir = (std::filesystem::path(output_dir) / "checkpoints").string();
+  const auto found = io::list_checkpoints(dir);
+  if (!found.empty())
+    throw error(dir + " holds checkpoints of an earlier run (" + found.front().filename().string() +
+                "): resume it with `granulartriax run --resume " + output_dir + "`, or remove that folder to start anew");
 }
 
 /// The signal that asked to stop, 0 while none did.
@@ -63,7 +84,13 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
     if (key == "specimen") r.specimen = value;
     else if (key == "size") r.size = value;
     else if (key == "config") r.config_path = value;
-    else if (key == "threads") r.threads = std::stoi(value);
+    else if (key == "threads") {
+      try {
+        r.threads = std::stoi(value);
+      } catch (const std::exception&) {
+        throw error(source + ": the checkpoint's run note has threads = '" + value + "'");
+      }
+    }
   }
   const std::size_t at = note.find("\n---\n");
   if (at == std::string::npos) throw error(source + ": the checkpoint's run note is incomplete");

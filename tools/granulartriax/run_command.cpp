@@ -146,6 +146,7 @@ struct job_result {
   bool ok = false;
   bool interrupted = false;  ///< stopped by a signal, its checkpoint written
   bool not_started = false;  ///< a signal came before it began
+  std::string rerun;         ///< for one not started: the command that runs it
   std::string error;
   std::string output_dir;
   triaxial::triaxial_summary summary;
@@ -178,6 +179,12 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
     if (plan.resume) {
       for (const auto& why : plan.resume->rejected) display.message(r.label + ": skipped a bad checkpoint: " + why);
       test.resume(plan.resume->payload, plan.resume->path);
+      // The bad ones are moved aside: kept for inspection, out of the way of the next checkpoints.
+      for (const auto& bad : plan.resume->rejected_paths) {
+        std::error_code ec;
+        std::filesystem::rename(bad, bad + ".rejected", ec);
+        if (!ec) display.message(r.label + ": renamed it " + bad + ".rejected");
+      }
       display.message(format("%s: resumed from %s at step %zu (t = %.4f s, stage %s)", r.label.c_str(),
                              plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
                              triaxial::stage_name(test.current_stage())));
@@ -219,7 +226,9 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
   std::string text = std::string("stopped by ") + (stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
   for (const auto& r : results) {
     if (r.interrupted) text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir;
-    if (r.not_started) text += "\n  " + r.label + ": not started (granulartriax paper --only " + r.label + ")";
+    else if (r.not_started) text += "\n  " + r.label + ": not started; run it with: " + r.rerun;
+    else if (r.ok) text += "\n  " + r.label + ": finished";
+    else text += "\n  " + r.label + ": FAILED: " + r.error;
   }
   throw interrupted(text, 128 + (stop_signal() != 0 ? stop_signal() : SIGINT));
 }
@@ -313,6 +322,7 @@ command add_run_command(CLI::App& parent) {
               }
               if (!o->output.empty()) c.test.output_dir = o->output;
               if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
+              refuse_earlier_checkpoints(c.test.output_dir);
             }
             install_stop_handlers();
             progress_display display({c.test.label});
@@ -340,6 +350,7 @@ command add_paper_command(CLI::App& parent) {
               run_config c = preset(name, o->size);
               c.test.output_dir = (std::filesystem::path(o->output) / name).string();
               c.test.threads = 1;
+              refuse_earlier_checkpoints(c.test.output_dir);
               configs.push_back(c);
               checkpoint_plan& plan = plans.emplace_back();
               plan.minutes = o->checkpoint_minutes;
@@ -361,6 +372,8 @@ command add_paper_command(CLI::App& parent) {
                   if (stop_signal() != 0) {  // stopped before this specimen began
                     results[k].label = configs[k].test.label;
                     results[k].not_started = true;
+                    results[k].rerun = "granulartriax paper --only " + configs[k].test.label + " --size " + o->size +
+                                       " --output " + o->output;
                     continue;
                   }
                   results[k] = run_test(configs[k], display, k, plans[k]);

@@ -71,6 +71,10 @@ public:
   /// The pressure the wall measured in the last step [Pa].
   template <class Sim>
   [[nodiscard]] real applied_pressure(const Sim&) const { return m_state->measured; }
+  /// The measured pressure as state [Pa]: a checkpoint keeps it (the first record after a
+  /// restart reads it before the next step measures again).
+  [[nodiscard]] real measured_pressure() const { return m_state->measured; }
+  void set_measured_pressure(real p) { m_state->measured = p; }
 
   /// The wall's radial load on the particles it touches now (its normal contact forces) [N]: the
   /// confinement term of the membrane's force balance.

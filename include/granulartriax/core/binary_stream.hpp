@@ -58,7 +58,7 @@ private:
 };
 
 /// Reads back what a binary_writer wrote. Every read names the field it is for: on a short or
-/// inconsistent stream it throws io_error(source, 0, field, ...).
+/// inconsistent stream it throws io_error naming the source and the field.
 class binary_reader {
 public:
   binary_reader(std::string_view bytes, std::string source) : m_bytes(bytes), m_source(std::move(source)) {}
@@ -110,8 +110,9 @@ public:
       fail("end", std::to_string(m_bytes.size() - m_pos) + " bytes are left over after the last section");
   }
 
+  /// Throws io_error "SOURCE: field 'FIELD': WHAT (offset N)".
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw io_error(m_source, 0, field, what + " (checkpoint offset " + std::to_string(m_pos) + ")");
+    throw io_error(m_source, 0, "", "field '" + field + "': " + what + " (offset " + std::to_string(m_pos) + ")");
   }
   [[nodiscard]] const std::string& source() const noexcept { return m_source; }
 

@@ -114,22 +114,22 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw io_error(path, 0, "", "reading the checkpoint failed");
   if (bytes.size() < checkpoint_header_size || std::memcmp(bytes.data(), checkpoint_magic, 8) != 0)
-    throw io_error(path, 0, "header", "not a granulartriax checkpoint (no GRTXCKPT header)");
+    throw io_error(path, 0, "", "not a granulartriax checkpoint (no GRTXCKPT header)");
   std::uint32_t version, bom;
   std::uint64_t size, sum;
   std::memcpy(&version, bytes.data() + 8, 4);
   std::memcpy(&bom, bytes.data() + 12, 4);
   std::memcpy(&size, bytes.data() + 16, 8);
   std::memcpy(&sum, bytes.data() + 24, 8);
-  if (bom != 0x01020304u) throw io_error(path, 0, "header", "written on a machine of the other byte order");
+  if (bom != 0x01020304u) throw io_error(path, 0, "", "written on a machine of the other byte order");
   if (version != checkpoint_version)
-    throw io_error(path, 0, "version", "checkpoint version " + std::to_string(version) + ", this build reads version " +
+    throw io_error(path, 0, "", "checkpoint version " + std::to_string(version) + ", this build reads version " +
                                            std::to_string(checkpoint_version));
   if (size != bytes.size() - checkpoint_header_size)
-    throw io_error(path, 0, "size", "the header announces " + std::to_string(size) + " bytes of payload, the file holds " +
+    throw io_error(path, 0, "", "the header announces " + std::to_string(size) + " bytes of payload, the file holds " +
                                         std::to_string(bytes.size() - checkpoint_header_size) + " (cut short?)");
   std::string payload = bytes.substr(checkpoint_header_size);
-  if (checksum64(payload) != sum) throw io_error(path, 0, "checksum", "checksum mismatch: the checkpoint is corrupt");
+  if (checksum64(payload) != sum) throw io_error(path, 0, "", "checksum mismatch: the checkpoint is corrupt");
   return payload;
 }
 
@@ -142,13 +142,21 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
     const std::string name = e.path().filename().string();
     if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || e.path().extension() != ".gtxc") continue;
     const std::string digits = name.substr(11, name.size() - 11 - 5);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    if (digits.empty() || digits.size() > 19 ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
     found.emplace_back(std::stoull(digits), e.path());
   }
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<std::filesystem::path> out;
   for (auto& f : found) out.push_back(std::move(f.second));
   return out;
+}
+
+/// The step of a checkpoint file named by checkpoint_path() (as list_checkpoints() returns them).
+[[nodiscard]] inline std::uint64_t checkpoint_step(const std::filesystem::path& p) {
+  const std::string name = p.filename().string();
+  return std::stoull(name.substr(11, name.size() - 11 - 5));
 }
 
 /// The file name of the checkpoint at `step` in `dir`.
@@ -163,6 +171,7 @@ struct good_checkpoint {
   std::string path;
   std::string payload;
   std::vector<std::string> rejected;  ///< one message per newer file that failed its checks
+  std::vector<std::string> rejected_paths;  ///< those files
 };
 
 /// Finds the newest good checkpoint in `dir`; std::nullopt when there is none (`rejected` of
@@ -177,6 +186,7 @@ struct good_checkpoint {
       return g;
     } catch (const io_error& e) {
       g.rejected.push_back(e.what());
+      g.rejected_paths.push_back(p.string());
     }
   }
   if (why_none) *why_none = std::move(g.rejected);

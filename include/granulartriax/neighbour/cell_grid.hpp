@@ -49,8 +49,9 @@ public:
     }
     for (std::size_t i = 0; i < n; ++i) {
       const real ratio = s.radius[i] / rmin;
-      int k = ratio <= 1 ? 0 : static_cast<int>(std::ceil(std::log2(ratio) - 1e-12));
-      k = std::min(k, max_levels - 1);
+      // Clamped as a real first: a ratio of infinity (or NaN) must not reach the cast.
+      const real level = ratio <= 1 ? 0 : std::ceil(std::log2(ratio) - 1e-12);
+      const int k = level < max_levels - 1 ? static_cast<int>(level) : max_levels - 1;
       m_level_of[i] = static_cast<std::uint8_t>(k);
       m_levels_used = std::max(m_levels_used, k + 1);
     }
@@ -67,9 +68,12 @@ public:
       // A particle that flew far away must not make the grid huge: at most ~8 cells per particle.
       const real min_h = std::cbrt(extent.prod() / (8.0 * static_cast<real>(n) + 1));
       h = std::max(h, min_h);
+      // ... nor one far away along a line of flat particles: cells counted in reals, so that
+      // the count cannot overflow, and the cells grown until there are at most 8 n + 1024.
+      auto cells_along = [&](int a) { return std::floor(extent[a] / h) + 1; };
+      while (cells_along(0) * cells_along(1) * cells_along(2) > 8.0 * static_cast<real>(n) + 1024) h *= 2;
       l.cell_size = h;
-      for (int a = 0; a < 3; ++a)
-        l.dims[a] = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(extent[a] / h)) + 1);
+      for (int a = 0; a < 3; ++a) l.dims[a] = static_cast<std::int64_t>(cells_along(a));
       l.cell_start.assign(static_cast<std::size_t>(l.cell_count()) + 1, 0);
     }
     m_cell_of.resize(n);

@@ -126,7 +126,7 @@ public:
     if (h != m_history_size) r.fail("history size", "the checkpoint keeps " + std::to_string(h) +
                                                        " history values per contact, this contact law " +
                                                        std::to_string(m_history_size));
-    if (!(skin > 0)) r.fail("neighbour skin", "not positive");
+    if (!(skin > 0) || !std::isfinite(skin)) r.fail("neighbour skin", "not a positive finite length");
     const auto rebuilds = static_cast<std::size_t>(r.get<std::uint64_t>("rebuilds"));
     const std::size_t n = s.size();
     verlet_list l(skin, h);
@@ -140,8 +140,13 @@ public:
       r.fail("neighbour offsets", "rows do not cover the neighbours");
     for (std::size_t i = 0; i < n; ++i)
       if (l.offsets[i] > l.offsets[i + 1]) r.fail("neighbour offsets", "row " + std::to_string(i) + " ends before it begins");
-    for (index_t j : l.neighbours)
-      if (j >= n) r.fail("neighbours", "entry " + std::to_string(j) + " is not a particle");
+    // Rows as build() makes them: sorted, without the particle itself (update_touched relies on it).
+    for (std::size_t i = 0; i < n; ++i)
+      for (index_t k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {
+        const index_t j = l.neighbours[k];
+        if (j >= n || j == i || (k > l.offsets[i] && l.neighbours[k - 1] >= j))
+          r.fail("neighbours", "row " + std::to_string(i) + " is not a sorted list of other particles");
+      }
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(l.m_x0[i]) || !std::isfinite(l.m_y0[i]) || !std::isfinite(l.m_z0[i]))
         r.fail("build positions", "not finite");

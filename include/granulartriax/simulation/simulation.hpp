@@ -163,6 +163,9 @@ public:
   [[nodiscard]] real time_step() const noexcept { return m_params.time_step; }
   [[nodiscard]] std::size_t step_count() const noexcept { return m_step; }
   [[nodiscard]] int threads() const noexcept { return m_threads; }
+  /// Whether the set-up is validated and the neighbour list built (false after adding particles
+  /// or walls until the next step or prepare()).
+  [[nodiscard]] bool prepared() const noexcept { return m_prepared; }
   /// Pair-contact statistics of the last force evaluation.
   [[nodiscard]] const contact::kernel_stats& pair_stats() const noexcept { return m_pair_stats; }
   /// Particle-wall contact statistics of the last force evaluation.
@@ -622,6 +625,7 @@ private:
                               " overlap by " + std::to_string(w.worst_overlap_ratio) +
                               " of the smaller radius, above max_overlap = " + std::to_string(m_params.max_overlap) +
                               "; the time step is probably too large or a velocity exploded");
+    check_bounds();
     if (!m_params.check_finite) return;
     const std::size_t n = m_store.size();
     // x - x is +0 for a finite x and NaN otherwise: OR-ing the bit patterns over every field is
@@ -640,7 +644,6 @@ private:
           throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
                                   " particle " + std::to_string(m_store.id[i]) +
                                   " has a non-finite position or velocity");
-    check_bounds();
   }
 
   /// Domain and speed limits (simulation_params::domain_min/max, max_speed): a count of the
@@ -648,16 +651,17 @@ private:
   void check_bounds() const {
     const vec3 lo = m_params.domain_min, hi = m_params.domain_max;
     const real v2 = m_params.max_speed * m_params.max_speed;
-    if (!lo.allFinite() && !hi.allFinite() && !std::isfinite(v2)) return;
+    if (!lo.array().isFinite().any() && !hi.array().isFinite().any() && !std::isfinite(v2)) return;
     const std::size_t n = m_store.size();
     const real *x = m_store.position.x.data(), *y = m_store.position.y.data(), *z = m_store.position.z.data();
     const real *vx = m_store.velocity.x.data(), *vy = m_store.velocity.y.data(), *vz = m_store.velocity.z.data();
     std::size_t beyond = 0;
 #pragma omp parallel for reduction(+ : beyond) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
     for (std::size_t i = 0; i < n; ++i)
-      beyond += static_cast<std::size_t>((x[i] < lo.x()) | (x[i] > hi.x()) | (y[i] < lo.y()) | (y[i] > hi.y()) |
-                                         (z[i] < lo.z()) | (z[i] > hi.z()) |
-                                         (vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > v2));
+      // Integer ORs, not ||: no branch, so the loop vectorises.
+      beyond += static_cast<std::size_t>(int(x[i] < lo.x()) | int(x[i] > hi.x()) | int(y[i] < lo.y()) |
+                                         int(y[i] > hi.y()) | int(z[i] < lo.z()) | int(z[i] > hi.z()) |
+                                         int(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > v2));
     if (beyond == 0) return;
     for (std::size_t i = 0; i < n; ++i) {
       const vec3 p = m_store.position(i), v = m_store.velocity(i);

@@ -232,10 +232,20 @@ public:
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
     if (ec) throw io_error(dir, 0, "", "cannot create the checkpoint folder: " + ec.message());
-    const std::string path = io::checkpoint_path(dir, m_sim.step_count());
+    // A new run must not mix its checkpoints with an earlier run's (pruning would keep theirs).
+    if (!m_resumed && m_checkpoints_written == 0 && !io::list_checkpoints(dir).empty())
+      throw config_error("granulartriax::triaxial" + label_suffix() + ": " + dir + " holds checkpoints of an earlier run (" +
+                         io::list_checkpoints(dir).front().filename().string() +
+                         "): resume that run, or remove them to start anew");
+    const std::uint64_t step = m_sim.step_count();
+    const std::string path = io::checkpoint_path(dir, step);
     io::write_checkpoint_file(path, checkpoint_payload());
-    const auto all = io::list_checkpoints(dir);
-    for (std::size_t k = m_ckpt.keep; k < all.size(); ++k) std::filesystem::remove(all[k], ec);
+    // Keep the newest `keep` up to this step (this one included); never touch later ones.
+    std::size_t kept = 0;
+    for (const auto& old : io::list_checkpoints(dir)) {
+      if (io::checkpoint_step(old) > step) continue;
+      if (++kept > m_ckpt.keep) std::filesystem::remove(old, ec);
+    }
     // Temporary files of writes a kill interrupted.
     for (const auto& e : std::filesystem::directory_iterator(dir, ec))
       if (e.path().extension() == ".tmp" && e.path().stem().extension() == ".gtxc") std::filesystem::remove(e.path(), ec);
@@ -262,6 +272,18 @@ public:
   /// cut back to them, so neither has a duplicate or missing row. Throws config_error naming
   /// the first parameter that differs, io_error on a payload that does not fit.
   void resume(const std::string& payload, const std::string& source) {
+    try {
+      resume_from(payload, source);
+    } catch (...) {
+      m_unusable = true;  // partly restored: no stage may run on it
+      throw;
+    }
+  }
+  /// Whether this test continues a checkpoint.
+  [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
+
+private:
+  void resume_from(const std::string& payload, const std::string& source) {
     if (m_stage != stage::consolidate || m_phase != consolidation::not_started || m_sim.particles().size() != 0)
       throw config_error("granulartriax::triaxial: resume() must come before any stage");
     binary_reader r(payload, source);
@@ -286,7 +308,7 @@ public:
     m_membrane_radius0 = r.get<real>("membrane radius");
     m_membrane_pitch = r.get<real>("membrane pitch");
     read_summary(r);
-    r.get_array(m_rows, "record rows");
+    read_rows(r);
     m_balance_rows = static_cast<std::size_t>(r.get<std::uint64_t>("balance rows"));
     const auto balance_bytes = r.get<std::uint64_t>("balance file size");
     const bool recorder_open = flag(r, "recorder open");
@@ -298,10 +320,19 @@ public:
     r.get_array(bond_j, "bonds", bond_i.size());
     r.get_array(bond_rest, "bond rest lengths", bond_i.size());
     r.get_array(bond_spring, "bond springs", 3 * bond_i.size());
+    std::vector<real> bond_force;
+    r.get_array(bond_force, "bond forces", 3 * bond_i.size());
     std::vector<bond::bond_state> bonds(bond_i.size());
     for (std::size_t k = 0; k < bonds.size(); ++k)
       bonds[k] = {bond_i[k], bond_j[k], bond_rest[k], vec3(bond_spring[3 * k], bond_spring[3 * k + 1], bond_spring[3 * k + 2])};
-    m_bonds.restore(m_sim.particles(), bonds);
+    try {
+      m_bonds.restore(m_sim.particles(), bonds);
+    } catch (const config_error& e) {
+      r.fail("bonds", e.what());
+    }
+    // The forces of the last step (the membrane's force balance reads them before the next).
+    std::copy(bond_force.begin(), bond_force.end(), m_bonds.force_data());
+    const real servo_measured = r.get<real>("servo pressure");
     r.expect_tag("TRIS");
     std::vector<std::array<particle_id, 3>> triangle_ids;
     r.get_array(triangle_ids, "membrane triangles");
@@ -314,7 +345,9 @@ public:
       membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen, false);
     }
     if ((m_stage == stage::confine && m_loop_started) || m_stage > stage::confine) install_confinement();
-    if (m_sim.threads() != threads)
+    if (auto* servo = std::get_if<confinement::servo_cylinder>(&m_confinement)) servo->set_measured_pressure(servo_measured);
+    // (A simulation not yet prepared has no thread count of its own yet: nothing to compare.)
+    if (m_sim.prepared() && threads > 0 && m_sim.threads() != threads)
       m_summary.warnings.push_back("resumed with " + std::to_string(m_sim.threads()) + " threads from a checkpoint of " +
                                    std::to_string(threads) + ": not bitwise the uninterrupted run");
     // The files as they were at the checkpoint.
@@ -335,8 +368,8 @@ public:
     }
     m_resumed = true;
   }
-  /// Whether this test continues a checkpoint.
-  [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
+
+public:
 
   /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour),
   /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
@@ -747,6 +780,8 @@ private:
   }
 
   void expect(stage s, const char* what) const {
+    if (m_unusable)
+      throw config_error(std::string("granulartriax::triaxial: ") + what + "() on a test whose resume() failed: make a new one");
     if (m_stage != s)
       throw config_error(std::string("granulartriax::triaxial: ") + what + "() called in stage '" + stage_name(m_stage) +
                          "', but it belongs to stage '" + stage_name(s) + "'");
@@ -904,7 +939,7 @@ private:
     w.put(triaxial_layout);
     w.put_string(m_ckpt.note);
     w.put_string(parameter_text());
-    w.put(m_sim.threads());
+    w.put(m_sim.prepared() ? m_sim.threads() : 0);
     w.put(m_stage);
     w.put<std::uint8_t>(m_loop_started ? 1 : 0);
     w.put(m_phase);
@@ -918,7 +953,7 @@ private:
     w.put(m_membrane_radius0);
     w.put(m_membrane_pitch);
     write_summary(w);
-    w.put_array(m_rows);
+    write_rows(w);
     w.put<std::uint64_t>(m_balance_rows);
     std::error_code ec;
     const std::string balance = m_p.output_dir.empty() ? std::string() : file("membrane_balance.csv");
@@ -938,6 +973,14 @@ private:
     w.put_array(bond_j);
     w.put_array(bond_rest);
     w.put_array(bond_spring);
+    std::vector<real> bond_force;
+    for (std::size_t b = 0; b < m_bonds.size(); ++b) {
+      const vec3 f = m_bonds.force(b);
+      bond_force.insert(bond_force.end(), {f.x(), f.y(), f.z()});
+    }
+    w.put_array(bond_force);
+    const auto* servo = std::get_if<confinement::servo_cylinder>(&m_confinement);
+    w.put<real>(servo ? servo->measured_pressure() : 0);
     w.tag("TRIS");
     // The triangles in use: the follower's (kept right through re-sorts) once installed.
     const auto* follower = std::get_if<confinement::follower_pressure>(&m_confinement);
@@ -948,6 +991,39 @@ private:
       for (const auto& t : triangles) ids.push_back({st.id[t[0]], st.id[t[1]], st.id[t[2]]});
     w.put_array(ids);
     return w.take();
+  }
+
+  /// The record rows field by field (the struct has padding, whose bytes are not state).
+  void write_rows(binary_writer& w) const {
+    w.put<std::uint64_t>(m_rows.size());
+    for (const record_row& x : m_rows) {
+      w.put(x.time); w.put(x.at); w.put<std::uint64_t>(x.step);
+      for (real v : {x.stroke, x.axial_strain, x.top_force, x.bottom_force, x.deviatoric_load, x.deviatoric_stress,
+                     x.applied_pressure, x.membrane_radius, x.volumetric_strain, x.kinetic_energy, x.inertial_number})
+        w.put(v);
+      w.put<std::uint64_t>(x.contacts);
+      w.put(x.coordination_number); w.put(x.unbalanced_force_ratio); w.put(x.height);
+    }
+  }
+  void read_rows(binary_reader& r) {
+    const auto n = r.get<std::uint64_t>("record rows");
+    if (n > 100000000) r.fail("record rows", "implausibly many");
+    m_rows.clear();
+    for (std::uint64_t k = 0; k < n; ++k) {
+      record_row x;
+      x.time = r.get<real>("record rows");
+      x.at = r.get<stage>("record rows");
+      if (static_cast<int>(x.at) < 0 || x.at > stage::done) r.fail("record rows", "not a stage");
+      x.step = static_cast<std::size_t>(r.get<std::uint64_t>("record rows"));
+      for (real* v : {&x.stroke, &x.axial_strain, &x.top_force, &x.bottom_force, &x.deviatoric_load, &x.deviatoric_stress,
+                      &x.applied_pressure, &x.membrane_radius, &x.volumetric_strain, &x.kinetic_energy, &x.inertial_number})
+        *v = r.get<real>("record rows");
+      x.contacts = static_cast<std::size_t>(r.get<std::uint64_t>("record rows"));
+      x.coordination_number = r.get<real>("record rows");
+      x.unbalanced_force_ratio = r.get<real>("record rows");
+      x.height = r.get<real>("record rows");
+      m_rows.push_back(x);
+    }
   }
 
   void write_summary(binary_writer& w) const {
@@ -1165,6 +1241,7 @@ private:
   std::chrono::steady_clock::time_point m_ckpt_last = std::chrono::steady_clock::now();
   std::size_t m_checkpoints_written = 0;
   bool m_resumed = false;
+  bool m_unusable = false;  ///< a resume() failed half-way
   real m_membrane_radius0 = 0;
   real m_membrane_pitch = 0;  ///< axial distance between membrane rings [m]
   real m_top0 = 0;
