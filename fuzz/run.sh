@@ -4,6 +4,7 @@
 # repository are not modified) and fails on any crash, sanitizer report, timeout (5 s per input)
 # or memory blow-up (2 GB). Crashing inputs are kept in $GRANULARTRIAX_FUZZ_WORK/artifacts/.
 #   usage: fuzz/run.sh [SECONDS [TARGET...]]        (default 30 s, every target that is built)
+#   SECONDS = 0 replays each seed corpus once without mutating it (deterministic: what CI runs).
 # The targets are looked for in $GRANULARTRIAX_FUZZ_BIN (default build/fuzz/fuzz, the `fuzz` preset).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -34,8 +35,10 @@ for t in "${targets[@]}"; do
   cp "$here/corpus/$t"/* "$corpus"/
   dict=()
   [ -f "$here/dict/$t.dict" ] && dict=(-dict="$here/dict/$t.dict")
-  echo "== fuzz_$t: ${seconds} s"
-  if "$exe" "${dict[@]}" -max_total_time="$seconds" -timeout=5 -rss_limit_mb=2048 -max_len=4096 \
+  budget=(-max_total_time="$seconds")
+  ((seconds == 0)) && budget=(-runs=0)
+  echo "== fuzz_$t: $( ((seconds == 0)) && echo "its seed corpus" || echo "${seconds} s")"
+  if "$exe" "${dict[@]}" "${budget[@]}" -timeout=5 -rss_limit_mb=2048 -max_len=4096 \
        -print_final_stats=1 -artifact_prefix="$artifacts" "$corpus" >"$work/$t.log" 2>&1; then
     grep -E "^stat::number_of_executed_units|^#[0-9]+.*DONE" "$work/$t.log" | tail -n 2 || true
   else
@@ -48,4 +51,4 @@ if ((${#failed[@]})); then
   echo "fuzz/run.sh: findings in: ${failed[*]}" >&2
   exit 1
 fi
-echo "== fuzz/run.sh: ${#targets[@]} targets, ${seconds} s each, no finding"
+echo "== fuzz/run.sh: ${#targets[@]} targets, $( ((seconds == 0)) && echo "their seed corpora" || echo "${seconds} s each"), no finding"

@@ -44,6 +44,8 @@ granulartriax_add_test_folder(numeric/slow LABEL slow)
 granulartriax_add_test_folder(oracle LABEL oracle)
 # Checkpoints, restarts and faults (issue 8): small runs, also under the sanitizers.
 granulartriax_add_test_folder(reliability LABEL reliability)
+# The checkpoint payloads of fuzz/corpus/checkpoint (seeds and the fuzzer's findings) are replayed.
+target_compile_definitions(test_reliability PRIVATE GRANULARTRIAX_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 granulartriax_add_test_folder(regression LABEL regression)
 if(GRANULARTRIAX_HAS_CGAL)
   granulartriax_add_test_folder(numeric/strain LABEL numeric LIBRARIES granulartriax::strain)

@@ -468,3 +468,30 @@ TEST_CASE("triaxial test: resume refuses other parameters, naming the first that
   REQUIRE_THROWS_WITH(u.resume(payload, "ck.gtxc"), Catch::Contains("before any stage"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("checkpoint payloads found by fuzzing are refused or run, never undefined behaviour", "[checkpoint][fuzz]") {
+  // fuzz/corpus/checkpoint: the seeds (a small pile, one not prepared, a whole file) and what
+  // fuzz_checkpoint found: a radius of 1e65 m (a cell index cast out of range), a particle count
+  // of 2^64 - 1 (read as "no expected size"), positions 1e308 apart (an infinite grid extent).
+  // Under the sanitizer presets any overflow or bad cast fails the test.
+  const fs::path corpus = fs::path(GRANULARTRIAX_FUZZ_CORPUS) / "checkpoint";
+  std::size_t files = 0, loaded = 0, refused = 0;
+  for (const auto& e : fs::directory_iterator(corpus)) {
+    CAPTURE(e.path().filename().string());
+    const std::string bytes = read_file(e.path());
+    ++files;
+    simulation::simulation<> sim(glass_table(), {.time_step = 2e-6});
+    binary_reader r(bytes, e.path().string());
+    try {
+      sim.load_state(r);
+      r.expect_end();
+      sim.run(3);
+      ++loaded;
+    } catch (const error&) {
+      ++refused;
+    }
+  }
+  REQUIRE(files >= 6);
+  REQUIRE(loaded >= 2);  // pile.bin and unprepared.bin are good states
+  REQUIRE(refused >= 1);
+}

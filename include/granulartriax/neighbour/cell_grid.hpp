@@ -70,7 +70,10 @@ public:
       h = std::max(h, min_h);
       // ... nor one far away along a line of flat particles: cells counted in reals, so that
       // the count cannot overflow, and the cells grown until there are at most 8 n + 1024.
-      auto cells_along = [&](int a) { return std::floor(extent[a] / h) + 1; };
+      auto cells_along = [&](int a) {  // (an extent beyond the largest real: one cell)
+        const real c = std::floor(extent[a] / h) + 1;
+        return c >= 1 ? c : real(1);
+      };
       while (cells_along(0) * cells_along(1) * cells_along(2) > 8.0 * static_cast<real>(n) + 1024) h *= 2;
       l.cell_size = h;
       for (int a = 0; a < 3; ++a) l.dims[a] = static_cast<std::int64_t>(cells_along(a));
@@ -105,8 +108,8 @@ public:
       const real reach = s.radius[i] + l.max_radius + skin;
       std::array<std::int64_t, 3> c0{}, c1{};
       for (int a = 0; a < 3; ++a) {
-        c0[a] = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor((x[a] - reach - m_lo[a]) / l.cell_size)));
-        c1[a] = std::min<std::int64_t>(l.dims[a] - 1, static_cast<std::int64_t>(std::floor((x[a] + reach - m_lo[a]) / l.cell_size)));
+        c0[a] = clamped_cell((x[a] - reach - m_lo[a]) / l.cell_size, 0, l.dims[a] - 1);
+        c1[a] = clamped_cell((x[a] + reach - m_lo[a]) / l.cell_size, -1, l.dims[a] - 1);
       }
       for (std::int64_t cz = c0[2]; cz <= c1[2]; ++cz)
         for (std::int64_t cy = c0[1]; cy <= c1[1]; ++cy) {
@@ -131,10 +134,19 @@ public:
   static constexpr int max_levels = 8;
 
 private:
+  /// floor(v) clamped to [lo, hi], clamped as a real before the cast: v may be huge, infinite or
+  /// NaN (a particle far away, a corrupt checkpoint), which no cast to an integer may see.
+  [[nodiscard]] static std::int64_t clamped_cell(real v, std::int64_t lo, std::int64_t hi) {
+    const real f = std::floor(v);
+    if (!(f > static_cast<real>(lo))) return lo;
+    if (f >= static_cast<real>(hi)) return hi;
+    return static_cast<std::int64_t>(f);
+  }
+
   [[nodiscard]] std::int64_t linear_cell(const cell_level& l, const vec3& x) const {
     std::array<std::int64_t, 3> c{};
     for (int a = 0; a < 3; ++a)
-      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x[a] - m_lo[a]) / l.cell_size)), 0, l.dims[a] - 1);
+      c[a] = clamped_cell((x[a] - m_lo[a]) / l.cell_size, 0, l.dims[a] - 1);
     return (c[2] * l.dims[1] + c[1]) * l.dims[0] + c[0];
   }
 

@@ -160,6 +160,7 @@ public:
   void load(binary_reader& r, std::size_t material_count) {
     r.expect_tag("PART");
     const auto n = static_cast<std::size_t>(r.get<std::uint64_t>("particle count"));
+    if (n > (std::size_t(1) << 40)) r.fail("particle count", std::to_string(n) + " particles is implausible");
     particle_store s;
     s.m_next_id = r.get<particle_id>("next id");
     static constexpr const char* names[5] = {"position", "velocity", "angular velocity", "force", "torque"};
