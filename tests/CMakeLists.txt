@@ -46,6 +46,9 @@ granulartriax_add_test_folder(oracle LABEL oracle)
 granulartriax_add_test_folder(reliability LABEL reliability)
 # The checkpoint payloads of fuzz/corpus/checkpoint (seeds and the fuzzer's findings) are replayed.
 target_compile_definitions(test_reliability PRIVATE GRANULARTRIAX_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
+# The long ones (other confinement models, checkpoints between stages, the soak): not under the
+# sanitizers, like numeric/slow.
+granulartriax_add_test_folder(reliability/slow LABEL slow)
 granulartriax_add_test_folder(regression LABEL regression)
 if(GRANULARTRIAX_HAS_CGAL)
   granulartriax_add_test_folder(numeric/strain LABEL numeric LIBRARIES granulartriax::strain)
