@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Soak: a small specimen in its membrane, confined and sheared for many steps with checkpoints
 // written all along, must not grow in resident memory once it is running.
+#include "../checkpoint_test_support.hpp"
+
 #include <granulartriax/triaxial/triaxial_test.hpp>
 
 #include <catch2/catch.hpp>
@@ -27,26 +29,12 @@ std::size_t resident_bytes() {
 } // namespace
 
 TEST_CASE("soak: a confined specimen sheared for 150,000 steps, checkpoints included, keeps its memory", "[soak]") {
-  const fs::path dir = fs::temp_directory_path() / ("granulartriax_soak_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  triaxial::triaxial_params p;
-  p.specimen.mould_radius = 5e-3;
-  p.specimen.amount = 12e-3;
-  p.specimen.seed = 5;
-  p.youngs_scale = 0.01;
-  p.pour = {.energy_ratio = 1e-3, .min_time = 0.02, .max_time = 1.0, .check_every = 100};
-  p.platen_settle = {.energy_ratio = 1e-3, .min_time = 0.005, .max_time = 1.0, .check_every = 100};
-  p.ramp_time = 0.02;
-  p.hold_time = 0.005;
-  p.max_hold_time = 0.5;
-  p.equilibrium_ratio = 0.05;
-  p.axial_tolerance = 0.05;
-  p.rate_scale = 12;  // slow: a long shear stage (about 175,000 steps)
-  p.stroke = 0.4e-3;
+  // The checkpoint tests' tiny specimen, sheared slowly: a long shear stage (about 175,000 steps).
+  const fs::path dir = checkpoint_test::fresh_dir("soak");
+  triaxial::triaxial_params p = checkpoint_test::tiny_test(dir);
+  p.rate_scale = 12;
   p.records_per_stage = 10;  // the record rows are kept in memory by design: few of them
   p.snapshot_strokes = {};
-  p.threads = 1;
-  p.output_dir = dir.string();
   triaxial::triaxial_test<> t(p);
   triaxial::checkpoint_options o;
   o.every_steps = 10000;
