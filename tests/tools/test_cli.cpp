@@ -518,6 +518,21 @@ records = 20
   REQUIRE_STATUS(r, 0);
   CHECK(r.out.find("tiny:") != std::string::npos);
   CHECK(r.err.find("confined at 100 kPa") != std::string::npos);
+  // The breakdown by stage: a line per stage whose shares of the wall time add up to 100 %.
+  CHECK(r.out.find("tiny: wall time by stage") != std::string::npos);
+  CHECK(r.out.find("peak resident memory") != std::string::npos);
+  for (const char* column : {"contacts", "integrate", "neighbours", "bonds", "ties", "confinement", "other"})
+    CHECK(r.out.find(column) != std::string::npos);
+  for (const char* stage : {"consolidate", "membrane", "confine", "shear"}) {
+    const std::size_t at = r.out.find(std::string("\n  ") + stage + " ");
+    REQUIRE(at != std::string::npos);
+    std::istringstream line(r.out.substr(at + 1, r.out.find('\n', at + 1) - at - 1));
+    double sum = 0;
+    for (std::string token; line >> token;)
+      if (token.back() == '%') sum += std::stod(token);
+    INFO(stage);
+    CHECK(sum == Approx(100).margin(0.6));
+  }
   const io::snapshot s = io::read_snapshot_csv(out + "/particles_stroke_00.40mm.csv");
   const io::contact_dump d = io::read_contact_csv(out + "/membrane_contacts_stroke_00.40mm.csv");
   CHECK(d.size() > 10);

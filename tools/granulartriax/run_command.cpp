@@ -3,6 +3,7 @@
 // specimens. A progress bar on a terminal, plain lines otherwise.
 #include "checkpointing.hpp"
 #include "run_config.hpp"
+#include "stage_breakdown.hpp"
 #include "tool_support.hpp"
 
 #include <granulartriax/io/checkpoint_file.hpp>
@@ -152,6 +153,7 @@ struct job_result {
   triaxial::triaxial_summary summary;
   double wall_seconds = 0;
   triaxial::record_row last;
+  std::vector<triaxial::stage_timing> timings;  ///< what each stage took in this process
 };
 
 /// How often checkpoints are written, and the invocation they record.
@@ -176,6 +178,7 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
     checkpoints.note = encode(plan.invocation);
     checkpoints.stop_requested = [] { return stop_signal() != 0; };
     test.set_checkpoints(std::move(checkpoints));
+    try {
     if (plan.resume) {
       for (const auto& why : plan.resume->rejected) display.message(r.label + ": skipped a bad checkpoint: " + why);
       test.resume(plan.resume->payload, plan.resume->path);
@@ -207,6 +210,11 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
                              test.sim().time()));
     }
     if (test.current_stage() == triaxial::stage::shear) test.shear();
+    } catch (...) {
+      r.timings = test.stage_timings();
+      throw;
+    }
+    r.timings = test.stage_timings();
     r.summary = test.summary();
     if (!test.rows().empty()) r.last = test.rows().back();
     for (const auto& w : r.summary.warnings) display.message(r.label + ": warning: " + w);
@@ -249,6 +257,7 @@ void print_result(std::ostream& out, const job_result& r) {
                 r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
                 s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain, s.max_inertial_number,
                 duration_text(r.wall_seconds).c_str());
+  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
 }
 
 struct run_options {
@@ -328,6 +337,7 @@ command add_run_command(CLI::App& parent) {
             progress_display display({c.test.label});
             const job_result r = run_test(c, display, 0, plan);
             display.finish();
+            if (!r.ok && !r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
             if (r.interrupted) throw_interrupted({r});
             if (!r.ok) throw error((o->config.empty() ? std::string() : o->config + ": ") + r.error);
             print_result(out, r);
@@ -391,6 +401,7 @@ command add_paper_command(CLI::App& parent) {
               else {
                 ++failed;
                 out << r.label << ": FAILED: " << r.error << "\n";
+                if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               }
               csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.1f,%s\n", r.label.c_str(), r.summary.grains,
                             r.summary.membrane_particles, r.summary.initial_height, r.summary.packing_fraction,

@@ -30,7 +30,7 @@ void attach(Sim& sim, bond_list& bonds, Law law) {
   bonds.check(sim.particles());
   sim.add_force_hook([&bonds, kernel = std::move(kernel)](Sim& s) mutable {
     kernel.apply(s.particles(), bonds, s.time_step(), s.threads());
-  });
+  }, "bonds");
   sim.add_permute_hook([&bonds](const std::vector<index_t>& new_to_old) { bonds.remap(new_to_old); });
 }
 

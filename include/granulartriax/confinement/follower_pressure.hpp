@@ -64,7 +64,8 @@ public:
                              " is not a particle (" + std::to_string(n) + " particles)");
     auto st = m_state;
     const follower_pressure_params p = m_p;
-    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure * p.area_scale, st->triangles); });
+    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure * p.area_scale, st->triangles); },
+                      "confinement");
     sim.add_permute_hook([st](const std::vector<index_t>& new_to_old) {
       st->old_to_new.resize(new_to_old.size());
       for (std::size_t k = 0; k < new_to_old.size(); ++k) st->old_to_new[new_to_old[k]] = static_cast<index_t>(k);

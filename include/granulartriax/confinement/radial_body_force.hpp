@@ -79,7 +79,7 @@ public:
     m_state->initial_force = total_force() / static_cast<real>(n);
     auto shared = m_state;
     const radial_body_force_params p = m_p;
-    sim.add_force_hook([shared, p](Sim& x) { apply(x, p, *shared); });
+    sim.add_force_hook([shared, p](Sim& x) { apply(x, p, *shared); }, "confinement");
   }
 
   /// F_c = P 2 pi r0 h0 [N] (eq. 6), r0 = loaded_radius when given.

@@ -64,7 +64,7 @@ public:
       throw config_error("granulartriax::servo_cylinder: top_platen/bottom_platen name planes the simulation does not have");
     auto shared = m_state;
     const servo_cylinder_params p = m_p;
-    sim.add_force_hook([shared, p](Sim& x) { control(x, p, *shared); });
+    sim.add_force_hook([shared, p](Sim& x) { control(x, p, *shared); }, "confinement");
   }
 
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }

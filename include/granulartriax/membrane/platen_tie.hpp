@@ -62,7 +62,7 @@ void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_pl
     set_group_velocity(sm.particles(), storage::group_top_ring, sm.plane(top_plane).velocity);
   };
   if (apply_now) tie(sim);
-  sim.add_force_hook(tie);
+  sim.add_force_hook(tie, "ties");
 }
 
 } // namespace granulartriax::membrane

@@ -16,10 +16,12 @@
 #include <granulartriax/simulation/contact_forces.hpp>
 #include <granulartriax/simulation/diagnostics.hpp>
 #include <granulartriax/simulation/policies.hpp>
+#include <granulartriax/simulation/step_profile.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -152,7 +154,11 @@ public:
   [[nodiscard]] const geometry::wall_load& plane_load(std::size_t k) const { return m_plane_loads.at(k); }
   [[nodiscard]] const geometry::wall_load& cylinder_load(std::size_t k) const { return m_cylinder_loads.at(k); }
 
-  void add_force_hook(force_hook h) { m_force_hooks.push_back(std::move(h)); }
+  /// Adds a force hook; `name` labels its share of the wall time in profile().
+  void add_force_hook(force_hook h, std::string name = "force hook") {
+    m_force_hooks.push_back(std::move(h));
+    m_profile.hooks.push_back({std::move(name), 0.0});
+  }
   void add_permute_hook(permute_hook h) { m_permute_hooks.push_back(std::move(h)); }
   void add_observer(std::size_t every, observer o) {
     if (every == 0) throw config_error("granulartriax::simulation: observer interval must be >= 1 step");
@@ -200,19 +206,42 @@ public:
   /// Advances by one time step.
   void step() {
     if (!m_prepared) prepare();
+    using clock = std::chrono::steady_clock;
     const real dt = m_params.time_step;
+    const auto t0 = clock::now();
     m_integrator.kick(m_store, 0.5 * dt);
     m_integrator.drift(m_store, dt);
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
+    const auto t1 = clock::now();
     if (m_list.needs_rebuild(m_store)) rebuild();
-    compute_forces();
+    const auto t2 = clock::now();
+    const double hooks = compute_forces();
+    const auto t3 = clock::now();
     m_integrator.kick(m_store, 0.5 * dt);
     ++m_step;
     m_time += dt;
+    const auto t4 = clock::now();
     check_faults();
+    const auto t5 = clock::now();
     for (auto& [every, o] : m_observers)
       if (m_step % every == 0) o(*this);
+    const auto t6 = clock::now();
+    ++m_profile.steps;
+    m_profile.integrate += seconds_between(t0, t1) + seconds_between(t3, t4);
+    m_profile.neighbours += seconds_between(t1, t2);
+    m_profile.contacts += seconds_between(t2, t3) - hooks;
+    m_profile.checks += seconds_between(t4, t5);
+    m_profile.observers += seconds_between(t5, t6);
+  }
+
+  /// Where the wall time of the steps went since the simulation was made or reset_profile().
+  [[nodiscard]] const step_profile& profile() const noexcept { return m_profile; }
+  void reset_profile() {
+    std::vector<step_profile::hook_time> hooks = std::move(m_profile.hooks);
+    for (auto& h : hooks) h.seconds = 0;
+    m_profile = {};
+    m_profile.hooks = std::move(hooks);
   }
 
   /// Advances by `steps` time steps.
@@ -533,14 +562,24 @@ private:
   /// particles and add into one load buffer per thread; each thread then adds every buffer's
   /// share of its own block of particles to the store (in thread order, so a given thread count
   /// gives bitwise the same result) and clears it for the next step.
-  void compute_forces() {
+  /// Returns the wall time the force hooks took [s] (each hook's share goes to m_profile).
+  double compute_forces() {
     const std::size_t n = m_store.size();
     const real dt = m_params.time_step;
     // Hooks are user code: they run alone, after gravity and before the contacts.
     const bool hooks = !m_force_hooks.empty();
+    double hook_seconds = 0;
     if (hooks) {
       apply_gravity(0, n);
-      for (auto& h : m_force_hooks) h(*this);
+      auto t = std::chrono::steady_clock::now();
+      for (std::size_t k = 0; k < m_force_hooks.size(); ++k) {
+        m_force_hooks[k](*this);
+        const auto t_next = std::chrono::steady_clock::now();
+        const double dt_hook = seconds_between(t, t_next);
+        m_profile.hooks[k].seconds += dt_hook;
+        hook_seconds += dt_hook;
+        t = t_next;
+      }
     }
 
     const std::size_t np = m_planes.size(), nc = m_cylinders.size();
@@ -613,6 +652,7 @@ private:
         m_cylinder_loads[w].contacts += l.contacts;
       }
     }
+    return hook_seconds;
   }
 
   void check_faults() const {
@@ -689,6 +729,7 @@ private:
   std::vector<force_hook> m_force_hooks;
   std::vector<permute_hook> m_permute_hooks;
   std::vector<std::pair<std::size_t, observer>> m_observers;
+  step_profile m_profile;
 
   bool m_prepared = false;
   real m_skin = 0;

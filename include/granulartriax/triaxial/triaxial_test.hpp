@@ -31,6 +31,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -149,6 +150,15 @@ struct triaxial_summary {
   std::vector<std::string> files;  ///< every file written
 };
 
+/// The wall time of one stage as this process ran it (a resumed stage counts from the resume).
+struct stage_timing {
+  stage at = stage::consolidate;
+  double wall_seconds = 0;   ///< from the stage's start to its end (or the error that ended it) [s]
+  std::size_t particles = 0; ///< in the simulation at the end of the stage
+  granulartriax::simulation::step_profile steps;  ///< the stage's steps, phase by phase
+  bool completed = false;    ///< false when an error or an interrupt ended the stage
+};
+
 /// When and where a test writes checkpoints, and how it is asked to stop (docs/checkpoints.md).
 struct checkpoint_options {
   std::string directory;        ///< "" : output_dir/checkpoints (no checkpoints without either)
@@ -196,6 +206,8 @@ public:
   [[nodiscard]] const std::vector<record_row>& rows() const noexcept { return m_rows; }
   [[nodiscard]] const bond::bond_list& bonds() const noexcept { return m_bonds; }
   [[nodiscard]] stage current_stage() const noexcept { return m_stage; }
+  /// Every stage this process ran (or started), in order, with its wall time by phase.
+  [[nodiscard]] const std::vector<stage_timing>& stage_timings() const noexcept { return m_timings; }
   [[nodiscard]] const material::paper_materials& materials() const noexcept { return m_paper; }
 
   /// All stages (or, after resume(), the rest of them).
@@ -376,6 +388,7 @@ public:
   /// Writes consolidated.csv, reusable through use_consolidated().
   void consolidate() {
     expect(stage::consolidate, "consolidate");
+    const stage_clock timing(*this, stage::consolidate);
     if (m_phase == consolidation::not_started) {
       for (const auto& q : insert_specimen(m_p.specimen, m_paper.table)) m_sim.add_particle(q);
       add_mould_and_floor();
@@ -392,6 +405,7 @@ public:
   /// from the file, at rest. Then the top platen is laid on it as in consolidate().
   void use_consolidated(const io::snapshot& s, const std::string& source = "snapshot") {
     expect(stage::consolidate, "use_consolidated");
+    const stage_clock timing(*this, stage::consolidate);
     if (m_phase != consolidation::not_started)
       throw config_error("granulartriax::triaxial: use_consolidated() after the consolidation began");
     if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
@@ -420,6 +434,7 @@ public:
   /// platen to the top one, bonded to their six neighbours, end rings clamped to the platens.
   void build_membrane() {
     expect(stage::membrane, "build_membrane");
+    const stage_clock timing(*this, stage::membrane);
     const auto& s = m_sim.particles();
     const membrane::specimen_extent e = membrane::measure_specimen(s, m_p.specimen.centre_x, m_p.specimen.centre_y);
     const real rm = m_p.membrane_particle_radius;
@@ -452,6 +467,7 @@ public:
   /// passed. convergence_error after max_hold_time.
   void confine() {
     expect(stage::confine, "confine");
+    const stage_clock timing(*this, stage::confine);
     if (!m_loop_started) {
       m_confine_t0 = m_sim.time();
       if (m_p.confinement == confinement_model::servo_cylinder)
@@ -506,6 +522,7 @@ public:
   /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
   void shear() {
     expect(stage::shear, "shear");
+    const stage_clock timing(*this, stage::shear);
     const real v = m_p.loading_rate * m_p.rate_scale;
     const real dt = m_sim.time_step();
     const auto every = std::max<std::size_t>(1, static_cast<std::size_t>(m_p.stroke / v / dt /
@@ -778,6 +795,35 @@ private:
       throw config_error(who + "membrane_particle_radius " + std::to_string(m_p.membrane_particle_radius) +
                          " m exceeds a third of the smallest grain radius " + std::to_string(r_min) + " m");
   }
+
+  /// Times a stage from construction to destruction into m_timings.
+  class stage_clock {
+  public:
+    stage_clock(triaxial_test& t, stage at)
+        : m_test(t), m_at(at), m_start(std::chrono::steady_clock::now()), m_profile(t.m_sim.profile()),
+          m_exceptions(std::uncaught_exceptions()) {}
+    stage_clock(const stage_clock&) = delete;
+    stage_clock& operator=(const stage_clock&) = delete;
+    ~stage_clock() {
+      try {
+        stage_timing st;
+        st.at = m_at;
+        st.wall_seconds = granulartriax::simulation::seconds_between(m_start, std::chrono::steady_clock::now());
+        st.particles = m_test.m_sim.particles().size();
+        st.steps = m_test.m_sim.profile().since(m_profile);
+        st.completed = std::uncaught_exceptions() == m_exceptions;
+        m_test.m_timings.push_back(std::move(st));
+      } catch (...) {  // timing is a report: never let it replace the error that ends a stage
+      }
+    }
+
+  private:
+    triaxial_test& m_test;
+    stage m_at;
+    std::chrono::steady_clock::time_point m_start;
+    granulartriax::simulation::step_profile m_profile;
+    int m_exceptions;
+  };
 
   void expect(stage s, const char* what) const {
     if (m_unusable)
@@ -1229,6 +1275,7 @@ private:
   triaxial_summary m_summary;
   std::size_t m_balance_rows = 0;
   stage m_stage = stage::consolidate;
+  std::vector<stage_timing> m_timings;
   /// Where consolidate() is: a checkpoint inside it resumes the right settle.
   enum class consolidation : std::uint8_t { not_started, pour, platen };
   consolidation m_phase = consolidation::not_started;

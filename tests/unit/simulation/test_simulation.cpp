@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -171,4 +172,39 @@ TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes,
       CHECK(sim.cylinder_load(0).force.norm() < 0.5 * radial);
     }
   }
+}
+
+TEST_CASE("simulation: the step profile gives each phase and each named force hook its time", "[simulation][profile]") {
+  auto sim = column(200, 1);
+  sim.add_force_hook([](simulation::simulation<>&) {}, "idle");
+  // A hook that takes at least 2 ms: its share must go to it and to nothing else.
+  sim.add_force_hook([](simulation::simulation<>&) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  }, "slow");
+  sim.prepare();
+  sim.reset_profile();
+  sim.run(10);
+  const simulation::step_profile& p = sim.profile();
+  CHECK(p.steps == 10);
+  REQUIRE(p.hooks.size() == 2);
+  CHECK(p.hooks[0].name == "idle");
+  CHECK(p.hooks[1].name == "slow");
+  CHECK(p.hooks[1].seconds >= 10 * 2e-3);
+  CHECK(p.hooks[0].seconds < p.hooks[1].seconds / 10);
+  // The slow hook runs inside the force evaluation; its time is not counted as contacts.
+  CHECK(p.contacts < p.hooks[1].seconds);
+  CHECK(p.contacts > 0);
+  CHECK(p.integrate > 0);
+  CHECK(p.total() == Approx(p.integrate + p.neighbours + p.contacts + p.checks + p.observers + p.hook_seconds()));
+  const simulation::step_profile before = p;
+  sim.run(5);
+  const simulation::step_profile d = sim.profile().since(before);
+  CHECK(d.steps == 5);
+  CHECK(d.hooks[1].seconds >= 5 * 2e-3);
+  sim.reset_profile();
+  CHECK(sim.profile().steps == 0);
+  CHECK(sim.profile().hooks.size() == 2);
+  CHECK(sim.profile().hooks[1].seconds == 0);
 }

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: MIT
+// Where the wall time of a simulation's steps goes, phase by phase: what a user needs to see to
+// know whether contacts, bonds, confinement or the neighbour list is worth tuning.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace granulartriax::simulation {
+
+/// Wall time of the steps [s], summed by phase since the simulation was made (or since
+/// simulation::reset_profile()). Measured with std::chrono::steady_clock around each phase of
+/// simulation::step(): a few clock reads per step, none inside a loop over particles.
+struct step_profile {
+  /// One force hook (bonds, confinement, platen ties, ...) and the time it took.
+  struct hook_time {
+    std::string name;
+    double seconds = 0;
+  };
+
+  std::size_t steps = 0;
+  double integrate = 0;   ///< both half kicks, the drift and moving the walls [s]
+  double neighbours = 0;  ///< the rebuild check, rebuilds and re-sorts of the neighbour list [s]
+  double contacts = 0;    ///< gravity, particle-particle and particle-wall contacts [s]
+  double checks = 0;      ///< fault checks (overlap, finiteness, domain, speed) [s]
+  double observers = 0;   ///< observers (records, snapshots, user code) [s]
+  std::vector<hook_time> hooks;  ///< each force hook, in the order they were added [s]
+
+  [[nodiscard]] double hook_seconds() const {
+    double s = 0;
+    for (const auto& h : hooks) s += h.seconds;
+    return s;
+  }
+  [[nodiscard]] double total() const { return integrate + neighbours + contacts + checks + observers + hook_seconds(); }
+
+  /// This profile minus an earlier one of the same simulation (hooks added since count whole).
+  [[nodiscard]] step_profile since(const step_profile& earlier) const {
+    step_profile d = *this;
+    d.steps -= earlier.steps;
+    d.integrate -= earlier.integrate;
+    d.neighbours -= earlier.neighbours;
+    d.contacts -= earlier.contacts;
+    d.checks -= earlier.checks;
+    d.observers -= earlier.observers;
+    for (std::size_t k = 0; k < earlier.hooks.size() && k < d.hooks.size(); ++k) d.hooks[k].seconds -= earlier.hooks[k].seconds;
+    return d;
+  }
+};
+
+/// Seconds from a to b.
+inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+} // namespace granulartriax::simulation
