@@ -211,7 +211,10 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
     }
     if (test.current_stage() == triaxial::stage::shear) test.shear();
     } catch (...) {
-      r.timings = test.stage_timings();
+      try {
+        r.timings = test.stage_timings();
+      } catch (...) {  // the report must not replace the error that ended the test
+      }
       throw;
     }
     r.timings = test.stage_timings();
@@ -391,8 +394,11 @@ command add_paper_command(CLI::App& parent) {
               });
             for (auto& w : workers) w.join();
             display.finish();
-            if (stop_signal() != 0)
+            if (stop_signal() != 0) {
+              for (const auto& r : results)
+                if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               throw_interrupted(results);
+            }
             std::string csv = "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
                               "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,wall_seconds,status\n";
             std::size_t failed = 0;

@@ -37,9 +37,10 @@ inline std::string stage_breakdown_text(const std::string& label, const std::vec
   std::size_t particles = 0;
   for (const auto& t : timings) particles = std::max(particles, t.particles);
   std::string text = label + ": wall time by stage (this process";
+  // The peak is the whole process's: with several tests at once (paper --jobs) it is shared.
   if (peak_bytes > 0)
-    text += format("; peak resident memory %.1f MB", 1e-6 * static_cast<double>(peak_bytes)) +
-            (particles > 0 ? format(", %.2f kB per particle", 1e-3 * static_cast<double>(peak_bytes) / static_cast<double>(particles))
+    text += format("; peak resident memory of the process %.1f MB", 1e-6 * static_cast<double>(peak_bytes)) +
+            (particles > 0 ? format(", %.2f kB per particle of this test", 1e-3 * static_cast<double>(peak_bytes) / static_cast<double>(particles))
                            : std::string());
   text += ")\n";
   std::string head = format("  %-11s %9s %9s %9s %12s %9s %9s %10s", "stage", "wall [s]", "steps", "particles",

@@ -156,6 +156,9 @@ public:
 
   /// Adds a force hook; `name` labels its share of the wall time in profile().
   void add_force_hook(force_hook h, std::string name = "force hook") {
+    // Both vectors grow together or not at all: compute_forces indexes one by the other.
+    m_force_hooks.reserve(m_force_hooks.size() + 1);
+    m_profile.hooks.reserve(m_profile.hooks.size() + 1);
     m_force_hooks.push_back(std::move(h));
     m_profile.hooks.push_back({std::move(name), 0.0});
   }
@@ -205,8 +208,14 @@ public:
 
   /// Advances by one time step.
   void step() {
-    if (!m_prepared) prepare();
     using clock = std::chrono::steady_clock;
+    if (!m_prepared) {
+      // The preparation (list built, first forces) counts as neighbours, its hooks as hooks.
+      const double hooks_before = m_profile.hook_seconds();
+      const auto t = clock::now();
+      prepare();
+      m_profile.neighbours += seconds_between(t, clock::now()) - (m_profile.hook_seconds() - hooks_before);
+    }
     const real dt = m_params.time_step;
     const auto t0 = clock::now();
     m_integrator.kick(m_store, 0.5 * dt);

@@ -12,7 +12,8 @@ namespace granulartriax::simulation {
 
 /// Wall time of the steps [s], summed by phase since the simulation was made (or since
 /// simulation::reset_profile()). Measured with std::chrono::steady_clock around each phase of
-/// simulation::step(): a few clock reads per step, none inside a loop over particles.
+/// simulation::step(): seven clock reads per step, and one per force hook plus one before them,
+/// none inside a loop over particles.
 struct step_profile {
   /// One force hook (bonds, confinement, platen ties, ...) and the time it took.
   struct hook_time {
@@ -22,7 +23,8 @@ struct step_profile {
 
   std::size_t steps = 0;
   double integrate = 0;   ///< both half kicks, the drift and moving the walls [s]
-  double neighbours = 0;  ///< the rebuild check, rebuilds and re-sorts of the neighbour list [s]
+  double neighbours = 0;  ///< the rebuild check, rebuilds and re-sorts of the neighbour list, and
+                          ///< the preparation after particles or walls were added [s]
   double contacts = 0;    ///< gravity, particle-particle and particle-wall contacts [s]
   double checks = 0;      ///< fault checks (overlap, finiteness, domain, speed) [s]
   double observers = 0;   ///< observers (records, snapshots, user code) [s]
