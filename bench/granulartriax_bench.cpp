@@ -5,6 +5,7 @@
 //   granulartriax_bench [--packing=FILE.csv --cylinder-radius=R] [Google Benchmark flags]
 //   granulartriax_bench [--packing=...] --profile-steps=S   (S steps per packing, 1 thread, for
 //       valgrind --tool=callgrind --toggle-collect='*profiled_steps*'; no Google Benchmark run)
+//   granulartriax_bench --benchmark_filter=confined   (only the specimen in its membrane)
 //
 // Without --packing it makes seeded packings of 5,000 and 20,000 beads (poured and settled under
 // gravity; cached as granulartriax_bench_packing_<N>.csv in the working folder, so another code
@@ -15,6 +16,8 @@
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/triaxial/cylinder_fill.hpp>
 #include <granulartriax/triaxial/settle.hpp>
+#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/io/checkpoint_file.hpp>
 
 #include <benchmark/benchmark.h>
 
@@ -175,6 +178,122 @@ void profile_packing(const packing& p, std::size_t steps) {
               static_cast<double>(sim.pair_stats().contacts) / n, sim.neighbours().rebuilds() - rebuilds);
 }
 
+/// The confined specimen of issue 7 (target 3): the paper's 3 mm specimen at the paper's
+/// dimensions (38 mm x 80 mm of beads, Table 1 with glass at 70 GPa, about 4,000 beads in a
+/// membrane of about 11,000 bonded particles, the radial body force of eq. 6-8 at 100 kPa),
+/// sheared by the top platen. What is not the paper's: the confinement ramps in 0.05 s instead of
+/// 1 s (the benchmark needs a confined specimen, not the paper's history; 1 s would be 1.7 million
+/// steps of 15,000 particles), and the rate is scaled 200x so that I stays below 1e-4.
+/// The state at the start of shearing is made once and kept as a checkpoint in the working
+/// folder (granulartriax_bench_confined/checkpoints); later runs resume it.
+triaxial::triaxial_params confined_specimen() {
+  triaxial::triaxial_params p;  // the paper's values (docs/triaxial.md)
+  p.ramp_time = 0.05;
+  p.hold_time = 0.01;
+  p.max_hold_time = 0.5;
+  p.rate_scale = 200;    // 1 m/min: I ~ 1e-4 at 100 kPa
+  p.stroke = 0.05e-3;    // about 3,000 steps at dt ~ 0.6 us
+  p.records_per_stage = 10;
+  p.snapshot_strokes = {};
+  p.threads = 1;
+  p.output_dir = "granulartriax_bench_confined";
+  return p;
+}
+
+/// Seconds per call of the pair kernel over the entries of `full` whose pair `keep(i, j)`
+/// selects, on the packed particles `p` (a copy of the list: the simulation's is not touched).
+template <class Keep>
+double pair_kernel_seconds(const contact::kernel_particle* p, std::size_t n, const neighbour::verlet_list& full,
+                           const simulation::simulation<>& sim, Keep keep, std::size_t& entries) {
+  neighbour::verlet_list l(full.skin(), full.history_size());
+  l.offsets.assign(n + 1, 0);
+  const std::size_t h = full.history_size();
+  for (std::size_t i = 0; i < n; ++i) {
+    l.offsets[i] = static_cast<index_t>(l.neighbours.size());
+    for (index_t k = full.offsets[i]; k < full.offsets[i + 1]; ++k)
+      if (keep(i, full.neighbours[k])) {
+        l.neighbours.push_back(full.neighbours[k]);
+        l.history.insert(l.history.end(), full.history.begin() + k * h, full.history.begin() + (k + 1) * h);
+      }
+  }
+  l.offsets[n] = static_cast<index_t>(l.neighbours.size());
+  entries = l.neighbours.size();
+  std::vector<contact::kernel_load> out(n);
+  contact::kernel_stats stats;
+  const int calls = 200;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int c = 0; c < calls; ++c)
+    contact::pair_forces(p, l, sim.materials(), sim.law(), sim.time_step(), 0, n, out.data(), stats);
+  benchmark::DoNotOptimize(out.data());
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / calls;
+}
+
+/// Shears the confined specimen for its stroke and reports particle-steps per second and where
+/// the wall time of those steps went: the step profile (simulation::profile()) by phase and by
+/// force hook (bonds, platen ties, confinement), and the pair kernel split into bead-bead pairs
+/// and pairs with a membrane particle, each timed on its own over the same list and particles.
+void run_confined(benchmark::State& state) {
+  for (auto _ : state) {
+    const triaxial::triaxial_params params = confined_specimen();
+    triaxial::triaxial_test<> t(params);
+    const std::string dir = t.checkpoint_directory();
+    const auto saved = std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
+    if (!saved.empty()) {
+      t.resume(io::read_checkpoint_file(saved.back().string()), saved.back().string());
+    } else {
+      std::fprintf(stderr, "granulartriax_bench: making the confined specimen (once; kept in %s)\n", dir.c_str());
+      t.consolidate();
+      t.build_membrane();
+      t.confine();
+      t.write_checkpoint();
+    }
+    if (t.current_stage() != triaxial::stage::shear)
+      throw config_error("granulartriax_bench: the checkpoint in " + dir + " is not at the start of shearing; remove the folder");
+    auto& sim = t.sim();
+    sim.reset_profile();
+    const auto t0 = std::chrono::steady_clock::now();
+    t.shear();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(wall);
+    const simulation::step_profile prof = sim.profile();
+    const auto& s = sim.particles();
+    const std::size_t n = s.size();
+    std::size_t beads = 0;
+    for (std::size_t i = 0; i < n; ++i) beads += (s.groups[i] & storage::group_glass) != 0;
+    std::vector<contact::kernel_particle> packed(n);
+    contact::pack(s, 0, n, packed.data());
+    auto membrane = [&](index_t i) { return (s.groups[i] & storage::group_membrane) != 0; };
+    std::size_t e_all = 0, e_beads = 0, e_membrane = 0;
+    const auto& list = sim.neighbours();
+    const double k_all = pair_kernel_seconds(packed.data(), n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
+    const double k_beads = pair_kernel_seconds(packed.data(), n, list, sim, [&](std::size_t i, index_t j) {
+      return !membrane(static_cast<index_t>(i)) && !membrane(j); }, e_beads);
+    const double k_membrane = pair_kernel_seconds(packed.data(), n, list, sim, [&](std::size_t i, index_t j) {
+      return membrane(static_cast<index_t>(i)) || membrane(j); }, e_membrane);
+    const double total = prof.total(), steps = static_cast<double>(prof.steps);
+    auto share = [&](double seconds) { return seconds / total; };
+    // The contacts phase split in proportion to the kernels timed alone: bead-bead pairs, pairs
+    // with a membrane particle, and the rest (gravity, the walls, the reduction of the loads).
+    const double pairs_in_step = std::min(prof.contacts, k_all * steps);
+    state.counters["particle_steps_per_second"] = static_cast<double>(n) * steps / total;
+    state.counters["particles"] = static_cast<double>(n);
+    state.counters["beads"] = static_cast<double>(beads);
+    state.counters["membrane_particles"] = static_cast<double>(n - beads);
+    state.counters["bonds"] = static_cast<double>(t.bonds().size());
+    state.counters["steps"] = steps;
+    state.counters["share_bead_contacts"] = share(pairs_in_step * k_beads / (k_beads + k_membrane));
+    state.counters["share_membrane_contacts"] = share(pairs_in_step * k_membrane / (k_beads + k_membrane));
+    state.counters["share_walls_gravity"] = share(prof.contacts - pairs_in_step);
+    for (const auto& h : prof.hooks) state.counters["share_" + h.name] = share(h.seconds);
+    state.counters["share_integrate"] = share(prof.integrate);
+    state.counters["share_neighbours"] = share(prof.neighbours);
+    state.counters["share_checks_observers"] = share(prof.checks + prof.observers);
+    state.counters["pair_entries_beads"] = static_cast<double>(e_beads);
+    state.counters["pair_entries_membrane"] = static_cast<double>(e_membrane);
+    state.counters["kernel_alone_vs_split"] = k_all / (k_beads + k_membrane);
+  }
+}
+
 std::string take_flag(int& argc, char** argv, const char* name) {
   const std::size_t len = std::strlen(name);
   for (int i = 1; i < argc; ++i)
@@ -221,6 +340,10 @@ int main(int argc, char** argv) try {
           ->MinTime(3.0);
       if (all == 1) break;
     }
+  benchmark::RegisterBenchmark("confined_specimen/mono3_paper/threads:1", run_confined)
+      ->Unit(benchmark::kSecond)
+      ->UseManualTime()
+      ->Iterations(1);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -197,9 +197,7 @@ public:
         m_wall_stats.worst_overlap_ratio > m_params.max_initial_overlap) {
       const bool pair = m_pair_stats.worst_overlap_ratio >= m_wall_stats.worst_overlap_ratio;
       const contact::kernel_stats& w = pair ? m_pair_stats : m_wall_stats;
-      throw config_error("granulartriax::simulation: particle " + std::to_string(m_store.id[w.worst_i]) +
-                         (pair ? " and particle " + std::to_string(m_store.id[w.worst_j]) : std::string(" and a wall")) +
-                         " overlap by " + std::to_string(w.worst_overlap_ratio) +
+      throw config_error("granulartriax::simulation: " + worst_contact_text(w, pair) + " overlap by " + std::to_string(w.worst_overlap_ratio) +
                          " of the smaller radius at the start, above max_initial_overlap = " +
                          std::to_string(m_params.max_initial_overlap));
     }
@@ -664,14 +662,21 @@ private:
     return hook_seconds;
   }
 
+  /// "particle A and particle B" (user ids, the smaller first: which of the two owns the
+  /// neighbour-list entry is not the user's business) or "particle A and a wall".
+  [[nodiscard]] std::string worst_contact_text(const contact::kernel_stats& w, bool pair) const {
+    const particle_id a = m_store.id[w.worst_i];
+    if (!pair) return "particle " + std::to_string(a) + " and a wall";
+    const particle_id b = m_store.id[w.worst_j];
+    return "particle " + std::to_string(std::min(a, b)) + " and particle " + std::to_string(std::max(a, b));
+  }
+
   void check_faults() const {
     const bool pair = m_pair_stats.worst_overlap_ratio >= m_wall_stats.worst_overlap_ratio;
     const contact::kernel_stats& w = pair ? m_pair_stats : m_wall_stats;
     if (w.worst_overlap_ratio > m_params.max_overlap)
       throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) + " (t = " +
-                              std::to_string(m_time) + " s) particle " + std::to_string(m_store.id[w.worst_i]) +
-                              (pair ? " and particle " + std::to_string(m_store.id[w.worst_j]) : std::string(" and a wall")) +
-                              " overlap by " + std::to_string(w.worst_overlap_ratio) +
+                              std::to_string(m_time) + " s) " + worst_contact_text(w, pair) + " overlap by " + std::to_string(w.worst_overlap_ratio) +
                               " of the smaller radius, above max_overlap = " + std::to_string(m_params.max_overlap) +
                               "; the time step is probably too large or a velocity exploded");
     check_bounds();
