@@ -97,7 +97,10 @@ public:
 
   /// Calls f(j) for every particle j of level <= level(i) whose centre may lie within
   /// r_i + r_j + skin of particle i: those with j's level below i's, and those of i's own level
-  /// with j > i, so that every pair is visited once over all i (half list).
+  /// with j < i, so that every pair is visited once over all i (half list). Looking back, not
+  /// ahead: the contact kernel walks the rows in order, so a j < i (same level) had its packed
+  /// particle and load line touched by its own row a moment before, and they are still in L2
+  /// (+7 % particle-steps/s at 20,000 beads, bench/README.md).
   template <class F>
   void for_each_candidate(const storage::particle_store& s, index_t i, real skin, F&& f) const {
     const int li = m_level_of[i];
@@ -118,7 +121,7 @@ public:
           const index_t e = l.cell_start[static_cast<std::size_t>(row + c1[0] + 1)];
           for (index_t p = b; p < e; ++p) {
             const index_t j = l.items[p];
-            if (k == li && j <= i) continue;
+            if (k == li && j >= i) continue;
             f(j);
           }
         }
