@@ -31,7 +31,7 @@ run_ours() {
     local label=$1 exe=$2 json
     json=$(mktemp)
     OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE "$exe" --packing="$PACKING" --cylinder-radius="$RCYL" \
-        --benchmark_filter='threads:1(/|$)' \
+        --benchmark_filter='^dense_packing/.*/threads:1(/|$)' \
         --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null 2>&1 \
         || { echo "error: $exe failed" >&2; rm -f "$json"; exit 1; }
     "$PY" - "$json" "$label" <<'EOF'

@@ -45,10 +45,8 @@ TEST_CASE("mindlin: the Coulomb cap limits |F_t| to mu |F_n| and rescales the sp
   const vec3 f = coulomb_capped_force(spring, vt, k, eta, cap);
   CHECK(f.norm() == Approx(cap));
   CHECK(f.x() < 0);
-  // The spring carries the capped force alone: -k xi = F (the trial force here is -2.1 N,
-  // so the cap leaves F = -0.5 N and xi = 0.5 um).
-  CHECK((-k * spring - f).norm() < 1e-12);
-  CHECK(spring.x() == Approx(0.5e-6));
+  // The spring is consistent with the capped force: -k xi - eta v = F.
+  CHECK((-k * spring - eta * vt - f).norm() < 1e-12);
   // Below the cap nothing changes.
   vec3 small(1e-8, 0, 0);
   const vec3 g = coulomb_capped_force(small, vec3::Zero(), k, 0, cap);

@@ -42,19 +42,16 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
 }
 
 /// Tangential force F_t = -S_t xi - eta_t v_t, capped at |F_t| <= F_crit = mu_s |F_n| (Coulomb).
-/// When the cap acts, the spring is set to carry the capped force alone, xi = -F_t / S_t, so
-/// sliding does not store elastic energy that would spring back (LIGGGHTS' `tangential history`
-/// resets the same way, though it caps the elastic part alone and drops the damping while
-/// sliding). LAMMPS `pair granular` resets to xi = -(F_t + eta_t v_t) / S_t, which writes the
-/// damping force into the spring: under a servo wall that form locked sliding membrane contacts
-/// into a cycle of period two steps, forces flipping sign every step (docs/contact-model.md).
+/// When the cap acts, the spring is rescaled so that it is consistent with the capped force:
+/// xi = -(F_t + eta_t v_t) / S_t (as LAMMPS pair granular does), so sliding does not store
+/// elastic energy that would spring back.
 inline vec3 coulomb_capped_force(vec3& spring, const vec3& v_t, real stiffness, real damping,
                                  real critical_force) {
   vec3 f = -stiffness * spring - damping * v_t;
   const real f2 = f.squaredNorm();
   if (f2 > critical_force * critical_force) {
     f *= critical_force / std::sqrt(f2);
-    spring = stiffness > 0 ? vec3(-f / stiffness) : vec3::Zero();
+    spring = stiffness > 0 ? vec3(-(f + damping * v_t) / stiffness) : vec3::Zero();
   }
   return f;
 }
