@@ -256,10 +256,11 @@ std::string config_text(const std::string& path) {
 void print_result(std::ostream& out, const job_result& r) {
   const auto& s = r.summary;
   out << format("%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f; peak deviatoric load "
-                "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; wall time %s\n",
+                "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; peak overlap %.3g of "
+                "the smaller radius; wall time %s\n",
                 r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
                 s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain, s.max_inertial_number,
-                duration_text(r.wall_seconds).c_str());
+                s.peak_overlap_ratio, duration_text(r.wall_seconds).c_str());
   out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
 }
 
@@ -400,7 +401,8 @@ command add_paper_command(CLI::App& parent) {
               throw_interrupted(results);
             }
             std::string csv = "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
-                              "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,wall_seconds,status\n";
+                              "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_seconds,"
+                              "status\n";
             std::size_t failed = 0;
             for (const auto& r : results) {
               if (r.ok) print_result(out, r);
@@ -409,10 +411,10 @@ command add_paper_command(CLI::App& parent) {
                 out << r.label << ": FAILED: " << r.error << "\n";
                 if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               }
-              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.1f,%s\n", r.label.c_str(), r.summary.grains,
+              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(), r.summary.grains,
                             r.summary.membrane_particles, r.summary.initial_height, r.summary.packing_fraction,
                             r.summary.peak_deviatoric_load, r.last.deviatoric_stress, r.last.volumetric_strain,
-                            r.summary.max_inertial_number, r.wall_seconds, r.ok ? "ok" : "failed");
+                            r.summary.max_inertial_number, r.summary.peak_overlap_ratio, r.wall_seconds, r.ok ? "ok" : "failed");
             }
             std::filesystem::create_directories(o->output);
             write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);

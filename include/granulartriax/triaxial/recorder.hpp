@@ -50,6 +50,9 @@ struct record_row {
   real coordination_number = 0;   ///< 2 contacts / grains [-]
   real unbalanced_force_ratio = 0;///< mean |net force| / mean |contact force| over the grains [-]
   real height = 0;                ///< platen separation h [m]
+  /// The largest overlap of any contact (pairs and walls) over the smaller radius, in the steps
+  /// since the previous row [-]: the margin to the simulation's max_overlap, where the run stops
+  real peak_overlap_ratio = 0;
 };
 
 /// Writes record rows to a CSV file, one line each, flushed.
@@ -61,7 +64,7 @@ public:
     if (!m_out) throw io_error(path, 0, "", "cannot create the record file");
     m_out << "time,stage,step,stroke,axial_strain,top_force,bottom_force,deviatoric_load,deviatoric_stress,"
              "applied_pressure,membrane_radius,volumetric_strain,kinetic_energy,inertial_number,contacts,"
-             "coordination_number,unbalanced_force_ratio,height\n";
+             "coordination_number,unbalanced_force_ratio,height,peak_overlap_ratio\n";
     m_out.flush();
     if (!m_out) throw io_error(path, 1, "", "writing the record header failed");
   }
@@ -74,11 +77,11 @@ public:
     if (!m_out.is_open()) return;
     char line[768];
     std::snprintf(line, sizeof line,
-                  "%.9g,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%zu,%.6g,%.6g,%.9g\n", r.time,
+                  "%.9g,%s,%zu,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%zu,%.6g,%.6g,%.9g,%.6g\n", r.time,
                   stage_name(r.at), r.step, r.stroke, r.axial_strain, r.top_force, r.bottom_force,
                   r.deviatoric_load, r.deviatoric_stress, r.applied_pressure, r.membrane_radius,
                   r.volumetric_strain, r.kinetic_energy, r.inertial_number, r.contacts, r.coordination_number,
-                  r.unbalanced_force_ratio, r.height);
+                  r.unbalanced_force_ratio, r.height, r.peak_overlap_ratio);
     m_out << line;
     m_out.flush();
     ++m_rows;

@@ -146,6 +146,9 @@ struct triaxial_summary {
   real mean_diameter = 0;          ///< [m]
   real max_inertial_number = 0;    ///< over the shear stage [-]
   real peak_deviatoric_load = 0;   ///< [N]
+  /// Largest overlap of any contact over the smaller radius in the confine and shear stages [-]
+  /// (the run stops above the simulation's max_overlap)
+  real peak_overlap_ratio = 0;
   std::vector<std::string> warnings;
   std::vector<std::string> files;  ///< every file written
 };
@@ -319,6 +322,7 @@ private:
     m_warned = flag(r, "inertia warning");
     m_membrane_radius0 = r.get<real>("membrane radius");
     m_membrane_pitch = r.get<real>("membrane pitch");
+    m_peak_overlap = r.get<real>("peak overlap since the last row");
     read_summary(r);
     read_rows(r);
     m_balance_rows = static_cast<std::size_t>(r.get<std::uint64_t>("balance rows"));
@@ -508,6 +512,7 @@ public:
     };
     for (;;) {
       m_sim.step();
+      note_overlap();
       if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
       follow_platens_with_wall();
       if (m_sim.step_count() % every == 0 && equilibrated()) break;
@@ -548,6 +553,7 @@ public:
     }
     for (;;) {
       m_sim.step();
+      note_overlap();
       follow_platens_with_wall();
       const real stroke = m_top0 - m_sim.plane(top_platen).point.z();
       const bool end = stroke >= m_p.stroke - 0.5 * v * dt;
@@ -977,7 +983,7 @@ private:
   }
 
   /// Layout of the test's part of a checkpoint (io::checkpoint_version covers the file).
-  static constexpr std::uint32_t triaxial_layout = 1;
+  static constexpr std::uint32_t triaxial_layout = 2;
 
   std::string checkpoint_payload() const {
     binary_writer w;
@@ -998,6 +1004,7 @@ private:
     w.put<std::uint8_t>(m_warned ? 1 : 0);
     w.put(m_membrane_radius0);
     w.put(m_membrane_pitch);
+    w.put(m_peak_overlap);
     write_summary(w);
     write_rows(w);
     w.put<std::uint64_t>(m_balance_rows);
@@ -1048,7 +1055,7 @@ private:
                      x.applied_pressure, x.membrane_radius, x.volumetric_strain, x.kinetic_energy, x.inertial_number})
         w.put(v);
       w.put<std::uint64_t>(x.contacts);
-      w.put(x.coordination_number); w.put(x.unbalanced_force_ratio); w.put(x.height);
+      w.put(x.coordination_number); w.put(x.unbalanced_force_ratio); w.put(x.height); w.put(x.peak_overlap_ratio);
     }
   }
   void read_rows(binary_reader& r) {
@@ -1068,6 +1075,7 @@ private:
       x.coordination_number = r.get<real>("record rows");
       x.unbalanced_force_ratio = r.get<real>("record rows");
       x.height = r.get<real>("record rows");
+      x.peak_overlap_ratio = r.get<real>("record rows");
       m_rows.push_back(x);
     }
   }
@@ -1076,7 +1084,7 @@ private:
     const triaxial_summary& m = m_summary;
     w.put<std::uint64_t>(m.grains); w.put<std::uint64_t>(m.membrane_particles); w.put<std::uint64_t>(m.bonds);
     for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.mean_diameter,
-                   m.max_inertial_number, m.peak_deviatoric_load})
+                   m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
       w.put(x);
     for (const auto* list : {&m.warnings, &m.files}) {
       w.put<std::uint64_t>(list->size());
@@ -1089,7 +1097,7 @@ private:
     m.membrane_particles = r.get<std::uint64_t>("summary");
     m.bonds = r.get<std::uint64_t>("summary");
     for (real* x : {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.mean_diameter,
-                    &m.max_inertial_number, &m.peak_deviatoric_load})
+                    &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
       *x = r.get<real>("summary");
     for (auto* list : {&m.warnings, &m.files}) {
       const auto n = r.get<std::uint64_t>("summary lists");
@@ -1196,9 +1204,18 @@ private:
     }
   }
 
+  /// Keeps the largest overlap ratio of the steps since the last record row.
+  void note_overlap() { m_peak_overlap = std::max(m_peak_overlap, current_overlap_ratio()); }
+  [[nodiscard]] real current_overlap_ratio() const {
+    return std::max(m_sim.pair_stats().worst_overlap_ratio, m_sim.wall_stats().worst_overlap_ratio);
+  }
+
   const record_row& record(stage at, real platen_speed) {
     check_leaks();
     m_rows.push_back(measure(at, platen_speed));
+    m_rows.back().peak_overlap_ratio = std::max(m_peak_overlap, current_overlap_ratio());
+    m_peak_overlap = 0;
+    m_summary.peak_overlap_ratio = std::max(m_summary.peak_overlap_ratio, m_rows.back().peak_overlap_ratio);
     m_recorder.write(m_rows.back());
     return m_rows.back();
   }
@@ -1282,6 +1299,7 @@ private:
   settle_start m_settle_from;
   bool m_loop_started = false;   ///< the current stage's set-up is done and its loop is running
   real m_confine_t0 = 0;         ///< start of the confinement ramp [s]
+  real m_peak_overlap = 0;       ///< largest overlap ratio since the last record row [-]
   std::size_t m_snapshot_next = 0;
   bool m_warned = false;
   checkpoint_options m_ckpt;

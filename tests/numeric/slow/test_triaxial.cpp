@@ -71,6 +71,28 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries 
   // The bottom platen carries the same plus the specimen's weight (and the membrane's part).
   CHECK(end_of_confine.bottom_force > end_of_confine.top_force * 0.98);
 
+  // The record's peak overlap covers the steps since the row before, this one included: at
+  // least the worst overlap of the present positions, found here over all pairs and the platens
+  // (no cylinder is left after the mould is taken away); and below the fault bound.
+  {
+    const auto& s = t.sim().particles();
+    REQUIRE(t.sim().cylinders() == 0);
+    real worst = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (std::size_t j = i + 1; j < s.size(); ++j) {
+        const real gap = (s.position(i) - s.position(j)).norm() - s.radius[i] - s.radius[j];
+        if (gap < 0) worst = std::max(worst, -gap / std::min(s.radius[i], s.radius[j]));
+      }
+      for (std::size_t w = 0; w < t.sim().planes(); ++w)
+        worst = std::max(worst, (s.radius[i] - t.sim().plane(w).distance(s.position(i))) / s.radius[i]);
+    }
+    INFO("worst overlap now " << worst << ", the row's peak " << end_of_confine.peak_overlap_ratio);
+    REQUIRE(worst > 0);
+    CHECK(end_of_confine.peak_overlap_ratio >= worst * (1 - 1e-9));
+    CHECK(end_of_confine.peak_overlap_ratio < 0.2);  // simulation_params::max_overlap
+    CHECK(t.summary().peak_overlap_ratio >= end_of_confine.peak_overlap_ratio);
+  }
+
   // The free membrane is in equilibrium: the grains pushing it out balance the body force, the
   // bonds and the membrane's own contacts (its inertia is the residual); and the body force is
   // eq. 6-8 written out here: F = (h/h0) (r_t/r_s) F_c / N_p on each free particle, F_c = P 2 pi

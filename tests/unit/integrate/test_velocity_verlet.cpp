@@ -4,7 +4,11 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <random>
 
 using namespace granulartriax;
 
@@ -52,6 +56,72 @@ TEST_CASE("rolling torque slows a spin to zero and never reverses it", "[integra
   CHECK(s.angular_velocity.z[0] == 0.0);
   vv.kick(s, 0.5);
   CHECK(s.angular_velocity(0).norm() == 0.0);
+}
+
+TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[integrate]") {
+  // The integrator's loops run as vector loops with selects instead of branches; each lane must
+  // do the arithmetic of the plain loop below, in its order. 1,001 particles (not a multiple of a
+  // vector's lanes): fixed ones, spins of zero, no rolling torque, torques that slow a spin and
+  // torques that stop it.
+  material::material_table t;
+  t.add({"m", 1e9, 0.3, 2500});
+  storage::particle_store s;
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const std::size_t n = 1001;
+  for (std::size_t i = 0; i < n; ++i) {
+    storage::particle_init p;
+    p.position = vec3(u(rng), u(rng), u(rng));
+    p.radius = 1e-3 * (1.5 + u(rng));
+    p.groups = i % 13 == 0 ? storage::group_fixed : storage::group_glass;
+    p.velocity = vec3(u(rng), u(rng), u(rng));
+    if (i % 7 != 0) p.angular_velocity = 100 * vec3(u(rng), u(rng), u(rng));
+    s.add(p, t);
+  }
+  const double rolling[] = {0, 1e-8, 1e-6, 1e-4, 1.0};
+  for (std::size_t i = 0; i < n; ++i) {
+    s.force.set(i, 1e-2 * vec3(u(rng), u(rng), u(rng)));
+    s.torque.set(i, 1e-6 * vec3(u(rng), u(rng), u(rng)));
+    s.rolling_torque[i] = rolling[i % 5];
+  }
+  storage::particle_store r = s;  // the reference, advanced by the plain loops
+  const double h = 1.5e-7, dt = 3e-7;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (r.groups[i] & storage::group_fixed) continue;
+    const double k = h * r.inv_mass[i];
+    r.velocity.x[i] = r.velocity.x[i] + k * r.force.x[i];
+    r.velocity.y[i] = r.velocity.y[i] + k * r.force.y[i];
+    r.velocity.z[i] = r.velocity.z[i] + k * r.force.z[i];
+    double ax = r.angular_velocity.x[i] + h * r.torque.x[i] * r.inv_inertia[i];
+    double ay = r.angular_velocity.y[i] + h * r.torque.y[i] * r.inv_inertia[i];
+    double az = r.angular_velocity.z[i] + h * r.torque.z[i] * r.inv_inertia[i];
+    if (r.rolling_torque[i] > 0) {
+      const double w = std::sqrt(ax * ax + ay * ay + az * az);
+      if (w > 0) {
+        const double scale = std::max(0.0, w - h * r.rolling_torque[i] * r.inv_inertia[i]) / w;
+        ax *= scale; ay *= scale; az *= scale;
+      }
+    }
+    r.angular_velocity.set(i, vec3(ax, ay, az));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    r.position.x[i] += dt * r.velocity.x[i];
+    r.position.y[i] += dt * r.velocity.y[i];
+    r.position.z[i] += dt * r.velocity.z[i];
+  }
+  integrate::velocity_verlet vv;
+  vv.kick(s, h);
+  vv.drift(s, dt);
+  std::size_t stopped = 0, differ = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    stopped += s.rolling_torque[i] > 0 && s.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0;
+    for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
+                          &storage::particle_store::angular_velocity})
+      for (int c = 0; c < 3; ++c)
+        differ += std::bit_cast<std::uint64_t>((s.*f)(i)[c]) != std::bit_cast<std::uint64_t>((r.*f)(i)[c]);
+  }
+  CHECK(differ == 0);
+  CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
 }
 
 TEST_CASE("time step helpers: Rayleigh steps of the paper's materials", "[integrate]") {
