@@ -7,13 +7,15 @@
 
 namespace granulartriax::integrate {
 
-/// Integrator: a kick-drift-kick scheme. `kick(store, h)` advances velocities by h [s] from the
-/// forces in the store, `drift(store, dt)` advances positions by dt [s].
+/// Integrator: a kick-drift-kick scheme. `kick(store, h, threads)` advances velocities by h [s]
+/// from the forces in the store, `drift(store, dt, threads)` advances positions by dt [s]; both
+/// on at most `threads` OpenMP threads (the simulation's own count, so that a simulation told to
+/// use one thread uses one).
 /// Models: velocity_verlet.
 template <class T>
-concept Integrator = requires(const T t, storage::particle_store& s, real h) {
-  t.kick(s, h);
-  t.drift(s, h);
+concept Integrator = requires(const T t, storage::particle_store& s, real h, int threads) {
+  t.kick(s, h, threads);
+  t.drift(s, h, threads);
 };
 
 } // namespace granulartriax::integrate

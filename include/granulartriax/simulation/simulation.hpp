@@ -216,8 +216,8 @@ public:
     }
     const real dt = m_params.time_step;
     const auto t0 = clock::now();
-    m_integrator.kick(m_store, 0.5 * dt);
-    m_integrator.drift(m_store, dt);
+    m_integrator.kick(m_store, 0.5 * dt, m_threads);
+    m_integrator.drift(m_store, dt, m_threads);
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
     const auto t1 = clock::now();
@@ -225,7 +225,7 @@ public:
     const auto t2 = clock::now();
     const double hooks = compute_forces();
     const auto t3 = clock::now();
-    m_integrator.kick(m_store, 0.5 * dt);
+    m_integrator.kick(m_store, 0.5 * dt, m_threads);
     ++m_step;
     m_time += dt;
     const auto t4 = clock::now();

@@ -59,16 +59,17 @@ TEST_CASE("rolling torque slows a spin to zero and never reverses it", "[integra
 }
 
 TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[integrate]") {
-  // The integrator's loops run as vector loops with selects instead of branches; each lane must
-  // do the arithmetic of the plain loop below, in its order. 1,001 particles (not a multiple of a
-  // vector's lanes): fixed ones, spins of zero, no rolling torque, torques that slow a spin and
-  // torques that stop it.
+  // Whatever the compiler makes of the integrator's loops (vector lanes, threads), each particle
+  // must get the arithmetic of the plain loop below, in its order, on one thread and on two.
+  // 5,003 particles (above the threshold for threads, not a multiple of a vector's lanes): fixed
+  // ones, spins of zero, no rolling torque, torques that slow a spin and torques that stop it.
   material::material_table t;
   t.add({"m", 1e9, 0.3, 2500});
   storage::particle_store s;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
-  const std::size_t n = 1001;
+  const std::size_t n = 5003;
+  REQUIRE(n > integrate::velocity_verlet::parallel_threshold);
   for (std::size_t i = 0; i < n; ++i) {
     storage::particle_init p;
     p.position = vec3(u(rng), u(rng), u(rng));
@@ -109,19 +110,23 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
     r.position.y[i] += dt * r.velocity.y[i];
     r.position.z[i] += dt * r.velocity.z[i];
   }
-  integrate::velocity_verlet vv;
-  vv.kick(s, h);
-  vv.drift(s, dt);
-  std::size_t stopped = 0, differ = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    stopped += s.rolling_torque[i] > 0 && s.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0;
-    for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
-                          &storage::particle_store::angular_velocity})
-      for (int c = 0; c < 3; ++c)
-        differ += std::bit_cast<std::uint64_t>((s.*f)(i)[c]) != std::bit_cast<std::uint64_t>((r.*f)(i)[c]);
+  for (const int threads : {1, 2}) {
+    CAPTURE(threads);
+    storage::particle_store x = s;
+    integrate::velocity_verlet vv;
+    vv.kick(x, h, threads);
+    vv.drift(x, dt, threads);
+    std::size_t stopped = 0, differ = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      stopped += x.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0;
+      for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
+                            &storage::particle_store::angular_velocity})
+        for (int c = 0; c < 3; ++c)
+          differ += std::bit_cast<std::uint64_t>((x.*f)(i)[c]) != std::bit_cast<std::uint64_t>((r.*f)(i)[c]);
+    }
+    CHECK(differ == 0);
+    CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
   }
-  CHECK(differ == 0);
-  CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
 }
 
 TEST_CASE("time step helpers: Rayleigh steps of the paper's materials", "[integrate]") {
