@@ -62,17 +62,20 @@ public:
   void update(std::size_t job, const triaxial::progress_info& i, real stroke_end) {
     std::lock_guard lock(m_mutex);
     job_state& j = m_jobs[job];
+    j.at = i.at;
+    j.fraction = overall_fraction(i);
     if (!j.started) {
       j.started = true;
       j.start = clock_type::now();
+      j.fraction0 = j.fraction;  // a resumed run starts part of the way
     }
-    j.at = i.at;
-    j.fraction = overall_fraction(i);
     j.stroke = i.stroke;
     j.stroke_end = stroke_end;
     j.time = i.time;
     const double elapsed = std::chrono::duration<double>(clock_type::now() - j.start).count();
-    j.left = j.fraction > 0.02 ? elapsed / j.fraction - elapsed : -1;
+    // From this process's own progress: a resumed run did the part before it elsewhere.
+    const real done = j.fraction - j.fraction0;
+    j.left = done > 0.02 ? elapsed * (1 - j.fraction) / done : -1;
     if (m_tty) {
       const auto now = clock_type::now();
       if (now - m_last < std::chrono::milliseconds(200) && i.at != triaxial::stage::done) return;
@@ -110,6 +113,7 @@ private:
     clock_type::time_point start;
     triaxial::stage at = triaxial::stage::consolidate;
     real fraction = 0, stroke = 0, stroke_end = 0, time = 0;
+    real fraction0 = 0;  ///< at this process's first update
     double left = -1;
     int printed = -1;
   };
