@@ -29,6 +29,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -235,12 +236,24 @@ double pair_kernel_seconds(const contact::kernel_particle* p, std::size_t n, con
 void run_confined(benchmark::State& state) {
   for (auto _ : state) {
     const triaxial::triaxial_params params = confined_specimen();
-    triaxial::triaxial_test<> t(params);
-    const std::string dir = t.checkpoint_directory();
+    std::optional<triaxial::triaxial_test<>> test(std::in_place, params);
+    const std::string dir = test->checkpoint_directory();
     const auto saved = std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
+    bool resumed = false;
     if (!saved.empty()) {
-      t.resume(io::read_checkpoint_file(saved.back().string()), saved.back().string());
-    } else {
+      try {
+        test->resume(io::read_checkpoint_file(saved.back().string()), saved.back().string());
+        resumed = true;
+      } catch (const io_error& e) {
+        // A cache written by another version (its state layout changed): made again, not used.
+        std::fprintf(stderr, "granulartriax_bench: the cached confined specimen cannot be read by this version (%s); "
+                             "removing %s and making it again\n", e.what(), params.output_dir.c_str());
+        std::filesystem::remove_all(params.output_dir);
+        test.emplace(params);
+      }
+    }
+    auto& t = *test;
+    if (!resumed) {
       std::fprintf(stderr, "granulartriax_bench: making the confined specimen (once; kept in %s)\n", dir.c_str());
       t.consolidate();
       t.build_membrane();
