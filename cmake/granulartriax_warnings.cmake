@@ -5,6 +5,12 @@ target_compile_options(granulartriax_project_flags INTERFACE -Wall -Wextra -Wped
   -Wconversion -Wno-sign-conversion $<$<BOOL:${GRANULARTRIAX_WERROR}>:-Werror>)
 if(GRANULARTRIAX_NATIVE)
   target_compile_options(granulartriax_project_flags INTERFACE -march=native)
+  # GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd(), which its flow analysis reports
+  # as "may be used uninitialized" wherever a lane square root (core/lanes.hpp) is inlined
+  # (GCC bug 105593, fixed in GCC 12.3).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 12.3)
+    target_compile_options(granulartriax_project_flags INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(GRANULARTRIAX_SANITIZE)
   target_compile_options(granulartriax_project_flags INTERFACE

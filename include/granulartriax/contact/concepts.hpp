@@ -2,6 +2,7 @@
 // The roles a contact law is composed of, as C++20 concepts.
 #pragma once
 
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/material/material_table.hpp>
 
@@ -61,6 +62,16 @@ concept ContactLaw = requires(const T law, const material::pair_constants& c,
                               const contact_geometry& g, const vec3& v, real dt, real* h) {
   { T::history_size } -> std::convertible_to<std::size_t>;
   { law.evaluate(c, g, v, dt, h) } -> std::same_as<contact_result>;
+};
+
+/// LaneContactLaw: a ContactLaw that also evaluates lane_width contacts at once,
+/// `law.evaluate_lanes(constants_lanes, geometry_lanes, v_rel, dt, history) -> result_lanes` with
+/// `history` pointing to `history_size` lanes, each lane as evaluate() would give it.
+/// Models: contact_model<...> of sub-models that all have lane forms.
+template <class T>
+concept LaneContactLaw = ContactLaw<T> && requires(const T law, const constants_lanes& c,
+                                                   const geometry_lanes& g, const lane3& v, real dt, lane* h) {
+  { law.evaluate_lanes(c, g, v, dt, h) } -> std::same_as<result_lanes>;
 };
 
 } // namespace granulartriax::contact

@@ -4,6 +4,8 @@
 
 // IWYU pragma: begin_exports
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_batch.hpp>
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_model.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/contact/damping/restitution_damping.hpp>

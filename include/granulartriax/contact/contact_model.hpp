@@ -3,6 +3,7 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/contact/damping/restitution_damping.hpp>
 #include <granulartriax/contact/normal/hertz.hpp>
@@ -10,6 +11,19 @@
 #include <granulartriax/contact/tangential/mindlin_no_slip.hpp>
 
 namespace granulartriax::contact {
+
+namespace detail {
+/// Whether each sub-model has the lane form of its evaluation (evaluate_lanes, coefficient_lanes).
+template <class Normal, class Damping, class Tangential, class Rolling>
+concept has_lane_forms = requires(const Normal n, const Damping d, const Tangential t, const Rolling r,
+                                  const constants_lanes& c, const geometry_lanes& g, const normal_lanes& ns,
+                                  const lane& s, const lane3& v, real dt, lane* h, result_lanes& res) {
+  { n.evaluate_lanes(c, g) } -> std::same_as<normal_lanes>;
+  { d.coefficient_lanes(c, s, s) } -> std::same_as<lane>;
+  { t.evaluate_lanes(c, g, ns, v, dt, d, h) } -> std::same_as<lane3>;
+  r.evaluate_lanes(c, g, ns, res);
+};
+} // namespace detail
 
 /// Contact law = normal + damping + tangential + rolling, each a value type chosen at compile
 /// time (the roles of LAMMPS's granular sub-models). Evaluation order, fixed: geometry (given),
@@ -54,6 +68,27 @@ struct contact_model {
     rolling.evaluate(c, g, ns, r);
     return r;
   }
+
+  /// evaluate() on lane_width contacts at once, the same operations in each lane; `history`
+  /// holds `history_size` lanes. Offered when every sub-model has a lane form (all of the
+  /// library's do); pair_forces() then takes the contacts lane_width at a time.
+  [[nodiscard, gnu::always_inline]] result_lanes evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
+                                                                const lane3& v_rel, real dt, lane* history) const
+    requires detail::has_lane_forms<Normal, Damping, Tangential, Rolling>
+  {
+    normal_lanes ns = normal.evaluate_lanes(c, g);
+    const lane v_n = dot(v_rel, g.normal);
+    ns.total_force = ns.elastic_force - damping.coefficient_lanes(c, ns.stiffness, g.mass) * v_n;
+    result_lanes r;
+    const lane3 v_t = v_rel - v_n * g.normal;
+    const lane3 f_t = tangential.evaluate_lanes(c, g, ns, v_t, dt, damping, history);
+    r.force = ns.total_force * g.normal + f_t;
+    const lane3 n_x_ft = cross(g.normal, f_t);
+    r.torque_i = (-g.lever_i) * n_x_ft;
+    r.torque_j = (-g.lever_j) * n_x_ft;
+    rolling.evaluate_lanes(c, g, ns, r);
+    return r;
+  }
 };
 
 /// The paper's law (eq. 1-5): Hertz, restitution damping, Mindlin no-slip, constant-torque rolling.
@@ -65,5 +100,6 @@ static_assert(DampingModel<restitution_damping> && DampingModel<no_damping>);
 static_assert(TangentialModel<mindlin_no_slip, restitution_damping>);
 static_assert(RollingModel<constant_torque_rolling> && RollingModel<no_rolling>);
 static_assert(ContactLaw<hertz_mindlin_rolling>);
+static_assert(LaneContactLaw<hertz_mindlin_rolling>);
 
 } // namespace granulartriax::contact

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_batch.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/material/material_table.hpp>
@@ -79,15 +80,15 @@ struct kernel_stats {
   }
 };
 
-/// Contacts of rows [row_begin, row_end) of the half list. History of entries that do not touch
-/// is reset, so a contact that opens and closes again starts with a fresh spring. Particle i's
-/// sums are kept in registers over its row and added to `out[i]` once; each j receives its share
-/// per contact.
+/// Contacts of rows [row_begin, row_end) of the half list, one at a time. History of entries
+/// that do not touch is reset, so a contact that opens and closes again starts with a fresh
+/// spring. Particle i's sums are kept in registers over its row and added to `out[i]` once; each
+/// j receives its share per contact.
 template <ContactLaw Law>
-void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
-                 const material::material_table& materials, const Law& law, real dt,
-                 std::size_t row_begin, std::size_t row_end, kernel_load* out,
-                 kernel_stats& stats) {
+void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
+                        const material::material_table& materials, const Law& law, real dt,
+                        std::size_t row_begin, std::size_t row_end, kernel_load* out,
+                        kernel_stats& stats) {
   constexpr std::size_t hs = Law::history_size;
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
@@ -142,15 +143,115 @@ void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
   stats = st;
 }
 
-/// Evaluates the contact of particle i with a wall given the wall's normal at the contact (from
-/// the wall to the particle), the overlap and the wall's velocity at the contact point; adds the
-/// particle's force to `out` and the reaction to `load` (torque about `reference`, and the
-/// magnitude of the normal force to load.normal_force, the radial load of a cylinder).
+/// pair_forces_scalar() with the law in its lane form: the touching pairs are gathered into a
+/// batch, the law runs on lane_width of them at a time, and the results are added to `out`,
+/// `stats` and the history in the scalar kernel's order, so that every sum rounds as there.
+/// Without fused multiply-adds (builds without -march=native) the result is the scalar kernel's
+/// bit for bit (tests/unit/contact/test_pair_kernel_lanes.cpp checks it); with them, they differ by rounding.
+template <LaneContactLaw Law>
+void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
+                       const material::material_table& materials, const Law& law, real dt,
+                       std::size_t row_begin, std::size_t row_end, kernel_load* out,
+                       kernel_stats& stats) {
+  constexpr std::size_t hs = Law::history_size;
+  using batch_t = contact_batch<hs>;
+  const material::pair_constants* table = materials.constants_data();
+  const std::size_t nmat = materials.size();
+  const index_t* nb = list.neighbours.data();
+  const index_t* off = list.offsets.data();
+  real* hist = list.history.data();
+  kernel_stats st = stats;
+  batch_t batch;
+
+  // The row whose sums are open, and its sums: added to out[row] once its last contact is in.
+  // Rows without a contact add nothing: their sums are +0, and out[] starts at +0 and so never
+  // holds -0, for which adding +0 would not be the identity.
+  std::size_t row = row_begin;
+  vec3 row_force = vec3::Zero(), row_torque = vec3::Zero();
+  real row_rolling = 0;
+  const auto run_batch = [&]() {
+    batch.evaluate(law, dt);
+    // Locals, so that the sums stay in registers rather than in the captured variables.
+    std::size_t open = row;
+    vec3 force_i = row_force, torque_i = row_torque;
+    real rolling_i = row_rolling;
+    kernel_stats s = st;
+    for (std::size_t m = 0; m < batch.size; ++m) {
+      const index_t i = batch.row[m], j = batch.other[m], k = batch.entry[m];
+      if (i != open) {
+        kernel_load& li = out[open];
+        li.force += force_i;
+        li.torque += torque_i;
+        li.rolling += rolling_i;
+        force_i.setZero();
+        torque_i.setZero();
+        rolling_i = 0;
+        open = i;
+      }
+      const vec3 f(batch.out[batch_t::fx][m], batch.out[batch_t::fy][m], batch.out[batch_t::fz][m]);
+      force_i += f;
+      torque_i += vec3(batch.out[batch_t::tix][m], batch.out[batch_t::tiy][m], batch.out[batch_t::tiz][m]);
+      rolling_i += batch.out[batch_t::rolling_i][m];
+      kernel_load& lj = out[j];
+      lj.force -= f;
+      lj.torque += vec3(batch.out[batch_t::tjx][m], batch.out[batch_t::tjy][m], batch.out[batch_t::tjz][m]);
+      lj.rolling += batch.out[batch_t::rolling_j][m];
+      for (std::size_t c = 0; c < hs; ++c) hist[std::size_t(k) * hs + c] = batch.in[batch_t::history + c][m];
+      s.record(batch.out[batch_t::overlap][m],
+               std::min(batch.in[batch_t::radius_i][m], batch.in[batch_t::radius_j][m]), i, j);
+    }
+    row = open;
+    row_force = force_i;
+    row_torque = torque_i;
+    row_rolling = rolling_i;
+    st = s;
+    batch.size = 0;
+  };
+
+  for (std::size_t i = row_begin; i < row_end; ++i) {
+    const kernel_particle& a = p[i];
+    const material::pair_constants* constants = table + a.material * nmat;
+    for (index_t k = off[i]; k < off[i + 1]; ++k) {
+      const index_t j = nb[k];
+      const kernel_particle& b = p[j];
+      const vec3 dx = a.position - b.position;
+      const real d2 = dx.squaredNorm();
+      const real sum = a.radius + b.radius;
+      if (d2 >= sum * sum) {
+        for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
+        continue;
+      }
+      batch.add(a, b, dx, d2, sum, constants[b.material], hist + std::size_t(k) * hs, static_cast<index_t>(i), j, k);
+      if (batch.full()) run_batch();
+    }
+  }
+  run_batch();
+  if (row < row_end) {
+    kernel_load& li = out[row];
+    li.force += row_force;
+    li.torque += row_torque;
+    li.rolling += row_rolling;
+  }
+  stats = st;
+}
+
+/// The pair kernel: contacts of rows [row_begin, row_end) of the half list, added to `out` (the
+/// lane form when the law has one, pair_forces_lanes(); else pair_forces_scalar()).
 template <ContactLaw Law>
-void wall_contact(const kernel_particle& p, std::size_t i, const vec3& normal, real overlap,
-                  const vec3& wall_velocity, const vec3& reference,
-                  const material::pair_constants& c, const Law& law, real dt, real* history,
-                  kernel_load& out, geometry::wall_load& load, kernel_stats& stats) {
+void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
+                 const material::material_table& materials, const Law& law, real dt,
+                 std::size_t row_begin, std::size_t row_end, kernel_load* out, kernel_stats& stats) {
+  if constexpr (LaneContactLaw<Law>)
+    pair_forces_lanes(p, list, materials, law, dt, row_begin, row_end, out, stats);
+  else
+    pair_forces_scalar(p, list, materials, law, dt, row_begin, row_end, out, stats);
+}
+
+/// The geometry of the contact of particle `p` with a wall, given the wall's normal at the
+/// contact (from the wall to the particle), the overlap [m] and the wall's velocity at the contact
+/// point [m/s]; sets `v_rel`, the particle's velocity relative to the wall there.
+inline contact_geometry wall_geometry(const kernel_particle& p, const vec3& normal, real overlap,
+                                      const vec3& wall_velocity, vec3& v_rel) {
   contact_geometry g;
   g.normal = normal;
   g.overlap = overlap;
@@ -158,17 +259,85 @@ void wall_contact(const kernel_particle& p, std::size_t i, const vec3& normal, r
   g.mass = 1 / p.inv_mass;
   g.lever_i = p.radius - 0.5 * overlap;
   g.lever_j = 0;
-  const vec3 v_rel = p.velocity - g.lever_i * p.angular_velocity.cross(normal) - wall_velocity;
-  const contact_result r = law.evaluate(c, g, v_rel, dt, history);
-  out.force += r.force;
-  out.torque += r.torque_i;
-  out.rolling += r.rolling_i;
-  const vec3 point = p.position - g.lever_i * normal;
-  load.force -= r.force;
-  load.torque -= (point - reference).cross(r.force);
-  load.normal_force += std::abs(r.force.dot(normal));
+  v_rel = p.velocity - g.lever_i * p.angular_velocity.cross(normal) - wall_velocity;
+  return g;
+}
+
+/// Adds the law's result `r` for the contact `g` of particle i with a wall: the particle's force,
+/// torque and rolling torque to `out`, the reaction to `load` (torque about `reference`, and the
+/// magnitude of the normal force to load.normal_force, the radial load of a cylinder).
+inline void add_wall_contact(const kernel_particle& p, std::size_t i, const contact_geometry& g,
+                             const vec3& force, const vec3& torque, real rolling, const vec3& reference,
+                             kernel_load& out, geometry::wall_load& load, kernel_stats& stats) {
+  out.force += force;
+  out.torque += torque;
+  out.rolling += rolling;
+  const vec3 point = p.position - g.lever_i * g.normal;
+  load.force -= force;
+  load.torque -= (point - reference).cross(force);
+  load.normal_force += std::abs(force.dot(g.normal));
   ++load.contacts;
-  stats.record(overlap, p.radius, static_cast<index_t>(i), static_cast<index_t>(-1));
+  stats.record(g.overlap, p.radius, static_cast<index_t>(i), static_cast<index_t>(-1));
+}
+
+/// Contacts of particles [begin, end) with one wall of material `wall_material`. `touch(i, normal,
+/// overlap, wall_velocity)` says whether particle i touches it and, if so, sets the wall's normal
+/// at the contact (towards the particle), the overlap [m] and the wall's velocity there [m/s].
+/// `history` holds Law::history_size reals per particle; a particle that does not touch has its
+/// history reset. With a LaneContactLaw the law runs on lane_width contacts at a time and the
+/// results are added in the same order as one at a time.
+template <ContactLaw Law, class Touch>
+void wall_forces(const kernel_particle* p, material::material_id wall_material, const vec3& reference,
+                 const material::material_table& materials, const Law& law, real dt, real* history,
+                 std::size_t begin, std::size_t end, kernel_load* out, geometry::wall_load& load,
+                 kernel_stats& stats, Touch&& touch) {
+  constexpr std::size_t hs = Law::history_size;
+  if constexpr (LaneContactLaw<Law>) {
+    using batch_t = wall_batch<hs>;
+    batch_t batch;
+    const auto run_batch = [&]() {
+      batch.evaluate(law, dt);
+      for (std::size_t m = 0; m < batch.size; ++m) {
+        const index_t i = batch.particle[m];
+        contact_geometry g;
+        g.normal = vec3(batch.in[batch_t::nx][m], batch.in[batch_t::ny][m], batch.in[batch_t::nz][m]);
+        g.overlap = batch.in[batch_t::overlap][m];
+        g.lever_i = batch.in[batch_t::lever_i][m];
+        for (std::size_t c = 0; c < hs; ++c) history[std::size_t(i) * hs + c] = batch.in[batch_t::history + c][m];
+        add_wall_contact(p[i], i, g, vec3(batch.out[batch_t::fx][m], batch.out[batch_t::fy][m], batch.out[batch_t::fz][m]),
+                         vec3(batch.out[batch_t::tx][m], batch.out[batch_t::ty][m], batch.out[batch_t::tz][m]),
+                         batch.out[batch_t::rolling][m], reference, out[i], load, stats);
+      }
+      batch.size = 0;
+    };
+    for (std::size_t i = begin; i < end; ++i) {
+      vec3 normal, wall_velocity;
+      real overlap;
+      if (!touch(i, normal, overlap, wall_velocity)) {
+        for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
+        continue;
+      }
+      vec3 v_rel;
+      const contact_geometry g = wall_geometry(p[i], normal, overlap, wall_velocity, v_rel);
+      batch.add(g, v_rel, materials.constants(p[i].material, wall_material), history + i * hs, static_cast<index_t>(i));
+      if (batch.full()) run_batch();
+    }
+    run_batch();
+  } else {
+    for (std::size_t i = begin; i < end; ++i) {
+      vec3 normal, wall_velocity;
+      real overlap;
+      if (!touch(i, normal, overlap, wall_velocity)) {
+        for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
+        continue;
+      }
+      vec3 v_rel;
+      const contact_geometry g = wall_geometry(p[i], normal, overlap, wall_velocity, v_rel);
+      const contact_result r =
+          law.evaluate(materials.constants(p[i].material, wall_material), g, v_rel, dt, history + i * hs);
+      add_wall_contact(p[i], i, g, r.force, r.torque_i, r.rolling_i, reference, out[i], load, stats);
+    }
+  }
 }
 
 /// Contacts of particles [begin, end) with a plane; `history` holds Law::history_size reals per
@@ -178,17 +347,13 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
                   real* history, std::size_t begin, std::size_t end, kernel_load* out,
                   geometry::wall_load& load, kernel_stats& stats) {
-  constexpr std::size_t hs = Law::history_size;
-  for (std::size_t i = begin; i < end; ++i) {
-    const real overlap = p[i].radius - w.distance(p[i].position);
-    if (overlap <= 0) {
-      for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
-      continue;
-    }
-    wall_contact(p[i], i, w.normal, overlap, w.velocity, w.point,
-                 materials.constants(p[i].material, w.material), law, dt, history + i * hs,
-                 out[i], load, stats);
-  }
+  wall_forces(p, w.material, w.point, materials, law, dt, history, begin, end, out, load, stats,
+              [&](std::size_t i, vec3& normal, real& overlap, vec3& wall_velocity) {
+                overlap = p[i].radius - w.distance(p[i].position);
+                normal = w.normal;
+                wall_velocity = w.velocity;
+                return !(overlap <= 0);
+              });
 }
 
 /// Contacts of particles [begin, end) with a vertical cylinder, on the side the wall says.
@@ -197,25 +362,20 @@ void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
                      real* history, std::size_t begin, std::size_t end, kernel_load* out,
                      geometry::wall_load& load, kernel_stats& stats) {
-  constexpr std::size_t hs = Law::history_size;
-  const vec3 axis_point(w.centre_x, w.centre_y, 0);
   // +1 inside (overlap rho + r - R, normal towards the axis), -1 outside (R + r - rho, away).
   const real side = w.side == geometry::cylinder_side::inside ? 1 : -1;
-  for (std::size_t i = begin; i < end; ++i) {
-    const real rx = p[i].position.x() - w.centre_x, ry = p[i].position.y() - w.centre_y;
-    const real rho = std::sqrt(rx * rx + ry * ry);
-    const real overlap = side * (rho - w.radius) + p[i].radius;
-    const real z = p[i].position.z();
-    if (overlap <= 0 || z < w.z_min || z > w.z_max || rho == 0) {
-      for (std::size_t c = 0; c < hs; ++c) history[i * hs + c] = 0;
-      continue;
-    }
-    const vec3 normal(-side * rx / rho, -side * ry / rho, 0);
-    // The wall's surface moves along e_r = (rx, ry) / rho at d(radius)/dt.
-    wall_contact(p[i], i, normal, overlap, vec3(w.radial_velocity * rx / rho, w.radial_velocity * ry / rho, 0), axis_point,
-                 materials.constants(p[i].material, w.material), law, dt, history + i * hs,
-                 out[i], load, stats);
-  }
+  wall_forces(p, w.material, vec3(w.centre_x, w.centre_y, 0), materials, law, dt, history, begin, end, out, load,
+              stats, [&](std::size_t i, vec3& normal, real& overlap, vec3& wall_velocity) {
+                const real rx = p[i].position.x() - w.centre_x, ry = p[i].position.y() - w.centre_y;
+                const real rho = std::sqrt(rx * rx + ry * ry);
+                overlap = side * (rho - w.radius) + p[i].radius;
+                const real z = p[i].position.z();
+                if (overlap <= 0 || z < w.z_min || z > w.z_max || rho == 0) return false;
+                normal = vec3(-side * rx / rho, -side * ry / rho, 0);
+                // The wall's surface moves along e_r = (rx, ry) / rho at d(radius)/dt.
+                wall_velocity = vec3(w.radial_velocity * rx / rho, w.radial_velocity * ry / rho, 0);
+                return true;
+              });
 }
 
 } // namespace granulartriax::contact

@@ -5,6 +5,7 @@
 // IWYU pragma: begin_exports
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/error.hpp>
+#include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/core/version.hpp>
 // IWYU pragma: end_exports

@@ -2,6 +2,7 @@
 // Viscous damping that reproduces a coefficient of restitution (paper eq. 3-4; Tsuji 1992, EDEM).
 #pragma once
 
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/material/material_table.hpp>
 
 #include <cmath>
@@ -28,12 +29,18 @@ struct restitution_damping {
                                  real mass) const {
     return restitution_damping_coefficient(c.beta, stiffness, mass);
   }
+  /// coefficient() of lane_width contacts.
+  [[nodiscard, gnu::always_inline]] lane coefficient_lanes(const constants_lanes& c, const lane& stiffness,
+                                                           const lane& mass) const {
+    return restitution_damping_coefficient(c.beta, stiffness, mass);
+  }
 };
 
 /// Damping model: none (elastic contacts whatever the restitution in the table).
 struct no_damping {
   static constexpr std::size_t history_size = 0;
   [[nodiscard]] real coefficient(const material::pair_constants&, real, real) const { return 0; }
+  [[nodiscard]] lane coefficient_lanes(const constants_lanes&, const lane&, const lane&) const { return 0; }
 };
 
 } // namespace granulartriax::contact

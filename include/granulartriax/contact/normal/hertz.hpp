@@ -2,6 +2,7 @@
 // Hertz normal force between elastic spheres (paper eq. 1).
 #pragma once
 
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/material/material_table.hpp>
 
@@ -38,6 +39,17 @@ struct hertz {
     s.stiffness = 2 * c.effective_youngs * s.contact_radius;
     // F = 4/3 E* sqrt(R*) delta^(3/2) = 2/3 S_n delta.
     s.elastic_force = real(2) / 3 * s.stiffness * g.overlap;
+    s.total_force = s.elastic_force;
+    return s;
+  }
+
+  /// evaluate() on lane_width contacts, the same operations in each lane.
+  [[nodiscard, gnu::always_inline]] normal_lanes evaluate_lanes(const constants_lanes& c,
+                                                                const geometry_lanes& g) const {
+    normal_lanes s;
+    s.contact_radius = sqrt(g.radius * g.overlap);
+    s.stiffness = 2 * c.effective_youngs * s.contact_radius;
+    s.elastic_force = lane(real(2) / 3) * s.stiffness * g.overlap;
     s.total_force = s.elastic_force;
     return s;
   }

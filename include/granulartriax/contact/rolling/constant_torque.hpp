@@ -2,6 +2,7 @@
 // Rolling friction as a constant directional torque (paper eq. 5, EDEM's "type A" model).
 #pragma once
 
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/material/material_table.hpp>
 
@@ -28,6 +29,13 @@ struct constant_torque_rolling {
     r.rolling_i = constant_torque_magnitude(c.rolling_friction, ns.total_force, g.lever_i);
     r.rolling_j = constant_torque_magnitude(c.rolling_friction, ns.total_force, g.lever_j);
   }
+  /// evaluate() on lane_width contacts (|F_n| as the scalar form takes it, -0 kept as -0).
+  [[gnu::always_inline]] void evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
+                                             const normal_lanes& ns, result_lanes& r) const {
+    const lane magnitude = select(ns.total_force < 0, -ns.total_force, ns.total_force);
+    r.rolling_i = c.rolling_friction * magnitude * g.lever_i;
+    r.rolling_j = c.rolling_friction * magnitude * g.lever_j;
+  }
 };
 
 /// Rolling model: none.
@@ -35,6 +43,11 @@ struct no_rolling {
   static constexpr std::size_t history_size = 0;
   void evaluate(const material::pair_constants&, const contact_geometry&, const normal_state&,
                 contact_result&) const {}
+  void evaluate_lanes(const constants_lanes&, const geometry_lanes&, const normal_lanes&,
+                      result_lanes& r) const {
+    r.rolling_i = 0;
+    r.rolling_j = 0;
+  }
 };
 
 } // namespace granulartriax::contact

@@ -2,6 +2,7 @@
 // Mindlin no-slip tangential force with history and a Coulomb cap (paper eq. 2 and 4).
 #pragma once
 
+#include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/material/material_table.hpp>
 
@@ -41,6 +42,27 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
   spring += v_t * dt;
 }
 
+/// rotate_and_advance_spring() on lane_width springs: both branches in every lane, each lane
+/// keeping the one its scalar form takes. The exact form's square root and division are skipped
+/// when no lane needs them (almost always: the normal turns by ~1e-6 rad per step).
+[[gnu::always_inline]] inline void rotate_and_advance_spring(lane3& spring, const lane3& n, const lane3& v_t,
+                                                             real dt) {
+  const lane length2 = dot(spring, spring);
+  const lane along = dot(spring, n);
+  const lane3 projected = spring - along * n;
+  const lane x = along * along / length2;  // NaN where length2 = 0; those lanes keep `spring`
+  const lane_mask small = x < real(1e-6);
+  const lane_mask stored = length2 > 0;
+  lane factor = 1 + x * (real(0.5) + real(0.375) * x);
+  if (!std::experimental::all_of(small || !stored)) {
+    const lane p2 = dot(projected, projected);
+    const lane exact = sqrt(length2 / p2);
+    std::experimental::where(!small, factor) = select(p2 > 0, exact, lane(1));
+  }
+  assign_where(stored, spring, projected * factor);
+  spring = spring + v_t * lane(dt);
+}
+
 /// Tangential force F_t = -S_t xi - eta_t v_t, capped at |F_t| <= F_crit = mu_s |F_n| (Coulomb).
 /// When the cap acts, the spring is rescaled so that it is consistent with the capped force:
 /// xi = -(F_t + eta_t v_t) / S_t (as LAMMPS pair granular does), so sliding does not store
@@ -52,6 +74,24 @@ inline vec3 coulomb_capped_force(vec3& spring, const vec3& v_t, real stiffness, 
   if (f2 > critical_force * critical_force) {
     f *= critical_force / std::sqrt(f2);
     spring = stiffness > 0 ? vec3(-(f + damping * v_t) / stiffness) : vec3::Zero();
+  }
+  return f;
+}
+
+/// coulomb_capped_force() on lane_width contacts. The cap's square root and divisions are
+/// skipped when no lane slides.
+[[gnu::always_inline]] inline lane3 coulomb_capped_force(lane3& spring, const lane3& v_t, const lane& stiffness,
+                                                         const lane& damping, const lane& critical_force) {
+  lane3 f = (-stiffness) * spring - damping * v_t;
+  const lane f2 = dot(f, f);
+  const lane_mask slides = f2 > critical_force * critical_force;
+  if (std::experimental::any_of(slides)) {
+    const lane3 capped = f * (critical_force / sqrt(f2));
+    const lane3 sum = capped + damping * v_t;
+    lane3 reset{-sum.x / stiffness, -sum.y / stiffness, -sum.z / stiffness};
+    assign_where(!(stiffness > 0), reset, lane3{lane(0), lane(0), lane(0)});
+    assign_where(slides, f, capped);
+    assign_where(slides, spring, reset);
   }
   return f;
 }
@@ -77,6 +117,23 @@ struct mindlin_no_slip {
     history[2] = spring.z();
     return f;
   }
+
+  /// evaluate() on lane_width contacts; `history` holds 3 lanes (x, y, z of the springs).
+  template <class Damping>
+  [[gnu::always_inline]] lane3 evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
+                                              const normal_lanes& ns, const lane3& v_t, real dt,
+                                              const Damping& damping, lane* history) const {
+    lane3 spring{history[0], history[1], history[2]};
+    rotate_and_advance_spring(spring, g.normal, v_t, dt);
+    const lane stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
+    const lane eta = damping.coefficient_lanes(c, stiffness, g.mass);
+    const lane critical = c.static_friction * abs(ns.total_force);
+    const lane3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
+    history[0] = spring.x;
+    history[1] = spring.y;
+    history[2] = spring.z;
+    return f;
+  }
 };
 
 /// Tangential model: none (frictionless contacts).
@@ -86,6 +143,11 @@ struct no_tangential {
   vec3 evaluate(const material::pair_constants&, const contact_geometry&, const normal_state&,
                 const vec3&, real, const Damping&, real*) const {
     return vec3::Zero();
+  }
+  template <class Damping>
+  lane3 evaluate_lanes(const constants_lanes&, const geometry_lanes&, const normal_lanes&, const lane3&, real,
+                       const Damping&, lane*) const {
+    return {lane(0), lane(0), lane(0)};
   }
 };
 

@@ -1,0 +1,193 @@
+// SPDX-License-Identifier: MIT
+// A batch of touching pairs in structure-of-arrays form, for the lane form of a contact law:
+// the pair kernel gathers contacts into it and the law runs on lane_width of them at a time.
+#pragma once
+
+#include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/contact/contact_lanes.hpp>
+#include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/core/lanes.hpp>
+#include <granulartriax/material/material_table.hpp>
+
+#include <algorithm>
+#include <cstddef>
+
+namespace granulartriax::contact {
+
+/// Up to `Capacity` touching pairs i-j: what the law needs of each (gathered by add()) and what
+/// it gives (evaluate()). Lives on the kernel's stack: 19 kB at the default capacity, which stays
+/// in the L1 cache with the particles it is gathered from.
+/// \tparam HistorySize reals of history per contact (the law's history_size)
+/// \tparam Capacity contacts per batch, a multiple of lane_width
+template <std::size_t HistorySize, std::size_t Capacity = 64>
+struct alignas(64) contact_batch {
+  static constexpr std::size_t capacity = Capacity;
+  static_assert(Capacity % lane_width == 0 && Capacity * sizeof(real) % alignof(lane) == 0,
+                "contact_batch: the capacity must fill whole, aligned vectors");
+
+  /// Rows of `in`: d2 = |x_i - x_j|^2 [m^2], sum = r_i + r_j [m], dx = x_i - x_j [m], radii [m],
+  /// 1/m_i + 1/m_j [1/kg], dv = v_i - v_j [m/s], spins [rad/s], the pair's constants, the history.
+  enum input : std::size_t {
+    d2, sum, dx, dy, dz, radius_i, radius_j, inv_mass_sum, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz,
+    youngs, shear, beta, mu_s, mu_r, history, inputs = history + HistorySize
+  };
+  /// Rows of `out`: force on i [N], torques [N m], rolling-torque magnitudes [N m], overlap [m].
+  enum output : std::size_t { fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, rolling_i, rolling_j, overlap, outputs };
+
+  real in[inputs][Capacity];
+  real out[outputs][Capacity];
+  index_t row[Capacity];    ///< particle i
+  index_t other[Capacity];  ///< particle j
+  index_t entry[Capacity];  ///< the pair's entry in the neighbour list (its history)
+  std::size_t size = 0;
+
+  [[nodiscard]] bool full() const { return size == Capacity; }
+
+  /// Appends the touching pair i-j, entry k of the list, of the values the scalar kernel would
+  /// compute from them; `history` points to the entry's HistorySize reals.
+  template <class Particle>
+  void add(const Particle& a, const Particle& b, const vec3& dx_ij, real d2_ij, real sum_ij,
+           const material::pair_constants& c, const real* history_k, index_t i, index_t j, index_t k) {
+    const std::size_t m = size++;
+    in[d2][m] = d2_ij;
+    in[sum][m] = sum_ij;
+    in[dx][m] = dx_ij.x();
+    in[dy][m] = dx_ij.y();
+    in[dz][m] = dx_ij.z();
+    in[radius_i][m] = a.radius;
+    in[radius_j][m] = b.radius;
+    in[inv_mass_sum][m] = a.inv_mass + b.inv_mass;
+    in[dvx][m] = a.velocity.x() - b.velocity.x();
+    in[dvy][m] = a.velocity.y() - b.velocity.y();
+    in[dvz][m] = a.velocity.z() - b.velocity.z();
+    in[wix][m] = a.angular_velocity.x();
+    in[wiy][m] = a.angular_velocity.y();
+    in[wiz][m] = a.angular_velocity.z();
+    in[wjx][m] = b.angular_velocity.x();
+    in[wjy][m] = b.angular_velocity.y();
+    in[wjz][m] = b.angular_velocity.z();
+    in[youngs][m] = c.effective_youngs;
+    in[shear][m] = c.effective_shear;
+    in[beta][m] = c.beta;
+    in[mu_s][m] = c.static_friction;
+    in[mu_r][m] = c.rolling_friction;
+    for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_k[h];
+    row[m] = i;
+    other[m] = j;
+    entry[m] = k;
+  }
+
+  /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of
+  /// the scalar pair kernel (pair_forces_scalar), operation for operation. Lanes past `size` in
+  /// the last vector repeat the last contact and are ignored.
+  template <LaneContactLaw Law>
+  void evaluate(const Law& law, real dt) {
+    if (size == 0) return;
+    const std::size_t padded = (size + lane_width - 1) / lane_width * lane_width;
+    for (std::size_t m = size; m < padded; ++m)
+      for (std::size_t f = 0; f < inputs; ++f) in[f][m] = in[f][size - 1];
+    for (std::size_t m = 0; m < padded; m += lane_width) {
+      const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
+      const lane s = ld(sum), ims = ld(inv_mass_sum), ri = ld(radius_i), rj = ld(radius_j);
+      const lane d = sqrt(ld(d2));
+      // One division for three reciprocals, as in the scalar kernel.
+      const lane inv = 1 / (d * s * ims);
+      geometry_lanes g;
+      g.normal = lane3{ld(dx), ld(dy), ld(dz)} * (s * ims * inv);
+      g.overlap = s - d;
+      g.radius = ri * rj * (d * ims * inv);
+      g.mass = d * s * inv;
+      g.lever_i = ri - lane(0.5) * g.overlap;
+      g.lever_j = rj - lane(0.5) * g.overlap;
+      const lane3 wi{ld(wix), ld(wiy), ld(wiz)}, wj{ld(wjx), ld(wjy), ld(wjz)};
+      const lane3 v_rel = lane3{ld(dvx), ld(dvy), ld(dvz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
+      const constants_lanes c{ld(youngs), ld(shear), ld(beta), ld(mu_s), ld(mu_r)};
+      lane h[HistorySize == 0 ? 1 : HistorySize];
+      for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(history + q);
+      const result_lanes r = law.evaluate_lanes(c, g, v_rel, dt, h);
+      for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[history + q][m]);
+      const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
+      st(r.force.x, fx), st(r.force.y, fy), st(r.force.z, fz);
+      st(r.torque_i.x, tix), st(r.torque_i.y, tiy), st(r.torque_i.z, tiz);
+      st(r.torque_j.x, tjx), st(r.torque_j.y, tjy), st(r.torque_j.z, tjz);
+      st(r.rolling_i, rolling_i), st(r.rolling_j, rolling_j), st(g.overlap, overlap);
+    }
+  }
+};
+
+/// Up to `Capacity` contacts of particles with one wall: their geometry and relative velocity,
+/// computed by the wall kernel as for the scalar law (add()), and the law's results (evaluate()).
+template <std::size_t HistorySize, std::size_t Capacity = 64>
+struct alignas(64) wall_batch {
+  static constexpr std::size_t capacity = Capacity;
+  static_assert(Capacity % lane_width == 0 && Capacity * sizeof(real) % alignof(lane) == 0,
+                "wall_batch: the capacity must fill whole, aligned vectors");
+
+  /// Rows of `in`: contact_geometry (lever_j = 0), v_rel [m/s], the constants, the history.
+  enum input : std::size_t {
+    nx, ny, nz, overlap, radius, mass, lever_i, vx, vy, vz, youngs, shear, beta, mu_s, mu_r, history,
+    inputs = history + HistorySize
+  };
+  /// Rows of `out`: force on the particle [N], torque [N m], rolling-torque magnitude [N m].
+  enum output : std::size_t { fx, fy, fz, tx, ty, tz, rolling, outputs };
+
+  real in[inputs][Capacity];
+  real out[outputs][Capacity];
+  index_t particle[Capacity];
+  std::size_t size = 0;
+
+  [[nodiscard]] bool full() const { return size == Capacity; }
+
+  /// Appends the contact of particle i; `history` points to its HistorySize reals for this wall.
+  void add(const contact_geometry& g, const vec3& v_rel, const material::pair_constants& c, const real* history_i,
+           index_t i) {
+    const std::size_t m = size++;
+    in[nx][m] = g.normal.x();
+    in[ny][m] = g.normal.y();
+    in[nz][m] = g.normal.z();
+    in[overlap][m] = g.overlap;
+    in[radius][m] = g.radius;
+    in[mass][m] = g.mass;
+    in[lever_i][m] = g.lever_i;
+    in[vx][m] = v_rel.x();
+    in[vy][m] = v_rel.y();
+    in[vz][m] = v_rel.z();
+    in[youngs][m] = c.effective_youngs;
+    in[shear][m] = c.effective_shear;
+    in[beta][m] = c.beta;
+    in[mu_s][m] = c.static_friction;
+    in[mu_r][m] = c.rolling_friction;
+    for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_i[h];
+    particle[m] = i;
+  }
+
+  /// Runs `law` on the batch: fills `out` and updates the history rows (lanes past `size`
+  /// repeat the last contact and are ignored).
+  template <LaneContactLaw Law>
+  void evaluate(const Law& law, real dt) {
+    if (size == 0) return;
+    const std::size_t padded = (size + lane_width - 1) / lane_width * lane_width;
+    for (std::size_t m = size; m < padded; ++m)
+      for (std::size_t f = 0; f < inputs; ++f) in[f][m] = in[f][size - 1];
+    for (std::size_t m = 0; m < padded; m += lane_width) {
+      const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
+      geometry_lanes g;
+      g.normal = {ld(nx), ld(ny), ld(nz)};
+      g.overlap = ld(overlap);
+      g.radius = ld(radius);
+      g.mass = ld(mass);
+      g.lever_i = ld(lever_i);
+      g.lever_j = 0;
+      const constants_lanes c{ld(youngs), ld(shear), ld(beta), ld(mu_s), ld(mu_r)};
+      lane h[HistorySize == 0 ? 1 : HistorySize];
+      for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(history + q);
+      const result_lanes r = law.evaluate_lanes(c, g, lane3{ld(vx), ld(vy), ld(vz)}, dt, h);
+      for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[history + q][m]);
+      const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
+      st(r.force.x, fx), st(r.force.y, fy), st(r.force.z, fz);
+      st(r.torque_i.x, tx), st(r.torque_i.y, ty), st(r.torque_i.z, tz), st(r.rolling_i, rolling);
+    }
+  }
+};
+
+} // namespace granulartriax::contact

@@ -1,0 +1,316 @@
+// SPDX-License-Identifier: MIT
+// The lane form of the contact law and the pair kernel that uses it, against the scalar forms
+// (which the numeric tests verify against analytic and published values): the same results bit
+// for bit where the compiler fuses no multiply-add (the test preset), within rounding elsewhere.
+#include <granulartriax/contact/contact.hpp>
+#include <granulartriax/contact/pair_forces.hpp>
+#include <granulartriax/material/presets.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+using namespace granulartriax;
+using namespace granulartriax::contact;
+
+namespace {
+
+#ifdef __FMA__
+constexpr bool bitwise = false;  // -march=native: contraction into fused multiply-adds differs
+#else
+constexpr bool bitwise = true;
+#endif
+
+/// Counts values of `got` that differ from `want`: bit for bit, or beyond `scale` * 1e-9.
+struct comparison {
+  std::size_t compared = 0, differing = 0, not_bitwise = 0;
+  real worst = 0;  ///< largest |want - got| / scale [-]
+  void check(real want, real got, real scale) {
+    ++compared;
+    if (std::memcmp(&want, &got, sizeof(real)) != 0) {
+      ++not_bitwise;
+      if (scale > 0) worst = std::max(worst, std::abs(want - got) / scale);
+    }
+    const bool same = bitwise ? std::memcmp(&want, &got, sizeof(real)) == 0
+                              : std::abs(want - got) <= 1e-9 * scale;
+    if (!same) {
+      if (differing++ < 5) UNSCOPED_INFO("want " << want << " got " << got);
+    }
+  }
+  void check(const vec3& want, const vec3& got, real scale) {
+    for (int c = 0; c < 3; ++c) check(want[c], got[c], scale);
+  }
+};
+
+/// Particles of the paper's 3 mm beads and 0.5 mm membrane particles, glass or membrane, placed
+/// at random in a box so that each touches a few others; velocities and spins at random.
+std::vector<kernel_particle> random_particles(std::size_t n, real box, const material::paper_materials& m,
+                                              std::mt19937_64& rng) {
+  std::uniform_real_distribution<real> u(-1, 1), pos(0, box);
+  std::vector<kernel_particle> p(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const bool bead = i % 4 != 0;
+    p[i].position = vec3(pos(rng), pos(rng), pos(rng));
+    p[i].radius = bead ? 1.5e-3 : 0.25e-3;
+    const real density = bead ? 2500 : 1100;
+    p[i].inv_mass = 1 / (density * 4.0 / 3.0 * M_PI * std::pow(p[i].radius, 3));
+    p[i].velocity = vec3(u(rng), u(rng), u(rng)) * 0.05;
+    p[i].angular_velocity = vec3(u(rng), u(rng), u(rng)) * 20;
+    p[i].material = bead ? m.glass : m.membrane;
+  }
+  return p;
+}
+
+/// The half list of every pair within `cutoff` of touching, in random row order (j may be
+/// below or above i), with springs of every kind: small and in the tangent plane, long enough to
+/// slide, turned out of the plane by a large angle, and zero.
+neighbour::verlet_list random_list(const std::vector<kernel_particle>& p, real cutoff, std::mt19937_64& rng) {
+  std::uniform_real_distribution<real> u(-1, 1), u01(0, 1);
+  neighbour::verlet_list l(cutoff, 3);
+  const std::size_t n = p.size();
+  l.offsets.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    l.offsets[i] = static_cast<index_t>(l.neighbours.size());
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i || (j < i) == ((i + j) % 2 == 0)) continue;  // each pair once, on either side
+      const vec3 dx = p[i].position - p[j].position;
+      if (dx.norm() >= p[i].radius + p[j].radius + cutoff) continue;
+      l.neighbours.push_back(static_cast<index_t>(j));
+      const vec3 normal = dx.normalized();
+      vec3 s(u(rng), u(rng), u(rng));
+      const real kind = u01(rng);
+      const real length = kind < 0.3 ? 1e-5 : 1e-8;         // long springs slide
+      const real out_of_plane = kind > 0.9 ? 0.3 : 1e-7;     // a few turned a lot
+      s = (s - s.dot(normal) * normal) * length + out_of_plane * length * normal;
+      if (kind > 0.8 && kind < 0.85) s.setZero();
+      for (int c = 0; c < 3; ++c) l.history.push_back(s[c]);
+    }
+  }
+  l.offsets[n] = static_cast<index_t>(l.neighbours.size());
+  return l;
+}
+
+/// The law without its lane form: the kernels then take the scalar path.
+template <class Law>
+struct scalar_only {
+  static constexpr std::size_t history_size = Law::history_size;
+  Law law;
+  [[nodiscard]] contact_result evaluate(const material::pair_constants& c, const contact_geometry& g, const vec3& v,
+                                        real dt, real* h) const {
+    return law.evaluate(c, g, v, dt, h);
+  }
+};
+static_assert(ContactLaw<scalar_only<hertz_mindlin_rolling>> && !LaneContactLaw<scalar_only<hertz_mindlin_rolling>>);
+
+void check_load(comparison& cmp, const geometry::wall_load& want, const geometry::wall_load& got) {
+  const real f = want.force.norm(), t = want.torque.norm();
+  cmp.check(want.force, got.force, f);
+  cmp.check(want.torque, got.torque, t);
+  cmp.check(want.normal_force, got.normal_force, want.normal_force);
+  CHECK(want.contacts == got.contacts);
+}
+
+} // namespace
+
+TEST_CASE("lane law: evaluate_lanes equals evaluate in every lane", "[contact][lanes]") {
+  const hertz_mindlin_rolling law;
+  const auto paper = material::paper_table_1();
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<real> u(-1, 1), u01(0, 1);
+  const real dt = 3e-7;
+  comparison cmp;
+  std::size_t slid = 0;
+  for (int round = 0; round < 512; ++round) {
+    // lane_width contacts: random geometry, velocities, springs and pair constants.
+    contact_geometry g[lane_width];
+    vec3 v_rel[lane_width];
+    material::pair_constants c[lane_width];
+    real h[lane_width][3];
+    alignas(64) real buf[16][lane_width];
+    for (std::size_t l = 0; l < lane_width; ++l) {
+      const vec3 n = vec3(u(rng), u(rng), u(rng)).normalized();
+      g[l].normal = n;
+      g[l].overlap = (l % 3 == 0 ? 1e-5 : 2e-7) * u01(rng) + 1e-9;
+      const real ri = 1.5e-3, rj = l % 2 ? 1.5e-3 : 0.25e-3;
+      g[l].radius = ri * rj / (ri + rj);
+      g[l].mass = 1e-5 * (0.1 + u01(rng));
+      g[l].lever_i = ri - 0.5 * g[l].overlap;
+      g[l].lever_j = rj - 0.5 * g[l].overlap;
+      v_rel[l] = vec3(u(rng), u(rng), u(rng)) * 0.01;
+      c[l] = paper.table.constants(l % 2 ? paper.glass : paper.membrane, paper.glass);
+      vec3 s(u(rng), u(rng), u(rng));
+      const real length = (round + l) % 5 == 0 ? 1e-5 : 1e-8;
+      s = (s - s.dot(n) * n) * length + ((round + l) % 11 == 0 ? 0.3 : 1e-7) * length * n;
+      if ((round + l) % 13 == 0) s.setZero();
+      for (int q = 0; q < 3; ++q) h[l][q] = s[q];
+    }
+    const auto gather = [&](int row, auto value) {
+      for (std::size_t l = 0; l < lane_width; ++l) buf[row][l] = value(l);
+      return load_lanes(buf[row]);
+    };
+    constants_lanes cl{gather(0, [&](auto l) { return c[l].effective_youngs; }),
+                       gather(1, [&](auto l) { return c[l].effective_shear; }),
+                       gather(2, [&](auto l) { return c[l].beta; }),
+                       gather(3, [&](auto l) { return c[l].static_friction; }),
+                       gather(4, [&](auto l) { return c[l].rolling_friction; })};
+    geometry_lanes gl;
+    gl.normal = {gather(5, [&](auto l) { return g[l].normal.x(); }), gather(6, [&](auto l) { return g[l].normal.y(); }),
+                 gather(7, [&](auto l) { return g[l].normal.z(); })};
+    gl.overlap = gather(8, [&](auto l) { return g[l].overlap; });
+    gl.radius = gather(9, [&](auto l) { return g[l].radius; });
+    gl.mass = gather(10, [&](auto l) { return g[l].mass; });
+    gl.lever_i = gather(11, [&](auto l) { return g[l].lever_i; });
+    gl.lever_j = gather(12, [&](auto l) { return g[l].lever_j; });
+    const lane3 vl{gather(13, [&](auto l) { return v_rel[l].x(); }), gather(14, [&](auto l) { return v_rel[l].y(); }),
+                   gather(15, [&](auto l) { return v_rel[l].z(); })};
+    lane hl[3];
+    for (int q = 0; q < 3; ++q) {
+      for (std::size_t l = 0; l < lane_width; ++l) buf[0][l] = h[l][q];
+      hl[q] = load_lanes(buf[0]);
+    }
+    const result_lanes rl = law.evaluate_lanes(cl, gl, vl, dt, hl);
+    for (std::size_t l = 0; l < lane_width; ++l) {
+      real hs[3] = {h[l][0], h[l][1], h[l][2]};
+      const contact_result r = law.evaluate(c[l], g[l], v_rel[l], dt, hs);
+      const real f = r.force.norm(), t = r.torque_i.norm() + r.torque_j.norm() + 1e-300;
+      cmp.check(r.force, vec3(rl.force.x[l], rl.force.y[l], rl.force.z[l]), f);
+      cmp.check(r.torque_i, vec3(rl.torque_i.x[l], rl.torque_i.y[l], rl.torque_i.z[l]), t);
+      cmp.check(r.torque_j, vec3(rl.torque_j.x[l], rl.torque_j.y[l], rl.torque_j.z[l]), t);
+      cmp.check(r.rolling_i, rl.rolling_i[l], r.rolling_i);
+      cmp.check(r.rolling_j, rl.rolling_j[l], r.rolling_j);
+      const real hn = vec3(hs[0], hs[1], hs[2]).norm();
+      for (int q = 0; q < 3; ++q) cmp.check(hs[q], hl[q][l], hn);
+      // The scalar law slid this contact when the spring came back shorter than it went in.
+      slid += vec3(hs[0], hs[1], hs[2]).norm() < vec3(h[l][0], h[l][1], h[l][2]).norm() * 0.99;
+    }
+  }
+  INFO(cmp.differing << " of " << cmp.compared << " values differ; " << slid << " contacts slid");
+  INFO(cmp.not_bitwise << " of " << cmp.compared << " values not bit for bit, worst " << cmp.worst << " of the scale");
+  CHECK(cmp.differing == 0);
+  CHECK(slid > 100);  // the cap's branch was taken, in vectors with and without sliding lanes
+  CHECK(cmp.compared == 512 * lane_width * 14);
+}
+
+TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact][lanes]") {
+  const hertz_mindlin_rolling law;
+  const auto paper = material::paper_table_1();
+  std::mt19937_64 rng(7);
+  const std::size_t n = 1500;
+  const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
+  const neighbour::verlet_list list = random_list(p, 0.3e-3, rng);
+  const real dt = 3e-7;
+
+  // Two row ranges, as two threads would split them, each into its own loads.
+  for (const std::size_t split : {n, std::size_t(n / 3)}) {
+    neighbour::verlet_list ls = list, ll = list;
+    std::vector<kernel_load> out_s(n), out_l(n);
+    kernel_stats st_s, st_l, st_s2, st_l2;
+    pair_forces_scalar(p.data(), ls, paper.table, law, dt, 0, split, out_s.data(), st_s);
+    pair_forces_lanes(p.data(), ll, paper.table, law, dt, 0, split, out_l.data(), st_l);
+    pair_forces_scalar(p.data(), ls, paper.table, law, dt, split, n, out_s.data(), st_s2);
+    pair_forces_lanes(p.data(), ll, paper.table, law, dt, split, n, out_l.data(), st_l2);
+    st_s.merge(st_s2);
+    st_l.merge(st_l2);
+
+    INFO("rows split at " << split << "; " << st_s.contacts << " contacts of " << list.neighbours.size() << " entries");
+    REQUIRE(st_s.contacts > 3 * lane_width * 64);  // many batches, and rows that span two
+    REQUIRE(st_s.contacts < list.neighbours.size());  // and entries that do not touch
+    CHECK(st_l.contacts == st_s.contacts);
+    CHECK(st_l.worst_overlap_ratio == st_s.worst_overlap_ratio);
+    CHECK(st_l.worst_i == st_s.worst_i);
+    CHECK(st_l.worst_j == st_s.worst_j);
+    real fmax = 0, tmax = 0, rmax = 0, hmax = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      fmax = std::max(fmax, out_s[i].force.norm());
+      tmax = std::max(tmax, out_s[i].torque.norm());
+      rmax = std::max(rmax, out_s[i].rolling);
+    }
+    for (const real h : ls.history) hmax = std::max(hmax, std::abs(h));
+    comparison cmp;
+    for (std::size_t i = 0; i < n; ++i) {
+      cmp.check(out_s[i].force, out_l[i].force, fmax);
+      cmp.check(out_s[i].torque, out_l[i].torque, tmax);
+      cmp.check(out_s[i].rolling, out_l[i].rolling, rmax);
+    }
+    std::size_t reset = 0;
+    for (std::size_t e = 0; e < ls.history.size(); ++e) {
+      cmp.check(ls.history[e], ll.history[e], hmax);
+      reset += ls.history[e] == 0 && list.history[e] != 0;
+    }
+    INFO(cmp.differing << " of " << cmp.compared << " values differ");
+    CHECK(cmp.differing == 0);
+    CHECK(reset > 0);  // entries that do not touch had their history cleared, on both sides
+  }
+}
+
+TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes]") {
+  const hertz_mindlin_rolling law;
+  const scalar_only<hertz_mindlin_rolling> scalar_law{};
+  const auto paper = material::paper_table_1();
+  std::mt19937_64 rng(3);
+  const std::size_t n = 2000;
+  // Particles in a cylinder of radius 10 mm above a floor at z = 0: a third of them touch the
+  // cylinder, a tenth the floor.
+  std::vector<kernel_particle> p = random_particles(n, 0.02, paper, rng);
+  std::uniform_real_distribution<real> u01(0, 1);
+  for (auto& q : p) {
+    const real angle = 2 * M_PI * u01(rng);
+    const real rho = (u01(rng) < 0.35 ? 1.0 - 2e-4 * u01(rng) : u01(rng)) * (0.01 - q.radius) + q.radius * 0.02;
+    q.position = vec3(rho * std::cos(angle), rho * std::sin(angle), u01(rng) < 0.1 ? q.radius * (1 - 0.01 * u01(rng))
+                                                                                   : 0.002 + 0.05 * u01(rng));
+  }
+  geometry::plane_wall floor{};
+  floor.material = paper.glass;
+  floor.velocity = vec3(0.01, 0, 0);  // a moving platen
+  geometry::cylinder_wall mould{};
+  mould.radius = 0.01;
+  mould.material = paper.membrane;
+  mould.radial_velocity = -1e-3;
+  mould.z_max = 0.04;  // some particles lie above it
+  std::vector<real> h0(n * 3);
+  std::uniform_real_distribution<real> u(-1e-6, 1e-6);
+  for (auto& h : h0) h = u01(rng) < 0.3 ? u(rng) * 10 : u(rng) * 1e-3;
+  const real dt = 3e-7;
+  const std::size_t split = 1234;  // two row blocks, as two threads
+  comparison cmp;
+  std::vector<kernel_load> out_s(n), out_l(n);
+  std::vector<real> hp_s = h0, hp_l = h0, hc_s = h0, hc_l = h0;
+  geometry::wall_load lp_s, lp_l, lc_s, lc_l;
+  kernel_stats st_s, st_l;
+  for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, split}, {split, n}}) {
+    plane_forces(p.data(), floor, paper.table, scalar_law, dt, hp_s.data(), lo, hi, out_s.data(), lp_s, st_s);
+    plane_forces(p.data(), floor, paper.table, law, dt, hp_l.data(), lo, hi, out_l.data(), lp_l, st_l);
+    cylinder_forces(p.data(), mould, paper.table, scalar_law, dt, hc_s.data(), lo, hi, out_s.data(), lc_s, st_s);
+    cylinder_forces(p.data(), mould, paper.table, law, dt, hc_l.data(), lo, hi, out_l.data(), lc_l, st_l);
+  }
+  INFO(lp_s.contacts << " floor contacts, " << lc_s.contacts << " cylinder contacts");
+  REQUIRE(lp_s.contacts > 2 * 64);
+  REQUIRE(lc_s.contacts > 4 * 64);
+  REQUIRE(lc_s.contacts < n / 2);
+  check_load(cmp, lp_s, lp_l);
+  check_load(cmp, lc_s, lc_l);
+  CHECK(st_l.contacts == st_s.contacts);
+  CHECK(st_l.worst_overlap_ratio == st_s.worst_overlap_ratio);
+  CHECK(st_l.worst_i == st_s.worst_i);
+  real fmax = 0, tmax = 0, rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    fmax = std::max(fmax, out_s[i].force.norm());
+    tmax = std::max(tmax, out_s[i].torque.norm());
+    rmax = std::max(rmax, out_s[i].rolling);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    cmp.check(out_s[i].force, out_l[i].force, fmax);
+    cmp.check(out_s[i].torque, out_l[i].torque, tmax);
+    cmp.check(out_s[i].rolling, out_l[i].rolling, rmax);
+  }
+  for (std::size_t e = 0; e < h0.size(); ++e) {
+    cmp.check(hp_s[e], hp_l[e], 1e-5);
+    cmp.check(hc_s[e], hc_l[e], 1e-5);
+  }
+  INFO(cmp.differing << " of " << cmp.compared << " values differ");
+  CHECK(cmp.differing == 0);
+}
