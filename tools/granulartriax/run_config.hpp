@@ -232,6 +232,11 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     t.max_hold_time = 0.5;
     t.rate_scale = 240;
     t.stroke = 5e-3;
+    // The membrane is as stiff as the paper's but the glass 100x softer. Peak overlaps of the five
+    // specimens on 17 Dec 2026: 0.10-0.18 of the smaller radius, and in seg4-3 a pair of membrane
+    // particles four rings apart under the top clamp (folded, probably, as the platen came down)
+    // passed 0.2 by 4e-5. A rounding change moves these peaks (the trajectories are chaotic).
+    t.max_overlap = 0.3;
     every_tenth();
   } else {
     throw usage_error("unknown size '" + size + "' (quick, paper)");

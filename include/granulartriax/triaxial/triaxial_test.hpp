@@ -92,6 +92,9 @@ struct triaxial_params {
   /// A particle faster than this stops the test at that step (an explosion; the pour reaches
   /// about sqrt(2 g h), 1.5 m/s for the paper's specimens) [m/s].
   real max_speed = 50;
+  /// An overlap above this fraction of the smaller radius stops the test at that step as unstable
+  /// (simulation_params::max_overlap) [-].
+  real max_overlap = 0.2;
 
   // consolidate: pour under gravity in the mould, then the top platen is laid on the specimen
   settle_criterion pour{.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 3.0, .check_every = 200};
@@ -759,6 +762,7 @@ private:
     sp_out.domain_min = vec3(sp.centre_x - reach, sp.centre_y - reach, sp.z_bottom - reach);
     sp_out.domain_max = vec3(sp.centre_x + reach, sp.centre_y + reach, std::numeric_limits<real>::infinity());
     sp_out.max_speed = m_p.max_speed;
+    sp_out.max_overlap = m_p.max_overlap;
     return sp_out;
   }
 
@@ -782,6 +786,8 @@ private:
     positive(m_p.axial_tolerance, "axial_tolerance", "");
     positive(m_p.time_step_fraction, "time_step_fraction", "");
     positive(m_p.max_speed, "max_speed", "m/s");
+    if (!(m_p.max_overlap > 0 && m_p.max_overlap < 1))
+      throw config_error(who + "max_overlap must lie in (0, 1), got " + std::to_string(m_p.max_overlap));
     if (!(m_p.hold_time >= 0)) throw config_error(who + "hold_time must be >= 0");
     if (!(m_p.max_hold_time >= m_p.hold_time))
       throw config_error(who + "max_hold_time must be at least hold_time, got " + std::to_string(m_p.max_hold_time) + " s");

@@ -3,6 +3,7 @@
 // and without overlap; bad layers rejected naming the parameter.
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
+#include <granulartriax/triaxial/triaxial_test.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -90,4 +91,15 @@ TEST_CASE("bad specimens are rejected, naming the parameter") {
   p.layers = {{.diameter = 3e-3}};
   p.amount = 0;
   CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table), Catch::Contains("amount must be positive"));
+}
+
+TEST_CASE("triaxial_test: max_overlap reaches the simulation, and a value outside (0, 1) is refused") {
+  triaxial::triaxial_params p;
+  p.max_overlap = 0.3;
+  const triaxial::triaxial_test<> test(p);
+  CHECK(test.sim().params().max_overlap == 0.3);
+  for (const double bad : {0.0, 1.0, -0.1, std::nan("")}) {
+    p.max_overlap = bad;
+    CHECK_THROWS_WITH(triaxial::triaxial_test<>(p), Catch::Contains("max_overlap must lie in (0, 1)"));
+  }
 }
