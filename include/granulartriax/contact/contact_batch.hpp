@@ -14,6 +14,50 @@
 
 namespace granulartriax::contact {
 
+namespace detail {
+
+/// What the pair and wall batches share: rows `first` .. `first` + 4 of `in` hold a contact's pair
+/// constants and the HistorySize rows after them its history.
+template <std::size_t HistorySize, std::size_t Rows, std::size_t Capacity>
+struct batch_rows {
+  /// Writes contact m's constants and history.
+  static void put(real (&in)[Rows][Capacity], std::size_t first, std::size_t m, const material::pair_constants& c,
+                  const real* history) {
+    in[first][m] = c.effective_youngs;
+    in[first + 1][m] = c.effective_shear;
+    in[first + 2][m] = c.beta;
+    in[first + 3][m] = c.static_friction;
+    in[first + 4][m] = c.rolling_friction;
+    for (std::size_t h = 0; h < HistorySize; ++h) in[first + 5 + h][m] = history[h];
+  }
+
+  /// Repeats the last of `size` > 0 contacts up to a whole number of vectors; returns that number
+  /// of lanes.
+  static std::size_t pad(real (&in)[Rows][Capacity], std::size_t size) {
+    const std::size_t padded = (size + lane_width - 1) / lane_width * lane_width;
+    for (std::size_t m = size; m < padded; ++m)
+      for (std::size_t f = 0; f < Rows; ++f) in[f][m] = in[f][size - 1];
+    return padded;
+  }
+
+  /// Runs `law` on the vector of contacts m .. m + lane_width with geometry `g` and relative
+  /// velocity `v_rel`, and stores their updated history back.
+  template <LaneContactLaw Law>
+  [[gnu::always_inline]] static result_lanes run_law(const Law& law, real (&in)[Rows][Capacity], std::size_t first,
+                                                     std::size_t m, const geometry_lanes& g, const lane3& v_rel,
+                                                     real dt) {
+    const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
+    const constants_lanes c{ld(first), ld(first + 1), ld(first + 2), ld(first + 3), ld(first + 4)};
+    lane h[HistorySize == 0 ? 1 : HistorySize];
+    for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(first + 5 + q);
+    const result_lanes r = law.evaluate_lanes(c, g, v_rel, dt, h);
+    for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[first + 5 + q][m]);
+    return r;
+  }
+};
+
+} // namespace detail
+
 /// Up to `Capacity` touching pairs i-j: what the law needs of each (gathered by add()) and what
 /// it gives (evaluate()). Lives on the kernel's stack: 19 kB at the default capacity, which stays
 /// in the L1 cache with the particles it is gathered from.
@@ -35,6 +79,8 @@ struct alignas(64) contact_batch {
   enum output : std::size_t { fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, rolling_i, rolling_j, overlap, outputs };
 
   real in[inputs][Capacity];
+  using rows = detail::batch_rows<HistorySize, inputs, Capacity>;
+  static_assert(mu_r == youngs + 4 && history == youngs + 5, "batch_rows: constants, then history");
   real out[outputs][Capacity];
   index_t row[Capacity];    ///< particle i
   index_t other[Capacity];  ///< particle j
@@ -66,12 +112,7 @@ struct alignas(64) contact_batch {
     in[wjx][m] = b.angular_velocity.x();
     in[wjy][m] = b.angular_velocity.y();
     in[wjz][m] = b.angular_velocity.z();
-    in[youngs][m] = c.effective_youngs;
-    in[shear][m] = c.effective_shear;
-    in[beta][m] = c.beta;
-    in[mu_s][m] = c.static_friction;
-    in[mu_r][m] = c.rolling_friction;
-    for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_k[h];
+    rows::put(in, youngs, m, c, history_k);
     row[m] = i;
     other[m] = j;
     entry[m] = k;
@@ -83,9 +124,7 @@ struct alignas(64) contact_batch {
   template <LaneContactLaw Law>
   void evaluate(const Law& law, real dt) {
     if (size == 0) return;
-    const std::size_t padded = (size + lane_width - 1) / lane_width * lane_width;
-    for (std::size_t m = size; m < padded; ++m)
-      for (std::size_t f = 0; f < inputs; ++f) in[f][m] = in[f][size - 1];
+    const std::size_t padded = rows::pad(in, size);
     for (std::size_t m = 0; m < padded; m += lane_width) {
       const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
       const lane s = ld(sum), ims = ld(inv_mass_sum), ri = ld(radius_i), rj = ld(radius_j);
@@ -101,11 +140,7 @@ struct alignas(64) contact_batch {
       g.lever_j = rj - lane(0.5) * g.overlap;
       const lane3 wi{ld(wix), ld(wiy), ld(wiz)}, wj{ld(wjx), ld(wjy), ld(wjz)};
       const lane3 v_rel = lane3{ld(dvx), ld(dvy), ld(dvz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
-      const constants_lanes c{ld(youngs), ld(shear), ld(beta), ld(mu_s), ld(mu_r)};
-      lane h[HistorySize == 0 ? 1 : HistorySize];
-      for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(history + q);
-      const result_lanes r = law.evaluate_lanes(c, g, v_rel, dt, h);
-      for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[history + q][m]);
+      const result_lanes r = rows::run_law(law, in, youngs, m, g, v_rel, dt);
       const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
       st(r.force.x, fx), st(r.force.y, fy), st(r.force.z, fz);
       st(r.torque_i.x, tix), st(r.torque_i.y, tiy), st(r.torque_i.z, tiz);
@@ -132,6 +167,8 @@ struct alignas(64) wall_batch {
   enum output : std::size_t { fx, fy, fz, tx, ty, tz, rolling, outputs };
 
   real in[inputs][Capacity];
+  using rows = detail::batch_rows<HistorySize, inputs, Capacity>;
+  static_assert(mu_r == youngs + 4 && history == youngs + 5, "batch_rows: constants, then history");
   real out[outputs][Capacity];
   index_t particle[Capacity];
   std::size_t size = 0;
@@ -152,12 +189,7 @@ struct alignas(64) wall_batch {
     in[vx][m] = v_rel.x();
     in[vy][m] = v_rel.y();
     in[vz][m] = v_rel.z();
-    in[youngs][m] = c.effective_youngs;
-    in[shear][m] = c.effective_shear;
-    in[beta][m] = c.beta;
-    in[mu_s][m] = c.static_friction;
-    in[mu_r][m] = c.rolling_friction;
-    for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_i[h];
+    rows::put(in, youngs, m, c, history_i);
     particle[m] = i;
   }
 
@@ -166,9 +198,7 @@ struct alignas(64) wall_batch {
   template <LaneContactLaw Law>
   void evaluate(const Law& law, real dt) {
     if (size == 0) return;
-    const std::size_t padded = (size + lane_width - 1) / lane_width * lane_width;
-    for (std::size_t m = size; m < padded; ++m)
-      for (std::size_t f = 0; f < inputs; ++f) in[f][m] = in[f][size - 1];
+    const std::size_t padded = rows::pad(in, size);
     for (std::size_t m = 0; m < padded; m += lane_width) {
       const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
       geometry_lanes g;
@@ -178,11 +208,7 @@ struct alignas(64) wall_batch {
       g.mass = ld(mass);
       g.lever_i = ld(lever_i);
       g.lever_j = 0;
-      const constants_lanes c{ld(youngs), ld(shear), ld(beta), ld(mu_s), ld(mu_r)};
-      lane h[HistorySize == 0 ? 1 : HistorySize];
-      for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(history + q);
-      const result_lanes r = law.evaluate_lanes(c, g, lane3{ld(vx), ld(vy), ld(vz)}, dt, h);
-      for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[history + q][m]);
+      const result_lanes r = rows::run_law(law, in, youngs, m, g, lane3{ld(vx), ld(vy), ld(vz)}, dt);
       const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
       st(r.force.x, fx), st(r.force.y, fy), st(r.force.z, fz);
       st(r.torque_i.x, tx), st(r.torque_i.y, ty), st(r.torque_i.z, tz), st(r.rolling_i, rolling);

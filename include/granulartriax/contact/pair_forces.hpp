@@ -80,6 +80,16 @@ struct kernel_stats {
   }
 };
 
+/// The pair kernels' distance test: whether a and b touch, with dx = x_a - x_b [m],
+/// d2 = |dx|^2 [m^2] and sum = r_a + r_b [m] for the contact that follows.
+[[gnu::always_inline]] inline bool touching(const kernel_particle& a, const kernel_particle& b, vec3& dx, real& d2,
+                                            real& sum) {
+  dx = a.position - b.position;
+  d2 = dx.squaredNorm();
+  sum = a.radius + b.radius;
+  return !(d2 >= sum * sum);  // a NaN distance goes on to the law, and to the fault check
+}
+
 /// Contacts of rows [row_begin, row_end) of the half list, one at a time. History of entries
 /// that do not touch is reset, so a contact that opens and closes again starts with a fresh
 /// spring. Particle i's sums are kept in registers over its row and added to `out[i]` once; each
@@ -105,10 +115,9 @@ void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
     for (index_t k = off[i]; k < off[i + 1]; ++k) {
       const index_t j = nb[k];
       const kernel_particle& b = p[j];
-      const vec3 dx = a.position - b.position;
-      const real d2 = dx.squaredNorm();
-      const real sum = a.radius + b.radius;
-      if (d2 >= sum * sum) {
+      vec3 dx;
+      real d2, sum;
+      if (!touching(a, b, dx, d2, sum)) {
         for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
         continue;
       }
@@ -214,10 +223,9 @@ void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
     for (index_t k = off[i]; k < off[i + 1]; ++k) {
       const index_t j = nb[k];
       const kernel_particle& b = p[j];
-      const vec3 dx = a.position - b.position;
-      const real d2 = dx.squaredNorm();
-      const real sum = a.radius + b.radius;
-      if (d2 >= sum * sum) {
+      vec3 dx;
+      real d2, sum;
+      if (!touching(a, b, dx, d2, sum)) {
         for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
         continue;
       }
