@@ -58,9 +58,9 @@ struct batch_rows {
 
 } // namespace detail
 
-/// Up to `Capacity` touching pairs i-j: what the law needs of each (gathered by add()) and what
-/// it gives (evaluate()). Lives on the kernel's stack: 19 kB at the default capacity, which stays
-/// in the L1 cache with the particles it is gathered from.
+/// Up to `Capacity` touching pairs i-j: what the law needs of each (gathered by put_distance()
+/// and put_particles()) and what it gives (evaluate()). Lives on the kernel's stack: 19 kB at
+/// the default capacity, which stays in the L1 cache with the particles it is gathered from.
 /// \tparam HistorySize reals of history per contact (the law's history_size)
 /// \tparam Capacity contacts per batch, a multiple of lane_width
 template <std::size_t HistorySize, std::size_t Capacity = 64>
@@ -89,17 +89,23 @@ struct alignas(64) contact_batch {
 
   [[nodiscard]] bool full() const { return size == Capacity; }
 
-  /// Appends the touching pair i-j, entry k of the list, of the values the scalar kernel would
-  /// compute from them; `history` points to the entry's HistorySize reals.
-  template <class Particle>
-  void add(const Particle& a, const Particle& b, const vec3& dx_ij, real d2_ij, real sum_ij,
-           const material::pair_constants& c, const real* history_k, index_t i, index_t j, index_t k) {
-    const std::size_t m = size++;
+  /// Slot m (counted once the caller raises `size` past it) holds the touching pair i-j, entry k
+  /// of the list: the caller writes row[m], other[m] and entry[m], and these two write the
+  /// values the scalar kernel computes from them. put_distance() takes the distance test's
+  /// dx = x_i - x_j [m], d2 = |dx|^2 [m^2] and sum = r_i + r_j [m].
+  void put_distance(std::size_t m, const vec3& dx_ij, real d2_ij, real sum_ij) {
     in[d2][m] = d2_ij;
     in[sum][m] = sum_ij;
     in[dx][m] = dx_ij.x();
     in[dy][m] = dx_ij.y();
     in[dz][m] = dx_ij.z();
+  }
+
+  /// The other rows of slot m: of particles a = p[i] and b = p[j], their pair's constants and
+  /// `history_k`, the entry's HistorySize reals.
+  template <class Particle>
+  void put_particles(std::size_t m, const Particle& a, const Particle& b, const material::pair_constants& c,
+                     const real* history_k) {
     in[radius_i][m] = a.radius;
     in[radius_j][m] = b.radius;
     in[inv_mass_sum][m] = a.inv_mass + b.inv_mass;
@@ -113,9 +119,6 @@ struct alignas(64) contact_batch {
     in[wjy][m] = b.angular_velocity.y();
     in[wjz][m] = b.angular_velocity.z();
     rows::put(in, youngs, m, c, history_k);
-    row[m] = i;
-    other[m] = j;
-    entry[m] = k;
   }
 
   /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of

@@ -11,6 +11,8 @@
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <cstddef>
 
@@ -157,6 +159,14 @@ void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
 /// `stats` and the history in the scalar kernel's order, so that every sum rounds as there.
 /// Without fused multiply-adds (builds without -march=native) the result is the scalar kernel's
 /// bit for bit (tests/unit/contact/test_pair_kernel_lanes.cpp checks it); with them, they differ by rounding.
+///
+/// The distance test does not branch on its result: about 40 % of the list's entries do not
+/// touch, in no order a predictor could learn, and a mispredicted test has first waited for its
+/// neighbour's load. It writes
+/// every entry into the next free slot of the batch and counts the slot only if the pair
+/// touches; a second pass gathers the rest of what the law needs of the touching pairs, from
+/// lines the test has just brought in. (The same done to the additions afterwards, selects
+/// instead of the branch on a new row, was slower: bench/README.md, 17 Dec 2026.)
 template <LaneContactLaw Law>
 void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
                        const material::material_table& materials, const Law& law, real dt,
@@ -217,21 +227,41 @@ void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
     batch.size = 0;
   };
 
-  for (std::size_t i = row_begin; i < row_end; ++i) {
-    const kernel_particle& a = p[i];
-    const material::pair_constants* constants = table + a.material * nmat;
-    for (index_t k = off[i]; k < off[i + 1]; ++k) {
-      const index_t j = nb[k];
-      const kernel_particle& b = p[j];
-      vec3 dx;
-      real d2, sum;
-      if (!touching(a, b, dx, d2, sum)) {
-        for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
-        continue;
+  std::size_t i = row_begin;
+  index_t k = row_begin < row_end ? off[row_begin] : 0;
+  while (i < row_end) {
+    // The distance test, into free slots [first, n) of the batch, row by row, until the rows or
+    // the batch run out. Entries that do not touch get their history reset, by a mask.
+    const std::size_t first = batch.size;
+    std::size_t n = first;
+    for (; i < row_end && n < batch_t::capacity; ++i) {
+      const kernel_particle& a = p[i];
+      const index_t e = off[i + 1];
+      for (; k < e && n < batch_t::capacity; ++k) {
+        const index_t j = nb[k];
+        vec3 dx;
+        real d2, sum;
+        const bool touch = touching(a, p[j], dx, d2, sum);
+        batch.row[n] = static_cast<index_t>(i);
+        batch.other[n] = j;
+        batch.entry[n] = k;
+        batch.put_distance(n, dx, d2, sum);
+        n += touch;
+        // h & mask: compilers turn the select `touch ? h : 0` back into a branch around a store.
+        const std::uint64_t keep = std::uint64_t(0) - std::uint64_t(touch);
+        real* h = hist + std::size_t(k) * hs;
+        for (std::size_t c = 0; c < hs; ++c) h[c] = std::bit_cast<real>(std::bit_cast<std::uint64_t>(h[c]) & keep);
       }
-      batch.add(a, b, dx, d2, sum, constants[b.material], hist + std::size_t(k) * hs, static_cast<index_t>(i), j, k);
-      if (batch.full()) run_batch();
+      if (k < e) break;  // the batch is full inside row i
     }
+    // What the law needs of the touching pairs found.
+    for (std::size_t m = first; m < n; ++m) {
+      const kernel_particle& a = p[batch.row[m]];
+      const kernel_particle& b = p[batch.other[m]];
+      batch.put_particles(m, a, b, table[a.material * nmat + b.material], hist + std::size_t(batch.entry[m]) * hs);
+    }
+    batch.size = n;
+    if (batch.full()) run_batch();
   }
   run_batch();
   if (row < row_end) {

@@ -565,6 +565,36 @@ private:
     }
   }
 
+  /// Adds load buffer b's share of particles [lo, hi) to the store and clears it.
+  void add_loads(int b, std::size_t lo, std::size_t hi) {
+    contact::kernel_load* l = m_loads[static_cast<std::size_t>(b)].data();
+    const auto [touched_lo, touched_hi] = m_touched[static_cast<std::size_t>(b)];
+    for (std::size_t i = std::max(lo, touched_lo); i < std::min(hi, touched_hi); ++i) {
+      m_store.force.add(i, l[i].force);
+      m_store.torque.add(i, l[i].torque);
+      m_store.rolling_torque[i] += l[i].rolling;
+      l[i] = {};
+    }
+  }
+
+  /// apply_gravity() and add_loads(0, ...) on particles [begin, end) in one pass: each force is
+  /// m g + the load, rounded as the two passes round it.
+  void add_loads_to_gravity(std::size_t begin, std::size_t end) {
+    const vec3 g = m_params.gravity;
+    contact::kernel_load* l = m_loads[0].data();
+    for (std::size_t i = begin; i < end; ++i) {
+      const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
+      m_store.force.x[i] = m * g.x() + l[i].force.x();
+      m_store.force.y[i] = m * g.y() + l[i].force.y();
+      m_store.force.z[i] = m * g.z() + l[i].force.z();
+      m_store.torque.x[i] = 0 + l[i].torque.x();
+      m_store.torque.y[i] = 0 + l[i].torque.y();
+      m_store.torque.z[i] = 0 + l[i].torque.z();
+      m_store.rolling_torque[i] = 0 + l[i].rolling;
+      l[i] = {};
+    }
+  }
+
   /// Gravity, the force hooks, then the contacts. The contact kernels read a packed copy of the
   /// particles and add into one load buffer per thread; each thread then adds every buffer's
   /// share of its own block of particles to the store (in thread order, so a given thread count
@@ -601,7 +631,6 @@ private:
 #endif
       // Static blocks of rows: the same split for the same thread count.
       const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
-      if (!hooks) apply_gravity(lo, hi);
       contact::pack(m_store, lo, hi, m_packed.data());
       if (m_threads > 1) {
 #pragma omp barrier
@@ -621,16 +650,14 @@ private:
       if (m_threads > 1) {
 #pragma omp barrier
       }
-      // This thread's block of the store receives every buffer's share, in thread order.
-      for (int b = 0; b < m_threads; ++b) {
-        contact::kernel_load* l = m_loads[static_cast<std::size_t>(b)].data();
-        const auto [touched_lo, touched_hi] = m_touched[static_cast<std::size_t>(b)];
-        for (std::size_t i = std::max(lo, touched_lo); i < std::min(hi, touched_hi); ++i) {
-          m_store.force.add(i, l[i].force);
-          m_store.torque.add(i, l[i].torque);
-          m_store.rolling_torque[i] += l[i].rolling;
-          l[i] = {};
-        }
+      // This thread's block of the store receives every buffer's share, in thread order, added
+      // to gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
+      // store, gravity and the loads take one pass over the store instead of two.
+      if (!hooks && m_threads == 1) {
+        add_loads_to_gravity(lo, hi);
+      } else {
+        if (!hooks) apply_gravity(lo, hi);
+        for (int b = 0; b < m_threads; ++b) add_loads(b, lo, hi);
       }
     }
     m_pair_stats = {};
