@@ -174,10 +174,11 @@ void profile_packing(const packing& p, std::size_t steps) {
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double n = static_cast<double>(p.beads.size());
   std::printf("%s: N=%zu steps=%zu seconds=%.4f particle_steps_per_second=%.0f cpu/wall=%.2f "
-              "contacts_per_particle=%.3f list_entries_per_particle=%.3f rebuilds=%zu\n",
+              "contacts_per_particle=%.3f list_entries_per_particle=%.3f near_floor=%zu near_mould=%zu rebuilds=%zu\n",
               p.name.c_str(), p.beads.size(), steps, wall, n * static_cast<double>(steps) / wall, cpu / wall,
               static_cast<double>(sim.pair_stats().contacts) / n,
-              static_cast<double>(sim.neighbours().neighbours.size()) / n, sim.neighbours().rebuilds() - rebuilds);
+              static_cast<double>(sim.neighbours().neighbours.size()) / n, sim.near_plane(0).size(),
+              sim.near_cylinder(0).size(), sim.neighbours().rebuilds() - rebuilds);
 }
 
 /// The confined specimen of issue 7 (target 3): the paper's 3 mm specimen at the paper's

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <ranges>
 #include <cmath>
 #include <cstddef>
 
@@ -318,16 +319,17 @@ inline void add_wall_contact(const kernel_particle& p, std::size_t i, const cont
   stats.record(g.overlap, p.radius, static_cast<index_t>(i), static_cast<index_t>(-1));
 }
 
-/// Contacts of particles [begin, end) with one wall of material `wall_material`. `touch(i, normal,
-/// overlap, wall_velocity)` says whether particle i touches it and, if so, sets the wall's normal
-/// at the contact (towards the particle), the overlap [m] and the wall's velocity there [m/s].
-/// `history` holds Law::history_size reals per particle; a particle that does not touch has its
-/// history reset. With a LaneContactLaw the law runs on lane_width contacts at a time and the
+/// Contacts of the particles `particles` (store slots, ascending) with one wall of material
+/// `wall_material`. `touch(i, normal, overlap, wall_velocity)` says whether particle i touches
+/// it and, if so, sets the wall's normal at the contact (towards the particle), the overlap [m]
+/// and the wall's velocity there [m/s]. `history` holds Law::history_size reals per particle; a
+/// particle of `particles` that does not touch has its history reset (the others' are the
+/// caller's: the simulation resets them when it leaves them out of a wall's list). With a LaneContactLaw the law runs on lane_width contacts at a time and the
 /// results are added in the same order as one at a time.
-template <ContactLaw Law, class Touch>
+template <ContactLaw Law, std::ranges::input_range Particles, class Touch>
 void wall_forces(const kernel_particle* p, material::material_id wall_material, const vec3& reference,
                  const material::material_table& materials, const Law& law, real dt, real* history,
-                 std::size_t begin, std::size_t end, kernel_load* out, geometry::wall_load& load,
+                 const Particles& particles, kernel_load* out, geometry::wall_load& load,
                  kernel_stats& stats, Touch&& touch) {
   constexpr std::size_t hs = Law::history_size;
   if constexpr (LaneContactLaw<Law>) {
@@ -348,7 +350,7 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
       }
       batch.size = 0;
     };
-    for (std::size_t i = begin; i < end; ++i) {
+    for (const std::size_t i : particles) {
       vec3 normal, wall_velocity;
       real overlap;
       if (!touch(i, normal, overlap, wall_velocity)) {
@@ -362,7 +364,7 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
     }
     run_batch();
   } else {
-    for (std::size_t i = begin; i < end; ++i) {
+    for (const std::size_t i : particles) {
       vec3 normal, wall_velocity;
       real overlap;
       if (!touch(i, normal, overlap, wall_velocity)) {
@@ -378,14 +380,15 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
   }
 }
 
-/// Contacts of particles [begin, end) with a plane; `history` holds Law::history_size reals per
+/// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all of
+/// std::views::iota(begin, end)) with a plane; `history` holds Law::history_size reals per
 /// particle for this wall.
-template <ContactLaw Law>
+template <ContactLaw Law, std::ranges::input_range Particles>
 void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
-                  real* history, std::size_t begin, std::size_t end, kernel_load* out,
+                  real* history, const Particles& particles, kernel_load* out,
                   geometry::wall_load& load, kernel_stats& stats) {
-  wall_forces(p, w.material, w.point, materials, law, dt, history, begin, end, out, load, stats,
+  wall_forces(p, w.material, w.point, materials, law, dt, history, particles, out, load, stats,
               [&](std::size_t i, vec3& normal, real& overlap, vec3& wall_velocity) {
                 overlap = p[i].radius - w.distance(p[i].position);
                 normal = w.normal;
@@ -394,15 +397,25 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
               });
 }
 
-/// Contacts of particles [begin, end) with a vertical cylinder, on the side the wall says.
+/// plane_forces() on particles [begin, end).
 template <ContactLaw Law>
+void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
+                  const material::material_table& materials, const Law& law, real dt,
+                  real* history, std::size_t begin, std::size_t end, kernel_load* out,
+                  geometry::wall_load& load, kernel_stats& stats) {
+  plane_forces(p, w, materials, law, dt, history, std::views::iota(begin, end), out, load, stats);
+}
+
+/// Contacts of the particles `particles` (as plane_forces()) with a vertical cylinder, on the
+/// side the wall says.
+template <ContactLaw Law, std::ranges::input_range Particles>
 void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
-                     real* history, std::size_t begin, std::size_t end, kernel_load* out,
+                     real* history, const Particles& particles, kernel_load* out,
                      geometry::wall_load& load, kernel_stats& stats) {
   // +1 inside (overlap rho + r - R, normal towards the axis), -1 outside (R + r - rho, away).
   const real side = w.side == geometry::cylinder_side::inside ? 1 : -1;
-  wall_forces(p, w.material, vec3(w.centre_x, w.centre_y, 0), materials, law, dt, history, begin, end, out, load,
+  wall_forces(p, w.material, vec3(w.centre_x, w.centre_y, 0), materials, law, dt, history, particles, out, load,
               stats, [&](std::size_t i, vec3& normal, real& overlap, vec3& wall_velocity) {
                 const real rx = p[i].position.x() - w.centre_x, ry = p[i].position.y() - w.centre_y;
                 const real rho = std::sqrt(rx * rx + ry * ry);
@@ -414,6 +427,15 @@ void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                 wall_velocity = vec3(w.radial_velocity * rx / rho, w.radial_velocity * ry / rho, 0);
                 return true;
               });
+}
+
+/// cylinder_forces() on particles [begin, end).
+template <ContactLaw Law>
+void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
+                     const material::material_table& materials, const Law& law, real dt,
+                     real* history, std::size_t begin, std::size_t end, kernel_load* out,
+                     geometry::wall_load& load, kernel_stats& stats) {
+  cylinder_forces(p, w, materials, law, dt, history, std::views::iota(begin, end), out, load, stats);
 }
 
 } // namespace granulartriax::contact

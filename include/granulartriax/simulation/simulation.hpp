@@ -28,6 +28,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,6 +56,10 @@ struct simulation_params {
   vec3 domain_max = vec3::Constant(std::numeric_limits<real>::infinity());
   /// A particle faster than this stops the run at that step: a velocity that exploded [m/s].
   real max_speed = std::numeric_limits<real>::infinity();
+  /// Keep a list of the particles near each wall (rebuilt with the neighbour list, or when a
+  /// wall moved skin/2), so the wall kernels test only those; false tests every particle against
+  /// every wall every step. The results are the same either way, bit for bit.
+  bool wall_lists = true;
 };
 
 /// A DEM simulation of spheres and walls, assembled from a policy bundle.
@@ -62,7 +67,8 @@ struct simulation_params {
 ///         (an integrate::Integrator); see default_policies.
 ///
 /// One step, in this order: half kick; drift; walls move; neighbour rebuild if a particle moved
-/// more than skin/2 (with a spatial re-sort every resort_interval rebuilds); forces are cleared,
+/// more than skin/2 (with a spatial re-sort every resort_interval rebuilds), with the walls'
+/// lists of the particles near them (also rebuilt when a wall moved skin/2); forces are cleared,
 /// gravity and the force hooks (body forces such as confinement, bonds) are added; pair
 /// contacts; wall contacts; half kick; fault checks; observers. Nothing allocates in a step once
 /// the neighbour list has reached its working size.
@@ -143,6 +149,8 @@ public:
     m_cylinders.clear();
     m_cylinder_loads.clear();
     m_cylinder_history.clear();
+    m_cylinder_near.clear();
+    m_cylinders_at_build.clear();
   }
   [[nodiscard]] geometry::plane_wall& plane(std::size_t k) { return m_planes.at(k); }
   [[nodiscard]] geometry::cylinder_wall& cylinder(std::size_t k) { return m_cylinders.at(k); }
@@ -150,6 +158,10 @@ public:
   [[nodiscard]] const geometry::cylinder_wall& cylinder(std::size_t k) const { return m_cylinders.at(k); }
   [[nodiscard]] std::size_t planes() const noexcept { return m_planes.size(); }
   [[nodiscard]] std::size_t cylinders() const noexcept { return m_cylinders.size(); }
+  /// The particles (store slots, ascending) that the wall kernels test against plane k or
+  /// cylinder k: those near it when its list was last built (simulation_params::wall_lists).
+  [[nodiscard]] std::span<const index_t> near_plane(std::size_t k) const { return m_plane_near.at(k); }
+  [[nodiscard]] std::span<const index_t> near_cylinder(std::size_t k) const { return m_cylinder_near.at(k); }
   /// Force and torque the particles exerted on plane k during the last force evaluation.
   [[nodiscard]] const geometry::wall_load& plane_load(std::size_t k) const { return m_plane_loads.at(k); }
   [[nodiscard]] const geometry::wall_load& cylinder_load(std::size_t k) const { return m_cylinder_loads.at(k); }
@@ -192,6 +204,7 @@ public:
     for (auto& h : m_plane_history) h.assign(m_store.size() * history_size, 0.0);
     for (auto& h : m_cylinder_history) h.assign(m_store.size() * history_size, 0.0);
     allocate_work_buffers();
+    build_wall_lists();
     compute_forces();
     if (m_pair_stats.worst_overlap_ratio > m_params.max_initial_overlap ||
         m_wall_stats.worst_overlap_ratio > m_params.max_initial_overlap) {
@@ -221,7 +234,10 @@ public:
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
     const auto t1 = clock::now();
-    if (m_list.needs_rebuild(m_store)) rebuild();
+    if (m_list.needs_rebuild(m_store))
+      rebuild();
+    else if (walls_moved())
+      build_wall_lists();
     const auto t2 = clock::now();
     const double hooks = compute_forces();
     const auto t3 = clock::now();
@@ -384,7 +400,10 @@ public:
     m_rebuilds_since_sort = since_sort;
     m_skin = skin;
     m_prepared = prepared == 1;
-    if (m_prepared) allocate_work_buffers();
+    if (m_prepared) {
+      allocate_work_buffers();
+      build_wall_lists();
+    }
   }
 
   /// Smallest Rayleigh step over the particles [s] (integrate::rayleigh_time_step).
@@ -412,6 +431,11 @@ private:
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
+    // The wall lists never grow past the store: reserved here, a step does not allocate.
+    m_plane_near.assign(m_planes.size(), {});
+    m_cylinder_near.assign(m_cylinders.size(), {});
+    for (auto& near : m_plane_near) near.reserve(m_store.size());
+    for (auto& near : m_cylinder_near) near.reserve(m_store.size());
     m_thread_plane_loads.assign(static_cast<std::size_t>(m_threads) * m_planes.size(), {});
     m_thread_cylinder_loads.assign(static_cast<std::size_t>(m_threads) * m_cylinders.size(), {});
   }
@@ -489,6 +513,67 @@ private:
       m_list.build(m_store);
     }
     update_touched();
+    build_wall_lists();
+  }
+
+  /// Gap between a particle's surface and a wall's beyond which the particle is left out of the
+  /// wall's list [m]: it cannot touch the wall before the list is built again. Since the build,
+  /// a particle moved at most a skin (skin/2 since the neighbour list's build, which came no later,
+  /// and skin/2 from there to the wall list's build); the wall at most skin/2 (walls_moved()).
+  [[nodiscard]] real wall_list_margin() const { return 2 * m_skin; }
+
+  /// The particles near each wall (wall_list_margin()), in slot order, from the present
+  /// positions and walls; the others' wall histories are reset (they touch no wall now, so the
+  /// kernels would have reset them). Every particle when wall_lists is false.
+  void build_wall_lists() {
+    const std::size_t n = m_store.size();
+    const real margin = m_params.wall_lists ? wall_list_margin() : std::numeric_limits<real>::infinity();
+    const auto build = [&](std::vector<index_t>& near, std::vector<real>& history, auto gap) {
+      near.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (!(gap(m_store.position(i)) - m_store.radius[i] >= margin)) {  // a NaN gap is near
+          near.push_back(static_cast<index_t>(i));
+        } else {
+          for (std::size_t c = 0; c < history_size; ++c) history[i * history_size + c] = 0;
+        }
+      }
+    };
+    m_plane_near.resize(m_planes.size());
+    m_cylinder_near.resize(m_cylinders.size());
+    for (std::size_t w = 0; w < m_planes.size(); ++w) {
+      const geometry::plane_wall& wall = m_planes[w];
+      build(m_plane_near[w], m_plane_history[w], [&](const vec3& x) { return wall.distance(x); });
+    }
+    for (std::size_t w = 0; w < m_cylinders.size(); ++w) {
+      const geometry::cylinder_wall& wall = m_cylinders[w];
+      const real side = wall.side == geometry::cylinder_side::inside ? 1 : -1;
+      // Over the whole height: a change of z_min or z_max then needs no new list.
+      build(m_cylinder_near[w], m_cylinder_history[w], [&](const vec3& x) {
+        return side * (wall.radius - std::hypot(x.x() - wall.centre_x, x.y() - wall.centre_y));
+      });
+    }
+    m_planes_at_build.clear();
+    for (const auto& w : m_planes) m_planes_at_build.push_back({w.point, w.normal});
+    m_cylinders_at_build.clear();
+    for (const auto& w : m_cylinders) m_cylinders_at_build.push_back({w.centre_x, w.centre_y, w.radius, w.side});
+  }
+
+  /// Whether a wall moved more than skin/2 towards some particle since its list was built (or
+  /// turned, changed side, or a wall came or went).
+  [[nodiscard]] bool walls_moved() const {
+    if (m_planes_at_build.size() != m_planes.size() || m_cylinders_at_build.size() != m_cylinders.size()) return true;
+    const real limit = 0.5 * m_skin;
+    for (std::size_t w = 0; w < m_planes.size(); ++w) {
+      const auto &now = m_planes[w], &then = m_planes_at_build[w];
+      if (now.normal != then.normal || !(std::abs((now.point - then.point).dot(now.normal)) <= limit)) return true;
+    }
+    for (std::size_t w = 0; w < m_cylinders.size(); ++w) {
+      const auto &now = m_cylinders[w], &then = m_cylinders_at_build[w];
+      const real shift = std::hypot(now.centre_x - then.centre_x, now.centre_y - then.centre_y) +
+                         std::abs(now.radius - then.radius);
+      if (now.side != then.side || !(shift <= limit)) return true;
+    }
+    return false;
   }
 
   /// The first particle of thread t's block of rows [lo, hi) (the same split as compute_forces).
@@ -563,6 +648,14 @@ private:
       m_store.torque.z[i] = 0;
       m_store.rolling_torque[i] = 0;
     }
+  }
+
+  /// The particles of a wall list `near` in slots [lo, hi).
+  [[nodiscard]] static std::span<const index_t> rows_of(const std::vector<index_t>& near, std::size_t lo,
+                                                        std::size_t hi) {
+    const auto first = std::lower_bound(near.begin(), near.end(), static_cast<index_t>(lo));
+    const auto last = std::lower_bound(first, near.end(), static_cast<index_t>(hi));
+    return {near.data() + (first - near.begin()), static_cast<std::size_t>(last - first)};
   }
 
   /// Adds load buffer b's share of particles [lo, hi) to the store and clears it.
@@ -640,10 +733,12 @@ private:
       contact::kernel_stats pair_stats, wall_stats;
       contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
       for (std::size_t w = 0; w < np; ++w)
-        contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(), lo, hi, out,
+        contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(),
+                              rows_of(m_plane_near[w], lo, hi), out,
                               m_thread_plane_loads[static_cast<std::size_t>(t) * np + w], wall_stats);
       for (std::size_t w = 0; w < nc; ++w)
-        contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(), lo, hi, out,
+        contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(),
+                                 rows_of(m_cylinder_near[w], lo, hi), out,
                                  m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w], wall_stats);
       m_thread_stats[static_cast<std::size_t>(t)] = pair_stats;
       m_thread_wall_stats[static_cast<std::size_t>(t)] = wall_stats;
@@ -767,6 +862,18 @@ private:
   std::vector<geometry::cylinder_wall> m_cylinders;
   std::vector<geometry::wall_load> m_plane_loads, m_cylinder_loads;
   std::vector<std::vector<real>> m_plane_history, m_cylinder_history;
+  // Each wall's list: the particles that may touch it until the next build_wall_lists(), and the
+  // walls as they were then.
+  std::vector<std::vector<index_t>> m_plane_near, m_cylinder_near;
+  struct plane_at_build {
+    vec3 point, normal;
+  };
+  struct cylinder_at_build {
+    real centre_x, centre_y, radius;
+    geometry::cylinder_side side;
+  };
+  std::vector<plane_at_build> m_planes_at_build;
+  std::vector<cylinder_at_build> m_cylinders_at_build;
   std::vector<force_hook> m_force_hooks;
   std::vector<permute_hook> m_permute_hooks;
   std::vector<std::pair<std::size_t, observer>> m_observers;

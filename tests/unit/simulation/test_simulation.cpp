@@ -16,9 +16,10 @@ using Catch::Matchers::Contains;
 namespace {
 
 /// A small column of the paper's glass beads in a mould, dropped from a lattice.
-simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_interval = 20) {
+simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_interval = 20, bool wall_lists = true) {
   auto p = material::paper_table_1();
-  simulation::simulation<> sim(p.table, {.time_step = 4e-7, .resort_interval = resort_interval, .threads = threads});
+  simulation::simulation<> sim(p.table, {.time_step = 4e-7, .resort_interval = resort_interval, .threads = threads,
+                                         .wall_lists = wall_lists});
   for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = 0.0015, .cylinder_radius = 0.01,
                                                 .spacing = 1.05, .jitter = 0.01, .speed = 0.05,
                                                 .seed = 3, .material = p.glass}))
@@ -111,6 +112,111 @@ TEST_CASE("simulation: results are bitwise reproducible for a given thread count
       CHECK(same);
     }
   }
+}
+
+TEST_CASE("simulation: the wall lists change no result, with walls that move, jump and turn", "[simulation][walls]") {
+  // The oracle: the same run testing every particle against every wall at every step. The floor
+  // rises and the mould shrinks at a steady speed, and between steps both jump (each jump below
+  // skin/2, so only their sum calls for a new list); later the floor tilts and the mould's axis
+  // moves. Re-sorts permute the lists too (one every 2 rebuilds).
+  for (int threads : {1, 2}) {
+    DYNAMIC_SECTION(threads << " thread(s)") {
+      auto listed = column(400, threads, 2, true);
+      auto every = column(400, threads, 2, false);
+      for (auto* sim : {&listed, &every}) {  // thrown at the floor and the mould
+        auto& s = sim->particles();
+        for (std::size_t i = 0; i < s.size(); ++i) {
+          const vec3 x = s.position(i);
+          const real rho = std::hypot(x.x(), x.y());
+          s.velocity.z[i] -= 1.0;
+          if (rho > 0) s.velocity.x[i] += 0.5 * x.x() / rho, s.velocity.y[i] += 0.5 * x.y() / rho;
+        }
+      }
+      std::size_t checked = 0, shorter = 0, plane_contacts = 0, cylinder_contacts = 0;
+      listed.add_observer(1, [&](const auto& sim) {  // wall contacts, summed over the steps
+        plane_contacts += sim.plane_load(0).contacts;
+        cylinder_contacts += sim.cylinder_load(0).contacts;
+      });
+      for (int block = 0; block < 16; ++block) {
+        for (auto* sim : {&listed, &every}) {
+          if (block >= 4) {
+            sim->plane(0).velocity = vec3(0, 0, 0.02);
+            sim->plane(0).point.z() += 0.04e-3;
+            sim->cylinder(0).radial_velocity = -0.01;
+            sim->cylinder(0).radius -= 0.02e-3;
+          }
+          if (block == 10) {
+            sim->plane(0).normal = vec3(0.002, 0, 1).normalized();
+            sim->cylinder(0).centre_x += 0.05e-3;
+          }
+          sim->run(1000);
+        }
+        const auto& a = listed.particles();
+        const auto& b = every.particles();
+        bool same = true;
+        for (std::size_t i = 0; i < a.size(); ++i)
+          same = same && a.id[i] == b.id[i] && a.position(i) == b.position(i) && a.velocity(i) == b.velocity(i) &&
+                 a.angular_velocity(i) == b.angular_velocity(i);
+        INFO("after block " << block);
+        REQUIRE(same);
+        CHECK(listed.plane_load(0).force == every.plane_load(0).force);
+        CHECK(listed.cylinder_load(0).force == every.cylinder_load(0).force);
+        CHECK(listed.plane_load(0).contacts == every.plane_load(0).contacts);
+        ++checked;
+        shorter += listed.near_plane(0).size() < a.size() / 2 && listed.near_cylinder(0).size() < a.size();
+        // The oracle's lists hold every particle.
+        CHECK(every.near_plane(0).size() == a.size());
+      }
+      CHECK(plane_contacts > 10000);
+      CHECK(cylinder_contacts > 1000);
+      CHECK(shorter == checked);  // the lists did leave particles out
+      CHECK(listed.neighbours().rebuilds() > 2);
+    }
+  }
+}
+
+TEST_CASE("simulation: a wall that creeps up on particles at rest finds them", "[simulation][walls]") {
+  // No gravity, no motion, so the neighbour list is not rebuilt until a wall pushes: only the
+  // walls' own movement can bring particles into their lists. A floor starts 1.15 mm below a
+  // layer of beads (more than the lists' margin of 2 skins, 0.9 mm) and jumps up by 0.2 mm
+  // (< skin/2) at a time; a mould shrinks onto the layer's rim the same way. Oracle: the run
+  // without wall lists.
+  auto p = material::paper_table_1();
+  const auto make = [&](bool wall_lists) {
+    simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .skin = 0.45e-3,
+                                           .threads = 1, .wall_lists = wall_lists});
+    particle_id id = 0;
+    for (int a = -3; a <= 3; ++a)
+      for (int b = -3; b <= 3; ++b)
+        sim.add_particle({.id = id++, .position = vec3(3.2e-3 * a, 3.2e-3 * b, 0.01), .radius = 0.0015,
+                          .material = p.glass});
+    sim.add_plane({.name = "floor", .point = vec3(0, 0, 0.01 - 0.0015 - 1.15e-3), .material = p.glass});
+    sim.add_cylinder({.name = "mould", .radius = std::hypot(9.6e-3, 9.6e-3) + 0.0015 + 1.15e-3, .material = p.glass});
+    return sim;
+  };
+  auto listed = make(true), every = make(false);
+  std::size_t plane_contacts = 0, cylinder_contacts = 0, rebuilds_before_contact = 0;
+  listed.add_observer(1, [&](const auto& sim) {
+    if (plane_contacts + cylinder_contacts == 0) rebuilds_before_contact = sim.neighbours().rebuilds();
+    plane_contacts += sim.plane_load(0).contacts;
+    cylinder_contacts += sim.cylinder_load(0).contacts;
+  });
+  for (int jump = 0; jump < 8; ++jump) {
+    for (auto* sim : {&listed, &every}) {
+      sim->plane(0).point.z() += 0.2e-3;
+      sim->cylinder(0).radius -= 0.2e-3;
+      sim->run(100);
+    }
+    bool same = true;
+    for (std::size_t i = 0; i < listed.particles().size(); ++i)
+      same = same && listed.particles().position(i) == every.particles().position(i) &&
+             listed.particles().velocity(i) == every.particles().velocity(i);
+    INFO("after jump " << jump);
+    REQUIRE(same);
+  }
+  CHECK(rebuilds_before_contact == 1);  // the first build only
+  CHECK(plane_contacts > 0);
+  CHECK(cylinder_contacts > 0);
 }
 
 TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[simulation][storage]") {
