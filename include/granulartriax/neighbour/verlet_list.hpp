@@ -36,8 +36,13 @@ public:
   [[nodiscard]] std::size_t rebuilds() const noexcept { return m_rebuilds; }
   [[nodiscard]] const cell_grid& grid() const noexcept { return m_grid; }
 
-  /// Whether some particle moved more than skin/2 since the last build (or none was done).
-  [[nodiscard]] bool needs_rebuild(const storage::particle_store& s) const {
+  /// Below this many particles needs_rebuild() runs on one thread whatever it is given: a
+  /// parallel region costs more than the scan.
+  static constexpr std::size_t parallel_threshold = 8192;
+
+  /// Whether some particle moved more than skin/2 since the last build (or none was done), on
+  /// `threads` OpenMP threads (an integer count: the same answer on any number).
+  [[nodiscard]] bool needs_rebuild(const storage::particle_store& s, [[maybe_unused]] int threads = 1) const {
     if (m_x0.size() != s.size()) return true;
     const real limit2 = 0.25 * m_skin * m_skin;
     const real* x = s.position.x.data();
@@ -47,8 +52,12 @@ public:
     // Counting the particles beyond the limit is an integer sum, which the compiler vectorises
     // (a floating-point max is not reassociated).
     std::size_t beyond = 0;
+    const real* x0 = m_x0.data();
+    const real* y0 = m_y0.data();
+    const real* z0 = m_z0.data();
+#pragma omp parallel for schedule(static) reduction(+ : beyond) num_threads(threads) if (threads > 1 && n >= parallel_threshold)
     for (std::size_t i = 0; i < n; ++i) {
-      const real dx = x[i] - m_x0[i], dy = y[i] - m_y0[i], dz = z[i] - m_z0[i];
+      const real dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
       beyond += dx * dx + dy * dy + dz * dz > limit2;
     }
     return beyond > 0;

@@ -234,7 +234,7 @@ public:
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
     const auto t1 = clock::now();
-    if (m_list.needs_rebuild(m_store))
+    if (m_list.needs_rebuild(m_store, m_threads))
       rebuild();
     else if (walls_moved())
       build_wall_lists();
