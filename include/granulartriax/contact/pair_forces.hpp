@@ -13,7 +13,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
-#include <ranges>
 #include <cmath>
 #include <cstddef>
 
@@ -319,6 +318,23 @@ inline void add_wall_contact(const kernel_particle& p, std::size_t i, const cont
   stats.record(g.overlap, p.radius, static_cast<index_t>(i), static_cast<index_t>(-1));
 }
 
+/// The store slots [first, last) as a range of indices (std::views::iota, which clang 14 cannot
+/// use with GCC 12's library).
+struct slot_range {
+  struct iterator {
+    std::size_t slot;
+    std::size_t operator*() const { return slot; }
+    iterator& operator++() {
+      ++slot;
+      return *this;
+    }
+    bool operator!=(const iterator& o) const { return slot != o.slot; }
+  };
+  std::size_t first, last;
+  [[nodiscard]] iterator begin() const { return {first}; }
+  [[nodiscard]] iterator end() const { return {last}; }
+};
+
 /// Contacts of the particles `particles` (store slots, ascending) with one wall of material
 /// `wall_material`. `touch(i, normal, overlap, wall_velocity)` says whether particle i touches
 /// it and, if so, sets the wall's normal at the contact (towards the particle), the overlap [m]
@@ -326,7 +342,7 @@ inline void add_wall_contact(const kernel_particle& p, std::size_t i, const cont
 /// particle of `particles` that does not touch has its history reset (the others' are the
 /// caller's: the simulation resets them when it leaves them out of a wall's list). With a LaneContactLaw the law runs on lane_width contacts at a time and the
 /// results are added in the same order as one at a time.
-template <ContactLaw Law, std::ranges::input_range Particles, class Touch>
+template <ContactLaw Law, class Particles, class Touch>
 void wall_forces(const kernel_particle* p, material::material_id wall_material, const vec3& reference,
                  const material::material_table& materials, const Law& law, real dt, real* history,
                  const Particles& particles, kernel_load* out, geometry::wall_load& load,
@@ -381,9 +397,9 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
 }
 
 /// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all of
-/// std::views::iota(begin, end)) with a plane; `history` holds Law::history_size reals per
+/// slot_range{begin, end}) with a plane; `history` holds Law::history_size reals per
 /// particle for this wall.
-template <ContactLaw Law, std::ranges::input_range Particles>
+template <ContactLaw Law, class Particles>
 void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
                   real* history, const Particles& particles, kernel_load* out,
@@ -403,12 +419,12 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
                   real* history, std::size_t begin, std::size_t end, kernel_load* out,
                   geometry::wall_load& load, kernel_stats& stats) {
-  plane_forces(p, w, materials, law, dt, history, std::views::iota(begin, end), out, load, stats);
+  plane_forces(p, w, materials, law, dt, history, slot_range{begin, end}, out, load, stats);
 }
 
 /// Contacts of the particles `particles` (as plane_forces()) with a vertical cylinder, on the
 /// side the wall says.
-template <ContactLaw Law, std::ranges::input_range Particles>
+template <ContactLaw Law, class Particles>
 void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
                      real* history, const Particles& particles, kernel_load* out,
@@ -435,7 +451,7 @@ void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
                      real* history, std::size_t begin, std::size_t end, kernel_load* out,
                      geometry::wall_load& load, kernel_stats& stats) {
-  cylinder_forces(p, w, materials, law, dt, history, std::views::iota(begin, end), out, load, stats);
+  cylinder_forces(p, w, materials, law, dt, history, slot_range{begin, end}, out, load, stats);
 }
 
 } // namespace granulartriax::contact

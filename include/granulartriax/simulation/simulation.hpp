@@ -564,11 +564,13 @@ private:
     if (m_planes_at_build.size() != m_planes.size() || m_cylinders_at_build.size() != m_cylinders.size()) return true;
     const real limit = 0.5 * m_skin;
     for (std::size_t w = 0; w < m_planes.size(); ++w) {
-      const auto &now = m_planes[w], &then = m_planes_at_build[w];
+      const geometry::plane_wall& now = m_planes[w];
+      const plane_at_build& then = m_planes_at_build[w];
       if (now.normal != then.normal || !(std::abs((now.point - then.point).dot(now.normal)) <= limit)) return true;
     }
     for (std::size_t w = 0; w < m_cylinders.size(); ++w) {
-      const auto &now = m_cylinders[w], &then = m_cylinders_at_build[w];
+      const geometry::cylinder_wall& now = m_cylinders[w];
+      const cylinder_at_build& then = m_cylinders_at_build[w];
       const real shift = std::hypot(now.centre_x - then.centre_x, now.centre_y - then.centre_y) +
                          std::abs(now.radius - then.radius);
       if (now.side != then.side || !(shift <= limit)) return true;
