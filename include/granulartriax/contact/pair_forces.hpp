@@ -396,9 +396,9 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
   }
 }
 
-/// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all of
-/// slot_range{begin, end}) with a plane; `history` holds Law::history_size reals per
-/// particle for this wall.
+/// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all slots
+/// [begin, end) as slot_range{begin, end}) with a plane; `history` holds Law::history_size
+/// reals per particle for this wall.
 template <ContactLaw Law, class Particles>
 void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
@@ -411,15 +411,6 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
                 wall_velocity = w.velocity;
                 return !(overlap <= 0);
               });
-}
-
-/// plane_forces() on particles [begin, end).
-template <ContactLaw Law>
-void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
-                  const material::material_table& materials, const Law& law, real dt,
-                  real* history, std::size_t begin, std::size_t end, kernel_load* out,
-                  geometry::wall_load& load, kernel_stats& stats) {
-  plane_forces(p, w, materials, law, dt, history, slot_range{begin, end}, out, load, stats);
 }
 
 /// Contacts of the particles `particles` (as plane_forces()) with a vertical cylinder, on the
@@ -443,15 +434,6 @@ void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
                 wall_velocity = vec3(w.radial_velocity * rx / rho, w.radial_velocity * ry / rho, 0);
                 return true;
               });
-}
-
-/// cylinder_forces() on particles [begin, end).
-template <ContactLaw Law>
-void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
-                     const material::material_table& materials, const Law& law, real dt,
-                     real* history, std::size_t begin, std::size_t end, kernel_load* out,
-                     geometry::wall_load& load, kernel_stats& stats) {
-  cylinder_forces(p, w, materials, law, dt, history, slot_range{begin, end}, out, load, stats);
 }
 
 } // namespace granulartriax::contact

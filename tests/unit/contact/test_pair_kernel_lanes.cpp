@@ -282,10 +282,10 @@ TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes
   geometry::wall_load lp_s, lp_l, lc_s, lc_l;
   kernel_stats st_s, st_l;
   for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, split}, {split, n}}) {
-    plane_forces(p.data(), floor, paper.table, scalar_law, dt, hp_s.data(), lo, hi, out_s.data(), lp_s, st_s);
-    plane_forces(p.data(), floor, paper.table, law, dt, hp_l.data(), lo, hi, out_l.data(), lp_l, st_l);
-    cylinder_forces(p.data(), mould, paper.table, scalar_law, dt, hc_s.data(), lo, hi, out_s.data(), lc_s, st_s);
-    cylinder_forces(p.data(), mould, paper.table, law, dt, hc_l.data(), lo, hi, out_l.data(), lc_l, st_l);
+    plane_forces(p.data(), floor, paper.table, scalar_law, dt, hp_s.data(), slot_range{lo, hi}, out_s.data(), lp_s, st_s);
+    plane_forces(p.data(), floor, paper.table, law, dt, hp_l.data(), slot_range{lo, hi}, out_l.data(), lp_l, st_l);
+    cylinder_forces(p.data(), mould, paper.table, scalar_law, dt, hc_s.data(), slot_range{lo, hi}, out_s.data(), lc_s, st_s);
+    cylinder_forces(p.data(), mould, paper.table, law, dt, hc_l.data(), slot_range{lo, hi}, out_l.data(), lc_l, st_l);
   }
   INFO(lp_s.contacts << " floor contacts, " << lc_s.contacts << " cylinder contacts");
   REQUIRE(lp_s.contacts > 2 * 64);
