@@ -3,8 +3,9 @@
 // packings of 3 mm glass beads settled in the mould, at dt = 3.0e-7 s (0.2 of the Rayleigh step).
 //
 //   granulartriax_bench [--packing=FILE.csv --cylinder-radius=R] [Google Benchmark flags]
-//   granulartriax_bench [--packing=...] --profile-steps=S   (S steps per packing, 1 thread, for
-//       valgrind --tool=callgrind --toggle-collect='*profiled_steps*'; no Google Benchmark run)
+//   granulartriax_bench [--packing=...] --profile-steps=S [--threads=T]   (S steps per packing on
+//       T threads, 1 unless given, for valgrind --tool=callgrind --toggle-collect='*profiled_steps*'
+//       and for bench/thread_scaling.sh; no Google Benchmark run)
 //   granulartriax_bench --benchmark_filter=confined   (only the specimen in its membrane)
 //
 // Without --packing it makes seeded packings of 5,000 and 20,000 beads (poured and settled under
@@ -163,8 +164,8 @@ void run_packing(benchmark::State& state, const packing* p, int threads) {
 [[gnu::noinline]] void profiled_steps(simulation::simulation<>& sim, std::size_t steps) { sim.run(steps); }
 
 /// --profile-steps: the warm-up of run_packing, then `steps` steps inside profiled_steps().
-void profile_packing(const packing& p, std::size_t steps) {
-  auto sim = make_simulation(p, 1);
+void profile_packing(const packing& p, std::size_t steps, int threads) {
+  auto sim = make_simulation(p, threads);
   sim.run(200);
   const std::size_t rebuilds = sim.neighbours().rebuilds();
   const std::clock_t cpu0 = std::clock();
@@ -173,9 +174,9 @@ void profile_packing(const packing& p, std::size_t steps) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double n = static_cast<double>(p.beads.size());
-  std::printf("%s: N=%zu steps=%zu seconds=%.4f particle_steps_per_second=%.0f cpu/wall=%.2f "
+  std::printf("%s: N=%zu threads=%d steps=%zu seconds=%.4f particle_steps_per_second=%.0f cpu/wall=%.2f "
               "contacts_per_particle=%.3f list_entries_per_particle=%.3f near_floor=%zu near_mould=%zu rebuilds=%zu\n",
-              p.name.c_str(), p.beads.size(), steps, wall, n * static_cast<double>(steps) / wall, cpu / wall,
+              p.name.c_str(), p.beads.size(), sim.threads(), steps, wall, n * static_cast<double>(steps) / wall, cpu / wall,
               static_cast<double>(sim.pair_stats().contacts) / n,
               static_cast<double>(sim.neighbours().neighbours.size()) / n, sim.near_plane(0).size(),
               sim.near_cylinder(0).size(), sim.neighbours().rebuilds() - rebuilds);
@@ -327,6 +328,7 @@ int main(int argc, char** argv) try {
   const std::string file = take_flag(argc, argv, "--packing");
   const std::string radius = take_flag(argc, argv, "--cylinder-radius");
   const std::string profile = take_flag(argc, argv, "--profile-steps");
+  const std::string threads = take_flag(argc, argv, "--threads");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
 
@@ -338,7 +340,9 @@ int main(int argc, char** argv) try {
     for (std::size_t n : {5000u, 20000u}) packings.push_back(make_packing(n));
   }
   if (!profile.empty()) {
-    for (const auto& p : packings) profile_packing(p, std::stoul(profile));
+    const int t = threads.empty() ? 1 : std::stoi(threads);
+    if (t < 1) throw config_error("granulartriax_bench: --threads must be at least 1, got " + threads);
+    for (const auto& p : packings) profile_packing(p, std::stoul(profile), t);
     return 0;
   }
 #ifdef _OPENMP

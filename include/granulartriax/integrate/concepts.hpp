@@ -5,17 +5,21 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include <cstddef>
+
 namespace granulartriax::integrate {
 
-/// Integrator: a kick-drift-kick scheme. `kick(store, h, threads)` advances velocities by h [s]
-/// from the forces in the store, `drift(store, dt, threads)` advances positions by dt [s]; both
-/// on at most `threads` OpenMP threads (the simulation's own count, so that a simulation told to
-/// use one thread uses one).
+/// Integrator: a kick-drift-kick scheme over a range of particles. `kick(store, h, begin, end)`
+/// advances the velocities of particles [begin, end) by h [s] from the forces in the store,
+/// `drift(store, dt, begin, end)` their positions by dt [s]. A particle's update may read and
+/// write that particle only: the simulation runs the ranges on its own threads (blocks of the
+/// store) and a chunk at a time, so that the drift finds the velocities the kick just wrote in
+/// cache.
 /// Models: velocity_verlet.
 template <class T>
-concept Integrator = requires(const T t, storage::particle_store& s, real h, int threads) {
-  t.kick(s, h, threads);
-  t.drift(s, h, threads);
+concept Integrator = requires(const T t, storage::particle_store& s, real h, std::size_t begin, std::size_t end) {
+  t.kick(s, h, begin, end);
+  t.drift(s, h, begin, end);
 };
 
 } // namespace granulartriax::integrate

@@ -36,31 +36,32 @@ public:
   [[nodiscard]] std::size_t rebuilds() const noexcept { return m_rebuilds; }
   [[nodiscard]] const cell_grid& grid() const noexcept { return m_grid; }
 
-  /// Below this many particles needs_rebuild() runs on one thread whatever it is given: a
-  /// parallel region costs more than the scan.
-  static constexpr std::size_t parallel_threshold = 8192;
+  /// Whether the list was last built for a store of this size: moved_beyond_half_skin() needs it.
+  [[nodiscard]] bool built_for(const storage::particle_store& s) const noexcept { return m_x0.size() == s.size(); }
 
-  /// Whether some particle moved more than skin/2 since the last build (or none was done), on
-  /// `threads` OpenMP threads (an integer count: the same answer on any number).
-  [[nodiscard]] bool needs_rebuild(const storage::particle_store& s, [[maybe_unused]] int threads = 1) const {
-    if (m_x0.size() != s.size()) return true;
+  /// How many of particles [begin, end) moved more than skin/2 since the last build (built_for()
+  /// must hold). An integer count, which the compiler vectorises (a floating-point max is not
+  /// reassociated); the simulation sums it over its threads' blocks, the same on any number.
+  [[nodiscard]] std::size_t moved_beyond_half_skin(const storage::particle_store& s, std::size_t begin,
+                                                   std::size_t end) const {
     const real limit2 = 0.25 * m_skin * m_skin;
     const real* x = s.position.x.data();
     const real* y = s.position.y.data();
     const real* z = s.position.z.data();
-    const std::size_t n = s.size();
-    // Counting the particles beyond the limit is an integer sum, which the compiler vectorises
-    // (a floating-point max is not reassociated).
-    std::size_t beyond = 0;
     const real* x0 = m_x0.data();
     const real* y0 = m_y0.data();
     const real* z0 = m_z0.data();
-#pragma omp parallel for schedule(static) reduction(+ : beyond) num_threads(threads) if (threads > 1 && n >= parallel_threshold)
-    for (std::size_t i = 0; i < n; ++i) {
+    std::size_t beyond = 0;
+    for (std::size_t i = begin; i < end; ++i) {
       const real dx = x[i] - x0[i], dy = y[i] - y0[i], dz = z[i] - z0[i];
       beyond += dx * dx + dy * dy + dz * dz > limit2;
     }
-    return beyond > 0;
+    return beyond;
+  }
+
+  /// Whether some particle moved more than skin/2 since the last build (or none was done).
+  [[nodiscard]] bool needs_rebuild(const storage::particle_store& s) const {
+    return !built_for(s) || moved_beyond_half_skin(s, 0, s.size()) > 0;
   }
 
   /// Rebuilds from the current positions. `new_to_old`, when not null, is the permutation the

@@ -82,8 +82,12 @@ public:
   static_assert(integrate::Integrator<integrator>,
                 "simulation: Policies::integrator must model granulartriax::integrate::Integrator");
   static constexpr std::size_t history_size = contact_law::history_size;
-  /// Below this many particles the fault scan runs on one thread (a parallel region costs more).
-  static constexpr std::size_t parallel_scan_threshold = 20000;
+  /// Below this many particles the half kick and the drift that open a step run on one thread:
+  /// a parallel region costs more. On this 2-core machine kick, drift, kick on 2 threads took
+  /// 15 ns per particle against 12.5 on one at 2,000 particles, and 8.8 against 10.3 at 5,000
+  /// (bench/README.md, 16 Dec 2026). The second half kick and the fault scans share the
+  /// contacts' parallel region, so they use every thread at any size.
+  static constexpr std::size_t parallel_drift_threshold = 4096;
 
   /// Called every step after gravity, before the contacts: adds body forces to the store.
   using force_hook = std::function<void(simulation&)>;
@@ -229,33 +233,34 @@ public:
     }
     const real dt = m_params.time_step;
     const auto t0 = clock::now();
-    m_integrator.kick(m_store, 0.5 * dt, m_threads);
-    m_integrator.drift(m_store, dt, m_threads);
+    // The half kick and the drift, with the count of particles that moved skin/2 since the list
+    // was built: one pass over each thread's block, a chunk at a time (drift_blocks()).
+    const bool moved = drift_blocks(dt);
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
     const auto t1 = clock::now();
-    if (m_list.needs_rebuild(m_store, m_threads))
+    if (moved)
       rebuild();
     else if (walls_moved())
       build_wall_lists();
     const auto t2 = clock::now();
-    const double hooks = compute_forces();
+    // The forces, then each thread's second half kick and fault scan of its own block
+    // (compute_forces(true)); the times of those two come from thread 0.
+    const force_times f = compute_forces(true);
     const auto t3 = clock::now();
-    m_integrator.kick(m_store, 0.5 * dt, m_threads);
     ++m_step;
     m_time += dt;
-    const auto t4 = clock::now();
     check_faults();
-    const auto t5 = clock::now();
+    const auto t4 = clock::now();
     for (auto& [every, o] : m_observers)
       if (m_step % every == 0) o(*this);
-    const auto t6 = clock::now();
+    const auto t5 = clock::now();
     ++m_profile.steps;
-    m_profile.integrate += seconds_between(t0, t1) + seconds_between(t3, t4);
+    m_profile.integrate += seconds_between(t0, t1) + f.kick;
     m_profile.neighbours += seconds_between(t1, t2);
-    m_profile.contacts += seconds_between(t2, t3) - hooks;
-    m_profile.checks += seconds_between(t4, t5);
-    m_profile.observers += seconds_between(t5, t6);
+    m_profile.contacts += seconds_between(t2, t3) - f.hooks - f.kick - f.scan;
+    m_profile.checks += f.scan + seconds_between(t3, t4);
+    m_profile.observers += seconds_between(t4, t5);
   }
 
   /// Where the wall time of the steps went since the simulation was made or reset_profile().
@@ -431,6 +436,7 @@ private:
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_scans.assign(static_cast<std::size_t>(m_threads), {});
     // The wall lists never grow past the store: reserved here, a step does not allocate.
     m_plane_near.assign(m_planes.size(), {});
     m_cylinder_near.assign(m_cylinders.size(), {});
@@ -690,26 +696,69 @@ private:
     }
   }
 
+  /// The particles of a block per chunk of the integrator's passes: the drift finds the
+  /// velocities the kick wrote, and the rebuild check the positions the drift wrote, in L1.
+  static constexpr std::size_t integrate_chunk = 1024;
+
+  /// The half kick by dt/2 and the drift by dt of every particle, each thread on its block of the
+  /// store, chunk by chunk; whether some particle moved more than skin/2 since the neighbour list
+  /// was built. The first pass of a step: its own parallel region, on one thread below
+  /// parallel_drift_threshold particles.
+  bool drift_blocks(real dt) {
+    const std::size_t n = m_store.size();
+    if (!m_list.built_for(m_store)) {
+      m_integrator.kick(m_store, 0.5 * dt, 0, n);
+      m_integrator.drift(m_store, dt, 0, n);
+      return true;
+    }
+    std::size_t beyond = 0;
+#pragma omp parallel num_threads(m_threads) reduction(+ : beyond) if (m_threads > 1 && n >= parallel_drift_threshold)
+    {
+#ifdef _OPENMP
+      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+#else
+      const int t = 0, threads = 1;
+#endif
+      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      for (std::size_t b = lo; b < hi; b += integrate_chunk) {
+        const std::size_t e = std::min(hi, b + integrate_chunk);
+        m_integrator.kick(m_store, 0.5 * dt, b, e);
+        m_integrator.drift(m_store, dt, b, e);
+        beyond += m_list.moved_beyond_half_skin(m_store, b, e);
+      }
+    }
+    return beyond > 0;
+  }
+
+  /// Wall times of compute_forces() [s]: the force hooks, and thread 0's second half kick and
+  /// fault scan.
+  struct force_times {
+    double hooks = 0, kick = 0, scan = 0;
+  };
+
   /// Gravity, the force hooks, then the contacts. The contact kernels read a packed copy of the
   /// particles and add into one load buffer per thread; each thread then adds every buffer's
   /// share of its own block of particles to the store (in thread order, so a given thread count
-  /// gives bitwise the same result) and clears it for the next step.
-  /// Returns the wall time the force hooks took [s] (each hook's share goes to m_profile).
-  double compute_forces() {
+  /// gives bitwise the same result) and clears it for the next step. With `finish_step`, each
+  /// thread then gives its block the step's second half kick and scans it for faults
+  /// (m_thread_scans, for check_faults()), in the same parallel region.
+  force_times compute_forces(bool finish_step = false) {
+    using clock = std::chrono::steady_clock;
     const std::size_t n = m_store.size();
     const real dt = m_params.time_step;
     // Hooks are user code: they run alone, after gravity and before the contacts.
     const bool hooks = !m_force_hooks.empty();
-    double hook_seconds = 0;
+    force_times times;
     if (hooks) {
       apply_gravity(0, n);
-      auto t = std::chrono::steady_clock::now();
+      auto t = clock::now();
       for (std::size_t k = 0; k < m_force_hooks.size(); ++k) {
         m_force_hooks[k](*this);
-        const auto t_next = std::chrono::steady_clock::now();
+        const auto t_next = clock::now();
         const double dt_hook = seconds_between(t, t_next);
         m_profile.hooks[k].seconds += dt_hook;
-        hook_seconds += dt_hook;
+        times.hooks += dt_hook;
         t = t_next;
       }
     }
@@ -717,6 +766,7 @@ private:
     const std::size_t np = m_planes.size(), nc = m_cylinders.size();
     for (auto& l : m_thread_plane_loads) l = {};
     for (auto& l : m_thread_cylinder_loads) l = {};
+    const bool bounds = bounds_active();
 #pragma omp parallel num_threads(m_threads) if (m_threads > 1)
     {
 #ifdef _OPENMP
@@ -756,6 +806,17 @@ private:
         if (!hooks) apply_gravity(lo, hi);
         for (int b = 0; b < m_threads; ++b) add_loads(b, lo, hi);
       }
+      // The block's forces are final: no other thread writes them now, so no barrier.
+      if (finish_step) {
+        const auto t_loads = clock::now();
+        m_integrator.kick(m_store, 0.5 * dt, lo, hi);
+        const auto t_kick = clock::now();
+        m_thread_scans[static_cast<std::size_t>(t)] = scan_faults(lo, hi, bounds);
+        if (t == 0) {
+          times.kick = seconds_between(t_loads, t_kick);
+          times.scan = seconds_between(t_kick, clock::now());
+        }
+      }
     }
     m_pair_stats = {};
     m_wall_stats = {};
@@ -783,7 +844,7 @@ private:
         m_cylinder_loads[w].contacts += l.contacts;
       }
     }
-    return hook_seconds;
+    return times;
   }
 
   /// "particle A and particle B" (user ids, the smaller first: which of the two owns the
@@ -803,45 +864,70 @@ private:
                               std::to_string(m_time) + " s) " + worst_contact_text(w, pair) + " overlap by " + std::to_string(w.worst_overlap_ratio) +
                               " of the smaller radius, above max_overlap = " + std::to_string(m_params.max_overlap) +
                               "; the time step is probably too large or a velocity exploded");
-    check_bounds();
-    if (!m_params.check_finite) return;
-    const std::size_t n = m_store.size();
-    // x - x is +0 for a finite x and NaN otherwise: OR-ing the bit patterns over every field is
-    // a reduction the compiler vectorises, and it is zero only if every value is finite.
-    const real* v[9] = {m_store.position.x.data(), m_store.position.y.data(), m_store.position.z.data(),
-                        m_store.velocity.x.data(), m_store.velocity.y.data(), m_store.velocity.z.data(),
-                        m_store.angular_velocity.x.data(), m_store.angular_velocity.y.data(),
-                        m_store.angular_velocity.z.data()};
-    std::uint64_t bits = 0;
-#pragma omp parallel for reduction(| : bits) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
-    for (std::size_t i = 0; i < n; ++i)
-      for (const real* a : v) bits |= std::bit_cast<std::uint64_t>(a[i] - a[i]);
-    if (bits != 0)
-      for (std::size_t i = 0; i < n; ++i)
+    fault_scan found;
+    for (const fault_scan& f : m_thread_scans) {
+      found.non_finite_bits |= f.non_finite_bits;
+      found.beyond += f.beyond;
+    }
+    if (found.beyond > 0) throw_out_of_bounds();
+    if (found.non_finite_bits != 0)
+      for (std::size_t i = 0; i < m_store.size(); ++i)
         if (!m_store.position(i).allFinite() || !m_store.velocity(i).allFinite() || !m_store.angular_velocity(i).allFinite())
           throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) +
                                   " particle " + std::to_string(m_store.id[i]) +
                                   " has a non-finite position or velocity");
   }
 
-  /// Domain and speed limits (simulation_params::domain_min/max, max_speed): a count of the
-  /// particles beyond them, an integer sum that vectorises; the culprit is looked up only then.
-  void check_bounds() const {
+  /// What the fault scan of a block found: the OR of the bit patterns of x - x over positions,
+  /// velocities and spins (zero only if every value is finite), and how many particles are beyond
+  /// the domain or max_speed.
+  struct fault_scan {
+    std::uint64_t non_finite_bits = 0;
+    std::size_t beyond = 0;
+  };
+
+  /// Whether a domain bound or max_speed is set (simulation_params).
+  [[nodiscard]] bool bounds_active() const {
+    return m_params.domain_min.array().isFinite().any() || m_params.domain_max.array().isFinite().any() ||
+           std::isfinite(m_params.max_speed);
+  }
+
+  /// The fault scan of particles [begin, end): loops without a branch, which the compiler
+  /// vectorises; the culprit is looked up (check_faults()) only when they found one.
+  [[nodiscard]] fault_scan scan_faults(std::size_t begin, std::size_t end, bool bounds) const {
+    fault_scan f;
+    if (bounds) {
+      const vec3 lo = m_params.domain_min, hi = m_params.domain_max;
+      const real v2 = m_params.max_speed * m_params.max_speed;
+      const real *x = m_store.position.x.data(), *y = m_store.position.y.data(), *z = m_store.position.z.data();
+      const real *vx = m_store.velocity.x.data(), *vy = m_store.velocity.y.data(), *vz = m_store.velocity.z.data();
+      std::size_t beyond = 0;
+      for (std::size_t i = begin; i < end; ++i)
+        // Integer ORs, not ||: no branch, so the loop vectorises.
+        beyond += static_cast<std::size_t>(int(x[i] < lo.x()) | int(x[i] > hi.x()) | int(y[i] < lo.y()) |
+                                           int(y[i] > hi.y()) | int(z[i] < lo.z()) | int(z[i] > hi.z()) |
+                                           int(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > v2));
+      f.beyond = beyond;
+    }
+    if (m_params.check_finite) {
+      // x - x is +0 for a finite x and NaN otherwise.
+      const real* v[9] = {m_store.position.x.data(), m_store.position.y.data(), m_store.position.z.data(),
+                          m_store.velocity.x.data(), m_store.velocity.y.data(), m_store.velocity.z.data(),
+                          m_store.angular_velocity.x.data(), m_store.angular_velocity.y.data(),
+                          m_store.angular_velocity.z.data()};
+      std::uint64_t bits = 0;
+      for (std::size_t i = begin; i < end; ++i)
+        for (const real* a : v) bits |= std::bit_cast<std::uint64_t>(a[i] - a[i]);
+      f.non_finite_bits = bits;
+    }
+    return f;
+  }
+
+  /// Throws for the first particle beyond the domain or max_speed (the scan counted one).
+  void throw_out_of_bounds() const {
     const vec3 lo = m_params.domain_min, hi = m_params.domain_max;
     const real v2 = m_params.max_speed * m_params.max_speed;
-    if (!lo.array().isFinite().any() && !hi.array().isFinite().any() && !std::isfinite(v2)) return;
-    const std::size_t n = m_store.size();
-    const real *x = m_store.position.x.data(), *y = m_store.position.y.data(), *z = m_store.position.z.data();
-    const real *vx = m_store.velocity.x.data(), *vy = m_store.velocity.y.data(), *vz = m_store.velocity.z.data();
-    std::size_t beyond = 0;
-#pragma omp parallel for reduction(+ : beyond) num_threads(m_threads) if (m_threads > 1 && n >= parallel_scan_threshold)
-    for (std::size_t i = 0; i < n; ++i)
-      // Integer ORs, not ||: no branch, so the loop vectorises.
-      beyond += static_cast<std::size_t>(int(x[i] < lo.x()) | int(x[i] > hi.x()) | int(y[i] < lo.y()) |
-                                         int(y[i] > hi.y()) | int(z[i] < lo.z()) | int(z[i] > hi.z()) |
-                                         int(vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i] > v2));
-    if (beyond == 0) return;
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < m_store.size(); ++i) {
       const vec3 p = m_store.position(i), v = m_store.velocity(i);
       const std::string at = "granulartriax::simulation: at step " + std::to_string(m_step) + " (t = " +
                              std::to_string(m_time) + " s) particle " + std::to_string(m_store.id[i]);
@@ -891,6 +977,7 @@ private:
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
+  std::vector<fault_scan> m_thread_scans;                             // each thread's block, last step
   std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
   contact::kernel_stats m_pair_stats, m_wall_stats;
   std::vector<std::size_t> m_sort_keys, m_sort_count;

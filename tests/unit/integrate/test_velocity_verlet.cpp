@@ -59,17 +59,17 @@ TEST_CASE("rolling torque slows a spin to zero and never reverses it", "[integra
 }
 
 TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[integrate]") {
-  // Whatever the compiler makes of the integrator's loops (vector lanes, threads), each particle
-  // must get the arithmetic of the plain loop below, in its order, on one thread and on two.
-  // 5,003 particles (above the threshold for threads, not a multiple of a vector's lanes): fixed
-  // ones, spins of zero, no rolling torque, torques that slow a spin and torques that stop it.
+  // Whatever the compiler makes of the integrator's loops (vector lanes), and however the
+  // simulation cuts the store (threads' blocks, chunks of them), each particle must get the
+  // arithmetic of the plain loop below, in its order. 5,003 particles (not a multiple of a
+  // vector's lanes): fixed ones, spins of zero, no rolling torque, torques that slow a spin and
+  // torques that stop it.
   material::material_table t;
   t.add({"m", 1e9, 0.3, 2500});
   storage::particle_store s;
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> u(-1, 1);
   const std::size_t n = 5003;
-  REQUIRE(n > integrate::velocity_verlet::parallel_threshold);
   for (std::size_t i = 0; i < n; ++i) {
     storage::particle_init p;
     p.position = vec3(u(rng), u(rng), u(rng));
@@ -110,12 +110,16 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
     r.position.y[i] += dt * r.velocity.y[i];
     r.position.z[i] += dt * r.velocity.z[i];
   }
-  for (const int threads : {1, 2}) {
-    CAPTURE(threads);
+  // The whole store at once; two blocks; ranges of 1,000 (the last one short) and of 7.
+  for (const std::size_t piece : {n, (n + 1) / 2, std::size_t(1000), std::size_t(7)}) {
+    CAPTURE(piece);
     storage::particle_store x = s;
     integrate::velocity_verlet vv;
-    vv.kick(x, h, threads);
-    vv.drift(x, dt, threads);
+    for (std::size_t b = 0; b < n; b += piece) {
+      const std::size_t e = std::min(n, b + piece);
+      vv.kick(x, h, b, e);
+      vv.drift(x, dt, b, e);
+    }
     std::size_t stopped = 0, differ = 0;
     for (std::size_t i = 0; i < n; ++i) {
       stopped += x.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0;
