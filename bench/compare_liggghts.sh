@@ -13,6 +13,11 @@
 #   BENCH=path       granulartriax_bench to measure (default: build/bench/bench/granulartriax_bench)
 #   BASELINE=path    a second granulartriax_bench (e.g. built from an older commit), measured in
 #                    the same interleaved rounds; its median and the speed-up are printed too
+#   CORE=k           the CPU every run is pinned to (taskset; default: the last one). The cores
+#                    of a shared host need not run alike: on the 2-core machine of bench/README.md
+#                    one core runs our benchmark 20 % slower than the other, so runs left to
+#                    the scheduler fall on either and a ratio of medians is a lottery. CORE= (empty)
+#                    leaves the choice to the scheduler.
 #
 # Both codes warm up for 200 steps first; the figures count only the timed steps (granulartriax:
 # at least 3 s of steps, Google Benchmark's MinTime; LIGGGHTS: LIGGGHTS_STEPS steps, default 2000).
@@ -22,6 +27,9 @@ HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 PACKING=$1; RCYL=$2; STEPS=${3:-2000}; REPEATS=${4:-3}
 BENCH=${BENCH:-$HERE/../build/bench/bench/granulartriax_bench}
 BASELINE=${BASELINE:-}
+CORE=${CORE-$(($(nproc) - 1))}
+PIN=()
+[[ -z $CORE ]] || PIN=(taskset -c "$CORE")
 PY=/usr/bin/python3
 [[ -x $BENCH ]] || { echo "error: $BENCH not found (cmake --preset bench && cmake --build build/bench --target granulartriax_bench)" >&2; exit 2; }
 [[ -z $BASELINE || -x $BASELINE ]] || { echo "error: BASELINE=$BASELINE is not executable" >&2; exit 2; }
@@ -30,7 +38,7 @@ PY=/usr/bin/python3
 run_ours() {
     local label=$1 exe=$2 json
     json=$(mktemp)
-    OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE "$exe" --packing="$PACKING" --cylinder-radius="$RCYL" \
+    OMP_NUM_THREADS=1 OMP_WAIT_POLICY=PASSIVE "${PIN[@]}" "$exe" --packing="$PACKING" --cylinder-radius="$RCYL" \
         --benchmark_filter='^dense_packing/.*/threads:1(/|$)' \
         --benchmark_format=json --benchmark_out="$json" --benchmark_out_format=json >/dev/null 2>&1 \
         || { echo "error: $exe failed" >&2; rm -f "$json"; exit 1; }
@@ -50,13 +58,13 @@ EOF
 run_liggghts() {
     local err line ratio
     err=$(mktemp)
-    line=$("$HERE/liggghts/run_liggghts.sh" "$PACKING" "$RCYL" "$STEPS" 2>"$err") || { cat "$err" >&2; rm -f "$err"; exit 1; }
+    line=$("${PIN[@]}" "$HERE/liggghts/run_liggghts.sh" "$PACKING" "$RCYL" "$STEPS" 2>"$err") || { cat "$err" >&2; rm -f "$err"; exit 1; }
     ratio=$(sed -n 's/.*cpu\/wall \([0-9.]*\).*/\1/p' "$err")
     rm -f "$err"
     echo "$line cpu/wall=${ratio:-NA}"
 }
 
-echo "# $(date -u +%FT%TZ) load average $(cut -d' ' -f1-3 /proc/loadavg) packing $PACKING cylinder $RCYL m"
+echo "# $(date -u +%FT%TZ) load average $(cut -d' ' -f1-3 /proc/loadavg) packing $PACKING cylinder $RCYL m core ${CORE:-any}"
 log=$(mktemp)
 trap 'rm -f "$log"' EXIT
 for ((k = 1; k <= REPEATS; k++)); do

@@ -366,7 +366,18 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
       }
       batch.size = 0;
     };
+    std::size_t ahead = 0;
     for (const std::size_t i : particles) {
+      if constexpr (requires { particles.data(); }) {
+        // A wall's list skips most slots: fetch the particle, its history and its load a few
+        // entries ahead, which the hardware prefetcher does not guess.
+        if (++ahead + 8 <= particles.size()) {
+          const std::size_t a = particles[ahead + 7];
+          __builtin_prefetch(p + a);
+          __builtin_prefetch(history + a * hs, 1);
+          __builtin_prefetch(out + a, 1);
+        }
+      }
       vec3 normal, wall_velocity;
       real overlap;
       if (!touch(i, normal, overlap, wall_velocity)) {

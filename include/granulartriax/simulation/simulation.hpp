@@ -799,23 +799,34 @@ private:
       }
       // This thread's block of the store receives every buffer's share, in thread order, added
       // to gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
-      // store, gravity and the loads take one pass over the store instead of two.
-      if (!hooks && m_threads == 1) {
-        add_loads_to_gravity(lo, hi);
-      } else {
-        if (!hooks) apply_gravity(lo, hi);
-        for (int b = 0; b < m_threads; ++b) add_loads(b, lo, hi);
-      }
-      // The block's forces are final: no other thread writes them now, so no barrier.
-      if (finish_step) {
-        const auto t_loads = clock::now();
-        m_integrator.kick(m_store, 0.5 * dt, lo, hi);
-        const auto t_kick = clock::now();
-        m_thread_scans[static_cast<std::size_t>(t)] = scan_faults(lo, hi, bounds);
-        if (t == 0) {
-          times.kick = seconds_between(t_loads, t_kick);
-          times.scan = seconds_between(t_kick, clock::now());
+      // store, gravity and the loads take one pass over the store instead of two. With
+      // finish_step the block then gets its second half kick and its fault scan: a block's forces
+      // are final once its own thread added them, so no barrier; chunk by chunk, so that the kick
+      // finds the forces, and the scan the velocities, it reads in L1.
+      fault_scan scan;
+      double kick_seconds = 0, scan_seconds = 0;
+      for (std::size_t b = lo; b < hi; b += integrate_chunk) {
+        const std::size_t e = std::min(hi, b + integrate_chunk);
+        if (!hooks && m_threads == 1) {
+          add_loads_to_gravity(b, e);
+        } else {
+          if (!hooks) apply_gravity(b, e);
+          for (int k = 0; k < m_threads; ++k) add_loads(k, b, e);
         }
+        if (!finish_step) continue;
+        const auto t_loads = clock::now();
+        m_integrator.kick(m_store, 0.5 * dt, b, e);
+        const auto t_kick = clock::now();
+        const fault_scan found = scan_faults(b, e, bounds);
+        scan.non_finite_bits |= found.non_finite_bits;
+        scan.beyond += found.beyond;
+        kick_seconds += seconds_between(t_loads, t_kick);
+        scan_seconds += seconds_between(t_kick, clock::now());
+      }
+      m_thread_scans[static_cast<std::size_t>(t)] = scan;
+      if (t == 0) {
+        times.kick = kick_seconds;
+        times.scan = scan_seconds;
       }
     }
     m_pair_stats = {};
