@@ -207,7 +207,7 @@ triaxial::triaxial_params confined_specimen() {
 /// Seconds per call of the pair kernel over the entries of `full` whose pair `keep(i, j)`
 /// selects, on the packed particles `p` (a copy of the list: the simulation's is not touched).
 template <class Keep>
-double pair_kernel_seconds(const contact::kernel_particle* p, std::size_t n, const neighbour::verlet_list& full,
+double pair_kernel_seconds(const contact::store_particles& p, std::size_t n, const neighbour::verlet_list& full,
                            const simulation::simulation<>& sim, Keep keep, std::size_t& entries) {
   neighbour::verlet_list l(full.skin(), full.history_size());
   l.offsets.assign(n + 1, 0);
@@ -276,15 +276,14 @@ void run_confined(benchmark::State& state) {
     const std::size_t n = s.size();
     std::size_t beads = 0;
     for (std::size_t i = 0; i < n; ++i) beads += (s.groups[i] & storage::group_glass) != 0;
-    std::vector<contact::kernel_particle> packed(n);
-    contact::pack(s, 0, n, packed.data());
+    const contact::store_particles p(s);  // as the simulation's kernels read the store
     auto membrane = [&](index_t i) { return (s.groups[i] & storage::group_membrane) != 0; };
     std::size_t e_all = 0, e_beads = 0, e_membrane = 0;
     const auto& list = sim.neighbours();
-    const double k_all = pair_kernel_seconds(packed.data(), n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
-    const double k_beads = pair_kernel_seconds(packed.data(), n, list, sim, [&](std::size_t i, index_t j) {
+    const double k_all = pair_kernel_seconds(p, n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
+    const double k_beads = pair_kernel_seconds(p, n, list, sim, [&](std::size_t i, index_t j) {
       return !membrane(static_cast<index_t>(i)) && !membrane(j); }, e_beads);
-    const double k_membrane = pair_kernel_seconds(packed.data(), n, list, sim, [&](std::size_t i, index_t j) {
+    const double k_membrane = pair_kernel_seconds(p, n, list, sim, [&](std::size_t i, index_t j) {
       return membrane(static_cast<index_t>(i)) || membrane(j); }, e_membrane);
     const double total = prof.total(), steps = static_cast<double>(prof.steps);
     auto share = [&](double seconds) { return seconds / total; };
@@ -351,9 +350,9 @@ int main(int argc, char** argv) try {
   const int all = 1;
 #endif
   for (const auto& p : packings)
-    for (int threads : {1, all}) {
-      benchmark::RegisterBenchmark(("dense_packing/" + p.name + "/threads:" + std::to_string(threads)).c_str(),
-                                   run_packing, &p, threads)
+    for (int thread_count : {1, all}) {
+      benchmark::RegisterBenchmark(("dense_packing/" + p.name + "/threads:" + std::to_string(thread_count)).c_str(),
+                                   run_packing, &p, thread_count)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()  // wall time: CPU time of the main thread would hide the other threads
           ->MinTime(3.0);

@@ -12,16 +12,16 @@
 
 #include <algorithm>
 #include <bit>
+#include <concepts>
+#include <type_traits>
 #include <cstdint>
 #include <cmath>
 #include <cstddef>
 
 namespace granulartriax::contact {
 
-/// What the contact kernels read of one particle, packed into 96 bytes: a neighbour costs one
-/// cache line for the distance test (the first 32 bytes never straddle two) and one more when it
-/// touches, where the store's one array per field would cost a line (and a pointer register) per
-/// field. pack() fills it every step.
+/// One particle as the contact kernels see it: what `p[j]` gives them, whether `p` is an array of
+/// these (the unit tests) or store_particles (the simulation).
 struct alignas(32) kernel_particle {
   vec3 position;                    ///< [m]
   real radius;                      ///< [m]
@@ -32,6 +32,47 @@ struct alignas(32) kernel_particle {
 };
 static_assert(sizeof(kernel_particle) == 96);
 
+/// The store's own arrays as the kernels' particles: `p[j]` gathers particle j's fields, and
+/// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
+/// and the radius). Reading the store in place replaced a 96-byte copy of every particle made
+/// each step, which cost more in the writes it took than it saved in cache lines: 1.07-1.11x on
+/// one thread at N = 5,000 to 200,000 (bench/README.md, 18 Dec 2026).
+struct store_particles {
+  const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
+  const material::material_id* mat;
+
+  explicit store_particles(const storage::particle_store& s)
+      : x(s.position.x.data()), y(s.position.y.data()), z(s.position.z.data()), r(s.radius.data()),
+        vx(s.velocity.x.data()), vy(s.velocity.y.data()), vz(s.velocity.z.data()), im(s.inv_mass.data()),
+        wx(s.angular_velocity.x.data()), wy(s.angular_velocity.y.data()), wz(s.angular_velocity.z.data()),
+        mat(s.material.data()) {}
+
+  /// Asks for the lines of particle j's position and radius, which a wall's test reads.
+  void prefetch(std::size_t j) const {
+    __builtin_prefetch(x + j);
+    __builtin_prefetch(y + j);
+    __builtin_prefetch(z + j);
+    __builtin_prefetch(r + j);
+  }
+
+  [[gnu::always_inline]] kernel_particle operator[](std::size_t j) const {
+    kernel_particle q;
+    q.position = vec3(x[j], y[j], z[j]);
+    q.radius = r[j];
+    q.velocity = vec3(vx[j], vy[j], vz[j]);
+    q.inv_mass = im[j];
+    q.angular_velocity = vec3(wx[j], wy[j], wz[j]);
+    q.material = mat[j];
+    return q;
+  }
+};
+
+/// What the kernels accept as their particles: `p[j]` is (or converts to) a kernel_particle.
+template <class P>
+concept KernelParticles = requires(const P& p, std::size_t j) {
+  { p[j] } -> std::convertible_to<kernel_particle>;
+};
+
 /// What the contact kernels add to one particle, one cache line: force [N], torque [N m], and the
 /// magnitude of the rolling-friction torque [N m] that acts along -omega_hat (eq. 5).
 struct alignas(64) kernel_load {
@@ -40,20 +81,6 @@ struct alignas(64) kernel_load {
   real rolling = 0;
 };
 static_assert(sizeof(kernel_load) == 64);
-
-/// Copies particles [begin, end) of the store into `out` (indexed like the store).
-inline void pack(const storage::particle_store& s, std::size_t begin, std::size_t end,
-                 kernel_particle* out) {
-  for (std::size_t i = begin; i < end; ++i) {
-    kernel_particle& p = out[i];
-    p.position = s.position(i);
-    p.radius = s.radius[i];
-    p.velocity = s.velocity(i);
-    p.inv_mass = s.inv_mass[i];
-    p.angular_velocity = s.angular_velocity(i);
-    p.material = s.material[i];
-  }
-}
 
 /// What a kernel saw, for diagnostics and fault detection.
 struct kernel_stats {
@@ -96,8 +123,8 @@ struct kernel_stats {
 /// that do not touch is reset, so a contact that opens and closes again starts with a fresh
 /// spring. Particle i's sums are kept in registers over its row and added to `out[i]` once; each
 /// j receives its share per contact.
-template <ContactLaw Law>
-void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
+template <ContactLaw Law, KernelParticles P>
+void pair_forces_scalar(const P& p, neighbour::verlet_list& list,
                         const material::material_table& materials, const Law& law, real dt,
                         std::size_t row_begin, std::size_t row_end, kernel_load* out,
                         kernel_stats& stats) {
@@ -110,13 +137,13 @@ void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
   kernel_stats st = stats;  // a local copy stays in registers
 
   for (std::size_t i = row_begin; i < row_end; ++i) {
-    const kernel_particle& a = p[i];
+    const auto& a = p[i];
     const material::pair_constants* row = table + a.material * nmat;
     vec3 force_i = vec3::Zero(), torque_i = vec3::Zero();
     real rolling_i = 0;
     for (index_t k = off[i]; k < off[i + 1]; ++k) {
       const index_t j = nb[k];
-      const kernel_particle& b = p[j];
+      const auto& b = p[j];
       vec3 dx;
       real d2, sum;
       if (!touching(a, b, dx, d2, sum)) {
@@ -167,8 +194,8 @@ void pair_forces_scalar(const kernel_particle* p, neighbour::verlet_list& list,
 /// touches; a second pass gathers the rest of what the law needs of the touching pairs, from
 /// lines the test has just brought in. (The same done to the additions afterwards, selects
 /// instead of the branch on a new row, was slower: bench/README.md, 17 Dec 2026.)
-template <LaneContactLaw Law>
-void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
+template <LaneContactLaw Law, KernelParticles P>
+void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
                        const material::material_table& materials, const Law& law, real dt,
                        std::size_t row_begin, std::size_t row_end, kernel_load* out,
                        kernel_stats& stats) {
@@ -235,7 +262,7 @@ void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
     const std::size_t first = batch.size;
     std::size_t n = first;
     for (; i < row_end && n < batch_t::capacity; ++i) {
-      const kernel_particle& a = p[i];
+      const auto& a = p[i];
       const index_t e = off[i + 1];
       for (; k < e && n < batch_t::capacity; ++k) {
         const index_t j = nb[k];
@@ -256,8 +283,8 @@ void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
     }
     // What the law needs of the touching pairs found.
     for (std::size_t m = first; m < n; ++m) {
-      const kernel_particle& a = p[batch.row[m]];
-      const kernel_particle& b = p[batch.other[m]];
+      const auto& a = p[batch.row[m]];
+      const auto& b = p[batch.other[m]];
       batch.put_particles(m, a, b, table[a.material * nmat + b.material], hist + std::size_t(batch.entry[m]) * hs);
     }
     batch.size = n;
@@ -275,8 +302,8 @@ void pair_forces_lanes(const kernel_particle* p, neighbour::verlet_list& list,
 
 /// The pair kernel: contacts of rows [row_begin, row_end) of the half list, added to `out` (the
 /// lane form when the law has one, pair_forces_lanes(); else pair_forces_scalar()).
-template <ContactLaw Law>
-void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
+template <ContactLaw Law, KernelParticles P>
+void pair_forces(const P& p, neighbour::verlet_list& list,
                  const material::material_table& materials, const Law& law, real dt,
                  std::size_t row_begin, std::size_t row_end, kernel_load* out, kernel_stats& stats) {
   if constexpr (LaneContactLaw<Law>)
@@ -288,7 +315,8 @@ void pair_forces(const kernel_particle* p, neighbour::verlet_list& list,
 /// The geometry of the contact of particle `p` with a wall, given the wall's normal at the
 /// contact (from the wall to the particle), the overlap [m] and the wall's velocity at the contact
 /// point [m/s]; sets `v_rel`, the particle's velocity relative to the wall there.
-inline contact_geometry wall_geometry(const kernel_particle& p, const vec3& normal, real overlap,
+template <class Particle>
+inline contact_geometry wall_geometry(const Particle& p, const vec3& normal, real overlap,
                                       const vec3& wall_velocity, vec3& v_rel) {
   contact_geometry g;
   g.normal = normal;
@@ -304,7 +332,8 @@ inline contact_geometry wall_geometry(const kernel_particle& p, const vec3& norm
 /// Adds the law's result `r` for the contact `g` of particle i with a wall: the particle's force,
 /// torque and rolling torque to `out`, the reaction to `load` (torque about `reference`, and the
 /// magnitude of the normal force to load.normal_force, the radial load of a cylinder).
-inline void add_wall_contact(const kernel_particle& p, std::size_t i, const contact_geometry& g,
+template <class Particle>
+inline void add_wall_contact(const Particle& p, std::size_t i, const contact_geometry& g,
                              const vec3& force, const vec3& torque, real rolling, const vec3& reference,
                              kernel_load& out, geometry::wall_load& load, kernel_stats& stats) {
   out.force += force;
@@ -342,8 +371,8 @@ struct slot_range {
 /// particle of `particles` that does not touch has its history reset (the others' are the
 /// caller's: the simulation resets them when it leaves them out of a wall's list). With a LaneContactLaw the law runs on lane_width contacts at a time and the
 /// results are added in the same order as one at a time.
-template <ContactLaw Law, class Particles, class Touch>
-void wall_forces(const kernel_particle* p, material::material_id wall_material, const vec3& reference,
+template <ContactLaw Law, KernelParticles P, class Particles, class Touch>
+void wall_forces(const P& p, material::material_id wall_material, const vec3& reference,
                  const material::material_table& materials, const Law& law, real dt, real* history,
                  const Particles& particles, kernel_load* out, geometry::wall_load& load,
                  kernel_stats& stats, Touch&& touch) {
@@ -373,7 +402,10 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
         // entries ahead, which the hardware prefetcher does not guess.
         if (++ahead + 8 <= particles.size()) {
           const std::size_t a = particles[ahead + 7];
-          __builtin_prefetch(p + a);
+          if constexpr (std::is_pointer_v<P>)
+            __builtin_prefetch(p + a);
+          else if constexpr (requires { p.prefetch(a); })
+            p.prefetch(a);
           __builtin_prefetch(history + a * hs, 1);
           __builtin_prefetch(out + a, 1);
         }
@@ -410,8 +442,8 @@ void wall_forces(const kernel_particle* p, material::material_id wall_material, 
 /// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all slots
 /// [begin, end) as slot_range{begin, end}) with a plane; `history` holds Law::history_size
 /// reals per particle for this wall.
-template <ContactLaw Law, class Particles>
-void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
+template <ContactLaw Law, KernelParticles P, class Particles>
+void plane_forces(const P& p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
                   real* history, const Particles& particles, kernel_load* out,
                   geometry::wall_load& load, kernel_stats& stats) {
@@ -426,8 +458,8 @@ void plane_forces(const kernel_particle* p, const geometry::plane_wall& w,
 
 /// Contacts of the particles `particles` (as plane_forces()) with a vertical cylinder, on the
 /// side the wall says.
-template <ContactLaw Law, class Particles>
-void cylinder_forces(const kernel_particle* p, const geometry::cylinder_wall& w,
+template <ContactLaw Law, KernelParticles P, class Particles>
+void cylinder_forces(const P& p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
                      real* history, const Particles& particles, kernel_load* out,
                      geometry::wall_load& load, kernel_stats& stats) {

@@ -430,7 +430,6 @@ private:
 #else
     m_threads = 1;
 #endif
-    m_packed.resize(m_store.size());
     m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
     update_touched();
@@ -737,8 +736,8 @@ private:
     double hooks = 0, kick = 0, scan = 0;
   };
 
-  /// Gravity, the force hooks, then the contacts. The contact kernels read a packed copy of the
-  /// particles and add into one load buffer per thread; each thread then adds every buffer's
+  /// Gravity, the force hooks, then the contacts. The contact kernels read the store in place
+  /// (contact::store_particles) and add into one load buffer per thread; each thread then adds every buffer's
   /// share of its own block of particles to the store (in thread order, so a given thread count
   /// gives bitwise the same result) and clears it for the next step. With `finish_step`, each
   /// thread then gives its block the step's second half kick and scans it for faults
@@ -776,11 +775,7 @@ private:
 #endif
       // Static blocks of rows: the same split for the same thread count.
       const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
-      contact::pack(m_store, lo, hi, m_packed.data());
-      if (m_threads > 1) {
-#pragma omp barrier
-      }
-      const contact::kernel_particle* p = m_packed.data();
+      const contact::store_particles p(m_store);
       contact::kernel_load* out = m_loads[static_cast<std::size_t>(t)].data();
       contact::kernel_stats pair_stats, wall_stats;
       contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
@@ -984,7 +979,6 @@ private:
   std::size_t m_step = 0;
   std::size_t m_rebuilds_since_sort = 0;
   int m_threads = 1;
-  storage::aligned_vector<contact::kernel_particle> m_packed;            // the kernels' copy of the particles
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;

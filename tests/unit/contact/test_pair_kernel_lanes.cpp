@@ -5,6 +5,7 @@
 #include <granulartriax/contact/contact.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/material/presets.hpp>
+#include <granulartriax/storage/particle_store.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -313,4 +314,86 @@ TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes
   }
   INFO(cmp.differing << " of " << cmp.compared << " values differ");
   CHECK(cmp.differing == 0);
+}
+
+TEST_CASE("kernels: the store read in place gives what an array of its particles gives", "[contact][lanes]") {
+  // The simulation's kernels read the store's arrays through store_particles; the tests above
+  // check the kernels on arrays of kernel_particle. Both must give the same bits in any build.
+  const hertz_mindlin_rolling law;
+  const auto paper = material::paper_table_1();
+  std::mt19937_64 rng(11);
+  const std::size_t n = 1500;
+  const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
+  storage::particle_store s;
+  for (const kernel_particle& q : p) {
+    storage::particle_init init;
+    init.position = q.position;
+    init.radius = q.radius;
+    init.material = q.material;
+    init.velocity = q.velocity;
+    init.angular_velocity = q.angular_velocity;
+    const index_t i = s.add(init, paper.table);
+    REQUIRE(s.inv_mass[i] == Approx(q.inv_mass).epsilon(1e-12));  // same density as the array's
+    s.inv_mass[i] = q.inv_mass;
+  }
+  const store_particles view(s);
+  for (std::size_t i = 0; i < n; ++i) {
+    const kernel_particle q = view[i];
+    REQUIRE(q.position == p[i].position);
+    REQUIRE(q.radius == p[i].radius);
+    REQUIRE(q.velocity == p[i].velocity);
+    REQUIRE(q.inv_mass == p[i].inv_mass);
+    REQUIRE(q.angular_velocity == p[i].angular_velocity);
+    REQUIRE(q.material == p[i].material);
+  }
+  const real dt = 3e-7;
+  const auto same_bits = [](const std::vector<real>& a, const std::vector<real>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(real)) == 0;
+  };
+  const auto same_loads = [](const std::vector<kernel_load>& a, const std::vector<kernel_load>& b) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (int c = 0; c < 3; ++c)
+        if (std::memcmp(&a[i].force[c], &b[i].force[c], sizeof(real)) != 0 ||
+            std::memcmp(&a[i].torque[c], &b[i].torque[c], sizeof(real)) != 0 ||
+            std::memcmp(&a[i].rolling, &b[i].rolling, sizeof(real)) != 0)
+          return false;
+    return a.size() == b.size();
+  };
+
+  const neighbour::verlet_list list = random_list(p, 0.3e-3, rng);
+  neighbour::verlet_list la = list, ls = list;
+  std::vector<kernel_load> out_a(n), out_s(n);
+  kernel_stats st_a, st_s;
+  pair_forces(p.data(), la, paper.table, law, dt, 0, n, out_a.data(), st_a);
+  pair_forces(view, ls, paper.table, law, dt, 0, n, out_s.data(), st_s);
+  REQUIRE(st_a.contacts > 3 * lane_width * 64);
+  CHECK(st_s.contacts == st_a.contacts);
+  CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
+  CHECK(same_loads(out_a, out_s));
+  CHECK(same_bits(la.history, ls.history));
+
+  // A wall's list (a vector of slots: the path that prefetches) and the scalar kernel.
+  geometry::plane_wall wall{};
+  wall.point = vec3(0, 0, 0.015);
+  wall.normal = vec3(0, 0, 1);
+  wall.material = paper.glass;
+  std::vector<index_t> near;
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(p[i].position.z() - 0.015) < 2e-3) near.push_back(static_cast<index_t>(i));
+  std::vector<real> h_a(n * 3, 0), h_s(n * 3, 0);
+  geometry::wall_load w_a, w_s;
+  plane_forces(p.data(), wall, paper.table, law, dt, h_a.data(), near, out_a.data(), w_a, st_a);
+  plane_forces(view, wall, paper.table, law, dt, h_s.data(), near, out_s.data(), w_s, st_s);
+  REQUIRE(w_a.contacts > 64);
+  CHECK(w_s.contacts == w_a.contacts);
+  CHECK(w_s.force == w_a.force);
+  CHECK(same_loads(out_a, out_s));
+  CHECK(same_bits(h_a, h_s));
+  const scalar_only<hertz_mindlin_rolling> scalar_law{};
+  la = list;
+  ls = list;
+  pair_forces(p.data(), la, paper.table, scalar_law, dt, 0, n, out_a.data(), st_a);
+  pair_forces(view, ls, paper.table, scalar_law, dt, 0, n, out_s.data(), st_s);
+  CHECK(same_loads(out_a, out_s));
+  CHECK(same_bits(la.history, ls.history));
 }
