@@ -36,7 +36,7 @@ static_assert(sizeof(kernel_particle) == 96);
 /// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
 /// and the radius). Reading the store in place replaced a 96-byte copy of every particle made
 /// each step, which cost more in the writes it took than it saved in cache lines: 1.07-1.11x on
-/// one thread at N = 5,000 to 200,000 (bench/README.md, 18 Dec 2026).
+/// one thread at N = 5,000 to 200,000 (bench/README.md, session 14).
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;

@@ -3,6 +3,7 @@
 // friction applied so that it never reverses a spin (paper eq. 5).
 #pragma once
 
+#include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
@@ -29,28 +30,57 @@ struct velocity_verlet {
     const real* im = s.inv_mass.data();
     const real* ii = s.inv_inertia.data();
     const std::uint32_t* g = s.groups.data();
-    // Translation first: a loop without a square root, which the compiler vectorises.
-    for (std::size_t i = begin; i < end; ++i) {
-      const bool fixed = g[i] & storage::group_fixed;
-      const real k = h * im[i];
-      vx[i] = fixed ? vx[i] : vx[i] + k * fx[i];
-      vy[i] = fixed ? vy[i] : vy[i] + k * fy[i];
-      vz[i] = fixed ? vz[i] : vz[i] + k * fz[i];
-    }
-    for (std::size_t i = begin; i < end; ++i) {
-      if (g[i] & storage::group_fixed) continue;
-      real ax = wx[i] + h * tx[i] * ii[i];
-      real ay = wy[i] + h * ty[i] * ii[i];
-      real az = wz[i] + h * tz[i] * ii[i];
-      // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
-      if (roll[i] > 0) {
-        const real w = std::sqrt(ax * ax + ay * ay + az * az);
-        if (w > 0) {
-          const real scale = std::max<real>(0, w - h * roll[i] * ii[i]) / w;
-          ax *= scale; ay *= scale; az *= scale;
-        }
+    // Lane_width particles at a time, with selects where the scalar code below branches, then
+    // the rest one at a time with the same operations: without fused multiply-adds the two give
+    // the same bits. (GCC 12 does not vectorise these loops itself: the selects on `fixed`, and
+    // the square root, which may set errno.)
+    std::size_t i = begin;
+    if constexpr (lane_width > 1) {
+      namespace stdx = std::experimental;
+      const lane hl(h), zero(0), one(1);
+      const auto ld = [](const real* p) { return lane(p, stdx::element_aligned); };
+      const auto st = [](const lane3& v, real* x, real* y, real* z) {
+        v.x.copy_to(x, stdx::element_aligned);
+        v.y.copy_to(y, stdx::element_aligned);
+        v.z.copy_to(z, stdx::element_aligned);
+      };
+      for (; i + lane_width <= end; i += lane_width) {
+        const lane_mask fixed =
+            lane([&](auto l) { return (g[i + l] & storage::group_fixed) ? real(1) : real(0); }) != zero;
+        // Translation.
+        const lane k = hl * ld(im + i);
+        const lane3 v_old{ld(vx + i), ld(vy + i), ld(vz + i)};
+        lane3 v{v_old.x + k * ld(fx + i), v_old.y + k * ld(fy + i), v_old.z + k * ld(fz + i)};
+        assign_where(fixed, v, v_old);
+        st(v, vx + i, vy + i, vz + i);
+        // Rotation; rolling friction, |tau| along -omega_hat, reduces |omega| by h |tau| / I,
+        // never below 0 (the square root and division run on every lane).
+        const lane inv_i = ld(ii + i), r = ld(roll + i);
+        const lane3 w_old{ld(wx + i), ld(wy + i), ld(wz + i)};
+        const lane3 a{w_old.x + hl * ld(tx + i) * inv_i, w_old.y + hl * ld(ty + i) * inv_i,
+                      w_old.z + hl * ld(tz + i) * inv_i};
+        const lane w = stdx::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
+        const lane reduced = stdx::max(zero, w - hl * r * inv_i) / w;
+        lane3 spin = a * select(r > zero && w > zero, reduced, one);
+        assign_where(fixed, spin, w_old);
+        st(spin, wx + i, wy + i, wz + i);
       }
-      wx[i] = ax; wy[i] = ay; wz[i] = az;
+    }
+    for (; i < end; ++i) {
+      if (g[i] & storage::group_fixed) continue;
+      const real k = h * im[i];
+      vx[i] = vx[i] + k * fx[i];
+      vy[i] = vy[i] + k * fy[i];
+      vz[i] = vz[i] + k * fz[i];
+      const real ax = wx[i] + h * tx[i] * ii[i];
+      const real ay = wy[i] + h * ty[i] * ii[i];
+      const real az = wz[i] + h * tz[i] * ii[i];
+      // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
+      const real w = std::sqrt(ax * ax + ay * ay + az * az);
+      const real scale = roll[i] > 0 && w > 0 ? std::max<real>(0, w - h * roll[i] * ii[i]) / w : real(1);
+      wx[i] = ax * scale;
+      wy[i] = ay * scale;
+      wz[i] = az * scale;
     }
   }
 
@@ -58,7 +88,17 @@ struct velocity_verlet {
   void drift(storage::particle_store& s, real dt, std::size_t begin, std::size_t end) const {
     real* x = s.position.x.data(); real* y = s.position.y.data(); real* z = s.position.z.data();
     const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
-    for (std::size_t i = begin; i < end; ++i) {
+    std::size_t i = begin;
+    if constexpr (lane_width > 1) {
+      namespace stdx = std::experimental;
+      const lane dtl(dt);
+      for (; i + lane_width <= end; i += lane_width) {
+        (lane(x + i, stdx::element_aligned) + dtl * lane(vx + i, stdx::element_aligned)).copy_to(x + i, stdx::element_aligned);
+        (lane(y + i, stdx::element_aligned) + dtl * lane(vy + i, stdx::element_aligned)).copy_to(y + i, stdx::element_aligned);
+        (lane(z + i, stdx::element_aligned) + dtl * lane(vz + i, stdx::element_aligned)).copy_to(z + i, stdx::element_aligned);
+      }
+    }
+    for (; i < end; ++i) {
       x[i] += dt * vx[i];
       y[i] += dt * vy[i];
       z[i] += dt * vz[i];
