@@ -66,9 +66,50 @@ public:
     real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
 #pragma omp parallel num_threads(t) if (t > 1)
     {
-      // Pass 1: one bond at a time, written to its own slots.
+      // Pass 1: each bond written to its own slots; lane_width bonds at a time when the law has
+      // a lane form, the rest one at a time.
+      std::size_t scalar_from = 0;
+      if constexpr (LaneBondLaw<Law> && lane_width > 1) {
+        namespace stdx = std::experimental;
+        const std::size_t blocks = nb / lane_width;
+        scalar_from = blocks * lane_width;
 #pragma omp for schedule(static)
-      for (std::size_t b = 0; b < nb; ++b) {
+        for (std::size_t k = 0; k < blocks; ++k) {
+          const std::size_t b0 = k * lane_width;
+          const index_t* I = bi + b0;
+          const index_t* J = bj + b0;
+          const auto at = [](const real* field, const index_t* idx) {
+            return lane([&](auto l) { return field[idx[l]]; });
+          };
+          const auto diff = [&](const real* field) { return at(field, I) - at(field, J); };
+          const lane3 dx{diff(px), diff(py), diff(pz)};
+          const lane d = stdx::sqrt(dot(dx, dx));
+          GRANULARTRIAX_ASSERT(stdx::all_of(d > lane(0)), "bond_forces: two bonded particles sit at the same position");
+          bond_geometry_lanes g;
+          g.normal = {dx.x / d, dx.y / d, dx.z / d};
+          g.length = d;
+          g.rest_length = lane(rest + b0, stdx::element_aligned);
+          const lane ri = at(rad, I), rj = at(rad, J);
+          g.lever_i = d * ri / (ri + rj);
+          g.lever_j = d - g.lever_i;
+          const lane3 wi{at(wx, I), at(wy, I), at(wz, I)}, wj{at(wx, J), at(wy, J), at(wz, J)};
+          const lane3 v_rel = lane3{diff(vx), diff(vy), diff(vz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
+          const real* sp = spring + 3 * b0;
+          lane3 xi{lane([&](auto l) { return sp[3 * l]; }), lane([&](auto l) { return sp[3 * l + 1]; }),
+                   lane([&](auto l) { return sp[3 * l + 2]; })};
+          const bond_result_lanes r = law.evaluate_lanes(g, v_rel, dt, xi);
+          for (std::size_t l = 0; l < lane_width; ++l) {
+            const std::size_t b = b0 + l;
+            spring[3 * b] = xi.x[l]; spring[3 * b + 1] = xi.y[l]; spring[3 * b + 2] = xi.z[l];
+            force[3 * b] = r.force.x[l]; force[3 * b + 1] = r.force.y[l]; force[3 * b + 2] = r.force.z[l];
+            real* tq = torque + 6 * b;
+            tq[0] = r.torque_i.x[l]; tq[1] = r.torque_i.y[l]; tq[2] = r.torque_i.z[l];
+            tq[3] = r.torque_j.x[l]; tq[4] = r.torque_j.y[l]; tq[5] = r.torque_j.z[l];
+          }
+        }
+      }
+#pragma omp for schedule(static)
+      for (std::size_t b = scalar_from; b < nb; ++b) {
         const index_t i = bi[b], j = bj[b];
         const vec3 dx(px[i] - px[j], py[i] - py[j], pz[i] - pz[j]);
         const real d = dx.norm();

@@ -2,6 +2,7 @@
 // The role of a bond law, as a C++20 concept, and the values it exchanges with the bond kernel.
 #pragma once
 
+#include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 
 #include <concepts>
@@ -39,6 +40,28 @@ template <class T>
 concept BondLaw = requires(const T law, const bond_geometry& g, const vec3& v, real dt, vec3& spring) {
   law.validate();
   { law.evaluate(g, v, dt, spring) } -> std::same_as<bond_result>;
+};
+
+/// bond_geometry of lane_width bonds, one per lane (core/lanes.hpp).
+struct bond_geometry_lanes {
+  lane3 normal;
+  lane length, rest_length, lever_i, lever_j;
+};
+
+/// bond_result of lane_width bonds.
+struct bond_result_lanes {
+  lane3 force, torque_i, torque_j;
+};
+
+/// LaneBondLaw: a BondLaw that also evaluates lane_width bonds at once,
+/// `law.evaluate_lanes(bond_geometry_lanes g, lane3 v_rel, real dt, lane3& spring)`, each lane
+/// with the IEEE operations of `evaluate` in the same order (so that without fused multiply-adds
+/// the results are evaluate's bit for bit). The bond kernel then runs it on lane_width bonds at a
+/// time. Models: linear_bond.
+template <class T>
+concept LaneBondLaw = BondLaw<T> && requires(const T law, const bond_geometry_lanes& g, const lane3& v, real dt,
+                                             lane3& spring) {
+  { law.evaluate_lanes(g, v, dt, spring) } -> std::same_as<bond_result_lanes>;
 };
 
 } // namespace granulartriax::bond

@@ -35,6 +35,18 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
 /// carry no bending or twisting moment. They act in addition to the contact law: two bonded
 /// particles that are pressed together also feel their Hertz-Mindlin contact.
 /// The defaults are the paper's calibrated values (300 N/m, 150 N/m) without damping.
+/// rotate_and_advance() on lane_width springs: both sides of its branches computed, and each
+/// lane keeping the one the scalar form takes.
+[[gnu::always_inline]] inline void rotate_and_advance_lanes(lane3& spring, const lane3& n, const lane3& v_t, real dt) {
+  const lane zero(0);
+  const lane length2 = dot(spring, spring);
+  lane3 projected = spring - dot(spring, n) * n;
+  const lane p2 = dot(projected, projected);
+  assign_where(p2 > zero, projected, projected * std::experimental::sqrt(length2 / p2));
+  assign_where(length2 > zero, spring, projected);
+  spring = spring + v_t * lane(dt);
+}
+
 struct linear_bond {
   real normal_stiffness = 300;     ///< k_n [N/m], > 0
   real tangential_stiffness = 150; ///< k_t [N/m], >= 0 (0: central springs only)
@@ -71,8 +83,25 @@ struct linear_bond {
     r.torque_j = -g.lever_j * n_x_ft;
     return r;
   }
+
+  /// evaluate() on lane_width bonds, each lane with the same operations in the same order.
+  [[nodiscard]] bond_result_lanes evaluate_lanes(const bond_geometry_lanes& g, const lane3& v_rel, real dt,
+                                                 lane3& spring) const {
+    const lane3& n = g.normal;
+    const lane v_n = dot(v_rel, n);
+    const lane f_n = lane(-normal_stiffness) * (g.length - g.rest_length) - lane(normal_damping) * v_n;
+    const lane3 v_t = v_rel - v_n * n;
+    rotate_and_advance_lanes(spring, n, v_t, dt);
+    const lane3 f_t = lane(-tangential_stiffness) * spring - lane(tangential_damping) * v_t;
+    bond_result_lanes r;
+    r.force = f_n * n + f_t;
+    const lane3 n_x_ft = cross(n, f_t);
+    r.torque_i = -g.lever_i * n_x_ft;
+    r.torque_j = -g.lever_j * n_x_ft;
+    return r;
+  }
 };
 
-static_assert(BondLaw<linear_bond>);
+static_assert(LaneBondLaw<linear_bond>);
 
 } // namespace granulartriax::bond
