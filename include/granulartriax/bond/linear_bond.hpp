@@ -25,16 +25,6 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
   spring += v_t * dt;
 }
 
-/// Linear elastic bond between two spheres (the paper's membrane bonds, section 3.2):
-///   normal:     F_n = -k_n (d - d_0) n - eta_n (v_rel . n) n        (tension pulls i towards j)
-///   tangential: xi  += v_t dt (xi turned into the current tangent plane first),
-///               F_t = -k_t xi - eta_t v_t,
-/// with n the unit vector from j to i, d the centre distance, d_0 the rest length and v_rel the
-/// velocity of i's contact point relative to j's (spins included). F_t acts at the contact
-/// point, so it also exerts the torques -lever n x F_t on each particle. Bonds never break and
-/// carry no bending or twisting moment. They act in addition to the contact law: two bonded
-/// particles that are pressed together also feel their Hertz-Mindlin contact.
-/// The defaults are the paper's calibrated values (300 N/m, 150 N/m) without damping.
 /// rotate_and_advance() on lane_width springs: both sides of its branches computed, and each
 /// lane keeping the one the scalar form takes.
 [[gnu::always_inline]] inline void rotate_and_advance_lanes(lane3& spring, const lane3& n, const lane3& v_t, real dt) {
@@ -47,6 +37,16 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
   spring = spring + v_t * lane(dt);
 }
 
+/// Linear elastic bond between two spheres (the paper's membrane bonds, section 3.2):
+///   normal:     F_n = -k_n (d - d_0) n - eta_n (v_rel . n) n        (tension pulls i towards j)
+///   tangential: xi  += v_t dt (xi turned into the current tangent plane first),
+///               F_t = -k_t xi - eta_t v_t,
+/// with n the unit vector from j to i, d the centre distance, d_0 the rest length and v_rel the
+/// velocity of i's contact point relative to j's (spins included). F_t acts at the contact
+/// point, so it also exerts the torques -lever n x F_t on each particle. Bonds never break and
+/// carry no bending or twisting moment. They act in addition to the contact law: two bonded
+/// particles that are pressed together also feel their Hertz-Mindlin contact.
+/// The defaults are the paper's calibrated values (300 N/m, 150 N/m) without damping.
 struct linear_bond {
   real normal_stiffness = 300;     ///< k_n [N/m], > 0
   real tangential_stiffness = 150; ///< k_t [N/m], >= 0 (0: central springs only)
