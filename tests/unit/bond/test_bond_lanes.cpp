@@ -6,6 +6,8 @@
 #include <granulartriax/bond/linear_bond.hpp>
 #include <granulartriax/material/presets.hpp>
 
+#include "bitwise.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -17,11 +19,7 @@ using namespace granulartriax::bond;
 
 namespace {
 
-#ifdef __FMA__
-constexpr bool bitwise = false;  // -march=native: contraction into fused multiply-adds differs
-#else
-constexpr bool bitwise = true;
-#endif
+using granulartriax::test::bitwise;  // bit for bit without fused multiply-adds, to rounding with them
 
 /// linear_bond without its lane form: the kernel then takes the one-at-a-time path.
 struct scalar_linear_bond {

@@ -7,6 +7,8 @@
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include "bitwise.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -20,11 +22,7 @@ using namespace granulartriax::contact;
 
 namespace {
 
-#ifdef __FMA__
-constexpr bool bitwise = false;  // -march=native: contraction into fused multiply-adds differs
-#else
-constexpr bool bitwise = true;
-#endif
+using granulartriax::test::bitwise;  // bit for bit without fused multiply-adds, to rounding with them
 
 /// Counts values of `got` that differ from `want`: bit for bit, or beyond `scale` * 1e-9.
 struct comparison {
