@@ -217,35 +217,36 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   real row_rolling = 0;
   const auto run_batch = [&]() {
     batch.evaluate(law, dt);
-    // Locals, so that the sums stay in registers rather than in the captured variables.
+    // Locals, so that the sums stay in registers rather than in the captured variables; one
+    // real per component, as Eigen's 3-vectors here became 2-wide packets and their loads.
     std::size_t open = row;
-    vec3 force_i = row_force, torque_i = row_torque;
+    real fix = row_force[0], fiy = row_force[1], fiz = row_force[2];
+    real tix = row_torque[0], tiy = row_torque[1], tiz = row_torque[2];
     real rolling_i = row_rolling;
     kernel_stats s = st;
     for (std::size_t m = 0; m < batch.size; ++m) {
       const index_t i = batch.row[m], j = batch.other[m], k = batch.entry[m];
       if (i != open) {
         kernel_load& li = out[open];
-        li.force += force_i;
-        li.torque += torque_i;
+        li.force[0] += fix; li.force[1] += fiy; li.force[2] += fiz;
+        li.torque[0] += tix; li.torque[1] += tiy; li.torque[2] += tiz;
         li.rolling += rolling_i;
-        force_i.setZero();
-        torque_i.setZero();
-        rolling_i = 0;
+        fix = fiy = fiz = tix = tiy = tiz = rolling_i = 0;
         open = i;
       }
-      const vec3 f(batch.out[batch_t::fx][m], batch.out[batch_t::fy][m], batch.out[batch_t::fz][m]);
-      force_i += f;
-      torque_i += vec3(batch.out[batch_t::tix][m], batch.out[batch_t::tiy][m], batch.out[batch_t::tiz][m]);
+      const real fx = batch.out[batch_t::fx][m], fy = batch.out[batch_t::fy][m], fz = batch.out[batch_t::fz][m];
+      fix += fx; fiy += fy; fiz += fz;
+      tix += batch.out[batch_t::tix][m]; tiy += batch.out[batch_t::tiy][m]; tiz += batch.out[batch_t::tiz][m];
       rolling_i += batch.out[batch_t::rolling_i][m];
       kernel_load& lj = out[j];
-      lj.force -= f;
-      lj.torque += vec3(batch.out[batch_t::tjx][m], batch.out[batch_t::tjy][m], batch.out[batch_t::tjz][m]);
+      lj.force[0] -= fx; lj.force[1] -= fy; lj.force[2] -= fz;
+      lj.torque[0] += batch.out[batch_t::tjx][m]; lj.torque[1] += batch.out[batch_t::tjy][m]; lj.torque[2] += batch.out[batch_t::tjz][m];
       lj.rolling += batch.out[batch_t::rolling_j][m];
       for (std::size_t c = 0; c < hs; ++c) hist[std::size_t(k) * hs + c] = batch.in[batch_t::history + c][m];
       s.record(batch.out[batch_t::overlap][m],
                std::min(batch.in[batch_t::radius_i][m], batch.in[batch_t::radius_j][m]), i, j);
     }
+    const vec3 force_i(fix, fiy, fiz), torque_i(tix, tiy, tiz);
     row = open;
     row_force = force_i;
     row_torque = torque_i;

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <random>
 
 using namespace granulartriax;
@@ -63,7 +64,8 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
   // simulation cuts the store (threads' blocks, chunks of them), each particle must get the
   // arithmetic of the plain loop below, in its order. 5,003 particles (not a multiple of a
   // vector's lanes): fixed ones, spins of zero, no rolling torque, torques that slow a spin and
-  // torques that stop it.
+  // torques that stop it; spins of zero with no torque either (w = 0 in the lanes, 0 / 0 there),
+  // and an infinite rolling torque on a zero inverse inertia (NaN, where max(0, x) must give 0).
   material::material_table t;
   t.add({"m", 1e9, 0.3, 2500});
   storage::particle_store s;
@@ -82,8 +84,12 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
   const double rolling[] = {0, 1e-8, 1e-6, 1e-4, 1.0};
   for (std::size_t i = 0; i < n; ++i) {
     s.force.set(i, 1e-2 * vec3(u(rng), u(rng), u(rng)));
-    s.torque.set(i, 1e-6 * vec3(u(rng), u(rng), u(rng)));
+    s.torque.set(i, i % 14 == 0 ? vec3::Zero() : vec3(1e-6 * vec3(u(rng), u(rng), u(rng))));
     s.rolling_torque[i] = rolling[i % 5];
+    if (i % 11 == 3) {
+      s.inv_inertia[i] = 0;
+      s.rolling_torque[i] = std::numeric_limits<double>::infinity();
+    }
   }
   storage::particle_store r = s;  // the reference, advanced by the plain loops
   const double h = 1.5e-7, dt = 3e-7;
