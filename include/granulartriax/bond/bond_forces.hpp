@@ -73,7 +73,8 @@ public:
         namespace stdx = std::experimental;
         const std::size_t blocks = nb / lane_width;
         scalar_from = blocks * lane_width;
-#pragma omp for schedule(static)
+        // nowait: the tail's loop below ends in the barrier that pass 2 needs.
+#pragma omp for schedule(static) nowait
         for (std::size_t k = 0; k < blocks; ++k) {
           const std::size_t b0 = k * lane_width;
           const index_t* I = bi + b0;

@@ -67,10 +67,11 @@ struct store_particles {
   }
 };
 
-/// What the kernels accept as their particles: `p[j]` is (or converts to) a kernel_particle.
+/// What the kernels accept as their particles: `p[j]` is a kernel_particle (by value or by
+/// reference; the kernels bind it to `const auto&` and pass it on as a kernel_particle).
 template <class P>
 concept KernelParticles = requires(const P& p, std::size_t j) {
-  { p[j] } -> std::convertible_to<kernel_particle>;
+  requires std::same_as<std::remove_cvref_t<decltype(p[j])>, kernel_particle>;
 };
 
 /// What the contact kernels add to one particle, one cache line: force [N], torque [N m], and the

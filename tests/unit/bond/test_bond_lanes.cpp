@@ -32,8 +32,8 @@ struct scalar_linear_bond {
 static_assert(BondLaw<scalar_linear_bond> && !LaneBondLaw<scalar_linear_bond>);
 
 /// A membrane-like lattice: particles of 0.5 mm on a jittered grid, bonded to their neighbours
-/// within 0.55 mm, with random velocities and spins and springs of every kind (zero, in the
-/// tangent plane, turned out of it).
+/// within 0.75 mm (sides and diagonals), with random velocities and spins and springs of every
+/// kind (zero, in the tangent plane, turned out of it, along the bond: nothing left to keep).
 struct lattice {
   storage::particle_store store;
   bond_list bonds;
@@ -43,7 +43,9 @@ lattice make_lattice(std::mt19937_64& rng) {
   const auto paper = material::paper_table_1();
   std::uniform_real_distribution<real> u(-1, 1), u01(0, 1);
   lattice l;
-  const int side = 23;  // 529 particles; the bond count is not a multiple of the lanes
+  // 1,156 particles, about 4,400 bonds: above bond_forces' parallel_threshold, so that the
+  // 2-thread case runs on two threads.
+  const int side = 34;
   for (int a = 0; a < side; ++a)
     for (int b = 0; b < side; ++b) {
       storage::particle_init p;
@@ -62,9 +64,14 @@ lattice make_lattice(std::mt19937_64& rng) {
   // One long bond more if needed, so that the last bonds are left to the one-at-a-time tail.
   if (l.bonds.size() % lane_width == 0) l.bonds.add(l.store, 0, n - 1, 0.5e-3);
   real* spring = l.bonds.spring_data();
+  const index_t* bi = l.bonds.first_data();
+  const index_t* bj = l.bonds.second_data();
   for (std::size_t b = 0; b < l.bonds.size(); ++b) {
     const real kind = u01(rng);
-    const vec3 s = kind < 0.1 ? vec3(vec3::Zero()) : vec3(vec3(u(rng), u(rng), kind < 0.8 ? 0.0 : u(rng)) * 1e-6);
+    const vec3 normal = (l.store.position(bi[b]) - l.store.position(bj[b])).normalized();
+    const vec3 s = kind < 0.1   ? vec3(vec3::Zero())
+                   : kind < 0.2 ? vec3(normal * (1e-6 * u(rng)))
+                                : vec3(vec3(u(rng), u(rng), kind < 0.8 ? 0.0 : u(rng)) * 1e-6);
     for (int c = 0; c < 3; ++c) spring[3 * b + static_cast<std::size_t>(c)] = s[c];
   }
   return l;
@@ -81,6 +88,7 @@ TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bo
   const lattice start = make_lattice(rng);
   REQUIRE(start.bonds.size() > 8 * lane_width);
   REQUIRE(start.bonds.size() % lane_width != 0);  // and a tail one bond at a time
+  REQUIRE(start.bonds.size() >= bond_forces<linear_bond>::parallel_threshold);
 
   linear_bond law;
   law.normal_damping = 1e-3;

@@ -314,6 +314,19 @@ TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes
   CHECK(cmp.differing == 0);
 }
 
+namespace {
+/// Particles whose p[j] only converts to a kernel_particle: the kernels, which bind p[j] to
+/// `const auto&` and pass it on as a kernel_particle, must not accept them.
+struct converts_to_particle {
+  operator kernel_particle() const { return {}; }
+};
+struct proxy_particles {
+  converts_to_particle operator[](std::size_t) const { return {}; }
+};
+} // namespace
+static_assert(KernelParticles<const kernel_particle*> && KernelParticles<store_particles>);
+static_assert(!KernelParticles<proxy_particles>);
+
 TEST_CASE("kernels: the store read in place gives what an array of its particles gives", "[contact][lanes]") {
   // The simulation's kernels read the store's arrays through store_particles; the tests above
   // check the kernels on arrays of kernel_particle. Both must give the same bits in any build.
@@ -385,6 +398,27 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   REQUIRE(w_a.contacts > 64);
   CHECK(w_s.contacts == w_a.contacts);
   CHECK(w_s.force == w_a.force);
+  CHECK(same_loads(out_a, out_s));
+  CHECK(same_bits(h_a, h_s));
+  // A cylinder of radius 10 mm about the box's axis, with a list of the particles near it.
+  geometry::cylinder_wall mould{};
+  mould.centre_x = mould.centre_y = 0.015;
+  mould.radius = 0.01;
+  mould.material = paper.glass;
+  near.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(std::hypot(p[i].position.x() - 0.015, p[i].position.y() - 0.015) - 0.01) < 2e-3)
+      near.push_back(static_cast<index_t>(i));
+  std::fill(h_a.begin(), h_a.end(), 0);
+  std::fill(h_s.begin(), h_s.end(), 0);
+  w_a = {};
+  w_s = {};
+  cylinder_forces(p.data(), mould, paper.table, law, dt, h_a.data(), near, out_a.data(), w_a, st_a);
+  cylinder_forces(view, mould, paper.table, law, dt, h_s.data(), near, out_s.data(), w_s, st_s);
+  REQUIRE(w_a.contacts > 64);
+  CHECK(w_s.contacts == w_a.contacts);
+  CHECK(w_s.force == w_a.force);
+  CHECK(w_s.normal_force == w_a.normal_force);
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(h_a, h_s));
   const scalar_only<hertz_mindlin_rolling> scalar_law{};
