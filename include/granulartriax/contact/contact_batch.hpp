@@ -124,10 +124,15 @@ struct alignas(64) contact_batch {
   /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of
   /// the scalar pair kernel (pair_forces_scalar), operation for operation. Lanes past `size` in
   /// the last vector repeat the last contact and are ignored.
+  /// Returns whether some contact has overlap > worst_ratio min(r_i, r_j), i.e. may be a new
+  /// worst for kernel_stats::record(), which compares the same way; if none has, recording them
+  /// one by one would change nothing but the count (a worst ratio only grows).
   template <LaneContactLaw Law>
-  void evaluate(const Law& law, real dt) {
-    if (size == 0) return;
+  bool evaluate(const Law& law, real dt, real worst_ratio = 0) {
+    if (size == 0) return false;
     const std::size_t padded = rows::pad(in, size);
+    const lane worst(worst_ratio);
+    lane_mask worse(false);
     for (std::size_t m = 0; m < padded; m += lane_width) {
       const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
       const lane s = ld(sum), ims = ld(inv_mass_sum), ri = ld(radius_i), rj = ld(radius_j);
@@ -149,7 +154,9 @@ struct alignas(64) contact_batch {
       st(r.torque_i.x, tix), st(r.torque_i.y, tiy), st(r.torque_i.z, tiz);
       st(r.torque_j.x, tjx), st(r.torque_j.y, tjy), st(r.torque_j.z, tjz);
       st(r.rolling_i, rolling_i), st(r.rolling_j, rolling_j), st(g.overlap, overlap);
+      worse = worse || g.overlap > worst * std::experimental::min(ri, rj);
     }
+    return std::experimental::any_of(worse);
   }
 };
 

@@ -217,7 +217,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   vec3 row_force = vec3::Zero(), row_torque = vec3::Zero();
   real row_rolling = 0;
   const auto run_batch = [&]() {
-    batch.evaluate(law, dt);
+    const bool new_worst = batch.evaluate(law, dt, st.worst_overlap_ratio);
     // Locals, so that the sums stay in registers rather than in the captured variables; one
     // real per component, as Eigen's 3-vectors here became 2-wide packets and their loads.
     std::size_t open = row;
@@ -244,8 +244,15 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
       lj.torque[0] += batch.out[batch_t::tjx][m]; lj.torque[1] += batch.out[batch_t::tjy][m]; lj.torque[2] += batch.out[batch_t::tjz][m];
       lj.rolling += batch.out[batch_t::rolling_j][m];
       for (std::size_t c = 0; c < hs; ++c) hist[std::size_t(k) * hs + c] = batch.in[batch_t::history + c][m];
-      s.record(batch.out[batch_t::overlap][m],
-               std::min(batch.in[batch_t::radius_i][m], batch.in[batch_t::radius_j][m]), i, j);
+    }
+    // Most batches hold no new worst overlap (evaluate() says so): they only add their count.
+    if (new_worst) {
+      for (std::size_t m = 0; m < batch.size; ++m)
+        s.record(batch.out[batch_t::overlap][m],
+                 std::min(batch.in[batch_t::radius_i][m], batch.in[batch_t::radius_j][m]), batch.row[m],
+                 batch.other[m]);
+    } else {
+      s.contacts += batch.size;
     }
     const vec3 force_i(fix, fiy, fiz), torque_i(tix, tiy, tiz);
     row = open;
