@@ -46,6 +46,20 @@ public:
     const std::size_t nb = bonds.size();
     if (nb == 0) return;
     if (bonds.version() != m_version || s.size() != m_particles || nb != m_bonds) rebuild(s, bonds);
+    const int t = threads > 1 && nb >= parallel_threshold ? threads : 1;
+    if (t == 1)
+      run<true>(s, bonds, dt, 1);
+    else
+      run<false>(s, bonds, dt, t);
+  }
+
+private:
+  /// apply() on t threads. OneThread: pass 1 adds each bond's share straight into a sum per
+  /// particle (m_sums), in increasing bond order as pass 2 would, so the bits are the same; the
+  /// per-bond torques are then neither written nor read back, and pass 2 only adds the sums.
+  template <bool OneThread>
+  void run(storage::particle_store& s, bond_list& bonds, real dt, int t) {
+    const std::size_t nb = bonds.size();
     const index_t* bi = bonds.first_data();
     const index_t* bj = bonds.second_data();
     const real* rest = bonds.rest_data();
@@ -57,7 +71,22 @@ public:
     const real* wx = s.angular_velocity.x.data(); const real* wy = s.angular_velocity.y.data(); const real* wz = s.angular_velocity.z.data();
     const real* rad = s.radius.data();
     const Law& law = m_law;
-    const int t = threads > 1 && nb >= parallel_threshold ? threads : 1;
+    real* sums = m_sums.data();
+    // Bond b's force on i (on j: minus it) and torques on i and j, to pass 2.
+    const auto put = [&](std::size_t b, index_t i, index_t j, real f0, real f1, real f2, real ti0, real ti1, real ti2,
+                         real tj0, real tj1, real tj2) {
+      force[3 * b] = f0; force[3 * b + 1] = f1; force[3 * b + 2] = f2;
+      if constexpr (OneThread) {
+        real* si = sums + 6 * std::size_t(i);
+        real* sj = sums + 6 * std::size_t(j);
+        si[0] += f0; si[1] += f1; si[2] += f2; si[3] += ti0; si[4] += ti1; si[5] += ti2;
+        sj[0] -= f0; sj[1] -= f1; sj[2] -= f2; sj[3] += tj0; sj[4] += tj1; sj[5] += tj2;
+      } else {
+        real* tq = torque + 6 * b;
+        tq[0] = ti0; tq[1] = ti1; tq[2] = ti2;
+        tq[3] = tj0; tq[4] = tj1; tq[5] = tj2;
+      }
+    };
 
     const std::size_t np = m_offsets.size() - 1;
     const std::size_t* off = m_offsets.data();
@@ -102,10 +131,8 @@ public:
           for (std::size_t l = 0; l < lane_width; ++l) {
             const std::size_t b = b0 + l;
             spring[3 * b] = xi.x[l]; spring[3 * b + 1] = xi.y[l]; spring[3 * b + 2] = xi.z[l];
-            force[3 * b] = r.force.x[l]; force[3 * b + 1] = r.force.y[l]; force[3 * b + 2] = r.force.z[l];
-            real* tq = torque + 6 * b;
-            tq[0] = r.torque_i.x[l]; tq[1] = r.torque_i.y[l]; tq[2] = r.torque_i.z[l];
-            tq[3] = r.torque_j.x[l]; tq[4] = r.torque_j.y[l]; tq[5] = r.torque_j.z[l];
+            put(b, I[l], J[l], r.force.x[l], r.force.y[l], r.force.z[l], r.torque_i.x[l], r.torque_i.y[l],
+                r.torque_i.z[l], r.torque_j.x[l], r.torque_j.y[l], r.torque_j.z[l]);
           }
         }
       }
@@ -126,13 +153,22 @@ public:
         vec3 xi(spring[3 * b], spring[3 * b + 1], spring[3 * b + 2]);
         const bond_result r = law.evaluate(g, v_rel, dt, xi);
         spring[3 * b] = xi.x(); spring[3 * b + 1] = xi.y(); spring[3 * b + 2] = xi.z();
-        force[3 * b] = r.force.x(); force[3 * b + 1] = r.force.y(); force[3 * b + 2] = r.force.z();
-        real* tq = torque + 6 * b;
-        tq[0] = r.torque_i.x(); tq[1] = r.torque_i.y(); tq[2] = r.torque_i.z();
-        tq[3] = r.torque_j.x(); tq[4] = r.torque_j.y(); tq[5] = r.torque_j.z();
+        put(b, i, j, r.force.x(), r.force.y(), r.force.z(), r.torque_i.x(), r.torque_i.y(), r.torque_i.z(),
+            r.torque_j.x(), r.torque_j.y(), r.torque_j.z());
       }
 
-      // Pass 2 (after the implicit barrier): one particle at a time, its bonds in increasing order.
+      // Pass 2 (after the implicit barrier): one particle at a time, its bonds in increasing order
+      // (on one thread, summed in pass 1). Particles without a bond are left alone: adding +0 to a
+      // force of -0 would change it.
+      if constexpr (OneThread) {
+        for (std::size_t p = 0; p < np; ++p) {
+          if (off[p] == off[p + 1]) continue;
+          real* sp = sums + 6 * p;
+          fx[p] += sp[0]; fy[p] += sp[1]; fz[p] += sp[2];
+          tx[p] += sp[3]; ty[p] += sp[4]; tz[p] += sp[5];
+          for (int c = 0; c < 6; ++c) sp[c] = 0;
+        }
+      } else {
 #pragma omp for schedule(static)
       for (std::size_t p = 0; p < np; ++p) {
         if (off[p] == off[p + 1]) continue;
@@ -150,10 +186,10 @@ public:
         fx[p] += f[0]; fy[p] += f[1]; fz[p] += f[2];
         tx[p] += m[0]; ty[p] += m[1]; tz[p] += m[2];
       }
+      }
     } // omp parallel: one team for both passes
   }
 
-private:
   /// Builds the incidence of particles and bonds: entries (bond << 1 | side) grouped by
   /// particle, bonds in increasing order within each particle.
   void rebuild(const storage::particle_store& s, const bond_list& bonds) {
@@ -176,6 +212,7 @@ private:
       m_entries[m_fill[bonds.j(b)]++] = (static_cast<std::uint64_t>(b) << 1) | 1u;
     }
     m_torque.resize(6 * nb);
+    m_sums.assign(6 * n, 0);
     m_version = bonds.version();
     m_particles = n;
     m_bonds = nb;
@@ -185,6 +222,7 @@ private:
   std::vector<std::size_t> m_offsets, m_fill;
   std::vector<std::uint64_t> m_entries;
   std::vector<real> m_torque;  // 6 per bond: torque on i, torque on j
+  std::vector<real> m_sums;    // 6 per particle, +0 between calls: force, torque (one thread)
   std::uint64_t m_version = std::numeric_limits<std::uint64_t>::max();
   std::size_t m_particles = 0, m_bonds = 0;
 };
