@@ -10,6 +10,7 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -23,8 +24,9 @@ namespace granulartriax::bond {
 /// torques into a particle store. Two passes: (1) each bond computes its force and torques from
 /// the store (springs updated, the force on i kept in the list for listings); (2) each particle
 /// sums the contributions of its bonds in increasing bond order. Both passes are parallel over
-/// OpenMP when asked, and the sums do not depend on the thread count, so results are bitwise
-/// identical for 1, 2 or n threads. The particle-to-bond incidence (CSR) is rebuilt only when
+/// OpenMP when asked. On one thread, pass 1 already adds each bond into a sum per particle, in
+/// that same order, and pass 2 only adds the sums. The sums do not depend on the thread count, so
+/// results are bitwise identical for 1, 2 or n threads. The particle-to-bond incidence (CSR) is rebuilt only when
 /// the list or the store size changed (after a re-sort, say); otherwise apply() does not
 /// allocate.
 /// \tparam Law a BondLaw (linear_bond)
@@ -47,10 +49,15 @@ public:
     if (nb == 0) return;
     if (bonds.version() != m_version || s.size() != m_particles || nb != m_bonds) rebuild(s, bonds);
     const int t = threads > 1 && nb >= parallel_threshold ? threads : 1;
-    if (t == 1)
+    if (t == 1) {
+      // A call that threw (a failed assertion) may have left part of its sums behind.
+      if (m_sums_dirty) std::fill(m_sums.begin(), m_sums.end(), real(0));
+      m_sums_dirty = true;
       run<true>(s, bonds, dt, 1);
-    else
+      m_sums_dirty = false;
+    } else {
       run<false>(s, bonds, dt, t);
+    }
   }
 
 private:
@@ -95,8 +102,9 @@ private:
     real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
 #pragma omp parallel num_threads(t) if (t > 1)
     {
-      // Pass 1: each bond written to its own slots; lane_width bonds at a time when the law has
-      // a lane form, the rest one at a time.
+      // Pass 1: each bond's force written to its slots, its torques too (several threads) or
+      // both added to its particles' sums (one thread); lane_width bonds at a time when the law
+      // has a lane form, the rest one at a time.
       std::size_t scalar_from = 0;
       if constexpr (LaneBondLaw<Law> && lane_width > 1) {
         namespace stdx = std::experimental;
@@ -170,22 +178,22 @@ private:
         }
       } else {
 #pragma omp for schedule(static)
-      for (std::size_t p = 0; p < np; ++p) {
-        if (off[p] == off[p + 1]) continue;
-        real f[3] = {0, 0, 0}, m[3] = {0, 0, 0};
-        for (std::size_t e = off[p]; e < off[p + 1]; ++e) {
-          const std::size_t b = static_cast<std::size_t>(entry[e] >> 1);
-          const bool second = (entry[e] & 1u) != 0;
-          const real sign = second ? -1.0 : 1.0;
-          const real* tq = torque + 6 * b + (second ? 3 : 0);
-          for (int c = 0; c < 3; ++c) {
-            f[c] += sign * force[3 * b + static_cast<std::size_t>(c)];
-            m[c] += tq[c];
+        for (std::size_t p = 0; p < np; ++p) {
+          if (off[p] == off[p + 1]) continue;
+          real f[3] = {0, 0, 0}, m[3] = {0, 0, 0};
+          for (std::size_t e = off[p]; e < off[p + 1]; ++e) {
+            const std::size_t b = static_cast<std::size_t>(entry[e] >> 1);
+            const bool second = (entry[e] & 1u) != 0;
+            const real sign = second ? -1.0 : 1.0;
+            const real* tq = torque + 6 * b + (second ? 3 : 0);
+            for (int c = 0; c < 3; ++c) {
+              f[c] += sign * force[3 * b + static_cast<std::size_t>(c)];
+              m[c] += tq[c];
+            }
           }
+          fx[p] += f[0]; fy[p] += f[1]; fz[p] += f[2];
+          tx[p] += m[0]; ty[p] += m[1]; tz[p] += m[2];
         }
-        fx[p] += f[0]; fy[p] += f[1]; fz[p] += f[2];
-        tx[p] += m[0]; ty[p] += m[1]; tz[p] += m[2];
-      }
       }
     } // omp parallel: one team for both passes
   }
@@ -211,8 +219,9 @@ private:
       m_entries[m_fill[bonds.i(b)]++] = static_cast<std::uint64_t>(b) << 1;
       m_entries[m_fill[bonds.j(b)]++] = (static_cast<std::uint64_t>(b) << 1) | 1u;
     }
-    m_torque.resize(6 * nb);
+    m_torque.resize(6 * nb);  // the per-bond torques of the path on several threads
     m_sums.assign(6 * n, 0);
+    m_sums_dirty = false;
     m_version = bonds.version();
     m_particles = n;
     m_bonds = nb;
@@ -223,6 +232,7 @@ private:
   std::vector<std::uint64_t> m_entries;
   std::vector<real> m_torque;  // 6 per bond: torque on i, torque on j
   std::vector<real> m_sums;    // 6 per particle, +0 between calls: force, torque (one thread)
+  bool m_sums_dirty = false;   // a one-thread call did not finish
   std::uint64_t m_version = std::numeric_limits<std::uint64_t>::max();
   std::size_t m_particles = 0, m_bonds = 0;
 };

@@ -124,9 +124,10 @@ struct alignas(64) contact_batch {
   /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of
   /// the scalar pair kernel (pair_forces_scalar), operation for operation. Lanes past `size` in
   /// the last vector repeat the last contact and are ignored.
-  /// Returns whether some contact has overlap > worst_ratio min(r_i, r_j), i.e. may be a new
-  /// worst for kernel_stats::record(), which compares the same way; if none has, recording them
-  /// one by one would change nothing but the count (a worst ratio only grows).
+  /// Returns whether some contact has overlap > worst_ratio min(r_i, r_j), the comparison of
+  /// kernel_stats::record() against the worst at the batch's start. If none has, recording them
+  /// one by one would change nothing but the count: no comparison would pass, so that worst would
+  /// stay the one compared against.
   template <LaneContactLaw Law>
   bool evaluate(const Law& law, real dt, real worst_ratio = 0) {
     if (size == 0) return false;

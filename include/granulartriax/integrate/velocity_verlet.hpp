@@ -60,7 +60,10 @@ struct velocity_verlet {
         const lane3 a{w_old.x + hl * ld(tx + i) * inv_i, w_old.y + hl * ld(ty + i) * inv_i,
                       w_old.z + hl * ld(tz + i) * inv_i};
         const lane w = stdx::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
-        const lane reduced = stdx::max(zero, w - hl * r * inv_i) / w;
+        // select(0 < x, x, 0) is the tail's std::max<real>(0, x), NaN included (an infinite
+        // torque on a zero inverse inertia gives 0); stdx::max promises nothing on NaN.
+        const lane slowed = w - hl * r * inv_i;
+        const lane reduced = select(zero < slowed, slowed, zero) / w;
         lane3 spin = a * select(r > zero && w > zero, reduced, one);
         assign_where(fixed, spin, w_old);
         st(spin, wx + i, wy + i, wz + i);

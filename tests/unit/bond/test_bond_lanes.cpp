@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <vector>
 
 using namespace granulartriax;
 using namespace granulartriax::bond;
@@ -124,4 +125,55 @@ TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bo
     INFO(threads << " threads, " << start.bonds.size() << " bonds: " << differ << " values differ");
     CHECK(differ == 0);
   }
+}
+
+TEST_CASE("bond kernel: one thread and two give the same bits, in any order of calls", "[bond][lanes][threads]") {
+  // One thread sums each particle's bonds as it goes; several threads sum them in a second
+  // pass. Both must give every bit the same, calls on one kernel may switch between them, and a
+  // particle without a bond keeps its force as it was (-0 included).
+  std::mt19937_64 rng(8);
+  lattice start = make_lattice(rng);
+  REQUIRE(start.bonds.size() >= bond_forces<linear_bond>::parallel_threshold);
+  const auto paper = material::paper_table_1();
+  for (int k = 0; k < 5; ++k) {
+    storage::particle_init p;
+    p.radius = 0.25e-3;
+    p.material = paper.membrane;
+    p.position = vec3(-1e-2 - 1e-3 * k, 0, 0);
+    start.store.add(p, paper.table);
+  }
+  std::uniform_real_distribution<real> u(-1, 1);
+  for (std::size_t i = 0; i < start.store.size(); ++i) {
+    const bool negative_zero = i % 3 == 0 || i >= start.store.size() - 5;
+    start.store.force.set(i, negative_zero ? vec3(-0.0, -0.0, -0.0) : vec3(1e-3 * vec3(u(rng), u(rng), u(rng))));
+    start.store.torque.set(i, negative_zero ? vec3(-0.0, -0.0, -0.0) : vec3(1e-9 * vec3(u(rng), u(rng), u(rng))));
+  }
+  linear_bond law;
+  law.normal_damping = 1e-3;
+  law.tangential_damping = 5e-4;
+  const auto bits = [](const real* a, const real* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(real)) == 0; };
+  // Three calls on one kernel, with these thread counts.
+  const auto run = [&](const std::vector<int>& threads) {
+    lattice l = start;
+    bond_forces<linear_bond> kernel(law);
+    for (const int t : threads) kernel.apply(l.store, l.bonds, 1e-7, t);
+    return l;
+  };
+  lattice one = run({1, 1, 1});
+  for (const auto& pattern : {std::vector<int>{2, 2, 2}, std::vector<int>{2, 1, 2}, std::vector<int>{1, 2, 1}}) {
+    lattice other = run(pattern);
+    INFO("threads per call: " << pattern[0] << ", " << pattern[1] << ", " << pattern[2]);
+    const std::size_t n = start.store.size(), nb = start.bonds.size();
+    CHECK(bits(one.store.force.x.data(), other.store.force.x.data(), n));
+    CHECK(bits(one.store.force.y.data(), other.store.force.y.data(), n));
+    CHECK(bits(one.store.force.z.data(), other.store.force.z.data(), n));
+    CHECK(bits(one.store.torque.x.data(), other.store.torque.x.data(), n));
+    CHECK(bits(one.store.torque.y.data(), other.store.torque.y.data(), n));
+    CHECK(bits(one.store.torque.z.data(), other.store.torque.z.data(), n));
+    CHECK(bits(one.bonds.spring_data(), other.bonds.spring_data(), 3 * nb));
+    CHECK(bits(one.bonds.force_data(), other.bonds.force_data(), 3 * nb));
+  }
+  // The particles without a bond kept their -0.
+  for (std::size_t i = start.store.size() - 5; i < start.store.size(); ++i)
+    CHECK(std::signbit(one.store.force.x[i]));
 }

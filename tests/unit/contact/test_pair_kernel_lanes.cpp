@@ -380,6 +380,8 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   REQUIRE(st_a.contacts > 3 * lane_width * 64);
   CHECK(st_s.contacts == st_a.contacts);
   CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
+  CHECK(st_s.worst_i == st_a.worst_i);
+  CHECK(st_s.worst_j == st_a.worst_j);
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(la.history, ls.history));
 
@@ -398,6 +400,8 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   REQUIRE(w_a.contacts > 64);
   CHECK(w_s.contacts == w_a.contacts);
   CHECK(w_s.force == w_a.force);
+  CHECK(st_s.contacts == st_a.contacts);
+  CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(h_a, h_s));
   // A cylinder of radius 10 mm about the box's axis, with a list of the particles near it.
@@ -419,6 +423,9 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   CHECK(w_s.contacts == w_a.contacts);
   CHECK(w_s.force == w_a.force);
   CHECK(w_s.normal_force == w_a.normal_force);
+  CHECK(st_s.contacts == st_a.contacts);
+  CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
+  CHECK(st_s.worst_i == st_a.worst_i);
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(h_a, h_s));
   const scalar_only<hertz_mindlin_rolling> scalar_law{};

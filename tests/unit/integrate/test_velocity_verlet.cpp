@@ -128,7 +128,7 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
     }
     std::size_t stopped = 0, differ = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      stopped += x.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0;
+      stopped += x.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
       for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
                             &storage::particle_store::angular_velocity})
         for (int c = 0; c < 3; ++c)
