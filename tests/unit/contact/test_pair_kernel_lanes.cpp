@@ -395,15 +395,21 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
     if (std::abs(p[i].position.z() - 0.015) < 2e-3) near.push_back(static_cast<index_t>(i));
   std::vector<real> h_a(n * 3, 0), h_s(n * 3, 0);
   geometry::wall_load w_a, w_s;
+  // A wall kernel's results through the array (_a) and through the view (_s).
+  const auto check_same_wall_results = [&]() {
+    REQUIRE(w_a.contacts > 64);
+    CHECK(w_s.contacts == w_a.contacts);
+    CHECK(w_s.force == w_a.force);
+    CHECK(w_s.normal_force == w_a.normal_force);
+    CHECK(st_s.contacts == st_a.contacts);
+    CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
+    CHECK(st_s.worst_i == st_a.worst_i);
+    CHECK(same_loads(out_a, out_s));
+    CHECK(same_bits(h_a, h_s));
+  };
   plane_forces(p.data(), wall, paper.table, law, dt, h_a.data(), near, out_a.data(), w_a, st_a);
   plane_forces(view, wall, paper.table, law, dt, h_s.data(), near, out_s.data(), w_s, st_s);
-  REQUIRE(w_a.contacts > 64);
-  CHECK(w_s.contacts == w_a.contacts);
-  CHECK(w_s.force == w_a.force);
-  CHECK(st_s.contacts == st_a.contacts);
-  CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
-  CHECK(same_loads(out_a, out_s));
-  CHECK(same_bits(h_a, h_s));
+  check_same_wall_results();
   // A cylinder of radius 10 mm about the box's axis, with a list of the particles near it.
   geometry::cylinder_wall mould{};
   mould.centre_x = mould.centre_y = 0.015;
@@ -419,15 +425,7 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   w_s = {};
   cylinder_forces(p.data(), mould, paper.table, law, dt, h_a.data(), near, out_a.data(), w_a, st_a);
   cylinder_forces(view, mould, paper.table, law, dt, h_s.data(), near, out_s.data(), w_s, st_s);
-  REQUIRE(w_a.contacts > 64);
-  CHECK(w_s.contacts == w_a.contacts);
-  CHECK(w_s.force == w_a.force);
-  CHECK(w_s.normal_force == w_a.normal_force);
-  CHECK(st_s.contacts == st_a.contacts);
-  CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
-  CHECK(st_s.worst_i == st_a.worst_i);
-  CHECK(same_loads(out_a, out_s));
-  CHECK(same_bits(h_a, h_s));
+  check_same_wall_results();
   const scalar_only<hertz_mindlin_rolling> scalar_law{};
   la = list;
   ls = list;
