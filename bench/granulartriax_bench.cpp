@@ -50,6 +50,7 @@ struct packing {
   std::string name;
   io::snapshot beads;
   double cylinder_radius = 0;  // [m]
+  std::size_t pour = 0;        // beads still to pour (or read from the cache) on first use; 0: `beads` is ready
 };
 
 /// The mould for N beads: 19 mm radius (the paper's 38 mm specimen) for 5,000, widened with
@@ -106,7 +107,7 @@ bool current_pour(const std::string& file) {
 /// (spatial_order), so every code that reads it starts from the same memory order.
 packing make_packing(std::size_t n) {
   const std::string file = "granulartriax_bench_packing_" + std::to_string(n) + ".csv";
-  packing p{"settled_" + std::to_string(n), {}, mould_radius(n)};
+  packing p{"settled_" + std::to_string(n), {}, mould_radius(n), 0};
   if (std::filesystem::exists(file) && current_pour(file)) {
     p.beads = io::read_snapshot_csv(file);
     return p;
@@ -146,8 +147,15 @@ packing make_packing(std::size_t n) {
   return p;
 }
 
-void run_packing(benchmark::State& state, const packing* p, int threads) {
-  auto sim = make_simulation(*p, threads);
+/// The packing, poured (or read from its cache) on first use: a run filtered to other
+/// benchmarks (--benchmark_filter=confined) pours nothing.
+const packing& ready(packing& p) {
+  if (p.pour != 0) p = make_packing(p.pour);
+  return p;
+}
+
+void run_packing(benchmark::State& state, packing* p, int threads) {
+  auto sim = make_simulation(ready(*p), threads);
   sim.run(200);  // warm-up: the list reaches its working size, history fills
   const std::size_t rebuilds = sim.neighbours().rebuilds();
   for (auto _ : state) sim.step();
@@ -190,7 +198,7 @@ void profile_packing(const packing& p, std::size_t steps, int threads) {
 /// steps of 15,000 particles), and the rate is scaled 200x so that I stays below 1e-4.
 /// The state at the start of shearing is made once and kept as a checkpoint in the working
 /// folder (granulartriax_bench_confined/checkpoints); later runs resume it.
-triaxial::triaxial_params confined_specimen() {
+triaxial::triaxial_params confined_specimen(int threads) {
   triaxial::triaxial_params p;  // the paper's values (docs/triaxial.md)
   p.ramp_time = 0.05;
   p.hold_time = 0.01;
@@ -199,7 +207,7 @@ triaxial::triaxial_params confined_specimen() {
   p.stroke = 0.05e-3;    // about 3,000 steps at dt ~ 0.6 us
   p.records_per_stage = 10;
   p.snapshot_strokes = {};
-  p.threads = 1;
+  p.threads = threads;  // the checkpoint does not depend on it: any thread count resumes it
   p.output_dir = "granulartriax_bench_confined";
   return p;
 }
@@ -236,9 +244,9 @@ double pair_kernel_seconds(const contact::store_particles& p, std::size_t n, con
 /// the wall time of those steps went: the step profile (simulation::profile()) by phase and by
 /// force hook (bonds, platen ties, confinement), and the pair kernel split into bead-bead pairs
 /// and pairs with a membrane particle, each timed on its own over the same list and particles.
-void run_confined(benchmark::State& state) {
+void run_confined(benchmark::State& state, int threads) {
   for (auto _ : state) {
-    const triaxial::triaxial_params params = confined_specimen();
+    const triaxial::triaxial_params params = confined_specimen(threads);
     std::optional<triaxial::triaxial_test<>> test(std::in_place, params);
     const std::string dir = test->checkpoint_directory();
     const auto saved = std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
@@ -336,12 +344,12 @@ int main(int argc, char** argv) try {
     if (radius.empty()) throw config_error("granulartriax_bench: --packing needs --cylinder-radius=R (metres)");
     packings.push_back({std::filesystem::path(file).stem().string(), io::read_snapshot_csv(file), std::stod(radius)});
   } else {
-    for (std::size_t n : {5000u, 20000u}) packings.push_back(make_packing(n));
+    for (std::size_t n : {5000u, 20000u}) packings.push_back({"settled_" + std::to_string(n), {}, mould_radius(n), n});
   }
   if (!profile.empty()) {
     const int t = threads.empty() ? 1 : std::stoi(threads);
     if (t < 1) throw config_error("granulartriax_bench: --threads must be at least 1, got " + threads);
-    for (const auto& p : packings) profile_packing(p, std::stoul(profile), t);
+    for (auto& p : packings) profile_packing(ready(p), std::stoul(profile), t);
     return 0;
   }
 #ifdef _OPENMP
@@ -349,7 +357,7 @@ int main(int argc, char** argv) try {
 #else
   const int all = 1;
 #endif
-  for (const auto& p : packings)
+  for (auto& p : packings)
     for (int thread_count : {1, all}) {
       benchmark::RegisterBenchmark(("dense_packing/" + p.name + "/threads:" + std::to_string(thread_count)).c_str(),
                                    run_packing, &p, thread_count)
@@ -358,10 +366,14 @@ int main(int argc, char** argv) try {
           ->MinTime(3.0);
       if (all == 1) break;
     }
-  benchmark::RegisterBenchmark("confined_specimen/mono3_paper/threads:1", run_confined)
-      ->Unit(benchmark::kSecond)
-      ->UseManualTime()
-      ->Iterations(1);
+  for (int thread_count : {1, all}) {
+    benchmark::RegisterBenchmark(("confined_specimen/mono3_paper/threads:" + std::to_string(thread_count)).c_str(),
+                                 run_confined, thread_count)
+        ->Unit(benchmark::kSecond)
+        ->UseManualTime()
+        ->Iterations(1);
+    if (all == 1) break;
+  }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

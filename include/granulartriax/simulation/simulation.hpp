@@ -605,12 +605,18 @@ private:
     }
   }
 
-  /// Re-sorts the store by cell of the grid built at the last rebuild (counting sort), so that
+  /// Re-sorts the store by cell of the grid built at the last rebuild (counting sorts), so that
   /// neighbours sit close in memory; wall histories and hooks follow the permutation.
+  /// The order: by cell of the coarsest size class, and within one such cell by (size class,
+  /// own cell). With one size class that is the cell order. With several (beads in a membrane of
+  /// small particles), a bead and the membrane particles it touches sit close in the store:
+  /// sorted by (size class, cell) instead, every bead-membrane contact joined the two ends of the
+  /// store, each thread's load buffer was written over the whole store, and 2 threads ran the
+  /// confined specimen slower than 1 (bench/README.md, session 16).
   void resort() {
     const neighbour::cell_grid& grid = m_list.grid();
     const std::size_t n = m_store.size();
-    // Key: (level, cell) so that each size class is contiguous and ordered in space.
+    // Pass 1, key (level, cell): each size class contiguous and ordered in space.
     m_sort_keys.resize(n);
     std::size_t key_count = 0;
     std::array<std::size_t, neighbour::cell_grid::max_levels> base{};
@@ -620,15 +626,28 @@ private:
     }
     for (std::size_t i = 0; i < n; ++i)
       m_sort_keys[i] = base[grid.level_of(static_cast<index_t>(i))] + grid.cell_of(static_cast<index_t>(i));
-    m_sort_count.assign(key_count + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) ++m_sort_count[m_sort_keys[i] + 1];
-    for (std::size_t c = 1; c <= key_count; ++c) m_sort_count[c] += m_sort_count[c - 1];
-    m_permutation.resize(n);
-    for (std::size_t i = 0; i < n; ++i) m_permutation[m_sort_count[m_sort_keys[i]]++] = static_cast<index_t>(i);
+    m_sort_order.resize(n);
+    for (std::size_t i = 0; i < n; ++i) m_sort_order[i] = static_cast<index_t>(i);
+    counting_sort(m_sort_order, key_count, m_permutation);
+    // Pass 2 (several size classes), stable, key the coarsest class's cell.
+    if (grid.levels() > 1) {
+      for (std::size_t i = 0; i < n; ++i) m_sort_keys[i] = grid.coarse_cell_of(static_cast<index_t>(i));
+      m_sort_order.swap(m_permutation);
+      counting_sort(m_sort_order, static_cast<std::size_t>(grid.level(grid.levels() - 1).cell_count()), m_permutation);
+    }
     m_store.permute(m_permutation, m_scratch);
     for (auto& h : m_plane_history) permute_history(h);
     for (auto& h : m_cylinder_history) permute_history(h);
     for (auto& hook : m_permute_hooks) hook(m_permutation);
+  }
+
+  /// The slots `order` stably sorted by m_sort_keys (each below key_count), into `sorted`.
+  void counting_sort(const std::vector<index_t>& order, std::size_t key_count, std::vector<index_t>& sorted) {
+    m_sort_count.assign(key_count + 1, 0);
+    for (const index_t i : order) ++m_sort_count[m_sort_keys[i] + 1];
+    for (std::size_t c = 1; c <= key_count; ++c) m_sort_count[c] += m_sort_count[c - 1];
+    sorted.resize(order.size());
+    for (const index_t i : order) sorted[m_sort_count[m_sort_keys[i]]++] = i;
   }
 
   void permute_history(std::vector<real>& h) {
@@ -986,6 +1005,7 @@ private:
   std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
   contact::kernel_stats m_pair_stats, m_wall_stats;
   std::vector<std::size_t> m_sort_keys, m_sort_count;
+  std::vector<index_t> m_sort_order;  // the re-sort's first pass
   std::vector<index_t> m_permutation;
   std::vector<unsigned char> m_scratch;
   std::vector<real> m_history_scratch;

@@ -29,6 +29,26 @@ simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_i
   return sim;
 }
 
+/// A column of n beads on a square lattice with a particle of 0.65 mm radius at the centre of
+/// each lattice square of every layer (inside the mould): two size classes side by side in space,
+/// as beads beside a membrane, each small particle within the skin of four beads.
+simulation::simulation<> mixed_column(std::size_t n, int threads, std::size_t resort_interval, real speed = 0.05) {
+  auto p = material::paper_table_1();
+  simulation::simulation<> sim(p.table, {.time_step = 1e-7, .resort_interval = resort_interval, .threads = threads});
+  const real r = 0.0015, small = 0.00065, a = 1.05 * 2 * r, mould = 0.01;
+  for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = r, .cylinder_radius = mould, .spacing = 1.05,
+                                                .jitter = 0, .speed = speed, .seed = 3, .material = p.glass})) {
+    sim.add_particle(x);
+    auto centre = x;
+    centre.position += vec3(a / 2, a / 2, 0);
+    centre.radius = small;
+    if (centre.position.head<2>().norm() < mould - 2 * small) sim.add_particle(centre);
+  }
+  sim.add_plane({.name = "floor", .material = p.loading_plate});
+  sim.add_cylinder({.name = "mould", .radius = mould, .material = p.glass});
+  return sim;
+}
+
 } // namespace
 
 TEST_CASE("simulation: a time step above the stability limit is refused, naming the particle", "[simulation][errors]") {
@@ -238,6 +258,54 @@ TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[
   }
   CHECK(reordered);
   CHECK(worst < 1e-9);
+}
+
+TEST_CASE("simulation: re-sorting two size classes changes the memory order, not the physics", "[simulation][storage]") {
+  // Random speeds of 0.5 m/s: the small particles collide with the beads around them.
+  auto sorted = mixed_column(400, 1, 1, 0.5);  // re-sort at every rebuild
+  auto plain = mixed_column(400, 1, 0, 0.5);   // never
+  const std::size_t n = plain.particles().size();
+  for (auto* sim : {&sorted, &plain})
+    for (std::size_t i = 0; i < n; ++i) sim->particles().velocity.z[i] -= 1.5;  // keep the list busy
+  sorted.run(6000);
+  plain.run(6000);
+  REQUIRE(sorted.neighbours().rebuilds() > 2);
+  REQUIRE(sorted.neighbours().grid().levels() > 1);
+  REQUIRE(sorted.pair_stats().contacts > 20);
+  bool reordered = false;
+  std::vector<vec3> by_id(n);
+  for (std::size_t i = 0; i < n; ++i) by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
+  double worst = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    reordered = reordered || sorted.particles().id[i] != plain.particles().id[i];
+    worst = std::max(worst, (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
+  }
+  CHECK(reordered);
+  CHECK(worst < 1e-9);
+}
+
+TEST_CASE("simulation: after a re-sort, small and large particles that touch sit close in the store", "[simulation][storage]") {
+  // A column 20 bead layers tall. Ordered by position first, a small particle and a bead within
+  // the skin of each other sit in the same layer, or the next, of the coarser class's cells:
+  // at most two layers (a tenth of the store) apart. Ordered by size class first, the small
+  // particles filled the first part of the store and a small one at the top was a whole
+  // class away from the beads beside it.
+  auto sim = mixed_column(400, 1, 1);
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) sim.particles().velocity.z[i] -= 1.5;
+  sim.run(6000);
+  REQUIRE(sim.neighbours().rebuilds() > 2);
+  const auto& s = sim.particles();
+  const auto& list = sim.neighbours();
+  std::size_t mixed_pairs = 0, farthest = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+      const index_t j = list.neighbours[k];
+      if (s.radius[i] == s.radius[j]) continue;
+      ++mixed_pairs;
+      farthest = std::max<std::size_t>(farthest, i > j ? i - j : j - i);
+    }
+  REQUIRE(mixed_pairs > 100);
+  CHECK(farthest < s.size() / 4);
 }
 
 TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes, merged over threads", "[simulation][walls][threads]") {
