@@ -80,12 +80,12 @@ public:
       l.cell_start.assign(static_cast<std::size_t>(l.cell_count()) + 1, 0);
     }
     m_cell_of.resize(n);
-    m_coarse_cell_of.resize(n);
+    m_coarse_layer_of.resize(n);
     const cell_level& coarse = m_levels[m_levels_used - 1];
     for (std::size_t i = 0; i < n; ++i) {
       const cell_level& l = m_levels[m_level_of[i]];
       m_cell_of[i] = static_cast<index_t>(linear_cell(l, s.position(i)));
-      m_coarse_cell_of[i] = &l == &coarse ? m_cell_of[i] : static_cast<index_t>(linear_cell(coarse, s.position(i)));
+      m_coarse_layer_of[i] = static_cast<index_t>(clamped_cell((s.position.z[i] - m_lo[2]) / coarse.cell_size, 0, coarse.dims[2] - 1));
     }
     for (std::size_t i = 0; i < n; ++i) ++m_levels[m_level_of[i]].cell_start[m_cell_of[i] + 1];
     for (int k = 0; k < m_levels_used; ++k) {
@@ -136,10 +136,10 @@ public:
   [[nodiscard]] int level_of(index_t i) const { return m_level_of[i]; }
   /// Linear cell index of particle i in its own level (x fastest), for spatial re-sorting.
   [[nodiscard]] index_t cell_of(index_t i) const { return m_cell_of[i]; }
-  /// Linear cell index of particle i in the coarsest level's cells (its own for that level): the
-  /// re-sort orders by it first, so that small and large particles side by side in space sit
-  /// side by side in memory too.
-  [[nodiscard]] index_t coarse_cell_of(index_t i) const { return m_coarse_cell_of[i]; }
+  /// The layer (z index, 0 .. level(levels() - 1).dims[2] - 1) of the coarsest level's cells
+  /// that holds particle i: the re-sort orders by it first, so that small and large particles
+  /// side by side in space sit close in memory too.
+  [[nodiscard]] index_t coarse_layer_of(index_t i) const { return m_coarse_layer_of[i]; }
 
   static constexpr int max_levels = 8;
 
@@ -164,7 +164,7 @@ private:
   int m_levels_used = 0;
   vec3 m_lo = vec3::Zero(), m_hi = vec3::Zero();
   std::vector<std::uint8_t> m_level_of;
-  std::vector<index_t> m_cell_of, m_coarse_cell_of;
+  std::vector<index_t> m_cell_of, m_coarse_layer_of;
   std::vector<index_t> m_fill;
 };
 

@@ -607,12 +607,14 @@ private:
 
   /// Re-sorts the store by cell of the grid built at the last rebuild (counting sorts), so that
   /// neighbours sit close in memory; wall histories and hooks follow the permutation.
-  /// The order: by cell of the coarsest size class, and within one such cell by (size class,
-  /// own cell). With one size class that is the cell order. With several (beads in a membrane of
-  /// small particles), a bead and the membrane particles it touches sit close in the store:
-  /// sorted by (size class, cell) instead, every bead-membrane contact joined the two ends of the
-  /// store, each thread's load buffer was written over the whole store, and 2 threads ran the
-  /// confined specimen slower than 1 (bench/README.md, session 16).
+  /// The order: by (size class, cell) within each horizontal layer of the coarsest class's
+  /// cells, layer after layer. With one size class that is the cell order. With several (beads
+  /// in a membrane of small particles), a bead and the membrane particles it touches are at most
+  /// a layer apart in the store, and each thread's block of the store holds both classes. Sorted
+  /// by (size class, cell) alone, every bead-membrane contact joined the two ends of the store,
+  /// one thread got nearly all of those contacts, every load buffer was written over the whole
+  /// store, and 2 threads ran the confined specimen slower than 1; sorted by the coarsest class's
+  /// cell first, one thread ran 9 % slower than with either (bench/README.md, session 16).
   void resort() {
     const neighbour::cell_grid& grid = m_list.grid();
     const std::size_t n = m_store.size();
@@ -629,11 +631,11 @@ private:
     m_sort_order.resize(n);
     for (std::size_t i = 0; i < n; ++i) m_sort_order[i] = static_cast<index_t>(i);
     counting_sort(m_sort_order, key_count, m_permutation);
-    // Pass 2 (several size classes), stable, key the coarsest class's cell.
+    // Pass 2 (several size classes), stable, key the layer of the coarsest class's cells.
     if (grid.levels() > 1) {
-      for (std::size_t i = 0; i < n; ++i) m_sort_keys[i] = grid.coarse_cell_of(static_cast<index_t>(i));
+      for (std::size_t i = 0; i < n; ++i) m_sort_keys[i] = grid.coarse_layer_of(static_cast<index_t>(i));
       m_sort_order.swap(m_permutation);
-      counting_sort(m_sort_order, static_cast<std::size_t>(grid.level(grid.levels() - 1).cell_count()), m_permutation);
+      counting_sort(m_sort_order, static_cast<std::size_t>(grid.level(grid.levels() - 1).dims[2]), m_permutation);
     }
     m_store.permute(m_permutation, m_scratch);
     for (auto& h : m_plane_history) permute_history(h);

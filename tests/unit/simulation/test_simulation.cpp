@@ -285,11 +285,11 @@ TEST_CASE("simulation: re-sorting two size classes changes the memory order, not
 }
 
 TEST_CASE("simulation: after a re-sort, small and large particles that touch sit close in the store", "[simulation][storage]") {
-  // A column 20 bead layers tall. Ordered by position first, a small particle and a bead within
-  // the skin of each other sit in the same layer, or the next, of the coarser class's cells:
-  // at most two layers (a tenth of the store) apart. Ordered by size class first, the small
-  // particles filled the first part of the store and a small one at the top was a whole
-  // class away from the beads beside it.
+  // A column 20 bead layers tall. Ordered by layer of the coarser class's cells first, a small
+  // particle and a bead within the skin of each other sit in the same layer or the next: at
+  // most about two layers (an eighth of the store) apart. Ordered by size class first, the small
+  // particles filled the first part of the store and a small one at the top was a whole class
+  // away from the beads beside it.
   auto sim = mixed_column(400, 1, 1);
   for (std::size_t i = 0; i < sim.particles().size(); ++i) sim.particles().velocity.z[i] -= 1.5;
   sim.run(6000);
