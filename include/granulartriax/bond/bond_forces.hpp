@@ -18,17 +18,24 @@
 #include <utility>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 namespace granulartriax::bond {
 
 /// Evaluates the bonds of a bond_list with the law `Law` and accumulates their forces and
 /// torques into a particle store. Two passes: (1) each bond computes its force and torques from
-/// the store (springs updated, the force on i kept in the list for listings); (2) each particle
-/// sums the contributions of its bonds in increasing bond order. Both passes are parallel over
-/// OpenMP when asked. On one thread, pass 1 already adds each bond into a sum per particle, in
-/// that same order, and pass 2 only adds the sums. The sums do not depend on the thread count, so
-/// results are bitwise identical for 1, 2 or n threads. The particle-to-bond incidence (CSR) is rebuilt only when
-/// the list or the store size changed (after a re-sort, say); otherwise apply() does not
-/// allocate.
+/// the store (springs updated, the force on i kept in the list for listings) and adds them to a
+/// sum per particle, in increasing bond order; (2) each particle adds its sum to the store. On
+/// several threads, thread k takes the k-th contiguous range of bonds: a particle whose bonds
+/// all lie in one range is summed by that thread as on one thread; a particle whose bonds lie in
+/// more than one range (a few at each range's ends) is summed in pass 2 from the bonds' own
+/// slots, in the same increasing order. So every particle's sum is the same sequence of additions for 1, 2 or
+/// n threads, and the results are bitwise identical. The particle-to-bond incidence (CSR) is
+/// rebuilt only when the list or the store size changed (after a re-sort, say), and the split of
+/// the bonds into ranges only then or when the thread count changes (each such call allocates;
+/// alternating thread counts would allocate on every call); otherwise apply() does not allocate.
 /// \tparam Law a BondLaw (linear_bond)
 template <BondLaw Law>
 class bond_forces {
@@ -48,22 +55,30 @@ public:
     const std::size_t nb = bonds.size();
     if (nb == 0) return;
     if (bonds.version() != m_version || s.size() != m_particles || nb != m_bonds) rebuild(s, bonds);
+#ifdef _OPENMP
     const int t = threads > 1 && nb >= parallel_threshold ? threads : 1;
-    if (t == 1) {
-      // A call that threw (a failed assertion) may have left part of its sums behind.
-      if (m_sums_dirty) std::fill(m_sums.begin(), m_sums.end(), real(0));
-      m_sums_dirty = true;
+#else
+    const int t = 1;  // no threads: the ranges would only add the second pass's gathers
+    (void)threads;
+#endif
+    if (t > 1 && t != m_split_threads) split(t);
+    // A call that threw (a failed assertion, in a build without OpenMP: inside a parallel region
+    // a throw ends the program) may have left part of its sums behind.
+    if (m_sums_dirty) std::fill(m_sums.begin(), m_sums.end(), real(0));
+    m_sums_dirty = true;
+    if (t == 1)
       run<true>(s, bonds, dt, 1);
-      m_sums_dirty = false;
-    } else {
+    else
       run<false>(s, bonds, dt, t);
-    }
+    m_sums_dirty = false;
   }
 
 private:
-  /// apply() on t threads. OneThread: pass 1 adds each bond's share straight into a sum per
-  /// particle (m_sums), in increasing bond order as pass 2 would, so the bits are the same; the
-  /// per-bond torques are then neither written nor read back, and pass 2 only adds the sums.
+  /// apply() on t threads. Pass 1 adds each bond's share into a sum per particle (m_sums), in
+  /// increasing bond order. OneThread: into particle i's own row. Several: into the row m_sink
+  /// gives, the particle's own unless its bonds lie in more than one range (then the range's
+  /// spare row n + range, never read), and then the bond's torques also go to its slots, which
+  /// pass 2 reads for such particles.
   template <bool OneThread>
   void run(storage::particle_store& s, bond_list& bonds, real dt, int t) {
     const std::size_t nb = bonds.size();
@@ -79,95 +94,106 @@ private:
     const real* rad = s.radius.data();
     const Law& law = m_law;
     real* sums = m_sums.data();
-    // Bond b's force on i (on j: minus it) and torques on i and j, to pass 2.
+    const index_t* sink = m_sink.data();
+    const std::size_t np = m_offsets.size() - 1;
+    // Bond b's force on i (on j: minus it) and torques on i and j, into the sums (and the slots).
     const auto put = [&](std::size_t b, index_t i, index_t j, real f0, real f1, real f2, real ti0, real ti1, real ti2,
                          real tj0, real tj1, real tj2) {
       force[3 * b] = f0; force[3 * b + 1] = f1; force[3 * b + 2] = f2;
-      if constexpr (OneThread) {
-        real* si = sums + 6 * std::size_t(i);
-        real* sj = sums + 6 * std::size_t(j);
-        si[0] += f0; si[1] += f1; si[2] += f2; si[3] += ti0; si[4] += ti1; si[5] += ti2;
-        sj[0] -= f0; sj[1] -= f1; sj[2] -= f2; sj[3] += tj0; sj[4] += tj1; sj[5] += tj2;
-      } else {
-        real* tq = torque + 6 * b;
-        tq[0] = ti0; tq[1] = ti1; tq[2] = ti2;
-        tq[3] = tj0; tq[4] = tj1; tq[5] = tj2;
+      std::size_t row_i = i, row_j = j;
+      if constexpr (!OneThread) {
+        row_i = sink[2 * b];
+        row_j = sink[2 * b + 1];
+        if (row_i >= np || row_j >= np) {  // a particle summed in pass 2: rare, predicted
+          real* tq = torque + 6 * b;
+          tq[0] = ti0; tq[1] = ti1; tq[2] = ti2;
+          tq[3] = tj0; tq[4] = tj1; tq[5] = tj2;
+        }
       }
+      real* si = sums + 6 * row_i;
+      real* sj = sums + 6 * row_j;
+      si[0] += f0; si[1] += f1; si[2] += f2; si[3] += ti0; si[4] += ti1; si[5] += ti2;
+      sj[0] -= f0; sj[1] -= f1; sj[2] -= f2; sj[3] += tj0; sj[4] += tj1; sj[5] += tj2;
     };
 
-    const std::size_t np = m_offsets.size() - 1;
     const std::size_t* off = m_offsets.data();
     const std::uint64_t* entry = m_entries.data();
     real* fx = s.force.x.data(); real* fy = s.force.y.data(); real* fz = s.force.z.data();
     real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
 #pragma omp parallel num_threads(t) if (t > 1)
     {
-      // Pass 1: each bond's force written to its slots, its torques too (several threads) or
-      // both added to its particles' sums (one thread); lane_width bonds at a time when the law
+#ifdef _OPENMP
+      const int thread = omp_get_thread_num(), team = omp_get_num_threads();
+#else
+      const int thread = 0, team = 1;
+#endif
+      // Pass 1 over ranges of bonds [first, last) (bond_range()), range k by thread k (by thread
+      // k mod the team's size, should OpenMP give fewer threads than asked): each bond's force to
+      // its slots and its share to its particles' sums; lane_width bonds at a time when the law
       // has a lane form, the rest one at a time.
-      std::size_t scalar_from = 0;
-      if constexpr (LaneBondLaw<Law> && lane_width > 1) {
-        namespace stdx = std::experimental;
-        const std::size_t blocks = nb / lane_width;
-        scalar_from = blocks * lane_width;
-        // nowait: the tail's loop below ends in the barrier that pass 2 needs.
-#pragma omp for schedule(static) nowait
-        for (std::size_t k = 0; k < blocks; ++k) {
-          const std::size_t b0 = k * lane_width;
-          const index_t* I = bi + b0;
-          const index_t* J = bj + b0;
-          const auto at = [](const real* field, const index_t* idx) {
-            return lane([&](auto l) { return field[idx[l]]; });
-          };
-          const auto diff = [&](const real* field) { return at(field, I) - at(field, J); };
-          const lane3 dx{diff(px), diff(py), diff(pz)};
-          const lane d = stdx::sqrt(dot(dx, dx));
-          GRANULARTRIAX_ASSERT(stdx::all_of(d > lane(0)), "bond_forces: two bonded particles sit at the same position");
-          bond_geometry_lanes g;
-          g.normal = {dx.x / d, dx.y / d, dx.z / d};
-          g.length = d;
-          g.rest_length = lane(rest + b0, stdx::element_aligned);
-          const lane ri = at(rad, I), rj = at(rad, J);
-          g.lever_i = d * ri / (ri + rj);
-          g.lever_j = d - g.lever_i;
-          const lane3 wi{at(wx, I), at(wy, I), at(wz, I)}, wj{at(wx, J), at(wy, J), at(wz, J)};
-          const lane3 v_rel = lane3{diff(vx), diff(vy), diff(vz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
-          const real* sp = spring + 3 * b0;
-          lane3 xi{lane([&](auto l) { return sp[3 * l]; }), lane([&](auto l) { return sp[3 * l + 1]; }),
-                   lane([&](auto l) { return sp[3 * l + 2]; })};
-          const bond_result_lanes r = law.evaluate_lanes(g, v_rel, dt, xi);
-          for (std::size_t l = 0; l < lane_width; ++l) {
-            const std::size_t b = b0 + l;
-            spring[3 * b] = xi.x[l]; spring[3 * b + 1] = xi.y[l]; spring[3 * b + 2] = xi.z[l];
-            put(b, I[l], J[l], r.force.x[l], r.force.y[l], r.force.z[l], r.torque_i.x[l], r.torque_i.y[l],
-                r.torque_i.z[l], r.torque_j.x[l], r.torque_j.y[l], r.torque_j.z[l]);
+      for (int range = thread; range < t; range += team) {
+        const auto [first, last] = bond_range(nb, range, t);
+        if constexpr (!OneThread)  // the range's spare row: cleared, kept finite (never read)
+          for (int c = 0; c < 6; ++c) sums[6 * (np + static_cast<std::size_t>(range)) + static_cast<std::size_t>(c)] = 0;
+        std::size_t scalar_from = first;
+        if constexpr (LaneBondLaw<Law> && lane_width > 1) {
+          namespace stdx = std::experimental;
+          scalar_from = first + (last - first) / lane_width * lane_width;
+          for (std::size_t b0 = first; b0 < scalar_from; b0 += lane_width) {
+            const index_t* I = bi + b0;
+            const index_t* J = bj + b0;
+            const auto at = [](const real* field, const index_t* idx) {
+              return lane([&](auto l) { return field[idx[l]]; });
+            };
+            const auto diff = [&](const real* field) { return at(field, I) - at(field, J); };
+            const lane3 dx{diff(px), diff(py), diff(pz)};
+            const lane d = stdx::sqrt(dot(dx, dx));
+            GRANULARTRIAX_ASSERT(stdx::all_of(d > lane(0)), "bond_forces: two bonded particles sit at the same position");
+            bond_geometry_lanes g;
+            g.normal = {dx.x / d, dx.y / d, dx.z / d};
+            g.length = d;
+            g.rest_length = lane(rest + b0, stdx::element_aligned);
+            const lane ri = at(rad, I), rj = at(rad, J);
+            g.lever_i = d * ri / (ri + rj);
+            g.lever_j = d - g.lever_i;
+            const lane3 wi{at(wx, I), at(wy, I), at(wz, I)}, wj{at(wx, J), at(wy, J), at(wz, J)};
+            const lane3 v_rel = lane3{diff(vx), diff(vy), diff(vz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
+            const real* sp = spring + 3 * b0;
+            lane3 xi{lane([&](auto l) { return sp[3 * l]; }), lane([&](auto l) { return sp[3 * l + 1]; }),
+                     lane([&](auto l) { return sp[3 * l + 2]; })};
+            const bond_result_lanes r = law.evaluate_lanes(g, v_rel, dt, xi);
+            for (std::size_t l = 0; l < lane_width; ++l) {
+              const std::size_t b = b0 + l;
+              spring[3 * b] = xi.x[l]; spring[3 * b + 1] = xi.y[l]; spring[3 * b + 2] = xi.z[l];
+              put(b, I[l], J[l], r.force.x[l], r.force.y[l], r.force.z[l], r.torque_i.x[l], r.torque_i.y[l],
+                  r.torque_i.z[l], r.torque_j.x[l], r.torque_j.y[l], r.torque_j.z[l]);
+            }
           }
         }
-      }
-#pragma omp for schedule(static)
-      for (std::size_t b = scalar_from; b < nb; ++b) {
-        const index_t i = bi[b], j = bj[b];
-        const vec3 dx(px[i] - px[j], py[i] - py[j], pz[i] - pz[j]);
-        const real d = dx.norm();
-        GRANULARTRIAX_ASSERT(d > 0, "bond_forces: two bonded particles sit at the same position");
-        bond_geometry g;
-        g.normal = dx / d;
-        g.length = d;
-        g.rest_length = rest[b];
-        g.lever_i = d * rad[i] / (rad[i] + rad[j]);
-        g.lever_j = d - g.lever_i;
-        const vec3 wi(wx[i], wy[i], wz[i]), wj(wx[j], wy[j], wz[j]);
-        const vec3 v_rel = vec3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
-        vec3 xi(spring[3 * b], spring[3 * b + 1], spring[3 * b + 2]);
-        const bond_result r = law.evaluate(g, v_rel, dt, xi);
-        spring[3 * b] = xi.x(); spring[3 * b + 1] = xi.y(); spring[3 * b + 2] = xi.z();
-        put(b, i, j, r.force.x(), r.force.y(), r.force.z(), r.torque_i.x(), r.torque_i.y(), r.torque_i.z(),
-            r.torque_j.x(), r.torque_j.y(), r.torque_j.z());
+        for (std::size_t b = scalar_from; b < last; ++b) {
+          const index_t i = bi[b], j = bj[b];
+          const vec3 dx(px[i] - px[j], py[i] - py[j], pz[i] - pz[j]);
+          const real d = dx.norm();
+          GRANULARTRIAX_ASSERT(d > 0, "bond_forces: two bonded particles sit at the same position");
+          bond_geometry g;
+          g.normal = dx / d;
+          g.length = d;
+          g.rest_length = rest[b];
+          g.lever_i = d * rad[i] / (rad[i] + rad[j]);
+          g.lever_j = d - g.lever_i;
+          const vec3 wi(wx[i], wy[i], wz[i]), wj(wx[j], wy[j], wz[j]);
+          const vec3 v_rel = vec3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
+          vec3 xi(spring[3 * b], spring[3 * b + 1], spring[3 * b + 2]);
+          const bond_result r = law.evaluate(g, v_rel, dt, xi);
+          spring[3 * b] = xi.x(); spring[3 * b + 1] = xi.y(); spring[3 * b + 2] = xi.z();
+          put(b, i, j, r.force.x(), r.force.y(), r.force.z(), r.torque_i.x(), r.torque_i.y(), r.torque_i.z(),
+              r.torque_j.x(), r.torque_j.y(), r.torque_j.z());
+        }
       }
 
-      // Pass 2 (after the implicit barrier): one particle at a time, its bonds in increasing order
-      // (on one thread, summed in pass 1). Particles without a bond are left alone: adding +0 to a
-      // force of -0 would change it.
+      // Pass 2 (after a barrier): each particle adds its sum and clears it; one whose bonds lie
+      // in more than one range is summed here, its bonds in increasing order. Particles without a bond
+      // are left alone: adding +0 to a force of -0 would change it.
       if constexpr (OneThread) {
         for (std::size_t p = 0; p < np; ++p) {
           if (off[p] == off[p + 1]) continue;
@@ -177,9 +203,18 @@ private:
           for (int c = 0; c < 6; ++c) sp[c] = 0;
         }
       } else {
+        const std::uint8_t* split_particle = m_split.data();
+#pragma omp barrier
 #pragma omp for schedule(static)
         for (std::size_t p = 0; p < np; ++p) {
           if (off[p] == off[p + 1]) continue;
+          if (!split_particle[p]) {
+            real* sp = sums + 6 * p;
+            fx[p] += sp[0]; fy[p] += sp[1]; fz[p] += sp[2];
+            tx[p] += sp[3]; ty[p] += sp[4]; tz[p] += sp[5];
+            for (int c = 0; c < 6; ++c) sp[c] = 0;
+            continue;
+          }
           real f[3] = {0, 0, 0}, m[3] = {0, 0, 0};
           for (std::size_t e = off[p]; e < off[p + 1]; ++e) {
             const std::size_t b = static_cast<std::size_t>(entry[e] >> 1);
@@ -220,19 +255,58 @@ private:
       m_entries[m_fill[bonds.j(b)]++] = (static_cast<std::uint64_t>(b) << 1) | 1u;
     }
     m_torque.resize(6 * nb);  // the per-bond torques of the path on several threads
-    m_sums.assign(6 * n, 0);
+    m_sums.assign(6 * n, 0);  // (split() adds a spare row per thread)
     m_sums_dirty = false;
+    m_split_threads = 0;
     m_version = bonds.version();
     m_particles = n;
     m_bonds = nb;
+  }
+
+  /// Thread k's bonds on t threads: whole vectors of lane_width bonds, the rest to the last.
+  [[nodiscard]] static std::pair<std::size_t, std::size_t> bond_range(std::size_t nb, int k, int t) {
+    const std::size_t blocks = nb / lane_width, tk = static_cast<std::size_t>(k), tt = static_cast<std::size_t>(t);
+    const std::size_t first = blocks * tk / tt * lane_width;
+    const std::size_t last = k + 1 == t ? nb : blocks * (tk + 1) / tt * lane_width;
+    return {first, last};
+  }
+
+  /// For t ranges: which particles have bonds in more than one (m_split), and the sums row each
+  /// bond adds to on either side (m_sink): the particle's own, or for such a particle the spare
+  /// row of the bond's range. (The spare rows sit side by side: only the few bonds of such
+  /// particles write them, so the lines they share cost little.)
+  void split(int t) {
+    const std::size_t n = m_offsets.size() - 1, nb = m_bonds;
+    std::vector<int> owner(nb);
+    for (int k = 0; k < t; ++k) {
+      const auto [first, last] = bond_range(nb, k, t);
+      for (std::size_t b = first; b < last; ++b) owner[b] = k;
+    }
+    m_split.assign(n, 0);
+    for (std::size_t p = 0; p < n; ++p)
+      if (m_offsets[p] != m_offsets[p + 1])  // entries in increasing bond order: first and last
+        m_split[p] = owner[m_entries[m_offsets[p]] >> 1] != owner[m_entries[m_offsets[p + 1] - 1] >> 1];
+    m_sink.resize(2 * nb);
+    for (std::size_t p = 0; p < n; ++p)
+      for (std::size_t e = m_offsets[p]; e < m_offsets[p + 1]; ++e) {
+        const std::size_t b = static_cast<std::size_t>(m_entries[e] >> 1);
+        m_sink[2 * b + (m_entries[e] & 1u)] =
+            static_cast<index_t>(m_split[p] ? n + static_cast<std::size_t>(owner[b]) : p);
+      }
+    m_sums.assign(6 * (n + static_cast<std::size_t>(t)), 0);
+    m_sums_dirty = false;
+    m_split_threads = t;
   }
 
   Law m_law;
   std::vector<std::size_t> m_offsets, m_fill;
   std::vector<std::uint64_t> m_entries;
   std::vector<real> m_torque;  // 6 per bond: torque on i, torque on j
-  std::vector<real> m_sums;    // 6 per particle, +0 between calls: force, torque (one thread)
-  bool m_sums_dirty = false;   // a one-thread call did not finish
+  std::vector<real> m_sums;    // 6 per particle, +0 between calls: force, torque; then a spare row per range
+  bool m_sums_dirty = false;   // a call did not finish
+  std::vector<std::uint8_t> m_split;  // per particle: bonds in more than one range (m_split_threads)
+  std::vector<index_t> m_sink;        // per bond, sides i and j: the sums row it adds to
+  int m_split_threads = 0;            // the thread count of m_split and m_sink (0: none yet)
   std::uint64_t m_version = std::numeric_limits<std::uint64_t>::max();
   std::size_t m_particles = 0, m_bonds = 0;
 };

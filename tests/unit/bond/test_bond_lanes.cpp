@@ -15,6 +15,10 @@
 #include <random>
 #include <vector>
 
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
 using namespace granulartriax;
 using namespace granulartriax::bond;
 
@@ -128,9 +132,11 @@ TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bo
 }
 
 TEST_CASE("bond kernel: one thread and two give the same bits, in any order of calls", "[bond][lanes][threads]") {
-  // One thread sums each particle's bonds as it goes; several threads sum them in a second
-  // pass. Both must give every bit the same, calls on one kernel may switch between them, and a
-  // particle without a bond keeps its force as it was (-0 included).
+  // One thread sums each particle's bonds as it goes. On several, thread k does the same over
+  // the k-th range of bonds, and a particle with bonds in two ranges is summed in a second pass.
+  // Every count must give every bit the same, calls on one kernel may switch between them (the
+  // split into ranges follows), an OpenMP team smaller than asked must still do every range,
+  // and a particle without a bond keeps its force as it was (-0 included).
   std::mt19937_64 rng(8);
   lattice start = make_lattice(rng);
   REQUIRE(start.bonds.size() >= bond_forces<linear_bond>::parallel_threshold);
@@ -160,7 +166,8 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
     return l;
   };
   lattice one = run({1, 1, 1});
-  for (const auto& pattern : {std::vector<int>{2, 2, 2}, std::vector<int>{2, 1, 2}, std::vector<int>{1, 2, 1}}) {
+  for (const auto& pattern : {std::vector<int>{2, 2, 2}, std::vector<int>{2, 1, 2}, std::vector<int>{1, 2, 1},
+                              std::vector<int>{3, 3, 3}, std::vector<int>{3, 2, 3}, std::vector<int>{5, 1, 4}}) {
     lattice other = run(pattern);
     INFO("threads per call: " << pattern[0] << ", " << pattern[1] << ", " << pattern[2]);
     const std::size_t n = start.store.size(), nb = start.bonds.size();
@@ -176,4 +183,64 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
   // The particles without a bond kept their -0.
   for (std::size_t i = start.store.size() - 5; i < start.store.size(); ++i)
     CHECK(std::signbit(one.store.force.x[i]));
+#ifdef _OPENMP
+  {
+    // Called inside a parallel region with nesting off, the kernel's region gets a team of
+    // one thread however many it asks for: that thread must do every range. On one thread,
+    // cheaply, also: 64 ranges, and as many ranges as vectors of bonds, so that most are empty
+    // and a particle's bonds span several.
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+    const int vectors = static_cast<int>(start.bonds.size() / lane_width);
+    for (const int t : {2, 64, vectors}) {
+      lattice other = start;
+      bond_forces<linear_bond> kernel(law);
+      int outer = 0;
+#pragma omp parallel num_threads(2)
+      {
+#pragma omp single
+        {
+          outer = omp_get_num_threads();
+          for (int k = 0; k < 3; ++k) kernel.apply(other.store, other.bonds, 1e-7, t);
+        }
+      }
+      INFO(t << " ranges on a team of one");
+      REQUIRE(outer == 2);  // else the kernel's region was not nested, and had its threads
+      const std::size_t n = start.store.size(), nb = start.bonds.size();
+      CHECK(bits(one.store.force.x.data(), other.store.force.x.data(), n));
+      CHECK(bits(one.store.force.y.data(), other.store.force.y.data(), n));
+      CHECK(bits(one.store.force.z.data(), other.store.force.z.data(), n));
+      CHECK(bits(one.store.torque.x.data(), other.store.torque.x.data(), n));
+      CHECK(bits(one.store.torque.y.data(), other.store.torque.y.data(), n));
+      CHECK(bits(one.store.torque.z.data(), other.store.torque.z.data(), n));
+      CHECK(bits(one.bonds.spring_data(), other.bonds.spring_data(), 3 * nb));
+      CHECK(bits(one.bonds.force_data(), other.bonds.force_data(), 3 * nb));
+    }
+    omp_set_max_active_levels(levels);
+  }
+  {
+    // A store that grows between calls on several threads: the ranges are split again (with
+    // stale spare rows the sums would run past the store's; ASan sees it).
+    const auto grow = [&](lattice& l) {
+      storage::particle_init p;
+      p.radius = 0.25e-3;
+      p.material = paper.membrane;
+      p.position = vec3(2e-2, 0, 0);
+      l.store.add(p, paper.table);
+    };
+    const auto run_growing = [&](int t) {
+      lattice l = start;
+      bond_forces<linear_bond> kernel(law);
+      kernel.apply(l.store, l.bonds, 1e-7, t);
+      grow(l);
+      kernel.apply(l.store, l.bonds, 1e-7, t);
+      kernel.apply(l.store, l.bonds, 1e-7, t);
+      return l;
+    };
+    const lattice a = run_growing(1), b = run_growing(3);
+    const std::size_t n = a.store.size();
+    CHECK(bits(a.store.force.x.data(), b.store.force.x.data(), n));
+    CHECK(bits(a.store.torque.y.data(), b.store.torque.y.data(), n));
+  }
+#endif
 }
