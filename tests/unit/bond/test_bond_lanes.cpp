@@ -158,6 +158,19 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
   law.normal_damping = 1e-3;
   law.tangential_damping = 5e-4;
   const auto bits = [](const real* a, const real* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(real)) == 0; };
+  // Every force and torque of the store, every spring and every bond force of the list.
+  const auto same_bits = [&](lattice& a, lattice& b) {  // (the lists' data() are not const)
+    const std::size_t n = a.store.size(), nb = a.bonds.size();
+    REQUIRE(b.store.size() == n);
+    CHECK(bits(a.store.force.x.data(), b.store.force.x.data(), n));
+    CHECK(bits(a.store.force.y.data(), b.store.force.y.data(), n));
+    CHECK(bits(a.store.force.z.data(), b.store.force.z.data(), n));
+    CHECK(bits(a.store.torque.x.data(), b.store.torque.x.data(), n));
+    CHECK(bits(a.store.torque.y.data(), b.store.torque.y.data(), n));
+    CHECK(bits(a.store.torque.z.data(), b.store.torque.z.data(), n));
+    CHECK(bits(a.bonds.spring_data(), b.bonds.spring_data(), 3 * nb));
+    CHECK(bits(a.bonds.force_data(), b.bonds.force_data(), 3 * nb));
+  };
   // Three calls on one kernel, with these thread counts.
   const auto run = [&](const std::vector<int>& threads) {
     lattice l = start;
@@ -170,15 +183,7 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
                               std::vector<int>{3, 3, 3}, std::vector<int>{3, 2, 3}, std::vector<int>{5, 1, 4}}) {
     lattice other = run(pattern);
     INFO("threads per call: " << pattern[0] << ", " << pattern[1] << ", " << pattern[2]);
-    const std::size_t n = start.store.size(), nb = start.bonds.size();
-    CHECK(bits(one.store.force.x.data(), other.store.force.x.data(), n));
-    CHECK(bits(one.store.force.y.data(), other.store.force.y.data(), n));
-    CHECK(bits(one.store.force.z.data(), other.store.force.z.data(), n));
-    CHECK(bits(one.store.torque.x.data(), other.store.torque.x.data(), n));
-    CHECK(bits(one.store.torque.y.data(), other.store.torque.y.data(), n));
-    CHECK(bits(one.store.torque.z.data(), other.store.torque.z.data(), n));
-    CHECK(bits(one.bonds.spring_data(), other.bonds.spring_data(), 3 * nb));
-    CHECK(bits(one.bonds.force_data(), other.bonds.force_data(), 3 * nb));
+    same_bits(one, other);
   }
   // The particles without a bond kept their -0.
   for (std::size_t i = start.store.size() - 5; i < start.store.size(); ++i)
@@ -206,15 +211,7 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
       }
       INFO(t << " ranges on a team of one");
       REQUIRE(outer == 2);  // else the kernel's region was not nested, and had its threads
-      const std::size_t n = start.store.size(), nb = start.bonds.size();
-      CHECK(bits(one.store.force.x.data(), other.store.force.x.data(), n));
-      CHECK(bits(one.store.force.y.data(), other.store.force.y.data(), n));
-      CHECK(bits(one.store.force.z.data(), other.store.force.z.data(), n));
-      CHECK(bits(one.store.torque.x.data(), other.store.torque.x.data(), n));
-      CHECK(bits(one.store.torque.y.data(), other.store.torque.y.data(), n));
-      CHECK(bits(one.store.torque.z.data(), other.store.torque.z.data(), n));
-      CHECK(bits(one.bonds.spring_data(), other.bonds.spring_data(), 3 * nb));
-      CHECK(bits(one.bonds.force_data(), other.bonds.force_data(), 3 * nb));
+      same_bits(one, other);
     }
     omp_set_max_active_levels(levels);
   }
@@ -237,10 +234,8 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
       kernel.apply(l.store, l.bonds, 1e-7, t);
       return l;
     };
-    const lattice a = run_growing(1), b = run_growing(3);
-    const std::size_t n = a.store.size();
-    CHECK(bits(a.store.force.x.data(), b.store.force.x.data(), n));
-    CHECK(bits(a.store.torque.y.data(), b.store.torque.y.data(), n));
+    lattice a = run_growing(1), b = run_growing(3);
+    same_bits(a, b);
   }
 #endif
 }
