@@ -314,6 +314,11 @@ void run_confined(benchmark::State& state, int threads) {
     state.counters["pair_entries_beads"] = static_cast<double>(e_beads);
     state.counters["pair_entries_membrane"] = static_cast<double>(e_membrane);
     state.counters["kernel_alone_vs_split"] = k_all / (k_beads + k_membrane);
+    // Load balance of the contacts phase: the slowest thread's kernels over the mean, and the
+    // share of the step each thread spends waiting for the others at the barrier.
+    state.counters["thread_kernel_imbalance"] = prof.kernel_imbalance();
+    for (std::size_t k = 0; k < prof.threads.size(); ++k)
+      state.counters["share_thread" + std::to_string(k) + "_waiting"] = share(prof.threads[k].waiting);
   }
 }
 

@@ -27,7 +27,8 @@ inline std::size_t peak_resident_bytes() {
 /// The breakdown of `timings` as a text table, one line per stage. Columns: wall time, steps,
 /// particles, particle-steps per second of the steps, then the share of the stage's wall time of
 /// each phase; "other" is what the stage did outside its steps (building the membrane, writing
-/// snapshots and checkpoints, settle checks).
+/// snapshots and checkpoints, settle checks); on several threads, the imbalance of the contacts
+/// phase (step_profile::kernel_imbalance()).
 inline std::string stage_breakdown_text(const std::string& label, const std::vector<triaxial::stage_timing>& timings,
                                         std::size_t peak_bytes) {
   std::vector<std::string> hook_names;
@@ -46,8 +47,9 @@ inline std::string stage_breakdown_text(const std::string& label, const std::vec
   std::string head = format("  %-11s %9s %9s %9s %12s %9s %9s %10s", "stage", "wall [s]", "steps", "particles",
                             "p-steps/s", "contacts", "integrate", "neighbours");
   for (const auto& n : hook_names) head += format(" %*s", static_cast<int>(std::max<std::size_t>(n.size(), 6)), n.c_str());
-  head += format(" %8s %9s %7s\n", "checks", "observers", "other");
+  head += format(" %8s %9s %7s %9s\n", "checks", "observers", "other", "imbalance");
   text += head;
+  bool threaded = false;
   for (const auto& t : timings) {
     const auto& p = t.steps;
     const double wall = t.wall_seconds > 0 ? t.wall_seconds : 1;
@@ -63,9 +65,14 @@ inline std::string stage_breakdown_text(const std::string& label, const std::vec
         if (h.name == n) s += h.seconds;
       text += format(" %*s", static_cast<int>(std::max<std::size_t>(n.size(), 6)), share(s).c_str());
     }
-    text += format(" %8s %9s %7s\n", share(p.checks).c_str(), share(p.observers).c_str(),
-                   share(std::max(0.0, t.wall_seconds - step_seconds)).c_str());
+    const std::string imbalance = p.threads.size() > 1 && p.kernel_imbalance() > 0 ? format("%.2f", p.kernel_imbalance()) : "-";
+    text += format(" %8s %9s %7s %9s\n", share(p.checks).c_str(), share(p.observers).c_str(),
+                   share(std::max(0.0, t.wall_seconds - step_seconds)).c_str(), imbalance.c_str());
+    threaded = threaded || p.threads.size() > 1;
   }
+  if (threaded)
+    text += "  imbalance: the slowest thread's contact kernels over the mean of all threads' (1.00: balanced;\n"
+            "  a thread with fewer contacts in its block waits for the others)\n";
   bool partial = false;
   for (const auto& t : timings) partial = partial || !t.completed;
   if (partial) text += "  * ended by an error or an interrupt\n";

@@ -268,8 +268,10 @@ public:
   void reset_profile() {
     std::vector<step_profile::hook_time> hooks = std::move(m_profile.hooks);
     for (auto& h : hooks) h.seconds = 0;
+    const std::size_t threads = m_profile.threads.size();
     m_profile = {};
     m_profile.hooks = std::move(hooks);
+    m_profile.threads.resize(threads);
   }
 
   /// Advances by `steps` time steps.
@@ -436,6 +438,9 @@ private:
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_scans.assign(static_cast<std::size_t>(m_threads), {});
+    m_thread_times.assign(static_cast<std::size_t>(m_threads), {});
+    // The profile keeps what earlier thread counts measured; a new thread starts at zero.
+    if (m_profile.threads.size() < static_cast<std::size_t>(m_threads)) m_profile.threads.resize(static_cast<std::size_t>(m_threads));
     // The wall lists never grow past the store: reserved here, a step does not allocate.
     m_plane_near.assign(m_planes.size(), {});
     m_cylinder_near.assign(m_cylinders.size(), {});
@@ -796,6 +801,7 @@ private:
 #endif
       // Static blocks of rows: the same split for the same thread count.
       const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      const auto t_start = clock::now();
       const contact::store_particles p(m_store);
       contact::kernel_load* out = m_loads[static_cast<std::size_t>(t)].data();
       contact::kernel_stats pair_stats, wall_stats;
@@ -810,9 +816,11 @@ private:
                                  m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w], wall_stats);
       m_thread_stats[static_cast<std::size_t>(t)] = pair_stats;
       m_thread_wall_stats[static_cast<std::size_t>(t)] = wall_stats;
+      const auto t_kernels = clock::now();
       if (m_threads > 1) {
 #pragma omp barrier
       }
+      const auto t_barrier = clock::now();
       // This thread's block of the store receives every buffer's share, in thread order, added
       // to gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
       // store, gravity and the loads take one pass over the store instead of two. With
@@ -840,10 +848,22 @@ private:
         scan_seconds += seconds_between(t_kick, clock::now());
       }
       m_thread_scans[static_cast<std::size_t>(t)] = scan;
+      step_profile::thread_time& own = m_thread_times[static_cast<std::size_t>(t)].time;
+      own.kernels = seconds_between(t_start, t_kernels);
+      own.waiting = seconds_between(t_kernels, t_barrier);
+      own.finishing = seconds_between(t_barrier, clock::now());
       if (t == 0) {
         times.kick = kick_seconds;
         times.scan = scan_seconds;
       }
+    }
+    // A step's contacts phase only (not the forces of prepare()), as step() counts `contacts`.
+    for (int t = 0; finish_step && t < m_threads; ++t) {
+      const step_profile::thread_time& own = m_thread_times[static_cast<std::size_t>(t)].time;
+      step_profile::thread_time& sum = m_profile.threads[static_cast<std::size_t>(t)];
+      sum.kernels += own.kernels;
+      sum.waiting += own.waiting;
+      sum.finishing += own.finishing;
     }
     m_pair_stats = {};
     m_wall_stats = {};
@@ -1004,6 +1024,11 @@ private:
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
   std::vector<fault_scan> m_thread_scans;                             // each thread's block, last step
+  // Each thread's times in the contacts phase, on a cache line of its own (summed every step).
+  struct alignas(64) padded_thread_time {
+    step_profile::thread_time time;
+  };
+  std::vector<padded_thread_time> m_thread_times;
   std::vector<geometry::wall_load> m_thread_plane_loads, m_thread_cylinder_loads;
   contact::kernel_stats m_pair_stats, m_wall_stats;
   std::vector<std::size_t> m_sort_keys, m_sort_count;

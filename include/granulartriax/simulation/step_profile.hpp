@@ -12,13 +12,25 @@ namespace granulartriax::simulation {
 
 /// Wall time of the steps [s], summed by phase since the simulation was made (or since
 /// simulation::reset_profile()). Measured with std::chrono::steady_clock around each phase of
-/// simulation::step(): seven clock reads per step, and one per force hook plus one before them,
-/// none inside a loop over particles.
+/// simulation::step(): seven clock reads per step, one per force hook plus one before them, and
+/// in the contacts phase three per thread plus two per chunk of its block (1,024 particles); none
+/// inside a loop over particles.
 struct step_profile {
   /// One force hook (bonds, confinement, platen ties, ...) and the time it took.
   struct hook_time {
     std::string name;
     double seconds = 0;
+  };
+
+  /// One thread of the contacts phase, summed over the steps [s]: its pair and wall kernels over
+  /// its block of rows, its wait at the barrier until every thread's kernels are done (0 on one
+  /// thread), and then its block's share of the loads, second half kick and fault scan. A
+  /// thread that waits long beside one that hardly waits has the lighter block: its rows hold
+  /// fewer contacts (the store's order decides; simulation::resort()).
+  struct thread_time {
+    double kernels = 0;
+    double waiting = 0;
+    double finishing = 0;
   };
 
   std::size_t steps = 0;
@@ -29,11 +41,23 @@ struct step_profile {
   double checks = 0;      ///< fault checks (overlap, finiteness, domain, speed) [s]
   double observers = 0;   ///< observers (records, snapshots, user code) [s]
   std::vector<hook_time> hooks;  ///< each force hook, in the order they were added [s]
+  std::vector<thread_time> threads;  ///< each thread of the contacts phase, by thread number [s]
 
   [[nodiscard]] double hook_seconds() const {
     double s = 0;
     for (const auto& h : hooks) s += h.seconds;
     return s;
+  }
+  /// The slowest thread's kernel time over the mean of all threads' kernel times: 1 when the
+  /// blocks are balanced, up to the thread count when one thread has all the contacts; 0 before
+  /// any step.
+  [[nodiscard]] double kernel_imbalance() const {
+    double most = 0, sum = 0;
+    for (const auto& t : threads) {
+      most = t.kernels > most ? t.kernels : most;
+      sum += t.kernels;
+    }
+    return sum > 0 ? most * static_cast<double>(threads.size()) / sum : 0;
   }
   [[nodiscard]] double total() const { return integrate + neighbours + contacts + checks + observers + hook_seconds(); }
 
@@ -47,6 +71,11 @@ struct step_profile {
     d.checks -= earlier.checks;
     d.observers -= earlier.observers;
     for (std::size_t k = 0; k < earlier.hooks.size() && k < d.hooks.size(); ++k) d.hooks[k].seconds -= earlier.hooks[k].seconds;
+    for (std::size_t t = 0; t < earlier.threads.size() && t < d.threads.size(); ++t) {
+      d.threads[t].kernels -= earlier.threads[t].kernels;
+      d.threads[t].waiting -= earlier.threads[t].waiting;
+      d.threads[t].finishing -= earlier.threads[t].finishing;
+    }
     return d;
   }
 };

@@ -382,3 +382,55 @@ TEST_CASE("simulation: the step profile gives each phase and each named force ho
   CHECK(sim.profile().hooks.size() == 2);
   CHECK(sim.profile().hooks[1].seconds == 0);
 }
+
+TEST_CASE("simulation: the step profile gives each thread's kernels and its wait for the others", "[simulation][profile][threads]") {
+  auto p = material::paper_table_1();
+  const real r = 0.0015;
+  for (const int threads : {1, 2}) {
+    INFO("threads = " << threads);
+    // Slots [0, 1000): beads three diameters apart, none within the skin of another; above them,
+    // slots [1000, 2000): a cubic lattice of beads that touch their six neighbours. On 2 threads
+    // thread 0's block has no contact and thread 1's all of them, so thread 0 waits.
+    simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .threads = threads});
+    int id = 0;
+    for (int k = 0; k < 1000; ++k)
+      sim.add_particle({.id = id++, .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
+    const real a = 2 * r * 0.9995;
+    for (int k = 0; k < 1000; ++k)
+      sim.add_particle({.id = id++, .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r,
+                        .material = p.glass});
+    sim.prepare();
+    REQUIRE(sim.threads() == threads);
+    REQUIRE(sim.pair_stats().contacts == 2700);  // 3 x 10 x 10 x 9 lattice bonds
+    sim.reset_profile();
+    sim.run(100);
+    const simulation::step_profile prof = sim.profile();
+    REQUIRE(prof.threads.size() == static_cast<std::size_t>(threads));
+    for (const auto& t : prof.threads) {
+      // Each thread's part of the phase lies inside it: the loads in `contacts`, the second half
+      // kick in `integrate`, the fault scan in `checks`.
+      CHECK(t.kernels > 0);
+      CHECK(t.finishing > 0);
+      CHECK(t.kernels + t.waiting + t.finishing <= prof.contacts + prof.integrate + prof.checks);
+    }
+    if (threads == 1) {
+      CHECK(prof.threads[0].waiting < 0.1 * prof.threads[0].kernels);  // no barrier: two clock reads
+      CHECK(prof.kernel_imbalance() == Approx(1));
+    } else {
+      CHECK(prof.threads[1].kernels > 3 * prof.threads[0].kernels);
+      CHECK(prof.threads[0].waiting > prof.threads[1].waiting);
+      CHECK(prof.kernel_imbalance() > 1.5);
+      CHECK(prof.kernel_imbalance() <= 2);
+    }
+    // since() and reset_profile() cover the threads too.
+    const std::size_t busy = prof.threads.size() - 1;
+    CHECK(sim.profile().since(prof).threads[busy].kernels == 0);
+    sim.run(10);
+    CHECK(sim.profile().since(prof).threads[busy].kernels > 0);
+    CHECK(sim.profile().since(prof).threads[busy].kernels < prof.threads[busy].kernels);
+    sim.reset_profile();
+    CHECK(sim.profile().threads.size() == static_cast<std::size_t>(threads));
+    CHECK(sim.profile().threads[0].kernels == 0);
+    CHECK(sim.profile().kernel_imbalance() == 0);
+  }
+}
