@@ -176,6 +176,7 @@ void profile_packing(const packing& p, std::size_t steps, int threads) {
   auto sim = make_simulation(p, threads);
   sim.run(200);
   const std::size_t rebuilds = sim.neighbours().rebuilds();
+  sim.reset_profile();
   const std::clock_t cpu0 = std::clock();
   const auto wall0 = std::chrono::steady_clock::now();
   profiled_steps(sim, steps);
@@ -188,6 +189,16 @@ void profile_packing(const packing& p, std::size_t steps, int threads) {
               static_cast<double>(sim.pair_stats().contacts) / n,
               static_cast<double>(sim.neighbours().neighbours.size()) / n, sim.near_plane(0).size(),
               sim.near_cylinder(0).size(), sim.neighbours().rebuilds() - rebuilds);
+  // Where the steps' time went, per particle-step [ns], and each thread's part of the contacts
+  // phase: how the cost of a phase grows with N shows which one leaves the caches.
+  const simulation::step_profile& prof = sim.profile();
+  const double per = 1e9 / (n * static_cast<double>(prof.steps));
+  std::printf("  ns per particle-step: integrate %.2f, contacts %.2f, neighbours %.2f, checks %.2f, observers %.2f",
+              per * prof.integrate, per * prof.contacts, per * prof.neighbours, per * prof.checks, per * prof.observers);
+  for (std::size_t t = 0; t < prof.threads.size(); ++t)
+    std::printf("; thread %zu kernels %.2f, waiting %.2f, finishing %.2f", t, per * prof.threads[t].kernels,
+                per * prof.threads[t].waiting, per * prof.threads[t].finishing);
+  std::printf("\n");
 }
 
 /// The confined specimen of issue 7 (target 3): the paper's 3 mm specimen at the paper's

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <cmath>
 #include <cstddef>
+#include <experimental/simd>
 
 namespace granulartriax::contact {
 
@@ -80,8 +81,18 @@ struct alignas(64) kernel_load {
   vec3 force = vec3::Zero();
   vec3 torque = vec3::Zero();
   real rolling = 0;
+  real unused = 0;  ///< stays +0: the pair kernel adds to the line as eight reals at once
+
+  /// The line as eight reals: force, torque, rolling, unused (all of them reals, at the offsets
+  /// the static_assert below checks).
+  [[nodiscard]] real* data() noexcept { return reinterpret_cast<real*>(this); }
 };
-static_assert(sizeof(kernel_load) == 64);
+static_assert(sizeof(kernel_load) == 64 && offsetof(kernel_load, torque) == 3 * sizeof(real) &&
+              offsetof(kernel_load, rolling) == 6 * sizeof(real) && offsetof(kernel_load, unused) == 7 * sizeof(real));
+
+/// A kernel_load's eight reals as one value: one vector with AVX-512, two with AVX2, four with
+/// SSE2. The pair kernel adds a contact's share to a load line with it.
+using load_line = std::experimental::fixed_size_simd<real, 8>;
 
 /// What a kernel saw, for diagnostics and fault detection.
 struct kernel_stats {
@@ -218,32 +229,37 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   real row_rolling = 0;
   const auto run_batch = [&]() {
     const bool new_worst = batch.evaluate(law, dt, st.worst_overlap_ratio);
-    // Locals, so that the sums stay in registers rather than in the captured variables; one
-    // real per component, as Eigen's 3-vectors here became 2-wide packets and their loads.
+    // Locals, so that the sums and the pointers stay in registers rather than being read back
+    // through the captured variables after every store. The row's sums and each j's share are
+    // load lines of eight reals (one vector with AVX-512): the same additions, in the same
+    // order, as one real at a time.
+    namespace stdx = std::experimental;
+    batch_t& b = batch;
+    kernel_load* const loads = out;
+    real* const history = hist;
     std::size_t open = row;
-    real fix = row_force[0], fiy = row_force[1], fiz = row_force[2];
-    real tix = row_torque[0], tiy = row_torque[1], tiz = row_torque[2];
-    real rolling_i = row_rolling;
+    load_line sum_i([&](auto f) {
+      constexpr int c = f;
+      return c < 3 ? row_force[c] : c < 6 ? row_torque[c - 3] : c == 6 ? row_rolling : real(0);
+    });
     kernel_stats s = st;
-    for (std::size_t m = 0; m < batch.size; ++m) {
-      const index_t i = batch.row[m], j = batch.other[m], k = batch.entry[m];
+    for (std::size_t m = 0; m < b.size; ++m) {
+      const index_t i = b.row[m], j = b.other[m], k = b.entry[m];
       if (i != open) {
-        kernel_load& li = out[open];
-        li.force[0] += fix; li.force[1] += fiy; li.force[2] += fiz;
-        li.torque[0] += tix; li.torque[1] += tiy; li.torque[2] += tiz;
-        li.rolling += rolling_i;
-        fix = fiy = fiz = tix = tiy = tiz = rolling_i = 0;
+        real* li = loads[open].data();
+        (load_line(li, stdx::vector_aligned) + sum_i).copy_to(li, stdx::vector_aligned);
+        sum_i = 0;
         open = i;
       }
-      const real fx = batch.out[batch_t::fx][m], fy = batch.out[batch_t::fy][m], fz = batch.out[batch_t::fz][m];
-      fix += fx; fiy += fy; fiz += fz;
-      tix += batch.out[batch_t::tix][m]; tiy += batch.out[batch_t::tiy][m]; tiz += batch.out[batch_t::tiz][m];
-      rolling_i += batch.out[batch_t::rolling_i][m];
-      kernel_load& lj = out[j];
-      lj.force[0] -= fx; lj.force[1] -= fy; lj.force[2] -= fz;
-      lj.torque[0] += batch.out[batch_t::tjx][m]; lj.torque[1] += batch.out[batch_t::tjy][m]; lj.torque[2] += batch.out[batch_t::tjz][m];
-      lj.rolling += batch.out[batch_t::rolling_j][m];
-      for (std::size_t c = 0; c < hs; ++c) hist[std::size_t(k) * hs + c] = batch.in[batch_t::history + c][m];
+      // What i and j receive, as their load lines; j gets -f (x - f is x + (-f), bit for bit).
+      constexpr std::size_t to_i[7] = {batch_t::fx, batch_t::fy, batch_t::fz, batch_t::tix, batch_t::tiy, batch_t::tiz, batch_t::rolling_i};
+      constexpr std::size_t to_j[7] = {batch_t::fx, batch_t::fy, batch_t::fz, batch_t::tjx, batch_t::tjy, batch_t::tjz, batch_t::rolling_j};
+      sum_i += load_line([&](auto f) { constexpr int c = f; return c < 7 ? b.out[to_i[c]][m] : real(0); });
+      real* lj = loads[j].data();
+      (load_line(lj, stdx::vector_aligned) +
+       load_line([&](auto f) { constexpr int c = f; return c < 3 ? -b.out[to_j[c]][m] : c < 7 ? b.out[to_j[c]][m] : real(0); }))
+          .copy_to(lj, stdx::vector_aligned);
+      for (std::size_t c = 0; c < hs; ++c) history[std::size_t(k) * hs + c] = b.in[batch_t::history + c][m];
     }
     // Most batches hold no new worst overlap (evaluate() says so): they only add their count.
     if (new_worst) {
@@ -254,11 +270,10 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     } else {
       s.contacts += batch.size;
     }
-    const vec3 force_i(fix, fiy, fiz), torque_i(tix, tiy, tiz);
     row = open;
-    row_force = force_i;
-    row_torque = torque_i;
-    row_rolling = rolling_i;
+    row_force = vec3(sum_i[0], sum_i[1], sum_i[2]);
+    row_torque = vec3(sum_i[3], sum_i[4], sum_i[5]);
+    row_rolling = sum_i[6];
     st = s;
     batch.size = 0;
   };
