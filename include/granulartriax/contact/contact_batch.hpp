@@ -48,10 +48,18 @@ struct batch_rows {
                                                      real dt) {
     const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
     const constants_lanes c{ld(first), ld(first + 1), ld(first + 2), ld(first + 3), ld(first + 4)};
+    return run_law(law, in, c, first + 5, m, g, v_rel, dt);
+  }
+
+  /// run_law() with the constants `c` given, and the history in rows `history` onwards.
+  template <LaneContactLaw Law>
+  [[gnu::always_inline]] static result_lanes run_law(const Law& law, real (&in)[Rows][Capacity],
+                                                     const constants_lanes& c, std::size_t history, std::size_t m,
+                                                     const geometry_lanes& g, const lane3& v_rel, real dt) {
     lane h[HistorySize == 0 ? 1 : HistorySize];
-    for (std::size_t q = 0; q < HistorySize; ++q) h[q] = ld(first + 5 + q);
+    for (std::size_t q = 0; q < HistorySize; ++q) h[q] = load_lanes(&in[history + q][m]);
     const result_lanes r = law.evaluate_lanes(c, g, v_rel, dt, h);
-    for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[first + 5 + q][m]);
+    for (std::size_t q = 0; q < HistorySize; ++q) store_lanes(h[q], &in[history + q][m]);
     return r;
   }
 };
@@ -85,6 +93,7 @@ struct alignas(64) contact_batch {
   index_t row[Capacity];    ///< particle i
   index_t other[Capacity];  ///< particle j
   index_t entry[Capacity];  ///< the pair's entry in the neighbour list (its history)
+  index_t pair[Capacity];   ///< the pair's materials, as their index in the table of pair constants
   std::size_t size = 0;
 
   [[nodiscard]] bool full() const { return size == Capacity; }
@@ -101,10 +110,10 @@ struct alignas(64) contact_batch {
     in[dz][m] = dx_ij.z();
   }
 
-  /// The other rows of slot m: of particles a = p[i] and b = p[j], their pair's constants and
-  /// `history_k`, the entry's HistorySize reals.
+  /// The other rows of slot m: of particles a = p[i] and b = p[j], the index of their pair's
+  /// constants in the table evaluate() is given, and `history_k`, the entry's HistorySize reals.
   template <class Particle>
-  void put_particles(std::size_t m, const Particle& a, const Particle& b, const material::pair_constants& c,
+  void put_particles(std::size_t m, const Particle& a, const Particle& b, index_t pair_index,
                      const real* history_k) {
     in[radius_i][m] = a.radius;
     in[radius_j][m] = b.radius;
@@ -118,7 +127,8 @@ struct alignas(64) contact_batch {
     in[wjx][m] = b.angular_velocity.x();
     in[wjy][m] = b.angular_velocity.y();
     in[wjz][m] = b.angular_velocity.z();
-    rows::put(in, youngs, m, c, history_k);
+    pair[m] = pair_index;
+    for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_k[h];
   }
 
   /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of
@@ -128,10 +138,27 @@ struct alignas(64) contact_batch {
   /// kernel_stats::record() against the worst at the batch's start. If none has, recording them
   /// one by one would change nothing but the count: no comparison would pass, so that worst would
   /// stay the one compared against.
+  /// `table` is the table of pair constants that put_particles()'s indices point into. When all
+  /// the batch's contacts have one pair of materials (a bead packing), its constants are
+  /// broadcast to every lane; otherwise each contact's are copied into their rows first.
   template <LaneContactLaw Law>
-  bool evaluate(const Law& law, real dt, real worst_ratio = 0) {
+  bool evaluate(const Law& law, const material::pair_constants* table, real dt, real worst_ratio = 0) {
     if (size == 0) return false;
+    bool uniform = true;
+    for (std::size_t m = 1; m < size; ++m) uniform &= pair[m] == pair[0];
+    if (!uniform)
+      for (std::size_t m = 0; m < size; ++m) {
+        const material::pair_constants& c = table[pair[m]];
+        in[youngs][m] = c.effective_youngs;
+        in[shear][m] = c.effective_shear;
+        in[beta][m] = c.beta;
+        in[mu_s][m] = c.static_friction;
+        in[mu_r][m] = c.rolling_friction;
+      }
     const std::size_t padded = rows::pad(in, size);
+    const material::pair_constants& c0 = table[pair[0]];
+    const constants_lanes one_pair{lane(c0.effective_youngs), lane(c0.effective_shear), lane(c0.beta),
+                                   lane(c0.static_friction), lane(c0.rolling_friction)};
     const lane worst(worst_ratio);
     lane_mask worse(false);
     for (std::size_t m = 0; m < padded; m += lane_width) {
@@ -149,7 +176,8 @@ struct alignas(64) contact_batch {
       g.lever_j = rj - lane(0.5) * g.overlap;
       const lane3 wi{ld(wix), ld(wiy), ld(wiz)}, wj{ld(wjx), ld(wjy), ld(wjz)};
       const lane3 v_rel = lane3{ld(dvx), ld(dvy), ld(dvz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
-      const result_lanes r = rows::run_law(law, in, youngs, m, g, v_rel, dt);
+      const result_lanes r = uniform ? rows::run_law(law, in, one_pair, history, m, g, v_rel, dt)
+                                     : rows::run_law(law, in, youngs, m, g, v_rel, dt);
       const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
       st(r.force.x, fx), st(r.force.y, fy), st(r.force.z, fz);
       st(r.torque_i.x, tix), st(r.torque_i.y, tiy), st(r.torque_i.z, tiz);

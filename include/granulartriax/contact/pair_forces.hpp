@@ -228,7 +228,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   vec3 row_force = vec3::Zero(), row_torque = vec3::Zero();
   real row_rolling = 0;
   const auto run_batch = [&]() {
-    const bool new_worst = batch.evaluate(law, dt, st.worst_overlap_ratio);
+    const bool new_worst = batch.evaluate(law, table, dt, st.worst_overlap_ratio);
     // Locals, so that the sums and the pointers stay in registers rather than being read back
     // through the captured variables after every store. The row's sums and each j's share are
     // load lines of eight reals (one vector with AVX-512): the same additions, in the same
@@ -309,7 +309,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     for (std::size_t m = first; m < n; ++m) {
       const auto& a = p[batch.row[m]];
       const auto& b = p[batch.other[m]];
-      batch.put_particles(m, a, b, table[a.material * nmat + b.material], hist + std::size_t(batch.entry[m]) * hs);
+      batch.put_particles(m, a, b, static_cast<index_t>(a.material * nmat + b.material), hist + std::size_t(batch.entry[m]) * hs);
     }
     batch.size = n;
     if (batch.full()) run_batch();

@@ -48,7 +48,7 @@ struct comparison {
 /// Particles of the paper's 3 mm beads and 0.5 mm membrane particles, glass or membrane, placed
 /// at random in a box so that each touches a few others; velocities and spins at random.
 std::vector<kernel_particle> random_particles(std::size_t n, real box, const material::paper_materials& m,
-                                              std::mt19937_64& rng) {
+                                              std::mt19937_64& rng, int material = -1) {
   std::uniform_real_distribution<real> u(-1, 1), pos(0, box);
   std::vector<kernel_particle> p(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -59,7 +59,7 @@ std::vector<kernel_particle> random_particles(std::size_t n, real box, const mat
     p[i].inv_mass = 1 / (density * 4.0 / 3.0 * M_PI * std::pow(p[i].radius, 3));
     p[i].velocity = vec3(u(rng), u(rng), u(rng)) * 0.05;
     p[i].angular_velocity = vec3(u(rng), u(rng), u(rng)) * 20;
-    p[i].material = bead ? m.glass : m.membrane;
+    p[i].material = material >= 0 ? static_cast<material::material_id>(material) : bead ? m.glass : m.membrane;
   }
   return p;
 }
@@ -197,14 +197,17 @@ TEST_CASE("lane law: evaluate_lanes equals evaluate in every lane", "[contact][l
 TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact][lanes]") {
   const hertz_mindlin_rolling law;
   const auto paper = material::paper_table_1();
-  std::mt19937_64 rng(7);
   const std::size_t n = 1500;
-  const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
-  const neighbour::verlet_list list = random_list(p, 0.3e-3, rng);
   const real dt = 3e-7;
-
-  // Two row ranges, as two threads would split them, each into its own loads.
-  for (const std::size_t split : {n, std::size_t(n / 3)}) {
+  // Glass beads and membrane particles mixed (every batch holds several pairs of materials), and
+  // one material for all (every batch's constants broadcast): glass, and the membrane's, whose
+  // pair constants are not the table's first.
+  for (const int material : {-1, int(paper.glass), int(paper.membrane)})
+  for (const std::size_t split : {n, std::size_t(n / 3)}) {  // one row range, or two as two threads split them
+    INFO("material " << material);
+    std::mt19937_64 rng_m(7);
+    const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng_m, material);
+    const neighbour::verlet_list list = random_list(p, 0.3e-3, rng_m);
     neighbour::verlet_list ls = list, ll = list;
     std::vector<kernel_load> out_s(n), out_l(n);
     kernel_stats st_s, st_l, st_s2, st_l2;
