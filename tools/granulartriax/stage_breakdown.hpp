@@ -65,10 +65,10 @@ inline std::string stage_breakdown_text(const std::string& label, const std::vec
         if (h.name == n) s += h.seconds;
       text += format(" %*s", static_cast<int>(std::max<std::size_t>(n.size(), 6)), share(s).c_str());
     }
-    const std::string imbalance = p.threads.size() > 1 && p.kernel_imbalance() > 0 ? format("%.2f", p.kernel_imbalance()) : "-";
+    const std::string imbalance = p.active_threads() > 1 ? format("%.2f", p.kernel_imbalance()) : "-";
     text += format(" %8s %9s %7s %9s\n", share(p.checks).c_str(), share(p.observers).c_str(),
                    share(std::max(0.0, t.wall_seconds - step_seconds)).c_str(), imbalance.c_str());
-    threaded = threaded || p.threads.size() > 1;
+    threaded = threaded || p.active_threads() > 1;
   }
   if (threaded)
     text += "  imbalance: the slowest thread's contact kernels over the mean of all threads' (1.00: balanced;\n"

@@ -251,7 +251,8 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
         sum_i = 0;
         open = i;
       }
-      // What i and j receive, as their load lines; j gets -f (x - f is x + (-f), bit for bit).
+      // What i and j receive, as their load lines; j gets -f (x - f is x + (-f) bit for bit
+      // for every f but a NaN, whose sign bit differs; a NaN stops the run at the fault scan).
       constexpr std::size_t to_i[7] = {batch_t::fx, batch_t::fy, batch_t::fz, batch_t::tix, batch_t::tiy, batch_t::tiz, batch_t::rolling_i};
       constexpr std::size_t to_j[7] = {batch_t::fx, batch_t::fy, batch_t::fz, batch_t::tjx, batch_t::tjy, batch_t::tjz, batch_t::rolling_j};
       sum_i += load_line([&](auto f) { constexpr int c = f; return c < 7 ? b.out[to_i[c]][m] : real(0); });

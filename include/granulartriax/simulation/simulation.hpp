@@ -268,10 +268,9 @@ public:
   void reset_profile() {
     std::vector<step_profile::hook_time> hooks = std::move(m_profile.hooks);
     for (auto& h : hooks) h.seconds = 0;
-    const std::size_t threads = m_profile.threads.size();
     m_profile = {};
     m_profile.hooks = std::move(hooks);
-    m_profile.threads.resize(threads);
+    m_profile.threads.assign(static_cast<std::size_t>(m_threads), {});
   }
 
   /// Advances by `steps` time steps.
@@ -792,62 +791,71 @@ private:
     for (auto& l : m_thread_plane_loads) l = {};
     for (auto& l : m_thread_cylinder_loads) l = {};
     const bool bounds = bounds_active();
+    for (auto& slot : m_thread_times) slot.time = {};
 #pragma omp parallel num_threads(m_threads) if (m_threads > 1)
     {
 #ifdef _OPENMP
-      const int t = omp_get_thread_num();
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
 #else
-      const int t = 0;
+      const int t = 0, team = 1;
 #endif
-      // Static blocks of rows: the same split for the same thread count.
-      const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      // Static blocks of rows: the same split for the same thread count. A team smaller than
+      // asked (step() called inside the caller's own parallel region, a thread limit) still
+      // does every block: thread t takes blocks t, t + team, ..., each into its own buffer, so
+      // the result is the same bits as with a thread per block.
       const auto t_start = clock::now();
       const contact::store_particles p(m_store);
-      contact::kernel_load* out = m_loads[static_cast<std::size_t>(t)].data();
-      contact::kernel_stats pair_stats, wall_stats;
-      contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
-      for (std::size_t w = 0; w < np; ++w)
-        contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(),
-                              rows_of(m_plane_near[w], lo, hi), out,
-                              m_thread_plane_loads[static_cast<std::size_t>(t) * np + w], wall_stats);
-      for (std::size_t w = 0; w < nc; ++w)
-        contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(),
-                                 rows_of(m_cylinder_near[w], lo, hi), out,
-                                 m_thread_cylinder_loads[static_cast<std::size_t>(t) * nc + w], wall_stats);
-      m_thread_stats[static_cast<std::size_t>(t)] = pair_stats;
-      m_thread_wall_stats[static_cast<std::size_t>(t)] = wall_stats;
+      for (int block = t; block < m_threads; block += team) {
+        const auto k = static_cast<std::size_t>(block);
+        const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
+        contact::kernel_load* out = m_loads[k].data();
+        contact::kernel_stats pair_stats, wall_stats;
+        contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
+        for (std::size_t w = 0; w < np; ++w)
+          contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(),
+                                rows_of(m_plane_near[w], lo, hi), out, m_thread_plane_loads[k * np + w], wall_stats);
+        for (std::size_t w = 0; w < nc; ++w)
+          contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(),
+                                   rows_of(m_cylinder_near[w], lo, hi), out, m_thread_cylinder_loads[k * nc + w],
+                                   wall_stats);
+        m_thread_stats[k] = pair_stats;
+        m_thread_wall_stats[k] = wall_stats;
+      }
       const auto t_kernels = clock::now();
-      if (m_threads > 1) {
+      if (team > 1) {
 #pragma omp barrier
       }
       const auto t_barrier = clock::now();
-      // This thread's block of the store receives every buffer's share, in thread order, added
-      // to gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
+      // Each block of the store receives every buffer's share, in buffer order, added to
+      // gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
       // store, gravity and the loads take one pass over the store instead of two. With
       // finish_step the block then gets its second half kick and its fault scan: a block's forces
       // are final once its own thread added them, so no barrier; chunk by chunk, so that the kick
       // finds the forces, and the scan the velocities, it reads in L1.
-      fault_scan scan;
       double kick_seconds = 0, scan_seconds = 0;
-      for (std::size_t b = lo; b < hi; b += integrate_chunk) {
-        const std::size_t e = std::min(hi, b + integrate_chunk);
-        if (!hooks && m_threads == 1) {
-          add_loads_to_gravity(b, e);
-        } else {
-          if (!hooks) apply_gravity(b, e);
-          for (int k = 0; k < m_threads; ++k) add_loads(k, b, e);
+      for (int block = t; block < m_threads; block += team) {
+        const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
+        fault_scan scan;
+        for (std::size_t b = lo; b < hi; b += integrate_chunk) {
+          const std::size_t e = std::min(hi, b + integrate_chunk);
+          if (!hooks && m_threads == 1) {
+            add_loads_to_gravity(b, e);
+          } else {
+            if (!hooks) apply_gravity(b, e);
+            for (int k = 0; k < m_threads; ++k) add_loads(k, b, e);
+          }
+          if (!finish_step) continue;
+          const auto t_loads = clock::now();
+          m_integrator.kick(m_store, 0.5 * dt, b, e);
+          const auto t_kick = clock::now();
+          const fault_scan found = scan_faults(b, e, bounds);
+          scan.non_finite_bits |= found.non_finite_bits;
+          scan.beyond += found.beyond;
+          kick_seconds += seconds_between(t_loads, t_kick);
+          scan_seconds += seconds_between(t_kick, clock::now());
         }
-        if (!finish_step) continue;
-        const auto t_loads = clock::now();
-        m_integrator.kick(m_store, 0.5 * dt, b, e);
-        const auto t_kick = clock::now();
-        const fault_scan found = scan_faults(b, e, bounds);
-        scan.non_finite_bits |= found.non_finite_bits;
-        scan.beyond += found.beyond;
-        kick_seconds += seconds_between(t_loads, t_kick);
-        scan_seconds += seconds_between(t_kick, clock::now());
+        m_thread_scans[static_cast<std::size_t>(block)] = scan;
       }
-      m_thread_scans[static_cast<std::size_t>(t)] = scan;
       step_profile::thread_time& own = m_thread_times[static_cast<std::size_t>(t)].time;
       own.kernels = seconds_between(t_start, t_kernels);
       own.waiting = seconds_between(t_kernels, t_barrier);

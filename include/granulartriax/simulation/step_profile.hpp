@@ -12,9 +12,9 @@ namespace granulartriax::simulation {
 
 /// Wall time of the steps [s], summed by phase since the simulation was made (or since
 /// simulation::reset_profile()). Measured with std::chrono::steady_clock around each phase of
-/// simulation::step(): seven clock reads per step, one per force hook plus one before them, and
-/// in the contacts phase three per thread plus two per chunk of its block (1,024 particles); none
-/// inside a loop over particles.
+/// simulation::step(): six clock reads per step, one per force hook plus one before them, and
+/// in the contacts phase four per thread plus three per chunk of its block (1,024 particles);
+/// none inside a loop over particles.
 struct step_profile {
   /// One force hook (bonds, confinement, platen ties, ...) and the time it took.
   struct hook_time {
@@ -23,8 +23,9 @@ struct step_profile {
   };
 
   /// One thread of the contacts phase, summed over the steps [s]: its pair and wall kernels over
-  /// its block of rows, its wait at the barrier until every thread's kernels are done (0 on one
-  /// thread), and then its block's share of the loads, second half kick and fault scan. A
+  /// its block of rows, its wait at the barrier until every thread's kernels are done (on one
+  /// thread only the two clock reads around the barrier that is not there), and then its block's
+  /// share of the loads, second half kick and fault scan. A
   /// thread that waits long beside one that hardly waits has the lighter block: its rows hold
   /// fewer contacts (the store's order decides; simulation::resort()).
   struct thread_time {
@@ -48,16 +49,23 @@ struct step_profile {
     for (const auto& h : hooks) s += h.seconds;
     return s;
   }
-  /// The slowest thread's kernel time over the mean of all threads' kernel times: 1 when the
-  /// blocks are balanced, up to the thread count when one thread has all the contacts; 0 before
-  /// any step.
+  /// The threads that ran kernels in these steps (an entry of `threads` stays 0 for a thread
+  /// number the steps did not use: the thread count fell, or the team was smaller than asked).
+  [[nodiscard]] std::size_t active_threads() const {
+    std::size_t n = 0;
+    for (const auto& t : threads) n += t.kernels > 0 ? 1 : 0;
+    return n;
+  }
+  /// The slowest thread's kernel time over the mean of the active threads' kernel times: 1 when
+  /// the blocks are balanced, nearly the thread count when one thread has all the contacts; 0
+  /// before any step.
   [[nodiscard]] double kernel_imbalance() const {
     double most = 0, sum = 0;
     for (const auto& t : threads) {
       most = t.kernels > most ? t.kernels : most;
       sum += t.kernels;
     }
-    return sum > 0 ? most * static_cast<double>(threads.size()) / sum : 0;
+    return sum > 0 ? most * static_cast<double>(active_threads()) / sum : 0;
   }
   [[nodiscard]] double total() const { return integrate + neighbours + contacts + checks + observers + hook_seconds(); }
 

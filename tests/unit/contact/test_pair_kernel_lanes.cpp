@@ -11,6 +11,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <bit>
+#include <cstdint>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -233,11 +236,14 @@ TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact]
     }
     for (const real h : ls.history) hmax = std::max(hmax, std::abs(h));
     comparison cmp;
+    std::size_t unused_set = 0;  // the load line's eighth real, which the lanes add +0 to, stays +0
     for (std::size_t i = 0; i < n; ++i) {
       cmp.check(out_s[i].force, out_l[i].force, fmax);
       cmp.check(out_s[i].torque, out_l[i].torque, tmax);
       cmp.check(out_s[i].rolling, out_l[i].rolling, rmax);
+      unused_set += std::bit_cast<std::uint64_t>(out_l[i].unused) != 0;
     }
+    CHECK(unused_set == 0);
     std::size_t reset = 0;
     for (std::size_t e = 0; e < ls.history.size(); ++e) {
       cmp.check(ls.history[e], ll.history[e], hmax);

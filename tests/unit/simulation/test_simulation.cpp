@@ -9,6 +9,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace granulartriax;
 using Catch::Matchers::Contains;
@@ -383,29 +388,51 @@ TEST_CASE("simulation: the step profile gives each phase and each named force ho
   CHECK(sim.profile().hooks[1].seconds == 0);
 }
 
-TEST_CASE("simulation: the step profile gives each thread's kernels and its wait for the others", "[simulation][profile][threads]") {
+namespace {
+
+/// 1,000 beads three diameters apart (none within another's skin) in slots [0, 1000), and above
+/// them a cubic lattice of 1,000 beads that touch their six neighbours in slots [1000, 2000):
+/// on 2 threads thread 0's block has no contact and thread 1's all 2,700 of them.
+simulation::simulation<> lopsided(int threads) {
   auto p = material::paper_table_1();
   const real r = 0.0015;
-  for (const int threads : {1, 2}) {
+  simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .threads = threads});
+  int id = 0;
+  for (int k = 0; k < 1000; ++k)
+    sim.add_particle({.id = id++, .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
+  const real a = 2 * r * 0.9995;
+  for (int k = 0; k < 1000; ++k)
+    sim.add_particle({.id = id++, .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r,
+                      .material = p.glass});
+  return sim;
+}
+
+} // namespace
+
+TEST_CASE("simulation: the step profile gives each thread's kernels and its wait for the others", "[simulation][profile][threads]") {
+#ifdef _OPENMP
+  const std::vector<int> counts = {1, 2};
+#else
+  const std::vector<int> counts = {1};
+#endif
+  for (const int threads : counts) {
     INFO("threads = " << threads);
-    // Slots [0, 1000): beads three diameters apart, none within the skin of another; above them,
-    // slots [1000, 2000): a cubic lattice of beads that touch their six neighbours. On 2 threads
-    // thread 0's block has no contact and thread 1's all of them, so thread 0 waits.
-    simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .threads = threads});
-    int id = 0;
-    for (int k = 0; k < 1000; ++k)
-      sim.add_particle({.id = id++, .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
-    const real a = 2 * r * 0.9995;
-    for (int k = 0; k < 1000; ++k)
-      sim.add_particle({.id = id++, .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r,
-                        .material = p.glass});
+    auto sim = lopsided(threads);
     sim.prepare();
     REQUIRE(sim.threads() == threads);
     REQUIRE(sim.pair_stats().contacts == 2700);  // 3 x 10 x 10 x 9 lattice bonds
-    sim.reset_profile();
-    sim.run(100);
-    const simulation::step_profile prof = sim.profile();
+    // Thread 0's kernels take about a twentieth of thread 1's on an idle machine. On a loaded one
+    // (ctest -j2, each test on 2 threads) a thread descheduled inside its kernels can take longer:
+    // the ratio must hold in one of three rounds.
+    simulation::step_profile prof;
+    for (int round = 0; round < 3; ++round) {
+      sim.reset_profile();
+      sim.run(100);
+      prof = sim.profile();
+      if (threads == 1 || prof.threads.at(1).kernels > 2 * prof.threads.at(0).kernels) break;
+    }
     REQUIRE(prof.threads.size() == static_cast<std::size_t>(threads));
+    CHECK(prof.active_threads() == static_cast<std::size_t>(threads));
     for (const auto& t : prof.threads) {
       // Each thread's part of the phase lies inside it: the loads in `contacts`, the second half
       // kick in `integrate`, the fault scan in `checks`.
@@ -417,8 +444,7 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
       CHECK(prof.threads[0].waiting < 0.1 * prof.threads[0].kernels);  // no barrier: two clock reads
       CHECK(prof.kernel_imbalance() == Approx(1));
     } else {
-      // About 20 times as long on an idle machine. Not compared: the waits, which a loaded
-      // machine (ctest -j2, each test on 2 threads) fills with time spent descheduled.
+      // Not compared: the waits, which a loaded machine fills with time spent descheduled.
       CHECK(prof.threads[1].kernels > 2 * prof.threads[0].kernels);
       CHECK(prof.threads[0].waiting > 0);
       CHECK(prof.kernel_imbalance() > 1.3);
@@ -428,11 +454,50 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
     const std::size_t busy = prof.threads.size() - 1;
     CHECK(sim.profile().since(prof).threads[busy].kernels == 0);
     sim.run(10);
-    CHECK(sim.profile().since(prof).threads[busy].kernels > 0);
-    CHECK(sim.profile().since(prof).threads[busy].kernels < prof.threads[busy].kernels);
+    const simulation::step_profile later = sim.profile();
+    CHECK(later.since(prof).threads[busy].kernels == later.threads[busy].kernels - prof.threads[busy].kernels);
+    CHECK(later.since(prof).threads[busy].kernels > 0);
     sim.reset_profile();
     CHECK(sim.profile().threads.size() == static_cast<std::size_t>(threads));
     CHECK(sim.profile().threads[0].kernels == 0);
+    CHECK(sim.profile().active_threads() == 0);
     CHECK(sim.profile().kernel_imbalance() == 0);
   }
 }
+
+#ifdef _OPENMP
+TEST_CASE("simulation: a team smaller than the threads asked for does every block, with the same bits", "[simulation][threads]") {
+  // step() inside the caller's own parallel region, with nesting off: the step's regions get a
+  // team of one thread however many they ask for. That thread must do both blocks (before, it
+  // did block 0 only, so the other half of the store got no loads, no kick and no fault scan).
+  auto plain = lopsided(2), nested = lopsided(2);
+  plain.prepare();
+  nested.prepare();
+  REQUIRE(nested.threads() == 2);
+  plain.run(50);
+  const int levels = omp_get_max_active_levels();
+  omp_set_max_active_levels(1);
+  int outer = 0;
+#pragma omp parallel num_threads(2)
+  {
+#pragma omp single
+    {
+      outer = omp_get_num_threads();
+      nested.reset_profile();
+      nested.run(50);
+    }
+  }
+  omp_set_max_active_levels(levels);
+  REQUIRE(outer == 2);  // else the step's regions were not nested, and had their threads
+  CHECK(nested.profile().active_threads() == 1);
+  const auto& a = plain.particles();
+  const auto& b = nested.particles();
+  REQUIRE(a.size() == b.size());
+  std::size_t differ = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    differ += a.position(i) != b.position(i) || a.velocity(i) != b.velocity(i) ||
+              a.angular_velocity(i) != b.angular_velocity(i) || a.id[i] != b.id[i];
+  CHECK(differ == 0);
+  CHECK(plain.pair_stats().contacts == nested.pair_stats().contacts);
+}
+#endif
