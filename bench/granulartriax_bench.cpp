@@ -240,6 +240,7 @@ double pair_kernel_seconds(const contact::store_particles& p, std::size_t n, con
       }
   }
   l.offsets[n] = static_cast<index_t>(l.neighbours.size());
+  l.index_owners();
   entries = l.neighbours.size();
   std::vector<contact::kernel_load> out(n);
   contact::kernel_stats stats;

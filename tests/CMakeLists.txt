@@ -38,6 +38,21 @@ foreach(folder IN LISTS unit_folders)
     endif()
   endif()
 endforeach()
+# The lane kernels once more, compiled for this machine's widest vectors (AVX-512 here: 8 lanes,
+# the load lines in one vector), which the builds above (SSE2, 2 lanes) do not reach. Multiply-adds
+# are not contracted, so the lanes must still give the scalar kernel's results bit for bit.
+include(CheckCXXCompilerFlag)
+check_cxx_compiler_flag("-march=native" GRANULARTRIAX_HAS_MARCH_NATIVE)
+if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
+  add_executable(test_unit_contact_native unit/contact/test_pair_kernel_lanes.cpp)
+  target_link_libraries(test_unit_contact_native PRIVATE granulartriax_test_main)
+  # -Wno-maybe-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd,
+  # GCC bug 105593), not in our code.
+  target_compile_options(test_unit_contact_native PRIVATE -march=native -ffp-contract=off -Wno-maybe-uninitialized)
+  target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
+  catch_discover_tests(test_unit_contact_native TEST_PREFIX "unit/contact (native): " PROPERTIES LABELS "unit"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endif()
 granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
 granulartriax_add_test_folder(numeric/slow LABEL slow)

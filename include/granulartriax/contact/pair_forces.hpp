@@ -3,6 +3,7 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/core/assert.hpp>
 #include <granulartriax/contact/contact_batch.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/geometry/walls.hpp>
@@ -279,32 +280,33 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     batch.size = 0;
   };
 
-  std::size_t i = row_begin;
+  // The entries of rows [row_begin, row_end) in one loop, each with its row from list.owners:
+  // a loop per row ends after each row's 3-4 entries on a branch no predictor learns. At
+  // N = 20,000 this ran 1.10x faster; at 5,000 the same (bench/README.md, session 18).
+  GRANULARTRIAX_ASSERT(list.owners.size() == list.neighbours.size(),
+                       "pair_forces_lanes: the list's owners are not indexed (verlet_list::index_owners())");
+  const index_t* own = list.owners.data();
   index_t k = row_begin < row_end ? off[row_begin] : 0;
-  while (i < row_end) {
-    // The distance test, into free slots [first, n) of the batch, row by row, until the rows or
-    // the batch run out. Entries that do not touch get their history reset, by a mask.
+  const index_t k_end = row_begin < row_end ? off[row_end] : 0;
+  while (k < k_end) {
+    // The distance test, into free slots [first, n) of the batch, until the entries or the
+    // batch run out. Entries that do not touch get their history reset, by a mask.
     const std::size_t first = batch.size;
     std::size_t n = first;
-    for (; i < row_end && n < batch_t::capacity; ++i) {
-      const auto& a = p[i];
-      const index_t e = off[i + 1];
-      for (; k < e && n < batch_t::capacity; ++k) {
-        const index_t j = nb[k];
-        vec3 dx;
-        real d2, sum;
-        const bool touch = touching(a, p[j], dx, d2, sum);
-        batch.row[n] = static_cast<index_t>(i);
-        batch.other[n] = j;
-        batch.entry[n] = k;
-        batch.put_distance(n, dx, d2, sum);
-        n += touch;
-        // h & mask: compilers turn the select `touch ? h : 0` back into a branch around a store.
-        const std::uint64_t keep = std::uint64_t(0) - std::uint64_t(touch);
-        real* h = hist + std::size_t(k) * hs;
-        for (std::size_t c = 0; c < hs; ++c) h[c] = std::bit_cast<real>(std::bit_cast<std::uint64_t>(h[c]) & keep);
-      }
-      if (k < e) break;  // the batch is full inside row i
+    for (; k < k_end && n < batch_t::capacity; ++k) {
+      const index_t i = own[k], j = nb[k];
+      vec3 dx;
+      real d2, sum;
+      const bool touch = touching(p[i], p[j], dx, d2, sum);
+      batch.row[n] = i;
+      batch.other[n] = j;
+      batch.entry[n] = k;
+      batch.put_distance(n, dx, d2, sum);
+      n += touch;
+      // h & mask: compilers turn the select `touch ? h : 0` back into a branch around a store.
+      const std::uint64_t keep = std::uint64_t(0) - std::uint64_t(touch);
+      real* h = hist + std::size_t(k) * hs;
+      for (std::size_t c = 0; c < hs; ++c) h[c] = std::bit_cast<real>(std::bit_cast<std::uint64_t>(h[c]) & keep);
     }
     // What the law needs of the touching pairs found.
     for (std::size_t m = first; m < n; ++m) {

@@ -23,6 +23,7 @@ class verlet_list {
 public:
   std::vector<index_t> offsets;     ///< size n+1; row i is neighbours[offsets[i] .. offsets[i+1])
   std::vector<index_t> neighbours;  ///< j of each entry
+  std::vector<index_t> owners;      ///< i of each entry, the row it is in (index_owners())
   std::vector<real> history;        ///< history_size reals per entry, oriented from row owner i to j
 
   verlet_list() = default;
@@ -93,6 +94,7 @@ public:
       std::sort(neighbours.begin() + offsets[i], neighbours.end());
     }
     offsets[n] = static_cast<index_t>(neighbours.size());
+    index_owners();
 
     history.assign(neighbours.size() * m_history_size, 0.0);
     if (carry) {
@@ -168,7 +170,17 @@ public:
     at_build.position.z.assign(l.m_z0.begin(), l.m_z0.end());
     l.m_grid.build(at_build, skin);
     l.m_rebuilds = rebuilds;
+    l.index_owners();
     *this = std::move(l);
+  }
+
+  /// Sets owners[k] to the row of entry k. build() and load() call it; a list whose offsets
+  /// and neighbours are filled by hand must call it before a kernel walks the list: the pair
+  /// kernel walks entries, not rows, and takes each entry's i from `owners`.
+  void index_owners() {
+    owners.resize(neighbours.size());
+    for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
+      std::fill(owners.begin() + offsets[i], owners.begin() + offsets[i + 1], static_cast<index_t>(i));
   }
 
 private:

@@ -93,6 +93,7 @@ neighbour::verlet_list random_list(const std::vector<kernel_particle>& p, real c
     }
   }
   l.offsets[n] = static_cast<index_t>(l.neighbours.size());
+  l.index_owners();
   return l;
 }
 
