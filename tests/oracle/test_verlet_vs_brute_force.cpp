@@ -38,8 +38,10 @@ storage::particle_store random_store(std::size_t n, double rmin, double rmax, do
 
 std::set<id_pair> list_pairs(const storage::particle_store& s, const neighbour::verlet_list& l) {
   std::set<id_pair> out;
+  REQUIRE(l.owners.size() == l.neighbours.size());  // the pair kernel takes each entry's row from it
   for (std::size_t i = 0; i + 1 < l.offsets.size(); ++i)
     for (index_t k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {
+      REQUIRE(l.owners[k] == i);
       const particle_id a = s.id[i], b = s.id[l.neighbours[k]];
       const bool fresh = out.insert({std::min(a, b), std::max(a, b)}).second;
       REQUIRE(fresh);  // each pair once: a half list

@@ -3,9 +3,9 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
-#include <granulartriax/core/assert.hpp>
 #include <granulartriax/contact/contact_batch.hpp>
 #include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/core/assert.hpp>
 #include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/neighbour/verlet_list.hpp>
