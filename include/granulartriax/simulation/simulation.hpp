@@ -123,9 +123,6 @@ public:
   [[nodiscard]] const simulation_params& params() const noexcept { return m_params; }
   [[nodiscard]] const contact_law& law() const noexcept { return m_law; }
   [[nodiscard]] const neighbour::verlet_list& neighbours() const noexcept { return m_list; }
-  /// The rows of the list each thread's contacts kernels take: thread t rows [split[t], split[t + 1]),
-  /// balanced by list entries (split_kernel_rows()); threads() + 1 values once prepared.
-  [[nodiscard]] const std::vector<std::size_t>& kernel_split() const noexcept { return m_kernel_rows; }
 
   /// Adds a particle (before or between runs; the neighbour list is rebuilt).
   index_t add_particle(const storage::particle_init& p) {
@@ -595,45 +592,13 @@ private:
     return m_store.size() * static_cast<std::size_t>(t) / static_cast<std::size_t>(m_threads);
   }
 
-  /// The first row of thread t's contacts kernels (rows [kernel_begin(t), kernel_begin(t + 1))).
-  [[nodiscard]] std::size_t kernel_begin(int t) const { return m_kernel_rows[static_cast<std::size_t>(t)]; }
-
-  /// Splits the rows of the list among the threads' kernels by work, not by particle count:
-  /// each block gets about the same number of list entries plus rows, which the kernel's time
-  /// follows. Split by particles, the second half of the confined specimen had 8 % more touching
-  /// pairs than the first and its thread waited for it (bench/README.md, session 17). The
-  /// integration keeps the blocks of block_begin(); the load buffers are summed by store block
-  /// over each kernel block's touched range, so any split sums correctly. A function of the list
-  /// alone: the same rows, the same split, on every run and after a restart.
-  void split_kernel_rows() {
-    const std::size_t n = m_store.size();
-    const auto threads = static_cast<std::size_t>(m_threads);
-    m_kernel_rows.resize(threads + 1);
-    if (m_list.offsets.size() != n + 1) {  // no list yet: the particle blocks
-      for (std::size_t t = 0; t <= threads; ++t) m_kernel_rows[t] = block_begin(static_cast<int>(t));
-      return;
-    }
-    // Work before row i: offsets[i] + i, increasing in i; row boundary t is the first row whose
-    // work before it reaches t / threads of the whole.
-    const std::size_t total = m_list.offsets[n] + n;
-    std::size_t i = 0;
-    m_kernel_rows[0] = 0;
-    for (std::size_t t = 1; t < threads; ++t) {
-      const std::size_t target = total * t / threads;
-      while (i < n && m_list.offsets[i] + i < target) ++i;
-      m_kernel_rows[t] = i;
-    }
-    m_kernel_rows[threads] = n;
-  }
-
   /// The particles each thread's kernels write to: its rows and their neighbours. With a half
   /// list in cell order that is its own block and a little beyond, so the other threads need
   /// only add that part of its load buffer.
   void update_touched() {
-    split_kernel_rows();
     for (int t = 0; t < m_threads; ++t) {
-      std::size_t lo = kernel_begin(t), hi = kernel_begin(t + 1);
-      for (std::size_t i = kernel_begin(t); i < kernel_begin(t + 1); ++i) {
+      std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      for (std::size_t i = block_begin(t); i < block_begin(t + 1); ++i) {
         const index_t b = m_list.offsets[i], e = m_list.offsets[i + 1];
         if (b == e) continue;
         // Rows are sorted: the first and last entries are the smallest and largest j.
@@ -842,7 +807,7 @@ private:
       const contact::store_particles p(m_store);
       for (int block = t; block < m_threads; block += team) {
         const auto k = static_cast<std::size_t>(block);
-        const std::size_t lo = kernel_begin(block), hi = kernel_begin(block + 1);
+        const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
         contact::kernel_load* out = m_loads[k].data();
         contact::kernel_stats pair_stats, wall_stats;
         contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
@@ -1066,7 +1031,6 @@ private:
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
-  std::vector<std::size_t> m_kernel_rows;                              // first row of each thread's kernels, and n
   std::vector<fault_scan> m_thread_scans;                             // each thread's block, last step
   // Each thread's times in the contacts phase, on a cache line of its own (summed every step).
   struct alignas(64) padded_thread_time {

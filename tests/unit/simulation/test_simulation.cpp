@@ -390,20 +390,16 @@ TEST_CASE("simulation: the step profile gives each phase and each named force ho
 
 namespace {
 
-/// Two cubic lattices of 1,000 beads each, one above the other. In slots [0, 1000) the beads are
-/// 0.2 mm apart, inside the skin (0.45 mm): 2,700 list entries and no contact. In slots
-/// [1000, 2000) they touch their six neighbours: 2,700 entries and 2,700 contacts. The kernels'
-/// split by list entries gives each thread one lattice (`touching_apart`), so thread 1 does all the
-/// contacts. With `touching_apart` false the first 1,000 beads are three diameters apart instead,
-/// with no entry at all.
-simulation::simulation<> lopsided(int threads, bool touching_apart = true) {
+/// 1,000 beads three diameters apart (none within another's skin) in slots [0, 1000), and above
+/// them a cubic lattice of 1,000 beads that touch their six neighbours in slots [1000, 2000):
+/// on 2 threads thread 0's block has no contact and thread 1's all 2,700 of them.
+simulation::simulation<> lopsided(int threads) {
   auto p = material::paper_table_1();
   const real r = 0.0015;
   simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .threads = threads});
   int id = 0;
-  const real apart = touching_apart ? 2 * r + 0.2e-3 : 6 * r;
   for (int k = 0; k < 1000; ++k)
-    sim.add_particle({.id = id++, .position = apart * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
+    sim.add_particle({.id = id++, .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
   const real a = 2 * r * 0.9995;
   for (int k = 0; k < 1000; ++k)
     sim.add_particle({.id = id++, .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r,
@@ -425,8 +421,6 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
     sim.prepare();
     REQUIRE(sim.threads() == threads);
     REQUIRE(sim.pair_stats().contacts == 2700);  // 3 x 10 x 10 x 9 lattice bonds
-    REQUIRE(sim.neighbours().size() == 2 * 2700);
-    if (threads == 2) REQUIRE(sim.kernel_split() == std::vector<std::size_t>{0, 1000, 2000});
     // Thread 0's kernels take about a twentieth of thread 1's on an idle machine. On a loaded one
     // (ctest -j2, each test on 2 threads) a thread descheduled inside its kernels can take longer:
     // the ratio must hold in one of three rounds.
@@ -472,35 +466,6 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
 }
 
 #ifdef _OPENMP
-TEST_CASE("simulation: the contacts kernels' rows are split among the threads by list entries", "[simulation][threads]") {
-  // 1,000 beads with no list entry, then 1,000 in a lattice with 2,700: split by particles, one
-  // thread would get every entry. The work of a block is its entries plus its rows; the oracle
-  // counts them from the list itself.
-  for (const int threads : {1, 2, 3}) {
-    INFO("threads = " << threads);
-    auto sim = lopsided(threads, false);
-    sim.prepare();
-#ifndef _OPENMP
-    if (threads > 1) continue;
-#endif
-    REQUIRE(sim.threads() == threads);
-    const auto& split = sim.kernel_split();
-    const auto& offsets = sim.neighbours().offsets;
-    REQUIRE(split.size() == static_cast<std::size_t>(threads) + 1);
-    CHECK(split.front() == 0);
-    CHECK(split.back() == 2000);
-    const std::size_t total = offsets.back() + 2000;
-    std::size_t widest_row = 0;
-    for (std::size_t i = 0; i < 2000; ++i) widest_row = std::max<std::size_t>(widest_row, offsets[i + 1] - offsets[i] + 1);
-    for (int t = 0; t < threads; ++t) {
-      const std::size_t lo = split[t], hi = split[t + 1];
-      REQUIRE(lo <= hi);
-      const std::size_t work = offsets[hi] - offsets[lo] + (hi - lo);
-      CHECK(std::abs(double(work) - double(total) / threads) <= double(widest_row));
-    }
-  }
-}
-
 TEST_CASE("simulation: a team smaller than the threads asked for does every block, with the same bits", "[simulation][threads]") {
   // step() inside the caller's own parallel region, with nesting off: the step's regions get a
   // team of one thread however many they ask for. That thread must do both blocks (before, it
