@@ -52,6 +52,14 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
   catch_discover_tests(test_unit_contact_native TEST_PREFIX "unit/contact (native): " PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
+  # the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits
+  # of the test one entry at a time, which the store-view case compares.
+  add_executable(test_unit_contact_native_fma unit/contact/test_pair_kernel_lanes.cpp)
+  target_link_libraries(test_unit_contact_native_fma PRIVATE granulartriax_test_main)
+  target_compile_options(test_unit_contact_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized)
+  catch_discover_tests(test_unit_contact_native_fma TEST_PREFIX "unit/contact (native, fma): " PROPERTIES LABELS "unit"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.

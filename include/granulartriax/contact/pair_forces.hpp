@@ -19,6 +19,10 @@
 #include <cmath>
 #include <cstddef>
 #include <experimental/simd>
+#if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
+#include <immintrin.h>
+#define GRANULARTRIAX_AVX512_DISTANCE_TEST 1
+#endif
 
 namespace granulartriax::contact {
 
@@ -32,7 +36,7 @@ struct alignas(32) kernel_particle {
   vec3 angular_velocity;            ///< [rad/s]
   material::material_id material;
 };
-static_assert(sizeof(kernel_particle) == 96);
+static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius) == 3 * sizeof(real));
 
 /// The store's own arrays as the kernels' particles: `p[j]` gathers particle j's fields, and
 /// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
@@ -42,6 +46,9 @@ static_assert(sizeof(kernel_particle) == 96);
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;
+  /// Optional: x, y, z, r of every particle as four consecutive reals (pack_positions()), which
+  /// the vector distance test reads with one load per particle; nullptr when not packed.
+  const real* xyzr = nullptr;
 
   explicit store_particles(const storage::particle_store& s)
       : x(s.position.x.data()), y(s.position.y.data()), z(s.position.z.data()), r(s.radius.data()),
@@ -68,6 +75,38 @@ struct store_particles {
     return q;
   }
 };
+
+/// x, y, z and r of particles [begin, end) of `s`, four consecutive reals each, into `xyzr`
+/// (4 s.size() reals, 32-byte aligned): what store_particles::xyzr points to. A copy made after
+/// the force hooks of every step, so that nothing that moves particles can leave it stale.
+inline void pack_positions(const storage::particle_store& s, std::size_t begin, std::size_t end, real* xyzr) {
+  const real *x = s.position.x.data(), *y = s.position.y.data(), *z = s.position.z.data(), *r = s.radius.data();
+  for (std::size_t i = begin; i < end; ++i) {
+    xyzr[4 * i] = x[i];
+    xyzr[4 * i + 1] = y[i];
+    xyzr[4 * i + 2] = z[i];
+    xyzr[4 * i + 3] = r[i];
+  }
+}
+
+/// Where the vector distance test finds particle j's x, y, z, r: at `data` + j `stride`, four
+/// consecutive reals; `data` is nullptr when the particles have no such layout.
+struct packed_positions {
+  const real* data = nullptr;
+  std::size_t stride = 0;
+};
+
+/// packed_positions of an array of kernel_particle (position and radius lead each 96-byte
+/// particle), of store_particles with xyzr set, else none.
+template <class P>
+packed_positions positions_of(const P& p) {
+  if constexpr (std::is_pointer_v<P> && std::same_as<std::remove_cv_t<std::remove_pointer_t<P>>, kernel_particle>)
+    return {reinterpret_cast<const real*>(p), sizeof(kernel_particle) / sizeof(real)};
+  else if constexpr (std::same_as<P, store_particles>)
+    return {p.xyzr, 4};
+  else
+    return {};
+}
 
 /// What the kernels accept as their particles: `p[j]` is a kernel_particle (by value or by
 /// reference; the kernels bind it to `const auto&` and pass it on as a kernel_particle).
@@ -131,6 +170,81 @@ struct kernel_stats {
   sum = a.radius + b.radius;
   return !(d2 >= sum * sum);  // a NaN distance goes on to the law, and to the fault check
 }
+
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+namespace detail {
+
+/// Particles q[0..8)'s x, y, z, r as four vectors of 8 lanes, from 8 loads of 4 reals.
+[[gnu::always_inline]] inline void load_xyzr8(const real* data, std::size_t stride, const index_t* q, __m512d& x,
+                                              __m512d& y, __m512d& z, __m512d& r) {
+  const auto two = [&](int a) {
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(data + std::size_t(q[a]) * stride)),
+                              _mm256_loadu_pd(data + std::size_t(q[a + 1]) * stride), 1);
+  };
+  const __m512d p01 = two(0), p23 = two(2), p45 = two(4), p67 = two(6);
+  // Lanes of p01: x0 y0 z0 r0 x1 y1 z1 r1. The unpacks pair the particles 0-2, 1-3 (4-6, 5-7):
+  // xz0 = x0 x2 z0 z2 x1 x3 z1 z3, yr0 = y0 y2 r0 r2 y1 y3 r1 r3.
+  const __m512d xz0 = _mm512_unpacklo_pd(p01, p23), yr0 = _mm512_unpackhi_pd(p01, p23);
+  const __m512d xz1 = _mm512_unpacklo_pd(p45, p67), yr1 = _mm512_unpackhi_pd(p45, p67);
+  const __m512i first = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13), second = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+  x = _mm512_permutex2var_pd(xz0, first, xz1);
+  z = _mm512_permutex2var_pd(xz0, second, xz1);
+  y = _mm512_permutex2var_pd(yr0, first, yr1);
+  r = _mm512_permutex2var_pd(yr0, second, yr1);
+}
+
+/// touching() of list entries k .. k + 8 (particles own[k + l] and nb[k + l]) at once, the same
+/// operations in each lane: the touching pairs are written, in entry order, to the batch's slots
+/// from `n` on (the 8 slots from n must exist), and the history of the others is reset to +0.
+/// Returns how many touch. d2 is (dx^2 + dy^2) + dz^2 with the last product fused or not as the
+/// compiler fuses it in touching(), where Eigen sums x and y as a pair first: the asm statements
+/// keep the first two products from being fused into that sum, so the bits are touching()'s.
+template <class Batch, std::size_t HistorySize>
+[[gnu::always_inline]] inline std::size_t touching8(const packed_positions& pos, const index_t* own, const index_t* nb,
+                                                    index_t k, real* hist, Batch& batch, std::size_t n) {
+  __m512d xi, yi, zi, ri, xj, yj, zj, rj;
+  load_xyzr8(pos.data, pos.stride, own + k, xi, yi, zi, ri);
+  load_xyzr8(pos.data, pos.stride, nb + k, xj, yj, zj, rj);
+  const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj), dz = _mm512_sub_pd(zi, zj);
+  __m512d xx = _mm512_mul_pd(dx, dx), yy = _mm512_mul_pd(dy, dy);
+  asm("" : "+v"(xx), "+v"(yy));
+  const __m512d xy = _mm512_add_pd(xx, yy);
+  const __m512d d2 = _mm512_add_pd(xy, _mm512_mul_pd(dz, dz));
+  const __m512d sum = _mm512_add_pd(ri, rj);
+  // !(d2 >= sum^2): a NaN distance counts as touching, as in touching().
+  const __mmask8 touch = _mm512_cmp_pd_mask(d2, _mm512_mul_pd(sum, sum), _CMP_NGE_UQ);
+  const auto put = [&](std::size_t f, __m512d v) { _mm512_storeu_pd(&batch.in[f][n], _mm512_maskz_compress_pd(touch, v)); };
+  put(Batch::d2, d2);
+  put(Batch::sum, sum);
+  put(Batch::dx, dx);
+  put(Batch::dy, dy);
+  put(Batch::dz, dz);
+  const auto put_index = [&](index_t* to, __m256i v) {
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(to + n), _mm256_maskz_compress_epi32(touch, v));
+  };
+  put_index(batch.row, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(own + k)));
+  put_index(batch.other, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(nb + k)));
+  put_index(batch.entry, _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(k)), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
+  if constexpr (HistorySize == 3) {
+    // Each entry's bit of `touch` three times over (pdep spreads the 8 bits 3 apart, x 7 fills
+    // the gaps): the masks of the history's 24 reals that keep their value.
+    const std::uint32_t keep = _pdep_u32(touch, 0x249249u) * 7u;
+    const std::uint32_t reset = ~keep & 0xFFFFFFu;
+    real* h = hist + std::size_t(k) * 3;
+    const __m512d zero = _mm512_setzero_pd();
+    _mm512_mask_storeu_pd(h, static_cast<__mmask8>(reset), zero);
+    _mm512_mask_storeu_pd(h + 8, static_cast<__mmask8>(reset >> 8), zero);
+    _mm512_mask_storeu_pd(h + 16, static_cast<__mmask8>(reset >> 16), zero);
+  } else {
+    for (std::size_t l = 0; l < 8; ++l)
+      if (!((touch >> l) & 1u))
+        for (std::size_t c = 0; c < HistorySize; ++c) hist[(std::size_t(k) + l) * HistorySize + c] = 0;
+  }
+  return static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
+}
+
+} // namespace detail
+#endif
 
 /// Contacts of rows [row_begin, row_end) of the half list, one at a time. History of entries
 /// that do not touch is reset, so a contact that opens and closes again starts with a fresh
@@ -288,11 +402,21 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   const index_t* own = list.owners.data();
   index_t k = row_begin < row_end ? off[row_begin] : 0;
   const index_t k_end = row_begin < row_end ? off[row_end] : 0;
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+  const packed_positions pos = positions_of(p);
+#endif
   while (k < k_end) {
     // The distance test, into free slots [first, n) of the batch, until the entries or the
     // batch run out. Entries that do not touch get their history reset, by a mask.
     const std::size_t first = batch.size;
     std::size_t n = first;
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+    // 8 entries at a time where the particles are packed: about 11 instructions per entry
+    // against 43 for the test one at a time, which finishes what is left.
+    if (pos.data)
+      for (; k + 8 <= k_end && n + 8 <= batch_t::capacity; k += 8)
+        n += detail::touching8<batch_t, hs>(pos, own, nb, k, hist, batch, n);
+#endif
     for (; k < k_end && n < batch_t::capacity; ++k) {
       const index_t i = own[k], j = nb[k];
       vec3 dx;

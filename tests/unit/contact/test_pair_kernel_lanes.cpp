@@ -395,6 +395,27 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(la.history, ls.history));
 
+  // The view with the packed positions the simulation gives it (with AVX-512, the distance test
+  // 8 entries at a time; the array above takes that path too) against the view without them.
+  storage::aligned_vector<real> xyzr(4 * n);
+  pack_positions(s, 0, n, xyzr.data());
+  for (std::size_t i = 0; i < n; ++i) {
+    REQUIRE(vec3(xyzr[4 * i], xyzr[4 * i + 1], xyzr[4 * i + 2]) == p[i].position);
+    REQUIRE(xyzr[4 * i + 3] == p[i].radius);
+  }
+  store_particles packed = view;
+  packed.xyzr = xyzr.data();
+  REQUIRE(positions_of(packed).data == xyzr.data());
+  REQUIRE(positions_of(view).data == nullptr);
+  neighbour::verlet_list lp = list;
+  std::vector<kernel_load> out_p(n);
+  kernel_stats st_p;
+  pair_forces(packed, lp, paper.table, law, dt, 0, n, out_p.data(), st_p);
+  CHECK(st_p.contacts == st_s.contacts);
+  CHECK(st_p.worst_overlap_ratio == st_s.worst_overlap_ratio);
+  CHECK(same_loads(out_s, out_p));
+  CHECK(same_bits(ls.history, lp.history));
+
   // A wall's list (a vector of slots: the path that prefetches) and the scalar kernel.
   geometry::plane_wall wall{};
   wall.point = vec3(0, 0, 0.015);
