@@ -36,7 +36,10 @@ struct alignas(32) kernel_particle {
   vec3 angular_velocity;            ///< [rad/s]
   material::material_id material;
 };
-static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius) == 3 * sizeof(real));
+static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius) == 3 * sizeof(real) &&
+              offsetof(kernel_particle, velocity) == 4 * sizeof(real) &&
+              offsetof(kernel_particle, inv_mass) == 7 * sizeof(real) &&
+              offsetof(kernel_particle, angular_velocity) == 8 * sizeof(real));
 
 /// The store's own arrays as the kernels' particles: `p[j]` gathers particle j's fields, and
 /// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
@@ -46,9 +49,11 @@ static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius)
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;
-  /// Optional: x, y, z, r of every particle as four consecutive reals (pack_positions()), which
-  /// the vector distance test reads with one load per particle; nullptr when not packed.
+  /// Optional, both set by pack_particles() or both nullptr: every particle's x, y, z, r as four
+  /// consecutive reals, which the vector distance test reads with one load per particle, and its
+  /// r, v, 1/m, omega as eight, which the vector gather of the touching pairs reads so.
   const real* xyzr = nullptr;
+  const real* motion = nullptr;
 
   explicit store_particles(const storage::particle_store& s)
       : x(s.position.x.data()), y(s.position.y.data()), z(s.position.z.data()), r(s.radius.data()),
@@ -76,36 +81,57 @@ struct store_particles {
   }
 };
 
-/// x, y, z and r of particles [begin, end) of `s`, four consecutive reals each, into `xyzr`
-/// (4 s.size() reals, 32-byte aligned): what store_particles::xyzr points to. A copy made after
-/// the force hooks of every step, so that nothing that moves particles can leave it stale.
-inline void pack_positions(const storage::particle_store& s, std::size_t begin, std::size_t end, real* xyzr) {
+/// Particles [begin, end) of `s` packed for the vector kernels: x, y, z, r into `xyzr` (4 reals
+/// each, 32-byte aligned) and r, vx, vy, vz, 1/m, wx, wy, wz into `motion` (8 reals each, 64-byte
+/// aligned), what store_particles::xyzr and ::motion point to. A copy made after the force hooks
+/// of every step, so that nothing that moves particles can leave it stale.
+inline void pack_particles(const storage::particle_store& s, std::size_t begin, std::size_t end, real* xyzr,
+                           real* motion) {
   const real *x = s.position.x.data(), *y = s.position.y.data(), *z = s.position.z.data(), *r = s.radius.data();
+  const real *vx = s.velocity.x.data(), *vy = s.velocity.y.data(), *vz = s.velocity.z.data();
+  const real *wx = s.angular_velocity.x.data(), *wy = s.angular_velocity.y.data(), *wz = s.angular_velocity.z.data();
+  const real* im = s.inv_mass.data();
   for (std::size_t i = begin; i < end; ++i) {
     xyzr[4 * i] = x[i];
     xyzr[4 * i + 1] = y[i];
     xyzr[4 * i + 2] = z[i];
     xyzr[4 * i + 3] = r[i];
   }
+  for (std::size_t i = begin; i < end; ++i) {
+    real* q = motion + 8 * i;
+    q[0] = r[i];
+    q[1] = vx[i];
+    q[2] = vy[i];
+    q[3] = vz[i];
+    q[4] = im[i];
+    q[5] = wx[i];
+    q[6] = wy[i];
+    q[7] = wz[i];
+  }
 }
 
-/// Where the vector distance test finds particle j's x, y, z, r: at `data` + j `stride`, four
-/// consecutive reals; `data` is nullptr when the particles have no such layout.
-struct packed_positions {
-  const real* data = nullptr;
-  std::size_t stride = 0;
+/// Where the vector kernels find particle j: x, y, z, r at `xyzr` + j `xyzr_stride` and r, v,
+/// 1/m, omega at `motion` + j `motion_stride`; nullptr when the particles have no such layout.
+struct packed_particles {
+  const real* xyzr = nullptr;
+  std::size_t xyzr_stride = 0;
+  const real* motion = nullptr;
+  std::size_t motion_stride = 0;
 };
 
-/// packed_positions of an array of kernel_particle (position and radius lead each 96-byte
-/// particle), of store_particles with xyzr set, else none.
+/// packed_particles of an array of kernel_particle (whose 96 bytes begin x, y, z, r, v, 1/m,
+/// omega), of store_particles as packed by pack_particles(), else none.
 template <class P>
-packed_positions positions_of(const P& p) {
-  if constexpr (std::is_pointer_v<P> && std::same_as<std::remove_cv_t<std::remove_pointer_t<P>>, kernel_particle>)
-    return {reinterpret_cast<const real*>(p), sizeof(kernel_particle) / sizeof(real)};
-  else if constexpr (std::same_as<P, store_particles>)
-    return {p.xyzr, 4};
-  else
+packed_particles packed_of(const P& p) {
+  if constexpr (std::is_pointer_v<P> && std::same_as<std::remove_cv_t<std::remove_pointer_t<P>>, kernel_particle>) {
+    constexpr std::size_t stride = sizeof(kernel_particle) / sizeof(real);
+    const real* q = reinterpret_cast<const real*>(p);
+    return {q, stride, q + 3, stride};
+  } else if constexpr (std::same_as<P, store_particles>) {
+    return {p.xyzr, 4, p.motion, 8};
+  } else {
     return {};
+  }
 }
 
 /// What the kernels accept as their particles: `p[j]` is a kernel_particle (by value or by
@@ -200,11 +226,11 @@ namespace detail {
 /// compiler fuses it in touching(), where Eigen sums x and y as a pair first: the asm statements
 /// keep the first two products from being fused into that sum, so the bits are touching()'s.
 template <class Batch, std::size_t HistorySize>
-[[gnu::always_inline]] inline std::size_t touching8(const packed_positions& pos, const index_t* own, const index_t* nb,
+[[gnu::always_inline]] inline std::size_t touching8(const packed_particles& pos, const index_t* own, const index_t* nb,
                                                     index_t k, real* hist, Batch& batch, std::size_t n) {
   __m512d xi, yi, zi, ri, xj, yj, zj, rj;
-  load_xyzr8(pos.data, pos.stride, own + k, xi, yi, zi, ri);
-  load_xyzr8(pos.data, pos.stride, nb + k, xj, yj, zj, rj);
+  load_xyzr8(pos.xyzr, pos.xyzr_stride, own + k, xi, yi, zi, ri);
+  load_xyzr8(pos.xyzr, pos.xyzr_stride, nb + k, xj, yj, zj, rj);
   const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj), dz = _mm512_sub_pd(zi, zj);
   __m512d xx = _mm512_mul_pd(dx, dx), yy = _mm512_mul_pd(dy, dy);
   asm("" : "+v"(xx), "+v"(yy));
@@ -241,6 +267,71 @@ template <class Batch, std::size_t HistorySize>
         for (std::size_t c = 0; c < HistorySize; ++c) hist[(std::size_t(k) + l) * HistorySize + c] = 0;
   }
   return static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
+}
+
+/// The rows of 8 particles q[0..8), each 8 consecutive reals at `data` + q stride, as 8
+/// vectors: f[c] holds field c of the 8 (an 8 x 8 transpose, 24 shuffles).
+[[gnu::always_inline]] inline void load_motion8(const real* data, std::size_t stride, const index_t* q, __m512d (&f)[8]) {
+  __m512d r[8];
+  for (int a = 0; a < 8; ++a) r[a] = _mm512_loadu_pd(data + std::size_t(q[a]) * stride);
+  // Pairs of particles: lo holds fields 0, 2, 4, 6 of particles a, a + 1; hi fields 1, 3, 5, 7.
+  const __m512d lo01 = _mm512_unpacklo_pd(r[0], r[1]), hi01 = _mm512_unpackhi_pd(r[0], r[1]);
+  const __m512d lo23 = _mm512_unpacklo_pd(r[2], r[3]), hi23 = _mm512_unpackhi_pd(r[2], r[3]);
+  const __m512d lo45 = _mm512_unpacklo_pd(r[4], r[5]), hi45 = _mm512_unpackhi_pd(r[4], r[5]);
+  const __m512d lo67 = _mm512_unpacklo_pd(r[6], r[7]), hi67 = _mm512_unpackhi_pd(r[6], r[7]);
+  // 128-bit lanes 0 and 2 (fields 0 and 4, or 1 and 5) of two pairs, then of all four: 0x88;
+  // lanes 1 and 3 (fields 2 and 6, or 3 and 7): 0xDD.
+  const auto gather = [](const __m512d& p01, const __m512d& p23, const __m512d& p45, const __m512d& p67,
+                         __m512d& even, __m512d& odd, __m512d& even2, __m512d& odd2) {
+    const __m512d a = _mm512_shuffle_f64x2(p01, p23, 0x88), b = _mm512_shuffle_f64x2(p45, p67, 0x88);
+    const __m512d c = _mm512_shuffle_f64x2(p01, p23, 0xDD), d = _mm512_shuffle_f64x2(p45, p67, 0xDD);
+    even = _mm512_shuffle_f64x2(a, b, 0x88);   // field 0 (lo) or 1 (hi)
+    odd = _mm512_shuffle_f64x2(a, b, 0xDD);    // field 4 or 5
+    even2 = _mm512_shuffle_f64x2(c, d, 0x88);  // field 2 or 3
+    odd2 = _mm512_shuffle_f64x2(c, d, 0xDD);   // field 6 or 7
+  };
+  gather(lo01, lo23, lo45, lo67, f[0], f[4], f[2], f[6]);
+  gather(hi01, hi23, hi45, hi67, f[1], f[5], f[3], f[7]);
+}
+
+/// put_particles() of the batch's slots m .. m + 8 at once, from the packed particles (r, v,
+/// 1/m, omega) and the material ids `mat_i`, `mat_j` of each slot's pair: the same values.
+template <class Batch, std::size_t HistorySize>
+[[gnu::always_inline]] inline void put_particles8(const packed_particles& pos, Batch& batch, std::size_t m,
+                                                  const real* hist) {
+  __m512d a[8], b[8];
+  load_motion8(pos.motion, pos.motion_stride, batch.row + m, a);
+  load_motion8(pos.motion, pos.motion_stride, batch.other + m, b);
+  const auto put = [&](std::size_t f, __m512d v) { _mm512_storeu_pd(&batch.in[f][m], v); };
+  put(Batch::radius_i, a[0]);
+  put(Batch::radius_j, b[0]);
+  put(Batch::inv_mass_sum, _mm512_add_pd(a[4], b[4]));
+  put(Batch::dvx, _mm512_sub_pd(a[1], b[1]));
+  put(Batch::dvy, _mm512_sub_pd(a[2], b[2]));
+  put(Batch::dvz, _mm512_sub_pd(a[3], b[3]));
+  put(Batch::wix, a[5]);
+  put(Batch::wiy, a[6]);
+  put(Batch::wiz, a[7]);
+  put(Batch::wjx, b[5]);
+  put(Batch::wjy, b[6]);
+  put(Batch::wjz, b[7]);
+  if constexpr (HistorySize == 3) {
+    // Each entry's 3 reals by a masked load of 4 (no read past the history's end), transposed.
+    __m512d h[8];
+    for (int c = 0; c < 8; ++c) h[c] = _mm512_castpd256_pd512(_mm256_maskz_loadu_pd(0x7, hist + std::size_t(batch.entry[m + c]) * 3));
+    const auto two = [&](int c) { return _mm512_insertf64x4(h[c], _mm512_castpd512_pd256(h[c + 1]), 1); };
+    const __m512d p01 = two(0), p23 = two(2), p45 = two(4), p67 = two(6);
+    const __m512d xz0 = _mm512_unpacklo_pd(p01, p23), yr0 = _mm512_unpackhi_pd(p01, p23);
+    const __m512d xz1 = _mm512_unpacklo_pd(p45, p67), yr1 = _mm512_unpackhi_pd(p45, p67);
+    const __m512i first = _mm512_setr_epi64(0, 4, 1, 5, 8, 12, 9, 13), second = _mm512_setr_epi64(2, 6, 3, 7, 10, 14, 11, 15);
+    put(Batch::history, _mm512_permutex2var_pd(xz0, first, xz1));
+    put(Batch::history + 1, _mm512_permutex2var_pd(yr0, first, yr1));
+    put(Batch::history + 2, _mm512_permutex2var_pd(xz0, second, xz1));
+  } else {
+    for (std::size_t c = 0; c < 8; ++c)
+      for (std::size_t q = 0; q < HistorySize; ++q)
+        batch.in[Batch::history + q][m + c] = hist[std::size_t(batch.entry[m + c]) * HistorySize + q];
+  }
 }
 
 } // namespace detail
@@ -403,7 +494,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   index_t k = row_begin < row_end ? off[row_begin] : 0;
   const index_t k_end = row_begin < row_end ? off[row_end] : 0;
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
-  const packed_positions pos = positions_of(p);
+  const packed_particles pos = packed_of(p);
 #endif
   while (k < k_end) {
     // The distance test, into free slots [first, n) of the batch, until the entries or the
@@ -413,7 +504,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
     // 8 entries at a time where the particles are packed: about 11 instructions per entry
     // against 43 for the test one at a time, which finishes what is left.
-    if (pos.data)
+    if (pos.xyzr)
       for (; k + 8 <= k_end && n + 8 <= batch_t::capacity; k += 8)
         n += detail::touching8<batch_t, hs>(pos, own, nb, k, hist, batch, n);
 #endif
@@ -432,8 +523,18 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
       real* h = hist + std::size_t(k) * hs;
       for (std::size_t c = 0; c < hs; ++c) h[c] = std::bit_cast<real>(std::bit_cast<std::uint64_t>(h[c]) & keep);
     }
-    // What the law needs of the touching pairs found.
-    for (std::size_t m = first; m < n; ++m) {
+    // What the law needs of the touching pairs found: 8 at a time where the particles are
+    // packed, from two 8 x 8 transposes.
+    std::size_t m = first;
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+    if (pos.motion)
+      for (; m + 8 <= n; m += 8) {
+        detail::put_particles8<batch_t, hs>(pos, batch, m, hist);
+        for (std::size_t c = m; c < m + 8; ++c)
+          batch.pair[c] = static_cast<index_t>(p[batch.row[c]].material * nmat + p[batch.other[c]].material);
+      }
+#endif
+    for (; m < n; ++m) {
       const auto& a = p[batch.row[m]];
       const auto& b = p[batch.other[m]];
       batch.put_particles(m, a, b, static_cast<index_t>(a.material * nmat + b.material), hist + std::size_t(batch.entry[m]) * hs);

@@ -397,16 +397,24 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
 
   // The view with the packed positions the simulation gives it (with AVX-512, the distance test
   // 8 entries at a time; the array above takes that path too) against the view without them.
-  storage::aligned_vector<real> xyzr(4 * n);
-  pack_positions(s, 0, n, xyzr.data());
+  storage::aligned_vector<real> xyzr(4 * n), motion(8 * n);
+  pack_particles(s, 0, n, xyzr.data(), motion.data());
   for (std::size_t i = 0; i < n; ++i) {
     REQUIRE(vec3(xyzr[4 * i], xyzr[4 * i + 1], xyzr[4 * i + 2]) == p[i].position);
     REQUIRE(xyzr[4 * i + 3] == p[i].radius);
+    const real* q = motion.data() + 8 * i;
+    REQUIRE(q[0] == p[i].radius);
+    REQUIRE(vec3(q[1], q[2], q[3]) == p[i].velocity);
+    REQUIRE(q[4] == p[i].inv_mass);
+    REQUIRE(vec3(q[5], q[6], q[7]) == p[i].angular_velocity);
   }
   store_particles packed = view;
   packed.xyzr = xyzr.data();
-  REQUIRE(positions_of(packed).data == xyzr.data());
-  REQUIRE(positions_of(view).data == nullptr);
+  packed.motion = motion.data();
+  REQUIRE(packed_of(packed).xyzr == xyzr.data());
+  REQUIRE(packed_of(packed).motion == motion.data());
+  REQUIRE(packed_of(view).xyzr == nullptr);
+  REQUIRE(packed_of(p.data()).motion == &p[0].radius);
   neighbour::verlet_list lp = list;
   std::vector<kernel_load> out_p(n);
   kernel_stats st_p;
