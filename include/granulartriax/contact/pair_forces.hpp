@@ -502,8 +502,8 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     const std::size_t first = batch.size;
     std::size_t n = first;
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
-    // 8 entries at a time where the particles are packed: about 11 instructions per entry
-    // against 43 for the test one at a time, which finishes what is left.
+    // 8 entries at a time where the particles are packed: 135 instructions per 8 entries in
+    // the main build, against 43 per entry for the test one at a time, which finishes the rest.
     if (pos.xyzr)
       for (; k + 8 <= k_end && n + 8 <= batch_t::capacity; k += 8)
         n += detail::touching8<batch_t, hs>(pos, own, nb, k, hist, batch, n);
