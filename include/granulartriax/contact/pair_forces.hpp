@@ -25,6 +25,16 @@
 #endif
 
 namespace granulartriax::contact {
+/// Whether this build has the vector distance test and gather (AVX-512 with VL, and BMI2), which
+/// read the particles packed by pack_particles(); without them a simulation does not pack.
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+inline constexpr bool packed_kernels = true;
+#else
+inline constexpr bool packed_kernels = false;
+#endif
+} // namespace granulartriax::contact
+
+namespace granulartriax::contact {
 
 /// One particle as the contact kernels see it: what `p[j]` gives them, whether `p` is an array of
 /// these (the unit tests) or store_particles (the simulation).

@@ -432,8 +432,10 @@ private:
     m_threads = 1;
 #endif
     m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
-    m_xyzr.assign(4 * m_store.size(), real(0));
-    m_motion.assign(8 * m_store.size(), real(0));
+    if constexpr (contact::packed_kernels) {
+      m_xyzr.assign(4 * m_store.size(), real(0));
+      m_motion.assign(8 * m_store.size(), real(0));
+    }
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
@@ -806,16 +808,20 @@ private:
       // does every block: thread t takes blocks t, t + team, ..., each into its own buffer, so
       // the result is the same bits as with a thread per block.
       const auto t_start = clock::now();
-      // The particles packed for the vector kernels, each thread its own blocks, after the hooks
-      // (which may move particles); every block's kernel reads every block's.
-      for (int block = t; block < m_threads; block += team)
-        contact::pack_particles(m_store, block_begin(block), block_begin(block + 1), m_xyzr.data(), m_motion.data());
-      if (team > 1) {
-#pragma omp barrier
-      }
+      // The particles packed for the vector kernels (when the build has them), each thread its
+      // own blocks, after the hooks (which may move particles); every block's kernel reads
+      // every block's.
       contact::store_particles p(m_store);
-      p.xyzr = m_xyzr.data();
-      p.motion = m_motion.data();
+      if constexpr (contact::packed_kernels) {
+        for (int block = t; block < m_threads; block += team)
+          contact::pack_particles(m_store, block_begin(block), block_begin(block + 1), m_xyzr.data(),
+                                  m_motion.data());
+        if (team > 1) {
+#pragma omp barrier
+        }
+        p.xyzr = m_xyzr.data();
+        p.motion = m_motion.data();
+      }
       for (int block = t; block < m_threads; block += team) {
         const auto k = static_cast<std::size_t>(block);
         const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
@@ -1040,8 +1046,8 @@ private:
   std::size_t m_rebuilds_since_sort = 0;
   int m_threads = 1;
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
-  // The particles packed for the vector kernels (contact::pack_particles): x, y, z, r for the
-  // distance test, r, v, 1/m, omega for the gather of the touching pairs.
+  // The particles packed for the vector kernels (contact::pack_particles, in builds with
+  // contact::packed_kernels): x, y, z, r for the distance test, r, v, 1/m, omega for the gather.
   storage::aligned_vector<real> m_xyzr, m_motion;
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
