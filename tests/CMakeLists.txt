@@ -57,7 +57,10 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   # of the test one entry at a time, which the store-view case compares.
   add_executable(test_unit_contact_native_fma unit/contact/test_pair_kernel_lanes.cpp)
   target_link_libraries(test_unit_contact_native_fma PRIVATE granulartriax_test_main)
-  target_compile_options(test_unit_contact_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized)
+  # -Wno-uninitialized: at -O3 under the sanitizers GCC 12 also gives the warning above as
+  # certain (the undefined upper half of _mm512_castpd256_pd512, in avx512fintrin.h).
+  target_compile_options(test_unit_contact_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized
+                         -Wno-uninitialized)
   catch_discover_tests(test_unit_contact_native_fma TEST_PREFIX "unit/contact (native, fma): " PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
