@@ -52,12 +52,16 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
   catch_discover_tests(test_unit_contact_native TEST_PREFIX "unit/contact (native): " PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  # And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
-  # the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits
-  # of the test one entry at a time, which the store-view case compares.
+endif()
+# And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
+# the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits of
+# the test one entry at a time, which the store-view case compares. Not under the sanitizers:
+# their instrumentation changes which products the compiler fuses where the kernels are inlined,
+# and then the array and the store view differ in the wall kernels too (seen with asan).
+if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE AND NOT GRANULARTRIAX_SANITIZE)
   add_executable(test_unit_contact_native_fma unit/contact/test_pair_kernel_lanes.cpp)
   target_link_libraries(test_unit_contact_native_fma PRIVATE granulartriax_test_main)
-  # -Wno-uninitialized: at -O3 under the sanitizers GCC 12 also gives the warning above as
+  # -Wno-uninitialized: at -O3 GCC 12 can also give the warning above as
   # certain (the undefined upper half of _mm512_castpd256_pd512, in avx512fintrin.h).
   target_compile_options(test_unit_contact_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized
                          -Wno-uninitialized)
