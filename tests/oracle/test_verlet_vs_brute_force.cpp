@@ -36,6 +36,30 @@ storage::particle_store random_store(std::size_t n, double rmin, double rmax, do
   return s;
 }
 
+/// The chunks' windows (what the pair kernel packs) against every entry, one at a time: each
+/// entry's row and j lie in its chunk's window, both bounds never decrease, and window_span()
+/// is the widest window.
+void check_windows(const neighbour::verlet_list& l) {
+  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  const std::size_t chunks = (l.size() + chunk - 1) / chunk;
+  REQUIRE(l.window_lo.size() == chunks);
+  REQUIRE(l.window_hi.size() == chunks);
+  std::size_t widest = 0;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    const std::size_t c = k / chunk;
+    REQUIRE(l.window_lo[c] <= std::min(l.owners[k], l.neighbours[k]));
+    REQUIRE(std::max(l.owners[k], l.neighbours[k]) < l.window_hi[c]);
+  }
+  for (std::size_t c = 0; c < chunks; ++c) {
+    if (c > 0) {
+      REQUIRE(l.window_lo[c - 1] <= l.window_lo[c]);
+      REQUIRE(l.window_hi[c - 1] <= l.window_hi[c]);
+    }
+    widest = std::max<std::size_t>(widest, l.window_hi[c] - l.window_lo[c]);
+  }
+  CHECK(l.window_span() == widest);
+}
+
 std::set<id_pair> list_pairs(const storage::particle_store& s, const neighbour::verlet_list& l) {
   std::set<id_pair> out;
   REQUIRE(l.owners.size() == l.neighbours.size());  // the pair kernel takes each entry's row from it
@@ -46,6 +70,7 @@ std::set<id_pair> list_pairs(const storage::particle_store& s, const neighbour::
       const bool fresh = out.insert({std::min(a, b), std::max(a, b)}).second;
       REQUIRE(fresh);  // each pair once: a half list
     }
+  check_windows(l);
   return out;
 }
 

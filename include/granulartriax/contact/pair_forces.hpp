@@ -51,6 +51,19 @@ static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius)
               offsetof(kernel_particle, inv_mass) == 7 * sizeof(real) &&
               offsetof(kernel_particle, angular_velocity) == 8 * sizeof(real));
 
+/// A ring of `slots` particles (a power of 2) into which the pair kernel packs, as it walks the
+/// list, the particles its next entries read: x, y, z, r as 4 reals per slot in `xyzr` (32-byte
+/// aligned) and r, vx, vy, vz, 1/m, wx, wy, wz as 8 in `motion` (64-byte aligned); particle q
+/// sits in slot q mod slots. With slots >= verlet_list::window_span() no particle is overwritten
+/// while an entry still reads it. The ring stays in L2 at any N: a copy of the whole store made
+/// each step (session 20) was written out to memory and read back from it above some 20,000
+/// particles, 96 bytes per particle each way (bench/README.md, session 21).
+struct packing_window {
+  real* xyzr = nullptr;
+  real* motion = nullptr;
+  std::size_t slots = 0;
+};
+
 /// The store's own arrays as the kernels' particles: `p[j]` gathers particle j's fields, and
 /// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
 /// and the radius). Reading the store in place replaced a 96-byte copy of every particle made
@@ -59,17 +72,16 @@ static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius)
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;
-  /// Optional, both set by pack_particles() or both nullptr: every particle's x, y, z, r as four
-  /// consecutive reals, which the vector distance test reads with one load per particle, and its
-  /// r, v, 1/m, omega as eight, which the vector gather of the touching pairs reads so.
-  const real* xyzr = nullptr;
-  const real* motion = nullptr;
+  std::size_t count;  ///< particles in the store
+  /// Optional (xyzr nullptr: none): the ring the pair kernel packs into for its vector distance
+  /// test and gather, which read a particle with one or two loads instead of twelve.
+  packing_window window;
 
   explicit store_particles(const storage::particle_store& s)
       : x(s.position.x.data()), y(s.position.y.data()), z(s.position.z.data()), r(s.radius.data()),
         vx(s.velocity.x.data()), vy(s.velocity.y.data()), vz(s.velocity.z.data()), im(s.inv_mass.data()),
         wx(s.angular_velocity.x.data()), wy(s.angular_velocity.y.data()), wz(s.angular_velocity.z.data()),
-        mat(s.material.data()) {}
+        mat(s.material.data()), count(s.size()) {}
 
   /// Asks for the lines of particle j's position and radius, which a wall's test reads.
   void prefetch(std::size_t j) const {
@@ -91,46 +103,57 @@ struct store_particles {
   }
 };
 
-/// Particles [begin, end) of `s` packed for the vector kernels: x, y, z, r into `xyzr` (4 reals
-/// each, 32-byte aligned) and r, vx, vy, vz, 1/m, wx, wy, wz into `motion` (8 reals each, 64-byte
-/// aligned), what store_particles::xyzr and ::motion point to. A copy made after the force hooks
-/// of every step, so that nothing that moves particles can leave it stale.
-inline void pack_particles(const storage::particle_store& s, std::size_t begin, std::size_t end, real* xyzr,
-                           real* motion) {
-  const real *x = s.position.x.data(), *y = s.position.y.data(), *z = s.position.z.data(), *r = s.radius.data();
-  const real *vx = s.velocity.x.data(), *vy = s.velocity.y.data(), *vz = s.velocity.z.data();
-  const real *wx = s.angular_velocity.x.data(), *wy = s.angular_velocity.y.data(), *wz = s.angular_velocity.z.data();
-  const real* im = s.inv_mass.data();
-  for (std::size_t i = begin; i < end; ++i) {
-    xyzr[4 * i] = x[i];
-    xyzr[4 * i + 1] = y[i];
-    xyzr[4 * i + 2] = z[i];
-    xyzr[4 * i + 3] = r[i];
-  }
-  for (std::size_t i = begin; i < end; ++i) {
-    real* q = motion + 8 * i;
-    q[0] = r[i];
-    q[1] = vx[i];
-    q[2] = vy[i];
-    q[3] = vz[i];
-    q[4] = im[i];
-    q[5] = wx[i];
-    q[6] = wy[i];
-    q[7] = wz[i];
+/// Particles [begin, end) of `p` packed into its window, each into slot q mod slots (what the
+/// vector kernels read; a ring needs end - begin <= slots).
+inline void pack_particles(const store_particles& p, std::size_t begin, std::size_t end) {
+  const packing_window& w = p.window;
+  const std::size_t mask = w.slots - 1;
+  // In runs of consecutive slots, split where the ring wraps.
+  for (std::size_t b = begin; b < end;) {
+    const std::size_t e = std::min(end, b + (w.slots - (b & mask)));
+    // The store's lines 512 particles ahead: the kernel packs a few hundred particles at a
+    // time, too few for the hardware's prefetch to run ahead of 11 streams; without this the
+    // window lost 2 % against the copy of the whole store at N = 20,000 (bench/README.md,
+    // session 21).
+    for (std::size_t i = b & ~std::size_t(7); i < e; i += 8) {
+      const std::size_t f = std::min(i + 512, p.count - 1);
+      for (const real* a : {p.x, p.y, p.z, p.r, p.vx, p.vy, p.vz, p.im, p.wx, p.wy, p.wz}) __builtin_prefetch(a + f);
+    }
+    real* xyzr = w.xyzr + 4 * (b & mask);
+    for (std::size_t i = b; i < e; ++i, xyzr += 4) {
+      xyzr[0] = p.x[i];
+      xyzr[1] = p.y[i];
+      xyzr[2] = p.z[i];
+      xyzr[3] = p.r[i];
+    }
+    real* q = w.motion + 8 * (b & mask);
+    for (std::size_t i = b; i < e; ++i, q += 8) {
+      q[0] = p.r[i];
+      q[1] = p.vx[i];
+      q[2] = p.vy[i];
+      q[3] = p.vz[i];
+      q[4] = p.im[i];
+      q[5] = p.wx[i];
+      q[6] = p.wy[i];
+      q[7] = p.wz[i];
+    }
+    b = e;
   }
 }
 
-/// Where the vector kernels find particle j: x, y, z, r at `xyzr` + j `xyzr_stride` and r, v,
-/// 1/m, omega at `motion` + j `motion_stride`; nullptr when the particles have no such layout.
+/// Where the vector kernels find particle j: x, y, z, r at `xyzr` + (j & mask) `xyzr_stride`
+/// and r, v, 1/m, omega at `motion` + (j & mask) `motion_stride`; nullptr when the particles
+/// have no such layout.
 struct packed_particles {
   const real* xyzr = nullptr;
   std::size_t xyzr_stride = 0;
   const real* motion = nullptr;
   std::size_t motion_stride = 0;
+  std::size_t mask = ~std::size_t(0);
 };
 
 /// packed_particles of an array of kernel_particle (whose 96 bytes begin x, y, z, r, v, 1/m,
-/// omega), of store_particles as packed by pack_particles(), else none.
+/// omega), of store_particles with a packing window (its ring), else none.
 template <class P>
 packed_particles packed_of(const P& p) {
   if constexpr (std::is_pointer_v<P> && std::same_as<std::remove_cv_t<std::remove_pointer_t<P>>, kernel_particle>) {
@@ -138,7 +161,8 @@ packed_particles packed_of(const P& p) {
     const real* q = reinterpret_cast<const real*>(p);
     return {q, stride, q + 3, stride};
   } else if constexpr (std::same_as<P, store_particles>) {
-    return {p.xyzr, 4, p.motion, 8};
+    if (!p.window.xyzr) return {};
+    return {p.window.xyzr, 4, p.window.motion, 8, p.window.slots - 1};
   } else {
     return {};
   }
@@ -211,11 +235,11 @@ struct kernel_stats {
 namespace detail {
 
 /// Particles q[0..8)'s x, y, z, r as four vectors of 8 lanes, from 8 loads of 4 reals.
-[[gnu::always_inline]] inline void load_xyzr8(const real* data, std::size_t stride, const index_t* q, __m512d& x,
-                                              __m512d& y, __m512d& z, __m512d& r) {
+[[gnu::always_inline]] inline void load_xyzr8(const real* data, std::size_t stride, std::size_t mask, const index_t* q,
+                                              __m512d& x, __m512d& y, __m512d& z, __m512d& r) {
   const auto two = [&](int a) {
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(data + std::size_t(q[a]) * stride)),
-                              _mm256_loadu_pd(data + std::size_t(q[a + 1]) * stride), 1);
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(_mm256_loadu_pd(data + (q[a] & mask) * stride)),
+                              _mm256_loadu_pd(data + (q[a + 1] & mask) * stride), 1);
   };
   const __m512d p01 = two(0), p23 = two(2), p45 = two(4), p67 = two(6);
   // Lanes of p01: x0 y0 z0 r0 x1 y1 z1 r1. The unpacks pair the particles 0-2, 1-3 (4-6, 5-7):
@@ -239,8 +263,8 @@ template <class Batch, std::size_t HistorySize>
 [[gnu::always_inline]] inline std::size_t touching8(const packed_particles& pos, const index_t* own, const index_t* nb,
                                                     index_t k, real* hist, Batch& batch, std::size_t n) {
   __m512d xi, yi, zi, ri, xj, yj, zj, rj;
-  load_xyzr8(pos.xyzr, pos.xyzr_stride, own + k, xi, yi, zi, ri);
-  load_xyzr8(pos.xyzr, pos.xyzr_stride, nb + k, xj, yj, zj, rj);
+  load_xyzr8(pos.xyzr, pos.xyzr_stride, pos.mask, own + k, xi, yi, zi, ri);
+  load_xyzr8(pos.xyzr, pos.xyzr_stride, pos.mask, nb + k, xj, yj, zj, rj);
   const __m512d dx = _mm512_sub_pd(xi, xj), dy = _mm512_sub_pd(yi, yj), dz = _mm512_sub_pd(zi, zj);
   __m512d xx = _mm512_mul_pd(dx, dx), yy = _mm512_mul_pd(dy, dy);
   asm("" : "+v"(xx), "+v"(yy));
@@ -279,11 +303,12 @@ template <class Batch, std::size_t HistorySize>
   return static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
 }
 
-/// The rows of 8 particles q[0..8), each 8 consecutive reals at `data` + q stride, as 8
-/// vectors: f[c] holds field c of the 8 (an 8 x 8 transpose, 24 shuffles).
-[[gnu::always_inline]] inline void load_motion8(const real* data, std::size_t stride, const index_t* q, __m512d (&f)[8]) {
+/// The rows of 8 particles q[0..8), each 8 consecutive reals at `data` + (q & mask) stride, as
+/// 8 vectors: f[c] holds field c of the 8 (an 8 x 8 transpose, 24 shuffles).
+[[gnu::always_inline]] inline void load_motion8(const real* data, std::size_t stride, std::size_t mask, const index_t* q,
+                                                __m512d (&f)[8]) {
   __m512d r[8];
-  for (int a = 0; a < 8; ++a) r[a] = _mm512_loadu_pd(data + std::size_t(q[a]) * stride);
+  for (int a = 0; a < 8; ++a) r[a] = _mm512_loadu_pd(data + (q[a] & mask) * stride);
   // Pairs of particles: lo holds fields 0, 2, 4, 6 of particles a, a + 1; hi fields 1, 3, 5, 7.
   const __m512d lo01 = _mm512_unpacklo_pd(r[0], r[1]), hi01 = _mm512_unpackhi_pd(r[0], r[1]);
   const __m512d lo23 = _mm512_unpacklo_pd(r[2], r[3]), hi23 = _mm512_unpackhi_pd(r[2], r[3]);
@@ -310,8 +335,8 @@ template <class Batch, std::size_t HistorySize>
 [[gnu::always_inline]] inline void put_particles8(const packed_particles& pos, Batch& batch, std::size_t m,
                                                   const real* hist) {
   __m512d a[8], b[8];
-  load_motion8(pos.motion, pos.motion_stride, batch.row + m, a);
-  load_motion8(pos.motion, pos.motion_stride, batch.other + m, b);
+  load_motion8(pos.motion, pos.motion_stride, pos.mask, batch.row + m, a);
+  load_motion8(pos.motion, pos.motion_stride, pos.mask, batch.other + m, b);
   const auto put = [&](std::size_t f, __m512d v) { _mm512_storeu_pd(&batch.in[f][m], v); };
   put(Batch::radius_i, a[0]);
   put(Batch::radius_j, b[0]);
@@ -505,20 +530,57 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   const index_t k_end = row_begin < row_end ? off[row_end] : 0;
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
   const packed_particles pos = packed_of(p);
+  // With a packing window: the list's chunk whose particles were packed last, and the end of
+  // the particles packed so far.
+  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  std::size_t packed_chunk = ~std::size_t(0), packed_end = 0;
+  const std::size_t last_hi = k < k_end ? list.window_hi[(k_end - 1) / chunk] : 0;
+  if constexpr (std::same_as<P, store_particles>) {
+    GRANULARTRIAX_ASSERT(!pos.xyzr || (std::has_single_bit(p.window.slots) && list.window_span() <= p.window.slots &&
+                                       list.window_hi.size() == (list.size() + chunk - 1) / chunk),
+                         "pair_forces_lanes: the packing window is not a power of 2 of at least the list's window_span()");
+  }
 #endif
   while (k < k_end) {
-    // The distance test, into free slots [first, n) of the batch, until the entries or the
-    // batch run out. Entries that do not touch get their history reset, by a mask.
+    // The distance test, into free slots [first, n) of the batch, until the entries, the batch
+    // or the list's chunk run out. Entries that do not touch get their history reset, by a mask.
     const std::size_t first = batch.size;
     std::size_t n = first;
+    index_t k_stop = k_end;
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+    if constexpr (std::same_as<P, store_particles>) {
+      if (pos.xyzr) {
+        // Entering a chunk: pack its particles not packed yet, into the slots of particles no
+        // later entry reads (the windows only slide forward).
+        const std::size_t c = k / chunk;
+        k_stop = static_cast<index_t>(std::min<std::size_t>(k_end, (c + 1) * chunk));
+        if (c != packed_chunk) {
+          if (list.window_hi[c] > packed_end) {
+            const std::size_t from = std::max<std::size_t>(list.window_lo[c], packed_end);
+            const std::size_t to = std::min<std::size_t>(list.window_lo[c] + p.window.slots, last_hi);
+            pack_particles(p, from, to);
+            packed_end = to;
+          }
+          packed_chunk = c;
+        }
+      }
+    }
     // 8 entries at a time where the particles are packed: 135 instructions per 8 entries in
     // the main build, against 43 per entry for the test one at a time, which finishes the rest.
     if (pos.xyzr)
-      for (; k + 8 <= k_end && n + 8 <= batch_t::capacity; k += 8)
+      for (; k + 8 <= k_stop && n + 8 <= batch_t::capacity; k += 8) {
+        // The list's lines 128 entries ahead (the history's three, and the rows' and the j's):
+        // above the L3 cache the hardware's prefetch alone left the test waiting on them, 1.09x
+        // at N = 200,000 (bench/README.md, session 21). Up to the list's end, not past it.
+        const std::size_t ahead = std::min<std::size_t>(std::size_t(k) + 128, k_end);
+        const real* h = hist + ahead * hs;
+        for (std::size_t line = 0; line < hs; ++line) __builtin_prefetch(h + 8 * line, 1);
+        __builtin_prefetch(own + ahead);
+        __builtin_prefetch(nb + ahead);
         n += detail::touching8<batch_t, hs>(pos, own, nb, k, hist, batch, n);
+      }
 #endif
-    for (; k < k_end && n < batch_t::capacity; ++k) {
+    for (; k < k_stop && n < batch_t::capacity; ++k) {
       const index_t i = own[k], j = nb[k];
       vec3 dx;
       real d2, sum;

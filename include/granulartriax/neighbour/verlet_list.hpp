@@ -25,6 +25,12 @@ public:
   std::vector<index_t> neighbours;  ///< j of each entry
   std::vector<index_t> owners;      ///< i of each entry, the row it is in (index_owners())
   std::vector<real> history;        ///< history_size reals per entry, oriented from row owner i to j
+  /// Entries [c window_chunk, (c + 1) window_chunk) read only particles in
+  /// [window_lo[c], window_hi[c]) (their rows and their j), and both bounds never decrease with c
+  /// (index_owners()): the pair kernel packs the particles it reads into a ring of
+  /// window_span() slots, chunk by chunk, instead of copying the whole store each step.
+  std::vector<index_t> window_lo, window_hi;
+  static constexpr std::size_t window_chunk = 1024;
 
   verlet_list() = default;
   /// \param skin extra distance [m] beyond contact kept in the list; \param history_size reals of
@@ -177,13 +183,43 @@ public:
   /// Sets owners[k] to the row of entry k. build() and load() call it; a list whose offsets
   /// and neighbours are filled by hand must call it before a kernel walks the list: the pair
   /// kernel walks entries, not rows, and takes each entry's i from `owners`.
+  /// It also sets the chunks' windows (window_lo, window_hi).
   void index_owners() {
     owners.resize(neighbours.size());
     for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
       std::fill(owners.begin() + offsets[i], owners.begin() + offsets[i + 1], static_cast<index_t>(i));
+    index_windows();
   }
 
+  /// The most particles a chunk's window spans: max over c of window_hi[c] - window_lo[c] (0
+  /// for an empty list).
+  [[nodiscard]] std::size_t window_span() const noexcept { return m_window_span; }
+
 private:
+  /// Each chunk's lowest and highest particle, made monotone: the high bound a running maximum
+  /// from the first chunk on, the low one a running minimum from the last chunk back. A window
+  /// then only slides forward, and a ring of window_span() slots holds every chunk's particles.
+  void index_windows() {
+    const std::size_t chunks = (neighbours.size() + window_chunk - 1) / window_chunk;
+    window_lo.resize(chunks);
+    window_hi.resize(chunks);
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t b = c * window_chunk, e = std::min(neighbours.size(), b + window_chunk);
+      index_t lo = owners[b], hi = owners[b];
+      for (std::size_t k = b; k < e; ++k) {
+        lo = std::min({lo, owners[k], neighbours[k]});
+        hi = std::max({hi, owners[k], neighbours[k]});
+      }
+      window_lo[c] = lo;
+      window_hi[c] = hi + 1;
+    }
+    for (std::size_t c = 1; c < chunks; ++c) window_hi[c] = std::max(window_hi[c], window_hi[c - 1]);
+    for (std::size_t c = chunks; c-- > 1;) window_lo[c - 1] = std::min(window_lo[c - 1], window_lo[c]);
+    m_window_span = 0;
+    for (std::size_t c = 0; c < chunks; ++c)
+      m_window_span = std::max<std::size_t>(m_window_span, window_hi[c] - window_lo[c]);
+  }
+
   /// Copies the old history of pair (oi, oj), in old indices, into `dst`, oriented from oi to oj.
   void carry_over(index_t oi, index_t oj, real* dst) const {
     const std::size_t h = m_history_size;
@@ -207,6 +243,7 @@ private:
   std::vector<index_t> m_old_offsets, m_old_neighbours;
   std::vector<real> m_old_history;
   std::vector<real> m_x0, m_y0, m_z0;
+  std::size_t m_window_span = 0;
 };
 
 } // namespace granulartriax::neighbour

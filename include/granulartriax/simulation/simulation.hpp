@@ -432,10 +432,8 @@ private:
     m_threads = 1;
 #endif
     m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
-    if constexpr (contact::packed_kernels) {
-      m_xyzr.assign(4 * m_store.size(), real(0));
-      m_motion.assign(8 * m_store.size(), real(0));
-    }
+    m_rings.assign(static_cast<std::size_t>(m_threads), {});
+    m_ring_slots = 0;
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
@@ -759,6 +757,17 @@ private:
     return beyond > 0;
   }
 
+  /// Each thread's packing ring (contact::packing_window) at least as large as the list's
+  /// window span, in slots a power of 2: grown after a rebuild that needs more, never shrunk.
+  void size_rings() {
+    const std::size_t slots = std::bit_ceil(std::max<std::size_t>(m_list.window_span(), 64));
+    if (slots <= m_ring_slots) return;
+    m_ring_slots = slots;
+    // x, y, z, r (4 reals) then r, v, 1/m, omega (8 reals) per slot: the second part starts on
+    // a 64-byte line, as 4 x (at least 64) reals are a multiple of 8.
+    for (auto& ring : m_rings) ring.assign(12 * slots, real(0));
+  }
+
   /// Wall times of compute_forces() [s]: the force hooks, and thread 0's second half kick and
   /// fault scan.
   struct force_times {
@@ -796,6 +805,7 @@ private:
     for (auto& l : m_thread_cylinder_loads) l = {};
     const bool bounds = bounds_active();
     for (auto& slot : m_thread_times) slot.time = {};
+    if constexpr (contact::packed_kernels) size_rings();
 #pragma omp parallel num_threads(m_threads) if (m_threads > 1)
     {
 #ifdef _OPENMP
@@ -808,19 +818,12 @@ private:
       // does every block: thread t takes blocks t, t + team, ..., each into its own buffer, so
       // the result is the same bits as with a thread per block.
       const auto t_start = clock::now();
-      // The particles packed for the vector kernels (when the build has them), each thread its
-      // own blocks, after the hooks (which may move particles); every block's kernel reads
-      // every block's.
+      // With the vector kernels, each thread's pair kernel packs the particles it reads into the
+      // thread's own ring as it walks the list (after the hooks, which may move particles).
       contact::store_particles p(m_store);
       if constexpr (contact::packed_kernels) {
-        for (int block = t; block < m_threads; block += team)
-          contact::pack_particles(m_store, block_begin(block), block_begin(block + 1), m_xyzr.data(),
-                                  m_motion.data());
-        if (team > 1) {
-#pragma omp barrier
-        }
-        p.xyzr = m_xyzr.data();
-        p.motion = m_motion.data();
+        real* ring = m_rings[static_cast<std::size_t>(t)].data();
+        p.window = {ring, ring + 4 * m_ring_slots, m_ring_slots};
       }
       for (int block = t; block < m_threads; block += team) {
         const auto k = static_cast<std::size_t>(block);
@@ -1046,9 +1049,10 @@ private:
   std::size_t m_rebuilds_since_sort = 0;
   int m_threads = 1;
   std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
-  // The particles packed for the vector kernels (contact::pack_particles, in builds with
-  // contact::packed_kernels): x, y, z, r for the distance test, r, v, 1/m, omega for the gather.
-  storage::aligned_vector<real> m_xyzr, m_motion;
+  // Each thread's ring of particles packed for the vector kernels (contact::packing_window, in
+  // builds with contact::packed_kernels), m_ring_slots slots each.
+  std::vector<storage::aligned_vector<real>> m_rings;
+  std::size_t m_ring_slots = 0;
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
   std::vector<fault_scan> m_thread_scans;                             // each thread's block, last step

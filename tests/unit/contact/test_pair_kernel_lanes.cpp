@@ -343,8 +343,10 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   const hertz_mindlin_rolling law;
   const auto paper = material::paper_table_1();
   std::mt19937_64 rng(11);
-  const std::size_t n = 1500;
-  const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
+  const std::size_t n = 3000;
+  std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
+  // In z order, as a re-sort by cell would leave them (the packing window below needs it).
+  std::sort(p.begin(), p.end(), [](const kernel_particle& a, const kernel_particle& b) { return a.position.z() < b.position.z(); });
   storage::particle_store s;
   for (const kernel_particle& q : p) {
     storage::particle_init init;
@@ -395,34 +397,64 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(la.history, ls.history));
 
-  // The view with the packed positions the simulation gives it (with AVX-512, the distance test
-  // 8 entries at a time; the array above takes that path too) against the view without them.
-  storage::aligned_vector<real> xyzr(4 * n), motion(8 * n);
-  pack_particles(s, 0, n, xyzr.data(), motion.data());
-  for (std::size_t i = 0; i < n; ++i) {
-    REQUIRE(vec3(xyzr[4 * i], xyzr[4 * i + 1], xyzr[4 * i + 2]) == p[i].position);
-    REQUIRE(xyzr[4 * i + 3] == p[i].radius);
-    const real* q = motion.data() + 8 * i;
-    REQUIRE(q[0] == p[i].radius);
-    REQUIRE(vec3(q[1], q[2], q[3]) == p[i].velocity);
-    REQUIRE(q[4] == p[i].inv_mass);
-    REQUIRE(vec3(q[5], q[6], q[7]) == p[i].angular_velocity);
-  }
-  store_particles packed = view;
-  packed.xyzr = xyzr.data();
-  packed.motion = motion.data();
-  REQUIRE(packed_of(packed).xyzr == xyzr.data());
-  REQUIRE(packed_of(packed).motion == motion.data());
+  // The view with a packing window, as the simulation gives it (with AVX-512 the pair kernel
+  // packs the particles its entries read into the window's ring and runs the distance test and
+  // the gather 8 entries at a time; the array above takes that path too), against the view
+  // without one. The particles are in z order, so each chunk's window is a slab of the box and
+  // the smallest ring the list allows is smaller than the store: the ring wraps.
   REQUIRE(packed_of(view).xyzr == nullptr);
   REQUIRE(packed_of(p.data()).motion == &p[0].radius);
-  neighbour::verlet_list lp = list;
-  std::vector<kernel_load> out_p(n);
-  kernel_stats st_p;
-  pair_forces(packed, lp, paper.table, law, dt, 0, n, out_p.data(), st_p);
-  CHECK(st_p.contacts == st_s.contacts);
-  CHECK(st_p.worst_overlap_ratio == st_s.worst_overlap_ratio);
-  CHECK(same_loads(out_s, out_p));
-  CHECK(same_bits(ls.history, lp.history));
+  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  REQUIRE(list.size() > 4 * chunk);
+  const std::size_t smallest = std::bit_ceil(list.window_span());
+  INFO("window span " << list.window_span() << " of " << n << " particles");
+  REQUIRE(smallest < n);
+  for (const std::size_t slots : {smallest, std::bit_ceil(n)}) {
+    DYNAMIC_SECTION("a ring of " << slots << " slots") {
+      // Two blocks of rows with a ring each, as two threads run them.
+      storage::aligned_vector<real> ring_a(12 * slots), ring_b(12 * slots);
+      store_particles packed_a = view, packed_b = view;
+      packed_a.window = {ring_a.data(), ring_a.data() + 4 * slots, slots};
+      packed_b.window = {ring_b.data(), ring_b.data() + 4 * slots, slots};
+      REQUIRE(packed_of(packed_a).xyzr == ring_a.data());
+      REQUIRE(packed_of(packed_a).mask == slots - 1);
+      neighbour::verlet_list lp = list;
+      std::vector<kernel_load> out_p(n);
+      kernel_stats st_p, st_p2;
+      pair_forces(packed_a, lp, paper.table, law, dt, 0, n / 3, out_p.data(), st_p);
+      pair_forces(packed_b, lp, paper.table, law, dt, n / 3, n, out_p.data(), st_p2);
+      st_p.merge(st_p2);
+      CHECK(st_p.contacts == st_s.contacts);
+      CHECK(st_p.worst_overlap_ratio == st_s.worst_overlap_ratio);
+      CHECK(same_loads(out_s, out_p));
+      CHECK(same_bits(ls.history, lp.history));
+      if (contact::packed_kernels) {
+        // What the ring holds at the end: the last particles the list reads, each in its slot.
+        const std::size_t last = list.window_hi.back();
+        for (std::size_t q = last - std::min(last, slots / 2); q < last; ++q) {
+          const real* x = ring_b.data() + 4 * (q & (slots - 1));
+          const real* m = ring_b.data() + 4 * slots + 8 * (q & (slots - 1));
+          REQUIRE(vec3(x[0], x[1], x[2]) == p[q].position);
+          REQUIRE(x[3] == p[q].radius);
+          REQUIRE(m[0] == p[q].radius);
+          REQUIRE(vec3(m[1], m[2], m[3]) == p[q].velocity);
+          REQUIRE(m[4] == p[q].inv_mass);
+          REQUIRE(vec3(m[5], m[6], m[7]) == p[q].angular_velocity);
+        }
+      }
+    }
+  }
+  if (contact::packed_kernels) {
+    // A ring smaller than a chunk's window would hand the kernel overwritten particles.
+    const std::size_t slots = std::bit_floor(list.window_span() - 1);
+    storage::aligned_vector<real> ring(12 * slots);
+    store_particles small = view;
+    small.window = {ring.data(), ring.data() + 4 * slots, slots};
+    neighbour::verlet_list lp = list;
+    std::vector<kernel_load> out_p(n);
+    kernel_stats st_p;
+    CHECK_THROWS_AS(pair_forces(small, lp, paper.table, law, dt, 0, n, out_p.data(), st_p), test::assertion_failure);
+  }
 
   // A wall's list (a vector of slots: the path that prefetches) and the scalar kernel.
   geometry::plane_wall wall{};
