@@ -303,30 +303,35 @@ template <class Batch, std::size_t HistorySize>
   return static_cast<std::size_t>(std::popcount(static_cast<unsigned>(touch)));
 }
 
-/// The rows of 8 particles q[0..8), each 8 consecutive reals at `data` + (q & mask) stride, as
-/// 8 vectors: f[c] holds field c of the 8 (an 8 x 8 transpose, 24 shuffles).
-[[gnu::always_inline]] inline void load_motion8(const real* data, std::size_t stride, std::size_t mask, const index_t* q,
-                                                __m512d (&f)[8]) {
-  __m512d r[8];
-  for (int a = 0; a < 8; ++a) r[a] = _mm512_loadu_pd(data + (q[a] & mask) * stride);
-  // Pairs of particles: lo holds fields 0, 2, 4, 6 of particles a, a + 1; hi fields 1, 3, 5, 7.
+/// The 8 x 8 transpose of r (24 shuffles): f[c] lane a = r[a] lane c.
+[[gnu::always_inline]] inline void transpose8(const __m512d (&r)[8], __m512d (&f)[8]) {
+  // Pairs of rows: lo holds lanes 0, 2, 4, 6 of rows a, a + 1; hi lanes 1, 3, 5, 7.
   const __m512d lo01 = _mm512_unpacklo_pd(r[0], r[1]), hi01 = _mm512_unpackhi_pd(r[0], r[1]);
   const __m512d lo23 = _mm512_unpacklo_pd(r[2], r[3]), hi23 = _mm512_unpackhi_pd(r[2], r[3]);
   const __m512d lo45 = _mm512_unpacklo_pd(r[4], r[5]), hi45 = _mm512_unpackhi_pd(r[4], r[5]);
   const __m512d lo67 = _mm512_unpacklo_pd(r[6], r[7]), hi67 = _mm512_unpackhi_pd(r[6], r[7]);
-  // 128-bit lanes 0 and 2 (fields 0 and 4, or 1 and 5) of two pairs, then of all four: 0x88;
-  // lanes 1 and 3 (fields 2 and 6, or 3 and 7): 0xDD.
+  // 128-bit lanes 0 and 2 (lanes 0 and 4, or 1 and 5) of two pairs, then of all four: 0x88;
+  // 128-bit lanes 1 and 3 (lanes 2 and 6, or 3 and 7): 0xDD.
   const auto gather = [](const __m512d& p01, const __m512d& p23, const __m512d& p45, const __m512d& p67,
                          __m512d& even, __m512d& odd, __m512d& even2, __m512d& odd2) {
     const __m512d a = _mm512_shuffle_f64x2(p01, p23, 0x88), b = _mm512_shuffle_f64x2(p45, p67, 0x88);
     const __m512d c = _mm512_shuffle_f64x2(p01, p23, 0xDD), d = _mm512_shuffle_f64x2(p45, p67, 0xDD);
-    even = _mm512_shuffle_f64x2(a, b, 0x88);   // field 0 (lo) or 1 (hi)
-    odd = _mm512_shuffle_f64x2(a, b, 0xDD);    // field 4 or 5
-    even2 = _mm512_shuffle_f64x2(c, d, 0x88);  // field 2 or 3
-    odd2 = _mm512_shuffle_f64x2(c, d, 0xDD);   // field 6 or 7
+    even = _mm512_shuffle_f64x2(a, b, 0x88);   // lane 0 (lo) or 1 (hi)
+    odd = _mm512_shuffle_f64x2(a, b, 0xDD);    // lane 4 or 5
+    even2 = _mm512_shuffle_f64x2(c, d, 0x88);  // lane 2 or 3
+    odd2 = _mm512_shuffle_f64x2(c, d, 0xDD);   // lane 6 or 7
   };
   gather(lo01, lo23, lo45, lo67, f[0], f[4], f[2], f[6]);
   gather(hi01, hi23, hi45, hi67, f[1], f[5], f[3], f[7]);
+}
+
+/// The rows of 8 particles q[0..8), each 8 consecutive reals at `data` + (q & mask) stride, as
+/// 8 vectors: f[c] holds field c of the 8 (an 8 x 8 transpose).
+[[gnu::always_inline]] inline void load_motion8(const real* data, std::size_t stride, std::size_t mask, const index_t* q,
+                                                __m512d (&f)[8]) {
+  __m512d r[8];
+  for (int a = 0; a < 8; ++a) r[a] = _mm512_loadu_pd(data + (q[a] & mask) * stride);
+  transpose8(r, f);
 }
 
 /// put_particles() of the batch's slots m .. m + 8 at once, from the packed particles (r, v,
@@ -484,7 +489,45 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
       return c < 3 ? row_force[c] : c < 6 ? row_torque[c - 3] : c == 6 ? row_rolling : real(0);
     });
     kernel_stats s = st;
-    for (std::size_t m = 0; m < b.size; ++m) {
+    std::size_t m = 0;
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
+    // 8 pairs at a time: their load lines from two 8 x 8 transposes of the batch's results, then
+    // added one pair after the other as below (14 loads and inserts per pair otherwise).
+    if (b.size >= 8) {
+      alignas(64) real open_sum[8];
+      sum_i.copy_to(open_sum, stdx::vector_aligned);
+      __m512d sum = _mm512_load_pd(open_sum);
+      const __m512d sign = _mm512_set1_pd(-0.0), zero = _mm512_setzero_pd();
+      for (; m + 8 <= b.size; m += 8) {
+        const auto ld = [&](std::size_t f) { return _mm512_loadu_pd(&b.out[f][m]); };
+        const __m512d fx = ld(batch_t::fx), fy = ld(batch_t::fy), fz = ld(batch_t::fz);
+        // -f by its sign bit, as the unary minus below.
+        const __m512d to_i[8] = {fx, fy, fz, ld(batch_t::tix), ld(batch_t::tiy), ld(batch_t::tiz), ld(batch_t::rolling_i), zero};
+        const __m512d to_j[8] = {_mm512_xor_pd(fx, sign), _mm512_xor_pd(fy, sign), _mm512_xor_pd(fz, sign),
+                                 ld(batch_t::tjx),         ld(batch_t::tjy),         ld(batch_t::tjz),
+                                 ld(batch_t::rolling_j),   zero};
+        __m512d line_i[8], line_j[8];
+        detail::transpose8(to_i, line_i);
+        detail::transpose8(to_j, line_j);
+        for (std::size_t q = 0; q < 8; ++q) {
+          const index_t i = b.row[m + q], j = b.other[m + q], k = b.entry[m + q];
+          if (i != open) {
+            real* li = loads[open].data();
+            _mm512_store_pd(li, _mm512_add_pd(_mm512_load_pd(li), sum));
+            sum = zero;
+            open = i;
+          }
+          sum = _mm512_add_pd(sum, line_i[q]);
+          real* lj = loads[j].data();
+          _mm512_store_pd(lj, _mm512_add_pd(_mm512_load_pd(lj), line_j[q]));
+          for (std::size_t c = 0; c < hs; ++c) history[std::size_t(k) * hs + c] = b.in[batch_t::history + c][m + q];
+        }
+      }
+      _mm512_store_pd(open_sum, sum);
+      sum_i = load_line(open_sum, stdx::vector_aligned);
+    }
+#endif
+    for (; m < b.size; ++m) {
       const index_t i = b.row[m], j = b.other[m], k = b.entry[m];
       if (i != open) {
         real* li = loads[open].data();
@@ -505,10 +548,10 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     }
     // Most batches hold no new worst overlap (evaluate() says so): they only add their count.
     if (new_worst) {
-      for (std::size_t m = 0; m < batch.size; ++m)
-        s.record(batch.out[batch_t::overlap][m],
-                 std::min(batch.in[batch_t::radius_i][m], batch.in[batch_t::radius_j][m]), batch.row[m],
-                 batch.other[m]);
+      for (std::size_t w = 0; w < batch.size; ++w)
+        s.record(batch.out[batch_t::overlap][w],
+                 std::min(batch.in[batch_t::radius_i][w], batch.in[batch_t::radius_j][w]), batch.row[w],
+                 batch.other[w]);
     } else {
       s.contacts += batch.size;
     }
