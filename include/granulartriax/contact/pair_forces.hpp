@@ -62,6 +62,10 @@ struct packing_window {
   real* xyzr = nullptr;
   real* motion = nullptr;
   std::size_t slots = 0;
+  /// The particles the kernel's entries read (a thread's rows and their neighbours): the
+  /// packing copies no other, which another thread may be updating meanwhile (its second half
+  /// kick, when the simulation finishes particles as the pair kernel passes them).
+  std::size_t first = 0, last = ~std::size_t(0);
 };
 
 /// The store's own arrays as the kernels' particles: `p[j]` gathers particle j's fields, and
@@ -108,6 +112,8 @@ struct store_particles {
 inline void pack_particles(const store_particles& p, std::size_t begin, std::size_t end) {
   const packing_window& w = p.window;
   const std::size_t mask = w.slots - 1;
+  begin = std::max(begin, w.first);
+  end = std::min(end, w.last);
   // In runs of consecutive slots, split where the ring wraps.
   for (std::size_t b = begin; b < end;) {
     const std::size_t e = std::min(end, b + (w.slots - (b & mask)));
@@ -189,6 +195,29 @@ struct alignas(64) kernel_load {
 };
 static_assert(sizeof(kernel_load) == 64 && offsetof(kernel_load, torque) == 3 * sizeof(real) &&
               offsetof(kernel_load, rolling) == 6 * sizeof(real) && offsetof(kernel_load, unused) == 7 * sizeof(real));
+
+/// A ring of `mask + 1` load lines (a power of 2): particle q's sums go to line q & mask. A
+/// simulation's pair kernel adds into one while it walks the list and the particles it has
+/// passed are finished and their lines cleared for the particles the next entries reach
+/// (pair_forces(), `on_final`). Above the L3 cache a load buffer of the whole store was read
+/// and written twice a step, 256 bytes per particle-step (bench/README.md, session 22).
+struct load_ring {
+  kernel_load* lines = nullptr;
+  std::size_t mask = 0;
+  [[gnu::always_inline]] kernel_load& operator[](std::size_t q) const noexcept { return lines[q & mask]; }
+};
+
+/// Where the kernels add their loads: `out[i]` is particle i's kernel_load (an array of the
+/// whole store, or a load_ring).
+template <class L>
+concept KernelLoads = requires(const L& out, std::size_t i) {
+  { out[i] } -> std::same_as<kernel_load&>;
+};
+
+/// The default `on_final` of the pair kernels: nobody is told which particles are done.
+struct no_flush {
+  void operator()(std::size_t) const noexcept {}
+};
 
 /// A kernel_load's eight reals as one value: one vector with AVX-512, two with AVX2, four with
 /// SSE2. The pair kernel adds a contact's share to a load line with it.
@@ -380,12 +409,14 @@ template <class Batch, std::size_t HistorySize>
 /// Contacts of rows [row_begin, row_end) of the half list, one at a time. History of entries
 /// that do not touch is reset, so a contact that opens and closes again starts with a fresh
 /// spring. Particle i's sums are kept in registers over its row and added to `out[i]` once; each
-/// j receives its share per contact.
-template <ContactLaw Law, KernelParticles P>
+/// j receives its share per contact. `on_final(q)` as in pair_forces(), at the start of each row
+/// whose first entry opens a new chunk of the list (so a load ring must hold two chunks'
+/// windows: the row may run into the next chunk).
+template <ContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
 void pair_forces_scalar(const P& p, neighbour::verlet_list& list,
                         const material::material_table& materials, const Law& law, real dt,
-                        std::size_t row_begin, std::size_t row_end, kernel_load* out,
-                        kernel_stats& stats) {
+                        std::size_t row_begin, std::size_t row_end, const L& out,
+                        kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
@@ -393,8 +424,20 @@ void pair_forces_scalar(const P& p, neighbour::verlet_list& list,
   const index_t* off = list.offsets.data();
   real* hist = list.history.data();
   kernel_stats st = stats;  // a local copy stays in registers
+  constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
+  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  std::size_t told_chunk = ~std::size_t(0);
 
   for (std::size_t i = row_begin; i < row_end; ++i) {
+    if constexpr (tell) {
+      // Rows before i are added in; from entry off[i] on, the entries read only particles of
+      // their chunks' windows, which do not reach below this chunk's.
+      const std::size_t c = std::size_t(off[i]) / chunk;
+      if (c != told_chunk && c < list.window_lo.size()) {
+        on_final(std::size_t(list.window_lo[c]));
+        told_chunk = c;
+      }
+    }
     const auto& a = p[i];
     const material::pair_constants* row = table + a.material * nmat;
     vec3 force_i = vec3::Zero(), torque_i = vec3::Zero();
@@ -452,11 +495,16 @@ void pair_forces_scalar(const P& p, neighbour::verlet_list& list,
 /// touches; a second pass gathers the rest of what the law needs of the touching pairs, from
 /// lines the test has just brought in. (The same done to the additions afterwards, selects
 /// instead of the branch on a new row, was slower: bench/README.md, 17 Dec 2026.)
-template <LaneContactLaw Law, KernelParticles P>
+///
+/// With `on_final`, the kernel walks the list a chunk (verlet_list::window_chunk entries) at a
+/// time; entering a chunk whose window starts above the last one's, it first adds in what it
+/// holds (the batch, the open row's sums) and calls on_final(window_lo): every particle below
+/// has all of this call's contributions in `out`.
+template <LaneContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
 void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
                        const material::material_table& materials, const Law& law, real dt,
-                       std::size_t row_begin, std::size_t row_end, kernel_load* out,
-                       kernel_stats& stats) {
+                       std::size_t row_begin, std::size_t row_end, const L& out,
+                       kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   using batch_t = contact_batch<hs>;
   const material::pair_constants* table = materials.constants_data();
@@ -481,7 +529,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
     // order, as one real at a time.
     namespace stdx = std::experimental;
     batch_t& b = batch;
-    kernel_load* const loads = out;
+    const L loads = out;
     real* const history = hist;
     std::size_t open = row;
     load_line sum_i([&](auto f) {
@@ -571,43 +619,77 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
   const index_t* own = list.owners.data();
   index_t k = row_begin < row_end ? off[row_begin] : 0;
   const index_t k_end = row_begin < row_end ? off[row_end] : 0;
+  constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
+  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  GRANULARTRIAX_ASSERT(!tell || list.window_lo.size() == (list.size() + chunk - 1) / chunk,
+                       "pair_forces_lanes: the list's windows are not indexed (verlet_list::index_owners())");
+  if constexpr (std::same_as<L, load_ring>)
+    GRANULARTRIAX_ASSERT(out.mask + 1 >= list.window_span(),
+                         "pair_forces_lanes: the load ring has fewer lines than the list's window_span()");
+  // The chunk entered last, and the bound on_final was last called with.
+  std::size_t entered_chunk = ~std::size_t(0), told = 0;
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
   const packed_particles pos = packed_of(p);
-  // With a packing window: the list's chunk whose particles were packed last, and the end of
-  // the particles packed so far.
-  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
-  std::size_t packed_chunk = ~std::size_t(0), packed_end = 0;
+  // With a packing window: the end of the particles packed so far.
+  std::size_t packed_end = 0;
   const std::size_t last_hi = k < k_end ? list.window_hi[(k_end - 1) / chunk] : 0;
+  bool packing = false;
   if constexpr (std::same_as<P, store_particles>) {
+    packing = pos.xyzr != nullptr;
     GRANULARTRIAX_ASSERT(!pos.xyzr || (std::has_single_bit(p.window.slots) && list.window_span() <= p.window.slots &&
                                        list.window_hi.size() == (list.size() + chunk - 1) / chunk),
                          "pair_forces_lanes: the packing window is not a power of 2 of at least the list's window_span()");
   }
+#else
+  constexpr bool packing = false;
 #endif
   while (k < k_end) {
-    // The distance test, into free slots [first, n) of the batch, until the entries, the batch
-    // or the list's chunk run out. Entries that do not touch get their history reset, by a mask.
-    const std::size_t first = batch.size;
-    std::size_t n = first;
     index_t k_stop = k_end;
+    if (tell || packing) {
+      const std::size_t c = k / chunk;
+      k_stop = static_cast<index_t>(std::min<std::size_t>(k_end, (c + 1) * chunk));
+      if (c != entered_chunk) {
+        entered_chunk = c;
+        if constexpr (tell) {
+          // Entering a chunk whose window starts higher: no later entry reads a particle below
+          // it, so once the batch and the open row's sums are in, those particles are final.
+          const std::size_t bound = list.window_lo[c];
+          if (bound > told) {
+            if (batch.size > 0) run_batch();
+            if (row < bound) {
+              // Its last add: run_batch() would add it at the next row. The sums become +0,
+              // which added to any line later leaves it as it is (a line never holds -0).
+              kernel_load& li = out[row];
+              li.force += row_force;
+              li.torque += row_torque;
+              li.rolling += row_rolling;
+              row_force = vec3::Zero();
+              row_torque = vec3::Zero();
+              row_rolling = 0;
+            }
+            on_final(bound);
+            told = bound;
+          }
+        }
 #ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
-    if constexpr (std::same_as<P, store_particles>) {
-      if (pos.xyzr) {
-        // Entering a chunk: pack its particles not packed yet, into the slots of particles no
-        // later entry reads (the windows only slide forward).
-        const std::size_t c = k / chunk;
-        k_stop = static_cast<index_t>(std::min<std::size_t>(k_end, (c + 1) * chunk));
-        if (c != packed_chunk) {
-          if (list.window_hi[c] > packed_end) {
+        // Pack the chunk's particles not packed yet, into the slots of particles no later
+        // entry reads (the windows only slide forward).
+        if constexpr (std::same_as<P, store_particles>) {
+          if (packing && list.window_hi[c] > packed_end) {
             const std::size_t from = std::max<std::size_t>(list.window_lo[c], packed_end);
             const std::size_t to = std::min<std::size_t>(list.window_lo[c] + p.window.slots, last_hi);
             pack_particles(p, from, to);
             packed_end = to;
           }
-          packed_chunk = c;
         }
+#endif
       }
     }
+    // The distance test, into free slots [first, n) of the batch, until the entries, the batch
+    // or the list's chunk run out. Entries that do not touch get their history reset, by a mask.
+    const std::size_t first = batch.size;
+    std::size_t n = first;
+#ifdef GRANULARTRIAX_AVX512_DISTANCE_TEST
     // 8 entries at a time where the particles are packed: 135 instructions per 8 entries in
     // the main build, against 43 per entry for the test one at a time, which finishes the rest.
     if (pos.xyzr)
@@ -669,14 +751,23 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
 
 /// The pair kernel: contacts of rows [row_begin, row_end) of the half list, added to `out` (the
 /// lane form when the law has one, pair_forces_lanes(); else pair_forces_scalar()).
-template <ContactLaw Law, KernelParticles P>
+///
+/// `on_final(q)`, when given, is called with bounds that only grow, at points where every
+/// particle below q has received all of this call's contributions (and no later entry reads
+/// it): the caller may finish those particles and reuse their lines of a load_ring. Entries
+/// read only particles of their chunk's window (verlet_list::window_lo, window_hi), so a ring
+/// of window_span() lines suffices for the lane form, and the largest window_hi[c + 1] -
+/// window_lo[c] for the scalar one. The last particles are the caller's to finish after the
+/// call.
+template <ContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
 void pair_forces(const P& p, neighbour::verlet_list& list,
                  const material::material_table& materials, const Law& law, real dt,
-                 std::size_t row_begin, std::size_t row_end, kernel_load* out, kernel_stats& stats) {
+                 std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
+                 Final&& on_final = {}) {
   if constexpr (LaneContactLaw<Law>)
-    pair_forces_lanes(p, list, materials, law, dt, row_begin, row_end, out, stats);
+    pair_forces_lanes(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
   else
-    pair_forces_scalar(p, list, materials, law, dt, row_begin, row_end, out, stats);
+    pair_forces_scalar(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
 }
 
 /// The geometry of the contact of particle `p` with a wall, given the wall's normal at the
@@ -738,10 +829,10 @@ struct slot_range {
 /// particle of `particles` that does not touch has its history reset (the others' are the
 /// caller's: the simulation resets them when it leaves them out of a wall's list). With a LaneContactLaw the law runs on lane_width contacts at a time and the
 /// results are added in the same order as one at a time.
-template <ContactLaw Law, KernelParticles P, class Particles, class Touch>
+template <ContactLaw Law, KernelParticles P, class Particles, KernelLoads L, class Touch>
 void wall_forces(const P& p, material::material_id wall_material, const vec3& reference,
                  const material::material_table& materials, const Law& law, real dt, real* history,
-                 const Particles& particles, kernel_load* out, geometry::wall_load& load,
+                 const Particles& particles, const L& out, geometry::wall_load& load,
                  kernel_stats& stats, Touch&& touch) {
   constexpr std::size_t hs = Law::history_size;
   if constexpr (LaneContactLaw<Law>) {
@@ -774,7 +865,7 @@ void wall_forces(const P& p, material::material_id wall_material, const vec3& re
           else if constexpr (requires { p.prefetch(a); })
             p.prefetch(a);
           __builtin_prefetch(history + a * hs, 1);
-          __builtin_prefetch(out + a, 1);
+          __builtin_prefetch(&out[a], 1);
         }
       }
       vec3 normal, wall_velocity;
@@ -809,10 +900,10 @@ void wall_forces(const P& p, material::material_id wall_material, const vec3& re
 /// Contacts of the particles `particles` (store slots, ascending: a wall's list, or all slots
 /// [begin, end) as slot_range{begin, end}) with a plane; `history` holds Law::history_size
 /// reals per particle for this wall.
-template <ContactLaw Law, KernelParticles P, class Particles>
+template <ContactLaw Law, KernelParticles P, class Particles, KernelLoads L>
 void plane_forces(const P& p, const geometry::plane_wall& w,
                   const material::material_table& materials, const Law& law, real dt,
-                  real* history, const Particles& particles, kernel_load* out,
+                  real* history, const Particles& particles, const L& out,
                   geometry::wall_load& load, kernel_stats& stats) {
   wall_forces(p, w.material, w.point, materials, law, dt, history, particles, out, load, stats,
               [&](std::size_t i, vec3& normal, real& overlap, vec3& wall_velocity) {
@@ -825,10 +916,10 @@ void plane_forces(const P& p, const geometry::plane_wall& w,
 
 /// Contacts of the particles `particles` (as plane_forces()) with a vertical cylinder, on the
 /// side the wall says.
-template <ContactLaw Law, KernelParticles P, class Particles>
+template <ContactLaw Law, KernelParticles P, class Particles, KernelLoads L>
 void cylinder_forces(const P& p, const geometry::cylinder_wall& w,
                      const material::material_table& materials, const Law& law, real dt,
-                     real* history, const Particles& particles, kernel_load* out,
+                     real* history, const Particles& particles, const L& out,
                      geometry::wall_load& load, kernel_stats& stats) {
   // +1 inside (overlap rho + r - R, normal towards the axis), -1 outside (R + r - rho, away).
   const real side = w.side == geometry::cylinder_side::inside ? 1 : -1;

@@ -431,10 +431,15 @@ private:
 #else
     m_threads = 1;
 #endif
-    m_loads.assign(static_cast<std::size_t>(m_threads), storage::aligned_vector<contact::kernel_load>(m_store.size()));
+    // The side buffers hold only what another thread also adds to: with one thread, nothing.
+    m_loads.assign(static_cast<std::size_t>(m_threads),
+                   storage::aligned_vector<contact::kernel_load>(m_threads > 1 ? m_store.size() : 0));
     m_rings.assign(static_cast<std::size_t>(m_threads), {});
     m_ring_slots = 0;
+    m_load_rings.assign(static_cast<std::size_t>(m_threads), {});
+    m_load_slots = 0;
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
+    m_exclusive.assign(static_cast<std::size_t>(m_threads), {});
     update_touched();
     m_thread_stats.assign(static_cast<std::size_t>(m_threads), {});
     m_thread_wall_stats.assign(static_cast<std::size_t>(m_threads), {});
@@ -609,6 +614,22 @@ private:
       }
       m_touched[static_cast<std::size_t>(t)] = {lo, hi};
     }
+    // Each block's particles no other thread writes to: the block less the other threads'
+    // touched ranges, which reach into it from below or from above. Its bounds are whole
+    // groups of lane_width from the block's start (or its end): the kick runs on the groups
+    // it ran on when the whole block was kicked after the kernels, so the bits stay the same.
+    for (int t = 0; t < m_threads; ++t) {
+      const std::size_t lo = block_begin(t), hi = block_begin(t + 1);
+      std::size_t ex_lo = lo, ex_hi = hi;
+      for (int k = 0; k < m_threads; ++k) {
+        const auto [tlo, thi] = m_touched[static_cast<std::size_t>(k)];
+        if (k < t) ex_lo = std::max(ex_lo, std::min(hi, thi));
+        if (k > t) ex_hi = std::min(ex_hi, std::max(lo, tlo));
+      }
+      ex_lo = std::min(hi, lo + (ex_lo - lo + lane_width - 1) / lane_width * lane_width);
+      if (ex_hi < hi) ex_hi = lo + (ex_hi - lo) / lane_width * lane_width;
+      m_exclusive[static_cast<std::size_t>(t)] = {ex_lo, std::max(ex_lo, ex_hi)};
+    }
   }
 
   /// Re-sorts the store by cell of the grid built at the last rebuild (counting sorts), so that
@@ -704,21 +725,35 @@ private:
     }
   }
 
-  /// apply_gravity() and add_loads(0, ...) on particles [begin, end) in one pass: each force is
-  /// m g + the load, rounded as the two passes round it.
-  void add_loads_to_gravity(std::size_t begin, std::size_t end) {
-    const vec3 g = m_params.gravity;
-    contact::kernel_load* l = m_loads[0].data();
+  /// The forces of particles [begin, end), which only this thread's kernels added to: their
+  /// lines of `ring` added to what the hooks left (`hooks`) or to gravity, and cleared. On one
+  /// thread without hooks, m g + the load in one expression, as the one pass over the store
+  /// that did it before (session 21); else gravity, then the load, in two loops, as the two
+  /// passes did: each rounds as it did.
+  void finish_particles(const contact::load_ring& ring, std::size_t begin, std::size_t end, bool hooks) {
+    if (!hooks && m_threads == 1) {
+      const vec3 g = m_params.gravity;
+      for (std::size_t i = begin; i < end; ++i) {
+        contact::kernel_load& l = ring[i];
+        const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
+        m_store.force.x[i] = m * g.x() + l.force.x();
+        m_store.force.y[i] = m * g.y() + l.force.y();
+        m_store.force.z[i] = m * g.z() + l.force.z();
+        m_store.torque.x[i] = 0 + l.torque.x();
+        m_store.torque.y[i] = 0 + l.torque.y();
+        m_store.torque.z[i] = 0 + l.torque.z();
+        m_store.rolling_torque[i] = 0 + l.rolling;
+        l = {};
+      }
+      return;
+    }
+    if (!hooks) apply_gravity(begin, end);
     for (std::size_t i = begin; i < end; ++i) {
-      const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
-      m_store.force.x[i] = m * g.x() + l[i].force.x();
-      m_store.force.y[i] = m * g.y() + l[i].force.y();
-      m_store.force.z[i] = m * g.z() + l[i].force.z();
-      m_store.torque.x[i] = 0 + l[i].torque.x();
-      m_store.torque.y[i] = 0 + l[i].torque.y();
-      m_store.torque.z[i] = 0 + l[i].torque.z();
-      m_store.rolling_torque[i] = 0 + l[i].rolling;
-      l[i] = {};
+      contact::kernel_load& l = ring[i];
+      m_store.force.add(i, l.force);
+      m_store.torque.add(i, l.torque);
+      m_store.rolling_torque[i] += l.rolling;
+      l = {};
     }
   }
 
@@ -768,6 +803,25 @@ private:
     for (auto& ring : m_rings) ring.assign(12 * slots, real(0));
   }
 
+  /// Each thread's load ring (contact::load_ring) large enough for the pair kernel's windows
+  /// (contact::pair_forces(): window_span() for a law in lane form, two chunks' windows for
+  /// another), plus the lane_width particles a finish may hold back (finish_particles()); in
+  /// lines a power of 2, grown after a rebuild that needs more, never shrunk. A ring that grows
+  /// starts cleared: it grows only between steps, when every line has been finished.
+  void size_load_rings() {
+    std::size_t span = m_list.window_span();
+    if constexpr (!contact::LaneContactLaw<contact_law>) {
+      const auto& lo = m_list.window_lo;
+      const auto& hi = m_list.window_hi;
+      for (std::size_t c = 0; c < lo.size(); ++c)
+        span = std::max<std::size_t>(span, hi[std::min(c + 1, hi.size() - 1)] - lo[c]);
+    }
+    const std::size_t slots = std::bit_ceil(std::max<std::size_t>(span + lane_width, 64));
+    if (slots <= m_load_slots) return;
+    m_load_slots = slots;
+    for (auto& ring : m_load_rings) ring.assign(slots, contact::kernel_load{});
+  }
+
   /// Wall times of compute_forces() [s]: the force hooks, and thread 0's second half kick and
   /// fault scan.
   struct force_times {
@@ -775,11 +829,15 @@ private:
   };
 
   /// Gravity, the force hooks, then the contacts. The contact kernels read the store in place
-  /// (contact::store_particles) and add into one load buffer per thread; each thread then adds every buffer's
-  /// share of its own block of particles to the store (in thread order, so a given thread count
-  /// gives bitwise the same result) and clears it for the next step. With `finish_step`, each
-  /// thread then gives its block the step's second half kick and scans it for faults
-  /// (m_thread_scans, for check_faults()), in the same parallel region.
+  /// (contact::store_particles) and each thread adds into a ring of load lines of its own
+  /// (contact::load_ring). As the pair kernel passes particles of its block, it hands them back
+  /// (`on_final`): the thread adds their wall contacts, sets their force (gravity, or what the
+  /// hooks left, plus the load) and, with `finish_step`, gives them the step's second half kick
+  /// and scans them for faults (m_thread_scans, for check_faults()), while their lines are in
+  /// L2. Particles another thread also adds to go to the thread's side buffer instead
+  /// (m_loads); after a barrier each thread adds every buffer's share of those of its block in
+  /// thread order, then kicks and scans them. A given thread count gives bitwise the same result,
+  /// and the same as adding whole load buffers after the kernels did (up to session 21).
   force_times compute_forces(bool finish_step = false) {
     using clock = std::chrono::steady_clock;
     const std::size_t n = m_store.size();
@@ -806,6 +864,7 @@ private:
     const bool bounds = bounds_active();
     for (auto& slot : m_thread_times) slot.time = {};
     if constexpr (contact::packed_kernels) size_rings();
+    size_load_rings();
 #pragma omp parallel num_threads(m_threads) if (m_threads > 1)
     {
 #ifdef _OPENMP
@@ -815,7 +874,7 @@ private:
 #endif
       // Static blocks of rows: the same split for the same thread count. A team smaller than
       // asked (step() called inside the caller's own parallel region, a thread limit) still
-      // does every block: thread t takes blocks t, t + team, ..., each into its own buffer, so
+      // does every block: thread t takes blocks t, t + team, ..., each into its own buffers, so
       // the result is the same bits as with a thread per block.
       const auto t_start = clock::now();
       // With the vector kernels, each thread's pair kernel packs the particles it reads into the
@@ -825,56 +884,109 @@ private:
         real* ring = m_rings[static_cast<std::size_t>(t)].data();
         p.window = {ring, ring + 4 * m_ring_slots, m_ring_slots};
       }
+      const contact::load_ring ring{m_load_rings[static_cast<std::size_t>(t)].data(), m_load_slots - 1};
+      double kick_seconds = 0, scan_seconds = 0;
       for (int block = t; block < m_threads; block += team) {
         const auto k = static_cast<std::size_t>(block);
         const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
-        contact::kernel_load* out = m_loads[k].data();
+        // (Plain names, not structured bindings: clang 14 does not capture those in lambdas.)
+        const std::size_t touched_lo = m_touched[k].first, touched_hi = m_touched[k].second;
+        const std::size_t ex_lo = m_exclusive[k].first, ex_hi = m_exclusive[k].second;
+        if constexpr (contact::packed_kernels) {
+          p.window.first = touched_lo;
+          p.window.last = touched_hi;
+        }
+        contact::kernel_load* side = m_loads[k].data();
         contact::kernel_stats pair_stats, wall_stats;
-        contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, out, pair_stats);
-        for (std::size_t w = 0; w < np; ++w)
-          contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(),
-                                rows_of(m_plane_near[w], lo, hi), out, m_thread_plane_loads[k * np + w], wall_stats);
-        for (std::size_t w = 0; w < nc; ++w)
-          contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(),
-                                   rows_of(m_cylinder_near[w], lo, hi), out, m_thread_cylinder_loads[k * nc + w],
-                                   wall_stats);
+        fault_scan scan;
+        // Particles [touched_lo, finished) are done with: handed back by the pair kernel, their
+        // walls added, finished or moved to the side buffer, their lines cleared.
+        std::size_t finished = touched_lo;
+        // The particles [a, b) (b - a at most the ring's lines, so that none shares a line with
+        // a particle still open): their walls, then their forces.
+        const auto finish_piece = [&](std::size_t a, std::size_t b) {
+          // The walls after the pairs, wall after wall, as the loads were always summed.
+          const std::size_t wa = std::max(a, lo), wb = std::min(b, hi);
+          if (wa < wb) {
+            for (std::size_t w = 0; w < np; ++w)
+              contact::plane_forces(p, m_planes[w], m_materials, m_law, dt, m_plane_history[w].data(),
+                                    rows_of(m_plane_near[w], wa, wb), ring, m_thread_plane_loads[k * np + w], wall_stats);
+            for (std::size_t w = 0; w < nc; ++w)
+              contact::cylinder_forces(p, m_cylinders[w], m_materials, m_law, dt, m_cylinder_history[w].data(),
+                                       rows_of(m_cylinder_near[w], wa, wb), ring, m_thread_cylinder_loads[k * nc + w],
+                                       wall_stats);
+          }
+          const auto to_side = [&](std::size_t from, std::size_t to) {
+            for (std::size_t q = from; q < to; ++q) {
+              side[q] = ring[q];
+              ring[q] = {};
+            }
+          };
+          const std::size_t ea = std::max(a, ex_lo), eb = std::min(b, ex_hi);
+          if (ea >= eb) {
+            to_side(a, b);
+            return;
+          }
+          to_side(a, ea);
+          to_side(eb, b);
+          finish_particles(ring, ea, eb, hooks);
+          if (!finish_step) return;
+          const auto t_loads = clock::now();
+          m_integrator.kick(m_store, 0.5 * dt, ea, eb);
+          const auto t_kick = clock::now();
+          const fault_scan found = scan_faults(ea, eb, bounds);
+          scan.non_finite_bits |= found.non_finite_bits;
+          scan.beyond += found.beyond;
+          kick_seconds += seconds_between(t_loads, t_kick);
+          scan_seconds += seconds_between(t_kick, clock::now());
+        };
+        // Short of the end, bounds are whole groups of lane_width from the block's start
+        // (update_touched()).
+        const auto aligned = [&](std::size_t q) { return q >= touched_hi || q <= lo ? q : lo + (q - lo) / lane_width * lane_width; };
+        const auto finish_below = [&](std::size_t bound) {
+          bound = aligned(std::min(bound, touched_hi));
+          while (finished < bound) {
+            const std::size_t b = std::max(finished + 1, aligned(std::min(bound, finished + m_load_slots)));
+            finish_piece(finished, b);
+            finished = b;
+          }
+        };
+        contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, ring, pair_stats, finish_below);
+        finish_below(touched_hi);
         m_thread_stats[k] = pair_stats;
         m_thread_wall_stats[k] = wall_stats;
+        m_thread_scans[k] = scan;
       }
       const auto t_kernels = clock::now();
       if (team > 1) {
 #pragma omp barrier
       }
       const auto t_barrier = clock::now();
-      // Each block of the store receives every buffer's share, in buffer order, added to
-      // gravity's (set here when no hook ran). On one thread, whose buffer covers the whole
-      // store, gravity and the loads take one pass over the store instead of two. With
-      // finish_step the block then gets its second half kick and its fault scan: a block's forces
-      // are final once its own thread added them, so no barrier; chunk by chunk, so that the kick
-      // finds the forces, and the scan the velocities, it reads in L1.
-      double kick_seconds = 0, scan_seconds = 0;
+      // The particles of each block that other threads also add to, [lo, ex_lo) and [ex_hi, hi):
+      // every buffer's share, in buffer order, added to gravity's (set here when no hook ran),
+      // then with finish_step the second half kick and the fault scan, chunk by chunk, so that
+      // the kick finds the forces, and the scan the velocities, it reads in L1.
       for (int block = t; block < m_threads; block += team) {
+        const auto k = static_cast<std::size_t>(block);
         const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
-        fault_scan scan;
-        for (std::size_t b = lo; b < hi; b += integrate_chunk) {
-          const std::size_t e = std::min(hi, b + integrate_chunk);
-          if (!hooks && m_threads == 1) {
-            add_loads_to_gravity(b, e);
-          } else {
+        const auto [ex_lo, ex_hi] = m_exclusive[k];
+        fault_scan scan = m_thread_scans[k];
+        for (const auto& [from, to] : {std::pair{lo, ex_lo}, std::pair{ex_hi, hi}})
+          for (std::size_t b = from; b < to; b += integrate_chunk) {
+            const std::size_t e = std::min(to, b + integrate_chunk);
             if (!hooks) apply_gravity(b, e);
-            for (int k = 0; k < m_threads; ++k) add_loads(k, b, e);
+            for (int j = 0; j < m_threads; ++j) add_loads(j, b, e);
+            if (!finish_step) continue;
+            const auto t_loads = clock::now();
+            m_integrator.kick(m_store, 0.5 * dt, b, e);
+            const auto t_kick = clock::now();
+            const fault_scan found = scan_faults(b, e, bounds);
+            scan.non_finite_bits |= found.non_finite_bits;
+            scan.beyond += found.beyond;
+            kick_seconds += seconds_between(t_loads, t_kick);
+            scan_seconds += seconds_between(t_kick, clock::now());
           }
-          if (!finish_step) continue;
-          const auto t_loads = clock::now();
-          m_integrator.kick(m_store, 0.5 * dt, b, e);
-          const auto t_kick = clock::now();
-          const fault_scan found = scan_faults(b, e, bounds);
-          scan.non_finite_bits |= found.non_finite_bits;
-          scan.beyond += found.beyond;
-          kick_seconds += seconds_between(t_loads, t_kick);
-          scan_seconds += seconds_between(t_kick, clock::now());
-        }
-        m_thread_scans[static_cast<std::size_t>(block)] = scan;
+        m_thread_scans[k] = scan;
       }
       step_profile::thread_time& own = m_thread_times[static_cast<std::size_t>(t)].time;
       own.kernels = seconds_between(t_start, t_kernels);
@@ -1048,12 +1160,16 @@ private:
   std::size_t m_step = 0;
   std::size_t m_rebuilds_since_sort = 0;
   int m_threads = 1;
-  std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // what the kernels add, per thread
+  std::vector<storage::aligned_vector<contact::kernel_load>> m_loads;  // per thread: what it adds to particles another also adds to
   // Each thread's ring of particles packed for the vector kernels (contact::packing_window, in
   // builds with contact::packed_kernels), m_ring_slots slots each.
   std::vector<storage::aligned_vector<real>> m_rings;
   std::size_t m_ring_slots = 0;
+  // Each thread's load ring (contact::load_ring), m_load_slots lines each.
+  std::vector<storage::aligned_vector<contact::kernel_load>> m_load_rings;
+  std::size_t m_load_slots = 0;
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
+  std::vector<std::pair<std::size_t, std::size_t>> m_exclusive;       // each block's particles only its thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;
   std::vector<fault_scan> m_thread_scans;                             // each thread's block, last step
   // Each thread's times in the contacts phase, on a cache line of its own (summed every step).

@@ -67,6 +67,62 @@ std::vector<kernel_particle> random_particles(std::size_t n, real box, const mat
   return p;
 }
 
+/// The largest window_hi[c + 1] - window_lo[c] of the list: what a load ring must hold for the
+/// scalar kernel, whose rows may run into the next chunk.
+std::size_t two_chunk_span(const neighbour::verlet_list& list) {
+  std::size_t span = 0;
+  for (std::size_t c = 0; c < list.window_lo.size(); ++c)
+    span = std::max<std::size_t>(span, list.window_hi[std::min(c + 1, list.window_hi.size() - 1)] - list.window_lo[c]);
+  return span;
+}
+
+/// The pair kernel into a load ring of `lines` lines with on_final, as the simulation runs it
+/// (two blocks of rows, one after the other, the ring reused), through `ring_view`, against each
+/// block into a buffer of the whole store through `whole_view`. When the kernel hands particles
+/// back, each must hold all of its block's contributions, bit for bit; the caller then clears
+/// its line, which the ring reuses.
+template <class V, class W, class Law>
+void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::verlet_list& list,
+                     const material::material_table& table, const Law& law, std::size_t lines, std::size_t n) {
+  INFO("a load ring of " << lines << " lines for " << n << " particles");
+  REQUIRE(lines < n);
+  const real dt = 3e-7;
+  const auto same = [](const kernel_load& a, const kernel_load& b) {
+    return std::memcmp(a.force.data(), b.force.data(), 3 * sizeof(real)) == 0 &&
+           std::memcmp(a.torque.data(), b.torque.data(), 3 * sizeof(real)) == 0 &&
+           std::memcmp(&a.rolling, &b.rolling, sizeof(real)) == 0;
+  };
+  neighbour::verlet_list lr = list, lw = list;
+  std::vector<kernel_load> lines_of_ring(lines);
+  const load_ring ring{lines_of_ring.data(), lines - 1};
+  std::size_t calls = 0;
+  for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, n / 3}, std::pair<std::size_t, std::size_t>{n / 3, n}}) {
+    std::vector<kernel_load> whole(n);
+    kernel_stats st_w, st_r;
+    pair_forces(whole_view, lw, table, law, dt, lo, hi, whole.data(), st_w);
+    std::size_t done = 0, differ = 0;
+    bool monotone = true;
+    const auto take = [&](std::size_t to) {
+      for (; done < to; ++done) {
+        differ += !same(ring[done], whole[done]);
+        ring[done] = {};
+      }
+    };
+    pair_forces(ring_view, lr, table, law, dt, lo, hi, ring, st_r, [&](std::size_t bound) {
+      monotone = monotone && bound >= done;
+      ++calls;
+      take(std::max(bound, done));
+    });
+    take(n);
+    CHECK(monotone);
+    CHECK(differ == 0);
+    CHECK(st_r.contacts == st_w.contacts);
+    CHECK(st_r.worst_overlap_ratio == st_w.worst_overlap_ratio);
+  }
+  CHECK(calls > n / lines);  // the ring went round
+  CHECK(std::memcmp(lr.history.data(), lw.history.data(), lr.history.size() * sizeof(real)) == 0);
+}
+
 /// The half list of every pair within `cutoff` of touching, in random row order (j may be
 /// below or above i), with springs of every kind: small and in the tangent plane, long enough to
 /// slide, turned out of the plane by a large angle, and zero.
@@ -504,4 +560,61 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   pair_forces(view, ls, paper.table, scalar_law, dt, 0, n, out_s.data(), st_s);
   CHECK(same_loads(out_a, out_s));
   CHECK(same_bits(la.history, ls.history));
+
+  // A load ring with on_final, as the simulation runs the kernels, with the packing window of
+  // the main build. The lane form needs window_span() lines, the scalar one two chunks' windows.
+  const std::size_t slots = std::bit_ceil(list.window_span());
+  storage::aligned_vector<real> packing(12 * slots);
+  store_particles packed = view;
+  packed.window = {packing.data(), packing.data() + 4 * slots, slots};
+  SECTION("load ring, lane form") { check_load_ring(view, packed, list, paper.table, law, slots, n); }
+  SECTION("load ring, scalar form") {
+    check_load_ring(view, packed, list, paper.table, scalar_law, std::bit_ceil(two_chunk_span(list)), n);
+  }
+  SECTION("a load ring smaller than a chunk's window") {
+    std::vector<kernel_load> lines(std::bit_floor(list.window_span() - 1));
+    neighbour::verlet_list lr = list;
+    kernel_stats st_r;
+    CHECK_THROWS_AS(pair_forces(view, lr, paper.table, law, dt, 0, n, load_ring{lines.data(), lines.size() - 1}, st_r,
+                                [](std::size_t) {}),
+                    test::assertion_failure);
+  }
+}
+
+TEST_CASE("pair kernel: a load ring gets back whole a row whose contacts ended chunks before", "[contact][lanes]") {
+  // Beads on a line, each listed with the two before it; only neighbours touch, and none in a
+  // stretch of 1,600 beads set wider apart. The last touching row before that stretch is still
+  // open in the lane kernel (its sums are added when the next row with a contact comes) when the
+  // windows of the chunks in the stretch have passed it: it must be added in before it is
+  // handed back.
+  const hertz_mindlin_rolling law;
+  const scalar_only<hertz_mindlin_rolling> scalar_law{};
+  const auto paper = material::paper_table_1();
+  constexpr std::size_t n = 4000;
+  const real r = 1.5e-3;
+  std::vector<kernel_particle> p(n);
+  real x = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const real k = static_cast<real>(i);
+    x += (i >= 1000 && i < 2600) ? 3 * r : 0.999 * 2 * r;
+    p[i].position = vec3(x, 0, 0);
+    p[i].radius = r;
+    p[i].inv_mass = 1 / (2500 * 4.0 / 3.0 * M_PI * r * r * r);
+    p[i].velocity = 0.05 * vec3(std::sin(k), std::cos(1.3 * k), std::sin(0.7 * k));
+    p[i].angular_velocity = 20 * vec3(std::cos(0.9 * k), std::sin(1.7 * k), std::cos(k));
+    p[i].material = paper.glass;
+  }
+  neighbour::verlet_list list(0.3e-3, 3);
+  list.offsets.assign(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    list.offsets[i] = static_cast<index_t>(list.neighbours.size());
+    for (std::size_t back : {2, 1})
+      if (i >= back) list.neighbours.push_back(static_cast<index_t>(i - back));
+  }
+  list.offsets[n] = static_cast<index_t>(list.neighbours.size());
+  list.history.assign(list.neighbours.size() * 3, 0);
+  list.index_owners();
+  REQUIRE(list.window_span() < n / 4);
+  check_load_ring(p.data(), p.data(), list, paper.table, law, std::bit_ceil(list.window_span()), n);
+  check_load_ring(p.data(), p.data(), list, paper.table, scalar_law, std::bit_ceil(two_chunk_span(list)), n);
 }

@@ -9,6 +9,9 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <random>
+#include <string>
+#include <algorithm>
 #include <vector>
 
 #ifdef _OPENMP
@@ -501,3 +504,139 @@ TEST_CASE("simulation: a team smaller than the threads asked for does every bloc
   CHECK(plain.pair_stats().contacts == nested.pair_stats().contacts);
 }
 #endif
+
+TEST_CASE("simulation: the forces are the kernels' loads added block after block, on 1 to 3 threads", "[simulation][threads]") {
+  // The simulation adds its kernels' loads into a ring per thread and finishes particles as the
+  // pair kernel passes them; particles another thread also adds to go through a side buffer.
+  // Against that: the kernels run by hand, each block of rows (the simulation's split) into a
+  // buffer of the whole store, pairs then floor then mould, added block after block onto
+  // gravity (and a force hook's forces). The same bits, in four store orders:
+  // - "lattice": each bead, then the small particle beside it; a bead's row sees the small
+  //   particles around it, before and after it in the store;
+  // - "layers": each layer's small particles, then its beads (the order a re-sort gives), whose
+  //   rows see the small ones: a block's rows reach into the block before;
+  // - "shuffled": rows reach anywhere, and most particles are added to by several threads;
+  // - "lone": the lattice, then 600 beads above it, each alone against the mould. No list
+  //   entry reads them: they are finished after the pair kernel, with the lattice's last
+  //   particles, more of them than the ring has lines, and their walls must not add into lines
+  //   still in use.
+  using sim_t = simulation::simulation<>;
+  constexpr std::size_t hs = sim_t::history_size;
+  auto p = material::paper_table_1();
+  const real r = 0.0015, a = 0.999 * 2 * r, mould = 3 * a + r - 1e-6, small = a / std::sqrt(2.0) - r + 2e-6;
+  for (const std::string order : {"lattice", "layers", "shuffled", "lone"})
+    for (const bool hook : {false, true})
+      for (const int threads : {1, 2, 3}) {
+        DYNAMIC_SECTION(order << ", " << threads << " thread(s)" << (hook ? ", with a force hook" : "")) {
+          std::vector<storage::particle_init> beads;
+          const auto bead = [&](const vec3& x, real radius) {
+            const real k = static_cast<real>(beads.size());
+            return storage::particle_init{.position = x, .radius = radius, .material = p.glass,
+                                          .velocity = 0.05 * vec3(std::sin(k), std::cos(1.3 * k), std::sin(0.7 * k)),
+                                          .angular_velocity = 20 * vec3(std::cos(0.9 * k), std::sin(1.7 * k), std::cos(k))};
+          };
+          // A simple cubic lattice of beads overlapping by 0.1 % of a diameter (the lower one on
+          // the floor by 1 um), against the mould by 1 um (4 per layer); a small bead in each
+          // lattice square, 2 um into four beads.
+          const auto lattice = [&](int layers, real z0) {
+            for (int iz = 0; iz < layers; ++iz) {
+              std::vector<storage::particle_init> large, smalls;
+              for (int iy = -4; iy <= 4; ++iy)
+                for (int ix = -4; ix <= 4; ++ix) {
+                  const vec3 x(ix * a, iy * a, z0 + iz * a);
+                  if (x.head<2>().norm() <= 3 * a) (order == "layers" ? large : beads).push_back(bead(x, r));
+                  const vec3 c = x + vec3(a / 2, a / 2, 0);
+                  if (c.head<2>().norm() < mould - small) (order == "layers" ? smalls : beads).push_back(bead(c, small));
+                }
+              beads.insert(beads.end(), smalls.begin(), smalls.end());
+              beads.insert(beads.end(), large.begin(), large.end());
+            }
+          };
+          lattice(6, r - 1e-6);
+          if (order == "lone") {
+            for (int k = 0; k < 600; ++k) {
+              const real angle = 2 * std::numbers::pi * (k % 8) / 8, z = 7 * a + 3 * r * (k / 8);
+              beads.push_back(bead(vec3((mould - r + 1e-6) * std::cos(angle), (mould - r + 1e-6) * std::sin(angle), z), r));
+            }
+          }
+          if (order == "shuffled") std::shuffle(beads.begin(), beads.end(), std::mt19937_64(7));
+          sim_t sim(p.table, {.time_step = 1e-7, .threads = threads});
+          for (const auto& b : beads) sim.add_particle(b);
+          sim.add_plane({.name = "floor", .material = p.loading_plate});
+          sim.add_cylinder({.name = "mould", .radius = mould, .material = p.glass});
+          const auto hook_force = [](std::size_t i) { return vec3(1e-4 * std::sin(real(i)), 2e-4, -1e-4 * std::cos(real(i))); };
+          if (hook)
+            sim.add_force_hook([&](sim_t& s) {
+              for (std::size_t i = 0; i < s.particles().size(); ++i) s.particles().force.add(i, hook_force(i));
+            });
+          sim.prepare();
+          REQUIRE(sim.threads() == threads);
+          const auto& s = sim.particles();
+          const std::size_t n = s.size();
+          neighbour::verlet_list list(sim.neighbours().skin(), hs);
+          list.build(s);
+          REQUIRE(list.neighbours == sim.neighbours().neighbours);
+          // Whether the threads' rows reach into other blocks, as each order means them to.
+          bool into_next = false, into_previous = false;
+          for (int t = 0; t < threads; ++t)
+            for (std::size_t i = n * t / threads; i < n * (t + 1) / threads; ++i)
+              for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
+                into_next = into_next || list.neighbours[k] >= n * (t + 1) / threads;
+                into_previous = into_previous || list.neighbours[k] < n * t / threads;
+              }
+          if (threads > 1 && order != "lone") CHECK((into_next || into_previous));
+          if (threads > 1 && order == "layers") CHECK(into_previous);
+          if (threads > 1 && order == "shuffled") CHECK((into_next && into_previous));
+          const contact::store_particles view(s);
+          const real dt = sim.time_step();
+          std::vector<vec3> force(n), torque(n, vec3::Zero());
+          std::vector<real> rolling(n, 0);
+          for (std::size_t i = 0; i < n; ++i) {
+            force[i] = (1 / s.inv_mass[i]) * sim.params().gravity;
+            if (hook) force[i] += hook_force(i);
+          }
+          std::vector<real> floor_history(n * hs, 0), mould_history(n * hs, 0);
+          contact::kernel_stats pairs, walls;
+          geometry::wall_load floor, side;
+          for (int t = 0; t < threads; ++t) {
+            const std::size_t lo = n * t / threads, hi = n * (t + 1) / threads;
+            std::vector<contact::kernel_load> out(n);
+            contact::kernel_stats st;
+            geometry::wall_load fl, ml;
+            contact::pair_forces(view, list, sim.materials(), sim.law(), dt, lo, hi, out.data(), st);
+            contact::plane_forces(view, sim.plane(0), sim.materials(), sim.law(), dt, floor_history.data(),
+                                  contact::slot_range{lo, hi}, out.data(), fl, walls);
+            contact::cylinder_forces(view, sim.cylinder(0), sim.materials(), sim.law(), dt, mould_history.data(),
+                                     contact::slot_range{lo, hi}, out.data(), ml, walls);
+            pairs.merge(st);
+            for (const auto& [total, part] : {std::pair{&floor, &fl}, std::pair{&side, &ml}}) {
+              total->force += part->force;
+              total->torque += part->torque;
+              total->normal_force += part->normal_force;
+              total->contacts += part->contacts;
+            }
+            for (std::size_t i = 0; i < n; ++i) {
+              force[i] += out[i].force;
+              torque[i] += out[i].torque;
+              rolling[i] += out[i].rolling;
+            }
+          }
+          REQUIRE(pairs.contacts > n);
+          REQUIRE(floor.contacts > 20);
+          REQUIRE(side.contacts >= (order == "lone" ? 600 : 24));
+          std::size_t differ = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            differ += s.force(i) != force[i] || s.torque(i) != torque[i] || s.rolling_torque[i] != rolling[i];
+          CHECK(differ == 0);
+          CHECK(sim.pair_stats().contacts == pairs.contacts);
+          CHECK(sim.pair_stats().worst_overlap_ratio == pairs.worst_overlap_ratio);
+          CHECK(sim.wall_stats().contacts == walls.contacts);
+          CHECK(sim.plane_load(0).force == floor.force);
+          CHECK(sim.plane_load(0).torque == floor.torque);
+          CHECK(sim.plane_load(0).normal_force == floor.normal_force);
+          CHECK(sim.cylinder_load(0).force == side.force);
+          CHECK(sim.cylinder_load(0).normal_force == side.normal_force);
+          CHECK(sim.cylinder_load(0).contacts == side.contacts);
+        }
+      }
+}
