@@ -601,7 +601,7 @@ private:
 
   /// The particles each thread's kernels write to: its rows and their neighbours. With a half
   /// list in cell order that is its own block and a little beyond, so the other threads need
-  /// only add that part of its load buffer.
+  /// only add that part of its side buffer.
   void update_touched() {
     for (int t = 0; t < m_threads; ++t) {
       std::size_t lo = block_begin(t), hi = block_begin(t + 1);
@@ -713,7 +713,7 @@ private:
     return {near.data() + (first - near.begin()), static_cast<std::size_t>(last - first)};
   }
 
-  /// Adds load buffer b's share of particles [lo, hi) to the store and clears it.
+  /// Adds side buffer b's share of particles [lo, hi) to the store and clears it.
   void add_loads(int b, std::size_t lo, std::size_t hi) {
     contact::kernel_load* l = m_loads[static_cast<std::size_t>(b)].data();
     const auto [touched_lo, touched_hi] = m_touched[static_cast<std::size_t>(b)];

@@ -23,9 +23,10 @@ struct step_profile {
   };
 
   /// One thread of the contacts phase, summed over the steps [s]: its pair and wall kernels over
-  /// its block of rows, its wait at the barrier until every thread's kernels are done (on one
-  /// thread only the two clock reads around the barrier that is not there), and then its block's
-  /// share of the loads, second half kick and fault scan. A
+  /// its block of rows, with the loads, second half kick and fault scan of the particles only it
+  /// adds to (finished as the pair kernel passes them); its wait at the barrier until every
+  /// thread's kernels are done (on one thread only the two clock reads around the barrier that
+  /// is not there); and then the same for its block's particles that other threads add to. A
   /// thread that waits long beside one that hardly waits has the lighter block: its rows hold
   /// fewer contacts (the store's order decides; simulation::resort()).
   struct thread_time {
