@@ -930,15 +930,7 @@ private:
           to_side(a, ea);
           to_side(eb, b);
           finish_particles(ring, ea, eb, hooks);
-          if (!finish_step) return;
-          const auto t_loads = clock::now();
-          m_integrator.kick(m_store, 0.5 * dt, ea, eb);
-          const auto t_kick = clock::now();
-          const fault_scan found = scan_faults(ea, eb, bounds);
-          scan.non_finite_bits |= found.non_finite_bits;
-          scan.beyond += found.beyond;
-          kick_seconds += seconds_between(t_loads, t_kick);
-          scan_seconds += seconds_between(t_kick, clock::now());
+          if (finish_step) kick_and_scan(ea, eb, bounds, scan, kick_seconds, scan_seconds);
         };
         // Short of the end, bounds are whole groups of lane_width from the block's start
         // (update_touched()).
@@ -976,15 +968,7 @@ private:
             const std::size_t e = std::min(to, b + integrate_chunk);
             if (!hooks) apply_gravity(b, e);
             for (int j = 0; j < m_threads; ++j) add_loads(j, b, e);
-            if (!finish_step) continue;
-            const auto t_loads = clock::now();
-            m_integrator.kick(m_store, 0.5 * dt, b, e);
-            const auto t_kick = clock::now();
-            const fault_scan found = scan_faults(b, e, bounds);
-            scan.non_finite_bits |= found.non_finite_bits;
-            scan.beyond += found.beyond;
-            kick_seconds += seconds_between(t_loads, t_kick);
-            scan_seconds += seconds_between(t_kick, clock::now());
+            if (finish_step) kick_and_scan(b, e, bounds, scan, kick_seconds, scan_seconds);
           }
         m_thread_scans[k] = scan;
       }
@@ -1108,6 +1092,22 @@ private:
       f.non_finite_bits = bits;
     }
     return f;
+  }
+
+  /// The step's second half kick of particles [begin, end), whose forces are final, then their
+  /// fault scan, added to `scan`; the wall time of each added to `kick_seconds` and
+  /// `scan_seconds` [s].
+  void kick_and_scan(std::size_t begin, std::size_t end, bool bounds, fault_scan& scan, double& kick_seconds,
+                     double& scan_seconds) {
+    using clock = std::chrono::steady_clock;
+    const auto t_loads = clock::now();
+    m_integrator.kick(m_store, 0.5 * m_params.time_step, begin, end);
+    const auto t_kick = clock::now();
+    const fault_scan found = scan_faults(begin, end, bounds);
+    scan.non_finite_bits |= found.non_finite_bits;
+    scan.beyond += found.beyond;
+    kick_seconds += seconds_between(t_loads, t_kick);
+    scan_seconds += seconds_between(t_kick, clock::now());
   }
 
   /// Throws for the first particle beyond the domain or max_speed (the scan counted one).
