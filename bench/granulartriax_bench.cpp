@@ -158,7 +158,8 @@ void run_packing(benchmark::State& state, packing* p, int threads) {
   auto sim = make_simulation(ready(*p), threads);
   sim.run(200);  // warm-up: the list reaches its working size, history fills
   const std::size_t rebuilds = sim.neighbours().rebuilds();
-  for (auto _ : state) sim.step();
+  // run() in batches, as a user's loop would: inside run() a step does the next one's drift.
+  while (state.KeepRunningBatch(50)) sim.run(50);
   const auto n = static_cast<double>(p->beads.size());
   state.counters["particle_steps_per_second"] =
       benchmark::Counter(n * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

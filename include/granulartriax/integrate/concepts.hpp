@@ -22,4 +22,21 @@ concept Integrator = requires(const T t, storage::particle_store& s, real h, std
   t.drift(s, h, begin, end);
 };
 
+/// Forces [N], torques [N m] and rolling-torque magnitudes [N m] of a range of particles kept
+/// apart from the store: element k belongs to the range's k-th particle.
+struct load_columns {
+  const real *fx, *fy, *fz, *tx, *ty, *tz, *rolling;
+};
+
+/// An Integrator that can also kick from loads kept apart from the store,
+/// `kick(store, h, begin, end, columns)`, with the same bits as from the same values in the
+/// store. A simulation inside run() then finishes a step without writing forces into the store
+/// that nobody reads before the next step overwrites them.
+/// Models: velocity_verlet.
+template <class T>
+concept ColumnKickIntegrator =
+    Integrator<T> && requires(const T t, storage::particle_store& s, real h, std::size_t i, const load_columns& c) {
+      t.kick(s, h, i, i, c);
+    };
+
 } // namespace granulartriax::integrate

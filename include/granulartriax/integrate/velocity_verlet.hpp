@@ -5,6 +5,7 @@
 
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/integrate/concepts.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
@@ -22,11 +23,20 @@ struct velocity_verlet {
   /// Each particle's update reads and writes that particle only: the simulation calls it on
   /// blocks from several threads, a chunk at a time, with the same arithmetic per particle.
   void kick(storage::particle_store& s, real h, std::size_t begin, std::size_t end) const {
+    kick(s, h, begin, end,
+         {s.force.x.data() + begin, s.force.y.data() + begin, s.force.z.data() + begin, s.torque.x.data() + begin,
+          s.torque.y.data() + begin, s.torque.z.data() + begin, s.rolling_torque.data() + begin});
+  }
+
+  /// The same half kick from loads kept apart from the store: element k of `loads` belongs to
+  /// particle begin + k (integrate::load_columns).
+  void kick(storage::particle_store& s, real h, std::size_t begin, std::size_t end, const load_columns& loads) const {
     real* vx = s.velocity.x.data(); real* vy = s.velocity.y.data(); real* vz = s.velocity.z.data();
     real* wx = s.angular_velocity.x.data(); real* wy = s.angular_velocity.y.data(); real* wz = s.angular_velocity.z.data();
-    const real* fx = s.force.x.data(); const real* fy = s.force.y.data(); const real* fz = s.force.z.data();
-    const real* tx = s.torque.x.data(); const real* ty = s.torque.y.data(); const real* tz = s.torque.z.data();
-    const real* roll = s.rolling_torque.data();
+    // Particle i's loads are element i - begin of the columns.
+    const real* fx = loads.fx; const real* fy = loads.fy; const real* fz = loads.fz;
+    const real* tx = loads.tx; const real* ty = loads.ty; const real* tz = loads.tz;
+    const real* roll = loads.rolling;
     const real* im = s.inv_mass.data();
     const real* ii = s.inv_inertia.data();
     const std::uint32_t* g = s.groups.data();
@@ -50,15 +60,15 @@ struct velocity_verlet {
         // Translation.
         const lane k = hl * ld(im + i);
         const lane3 v_old{ld(vx + i), ld(vy + i), ld(vz + i)};
-        lane3 v{v_old.x + k * ld(fx + i), v_old.y + k * ld(fy + i), v_old.z + k * ld(fz + i)};
+        lane3 v{v_old.x + k * ld(fx + (i - begin)), v_old.y + k * ld(fy + (i - begin)), v_old.z + k * ld(fz + (i - begin))};
         assign_where(fixed, v, v_old);
         st(v, vx + i, vy + i, vz + i);
         // Rotation; rolling friction, |tau| along -omega_hat, reduces |omega| by h |tau| / I,
         // never below 0 (the square root and division run on every lane).
-        const lane inv_i = ld(ii + i), r = ld(roll + i);
+        const lane inv_i = ld(ii + i), r = ld(roll + (i - begin));
         const lane3 w_old{ld(wx + i), ld(wy + i), ld(wz + i)};
-        const lane3 a{w_old.x + hl * ld(tx + i) * inv_i, w_old.y + hl * ld(ty + i) * inv_i,
-                      w_old.z + hl * ld(tz + i) * inv_i};
+        const lane3 a{w_old.x + hl * ld(tx + (i - begin)) * inv_i, w_old.y + hl * ld(ty + (i - begin)) * inv_i,
+                      w_old.z + hl * ld(tz + (i - begin)) * inv_i};
         const lane w = stdx::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
         // select(0 < x, x, 0) is the tail's std::max<real>(0, x), NaN included (an infinite
         // torque on a zero inverse inertia gives 0); stdx::max promises nothing on NaN.
@@ -72,15 +82,15 @@ struct velocity_verlet {
     for (; i < end; ++i) {
       if (g[i] & storage::group_fixed) continue;
       const real k = h * im[i];
-      vx[i] = vx[i] + k * fx[i];
-      vy[i] = vy[i] + k * fy[i];
-      vz[i] = vz[i] + k * fz[i];
-      const real ax = wx[i] + h * tx[i] * ii[i];
-      const real ay = wy[i] + h * ty[i] * ii[i];
-      const real az = wz[i] + h * tz[i] * ii[i];
+      vx[i] = vx[i] + k * fx[i - begin];
+      vy[i] = vy[i] + k * fy[i - begin];
+      vz[i] = vz[i] + k * fz[i - begin];
+      const real ax = wx[i] + h * tx[i - begin] * ii[i];
+      const real ay = wy[i] + h * ty[i - begin] * ii[i];
+      const real az = wz[i] + h * tz[i - begin] * ii[i];
       // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
       const real w = std::sqrt(ax * ax + ay * ay + az * az);
-      const real scale = roll[i] > 0 && w > 0 ? std::max<real>(0, w - h * roll[i] * ii[i]) / w : real(1);
+      const real scale = roll[i - begin] > 0 && w > 0 ? std::max<real>(0, w - h * roll[i - begin] * ii[i]) / w : real(1);
       wx[i] = ax * scale;
       wy[i] = ay * scale;
       wz[i] = az * scale;

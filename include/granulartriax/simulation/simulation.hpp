@@ -4,6 +4,7 @@
 #pragma once
 
 #include <granulartriax/contact/concepts.hpp>
+#include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/error.hpp>
@@ -222,46 +223,7 @@ public:
   }
 
   /// Advances by one time step.
-  void step() {
-    using clock = std::chrono::steady_clock;
-    if (!m_prepared) {
-      // The preparation (list built, first forces) counts as neighbours, its hooks as hooks.
-      const double hooks_before = m_profile.hook_seconds();
-      const auto t = clock::now();
-      prepare();
-      m_profile.neighbours += seconds_between(t, clock::now()) - (m_profile.hook_seconds() - hooks_before);
-    }
-    const real dt = m_params.time_step;
-    const auto t0 = clock::now();
-    // The half kick and the drift, with the count of particles that moved skin/2 since the list
-    // was built: one pass over each thread's block, a chunk at a time (drift_blocks()).
-    const bool moved = drift_blocks(dt);
-    for (auto& w : m_planes) w.point += dt * w.velocity;
-    for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
-    const auto t1 = clock::now();
-    if (moved)
-      rebuild();
-    else if (walls_moved())
-      build_wall_lists();
-    const auto t2 = clock::now();
-    // The forces, then each thread's second half kick and fault scan of its own block
-    // (compute_forces(true)); the times of those two come from thread 0.
-    const force_times f = compute_forces(true);
-    const auto t3 = clock::now();
-    ++m_step;
-    m_time += dt;
-    check_faults();
-    const auto t4 = clock::now();
-    for (auto& [every, o] : m_observers)
-      if (m_step % every == 0) o(*this);
-    const auto t5 = clock::now();
-    ++m_profile.steps;
-    m_profile.integrate += seconds_between(t0, t1) + f.kick;
-    m_profile.neighbours += seconds_between(t1, t2);
-    m_profile.contacts += seconds_between(t2, t3) - f.hooks - f.kick - f.scan;
-    m_profile.checks += f.scan + seconds_between(t3, t4);
-    m_profile.observers += seconds_between(t4, t5);
-  }
+  void step() { advance(false); }
 
   /// Where the wall time of the steps went since the simulation was made or reset_profile().
   [[nodiscard]] const step_profile& profile() const noexcept { return m_profile; }
@@ -273,18 +235,22 @@ public:
     m_profile.threads.assign(static_cast<std::size_t>(m_threads), {});
   }
 
-  /// Advances by `steps` time steps.
+  /// Advances by `steps` time steps: bitwise the same as calling step() `steps` times, and
+  /// faster. Between two steps that no observer or caller can look at, the next step's half kick
+  /// and drift run in the step before, as each particle gets its second half kick (advance()).
   void run(std::size_t steps) {
-    for (std::size_t s = 0; s < steps; ++s) step();
+    for (std::size_t s = 0; s < steps; ++s) advance(s + 1 < steps);
   }
 
   /// Steps until `stop(*this)` returns true (checked every `check_every` steps) or `max_steps`
-  /// were done. Returns whether the condition was met.
+  /// were done. Returns whether the condition was met. Bitwise the same as step() in a loop, and
+  /// as fast as run() between the checks.
   template <class Stop>
   bool run_until(Stop&& stop, std::size_t max_steps, std::size_t check_every = 1) {
     for (std::size_t s = 0; s < max_steps; ++s) {
-      step();
-      if ((s + 1) % check_every == 0 && stop(static_cast<const simulation&>(*this))) return true;
+      const bool check = (s + 1) % check_every == 0;
+      advance(!check && s + 1 < max_steps);
+      if (check && stop(static_cast<const simulation&>(*this))) return true;
     }
     return false;
   }
@@ -332,6 +298,7 @@ public:
   /// simulation must have been made with the same materials and time step. Throws io_error
   /// naming the field on a stream that does not fit.
   void load_state(binary_reader& r) {
+    m_drifted = false;
     r.expect_tag("SIMU");
     const real dt = r.get<real>("time step");
     if (std::bit_cast<std::uint64_t>(dt) != std::bit_cast<std::uint64_t>(m_params.time_step))
@@ -423,6 +390,69 @@ public:
   }
 
 private:
+  /// Advances by one time step. With `next_follows` (run(), run_until()) another step comes
+  /// right after this one, with nothing in between that looks at the particles: the forces pass
+  /// then gives each particle, after its second half kick and fault scan, the next step's half
+  /// kick and drift as well, while its lines are in cache, and counts the particles that moved
+  /// skin/2 (m_drifted, m_drifted_beyond). The next step skips its drift pass. The arithmetic per
+  /// particle is the same, so the bits are those of step() after step(). Not when an observer
+  /// is due at the end of this step. On a fault the step throws as step() does; the particles
+  /// whose forces were finished by then already stand at the next step's positions.
+  void advance(bool next_follows) {
+    using clock = std::chrono::steady_clock;
+    if (!m_prepared) {
+      // The preparation (list built, first forces) counts as neighbours, its hooks as hooks.
+      const double hooks_before = m_profile.hook_seconds();
+      const auto t = clock::now();
+      prepare();
+      m_profile.neighbours += seconds_between(t, clock::now()) - (m_profile.hook_seconds() - hooks_before);
+    }
+    const real dt = m_params.time_step;
+    const auto t0 = clock::now();
+    // The half kick and the drift, with the count of particles that moved skin/2 since the list
+    // was built: one pass over each thread's block, a chunk at a time (drift_blocks()), unless
+    // the step before did them.
+    bool moved;
+    if (m_drifted) {
+      moved = m_drifted_beyond > 0;
+      m_drifted = false;
+      ++m_profile.drifted_ahead;
+    } else {
+      moved = drift_blocks(dt);
+    }
+    for (auto& w : m_planes) w.point += dt * w.velocity;
+    for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
+    const auto t1 = clock::now();
+    if (moved)
+      rebuild();
+    else if (walls_moved())
+      build_wall_lists();
+    const auto t2 = clock::now();
+    // The forces, then each thread's second half kick and fault scan of its own block
+    // (compute_forces(true)), and with `next_follows` the next step's half kick and drift when
+    // no observer looks at the step's end; the times of those come from thread 0.
+    bool observed = false;
+    for (const auto& [every, o] : m_observers) observed = observed || (m_step + 1) % every == 0;
+    const force_times f = compute_forces(true, next_follows && !observed && m_list.built_for(m_store));
+    const auto t3 = clock::now();
+    ++m_step;
+    m_time += dt;
+    check_faults();
+    // A fault scan that found something skipped the drift ahead, and check_faults() threw.
+    GRANULARTRIAX_ASSERT(!f.drift_skipped, "a step drifted only part of the store ahead without a fault");
+    m_drifted = f.drifted;
+    const auto t4 = clock::now();
+    for (auto& [every, o] : m_observers)
+      if (m_step % every == 0) o(*this);
+    const auto t5 = clock::now();
+    ++m_profile.steps;
+    m_profile.integrate += seconds_between(t0, t1) + f.kick;
+    m_profile.neighbours += seconds_between(t1, t2);
+    m_profile.contacts += seconds_between(t2, t3) - f.hooks - f.kick - f.scan;
+    m_profile.checks += f.scan + seconds_between(t3, t4);
+    m_profile.observers += seconds_between(t4, t5);
+  }
+
   /// The thread count and the buffers sized by it and by the store (prepare, load_state).
   void allocate_work_buffers() {
 #ifdef _OPENMP
@@ -437,6 +467,7 @@ private:
     m_rings.assign(static_cast<std::size_t>(m_threads), {});
     m_ring_slots = 0;
     m_load_rings.assign(static_cast<std::size_t>(m_threads), {});
+    m_finish_columns.assign(static_cast<std::size_t>(m_threads), {});
     m_load_slots = 0;
     m_touched.assign(static_cast<std::size_t>(m_threads), {});
     m_exclusive.assign(static_cast<std::size_t>(m_threads), {});
@@ -689,21 +720,39 @@ private:
     }
   }
 
-  /// Gravity on the particles [begin, end) that are not fixed; torques and rolling torques are
-  /// cleared.
-  void apply_gravity(std::size_t begin, std::size_t end) {
+  /// Where finish_particles() puts the forces [N], torques [N m] and rolling-torque magnitudes
+  /// [N m] of particles [first, ...): particle i's at element i - first. The store's own arrays
+  /// (first = 0), or a thread's columns (m_finish_columns) when nobody reads them in the store.
+  struct force_columns {
+    real *fx, *fy, *fz, *tx, *ty, *tz, *rolling;
+    std::size_t first;
+    [[nodiscard]] integrate::load_columns from(std::size_t begin) const {
+      const std::size_t k = begin - first;
+      return {fx + k, fy + k, fz + k, tx + k, ty + k, tz + k, rolling + k};
+    }
+  };
+  [[nodiscard]] force_columns store_columns() {
+    return {m_store.force.x.data(), m_store.force.y.data(), m_store.force.z.data(), m_store.torque.x.data(),
+            m_store.torque.y.data(), m_store.torque.z.data(), m_store.rolling_torque.data(), 0};
+  }
+
+  /// Gravity on the particles [begin, end) that are not fixed, into `out` (the store's arrays
+  /// by default); torques and rolling torques are cleared.
+  void apply_gravity(std::size_t begin, std::size_t end, const force_columns& out) {
     const vec3 g = m_params.gravity;
+    const std::size_t o = out.first;
     for (std::size_t i = begin; i < end; ++i) {
       const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
-      m_store.force.x[i] = m * g.x();
-      m_store.force.y[i] = m * g.y();
-      m_store.force.z[i] = m * g.z();
-      m_store.torque.x[i] = 0;
-      m_store.torque.y[i] = 0;
-      m_store.torque.z[i] = 0;
-      m_store.rolling_torque[i] = 0;
+      out.fx[i - o] = m * g.x();
+      out.fy[i - o] = m * g.y();
+      out.fz[i - o] = m * g.z();
+      out.tx[i - o] = 0;
+      out.ty[i - o] = 0;
+      out.tz[i - o] = 0;
+      out.rolling[i - o] = 0;
     }
   }
+  void apply_gravity(std::size_t begin, std::size_t end) { apply_gravity(begin, end, store_columns()); }
 
   /// The particles of a wall list `near` in slots [lo, hi).
   [[nodiscard]] static std::span<const index_t> rows_of(const std::vector<index_t>& near, std::size_t lo,
@@ -726,33 +775,52 @@ private:
   }
 
   /// The forces of particles [begin, end), which only this thread's kernels added to: their
-  /// lines of `ring` added to what the hooks left (`hooks`) or to gravity, and cleared. On one
-  /// thread without hooks, m g + the load in one expression, as the one pass over the store
-  /// that did it before (session 21); else gravity, then the load, in two loops, as the two
-  /// passes did: each rounds as it did.
-  void finish_particles(const contact::load_ring& ring, std::size_t begin, std::size_t end, bool hooks) {
+  /// lines of `ring` added to what the hooks left in the store (`hooks`) or to gravity, and
+  /// cleared, into `out`. On one thread without hooks, m g + the load in one expression, as the
+  /// one pass over the store that did it before (session 21); else gravity (or the hooks'
+  /// forces), then the load, in two loops, as the two passes did: each rounds as it did.
+  void finish_particles(const contact::load_ring& ring, std::size_t begin, std::size_t end, bool hooks,
+                        const force_columns& out) {
+    const std::size_t o = out.first;
+    const bool in_store = out.fx == m_store.force.x.data();
     if (!hooks && m_threads == 1) {
       const vec3 g = m_params.gravity;
       for (std::size_t i = begin; i < end; ++i) {
         contact::kernel_load& l = ring[i];
         const real m = (m_store.groups[i] & storage::group_fixed) ? real(0) : 1 / m_store.inv_mass[i];
-        m_store.force.x[i] = m * g.x() + l.force.x();
-        m_store.force.y[i] = m * g.y() + l.force.y();
-        m_store.force.z[i] = m * g.z() + l.force.z();
-        m_store.torque.x[i] = 0 + l.torque.x();
-        m_store.torque.y[i] = 0 + l.torque.y();
-        m_store.torque.z[i] = 0 + l.torque.z();
-        m_store.rolling_torque[i] = 0 + l.rolling;
+        out.fx[i - o] = m * g.x() + l.force.x();
+        out.fy[i - o] = m * g.y() + l.force.y();
+        out.fz[i - o] = m * g.z() + l.force.z();
+        out.tx[i - o] = 0 + l.torque.x();
+        out.ty[i - o] = 0 + l.torque.y();
+        out.tz[i - o] = 0 + l.torque.z();
+        out.rolling[i - o] = 0 + l.rolling;
         l = {};
       }
       return;
     }
-    if (!hooks) apply_gravity(begin, end);
+    if (!hooks) {
+      apply_gravity(begin, end, out);
+    } else if (!in_store) {
+      for (std::size_t i = begin; i < end; ++i) {
+        out.fx[i - o] = m_store.force.x[i];
+        out.fy[i - o] = m_store.force.y[i];
+        out.fz[i - o] = m_store.force.z[i];
+        out.tx[i - o] = m_store.torque.x[i];
+        out.ty[i - o] = m_store.torque.y[i];
+        out.tz[i - o] = m_store.torque.z[i];
+        out.rolling[i - o] = m_store.rolling_torque[i];
+      }
+    }
     for (std::size_t i = begin; i < end; ++i) {
       contact::kernel_load& l = ring[i];
-      m_store.force.add(i, l.force);
-      m_store.torque.add(i, l.torque);
-      m_store.rolling_torque[i] += l.rolling;
+      out.fx[i - o] += l.force.x();
+      out.fy[i - o] += l.force.y();
+      out.fz[i - o] += l.force.z();
+      out.tx[i - o] += l.torque.x();
+      out.ty[i - o] += l.torque.y();
+      out.tz[i - o] += l.torque.z();
+      out.rolling[i - o] += l.rolling;
       l = {};
     }
   }
@@ -820,12 +888,15 @@ private:
     if (slots <= m_load_slots) return;
     m_load_slots = slots;
     for (auto& ring : m_load_rings) ring.assign(slots, contact::kernel_load{});
+    for (auto& c : m_finish_columns) c.assign(7 * slots, real(0));
   }
 
   /// Wall times of compute_forces() [s]: the force hooks, and thread 0's second half kick and
   /// fault scan.
   struct force_times {
     double hooks = 0, kick = 0, scan = 0;
+    bool drifted = false;        // every particle got the next step's half kick and drift
+    bool drift_skipped = false;  // a fault scan found something: some did not
   };
 
   /// Gravity, the force hooks, then the contacts. The contact kernels read the store in place
@@ -838,7 +909,9 @@ private:
   /// (m_loads); after a barrier each thread adds every buffer's share of those of its block in
   /// thread order, then kicks and scans them. A given thread count gives bitwise the same result,
   /// and the same as adding whole load buffers after the kernels did (up to session 21).
-  force_times compute_forces(bool finish_step = false) {
+  /// With `drift_ahead` (and `finish_step`), each particle then also gets the next step's half
+  /// kick and drift (advance()).
+  force_times compute_forces(bool finish_step = false, bool drift_ahead = false) {
     using clock = std::chrono::steady_clock;
     const std::size_t n = m_store.size();
     const real dt = m_params.time_step;
@@ -862,6 +935,9 @@ private:
     for (auto& l : m_thread_plane_loads) l = {};
     for (auto& l : m_thread_cylinder_loads) l = {};
     const bool bounds = bounds_active();
+    // Inside run(), with an integrator that kicks from columns, the particles the kernels finish
+    // keep their forces out of the store: the next step overwrites them before anyone reads them.
+    const bool columns_ahead = finish_step && drift_ahead && integrate::ColumnKickIntegrator<integrator>;
     for (auto& slot : m_thread_times) slot.time = {};
     if constexpr (contact::packed_kernels) size_rings();
     size_load_rings();
@@ -885,6 +961,13 @@ private:
         p.window = {ring, ring + 4 * m_ring_slots, m_ring_slots};
       }
       const contact::load_ring ring{m_load_rings[static_cast<std::size_t>(t)].data(), m_load_slots - 1};
+      real* const columns = m_finish_columns[static_cast<std::size_t>(t)].data();
+      // Thread t's columns, for pieces that start at particle `first` (at most m_load_slots).
+      const auto thread_columns = [&](std::size_t first) {
+        const std::size_t c = m_load_slots;
+        return force_columns{columns, columns + c, columns + 2 * c, columns + 3 * c, columns + 4 * c, columns + 5 * c,
+                             columns + 6 * c, first};
+      };
       double kick_seconds = 0, scan_seconds = 0;
       for (int block = t; block < m_threads; block += team) {
         const auto k = static_cast<std::size_t>(block);
@@ -929,8 +1012,16 @@ private:
           }
           to_side(a, ea);
           to_side(eb, b);
-          finish_particles(ring, ea, eb, hooks);
-          if (finish_step) kick_and_scan(ea, eb, bounds, scan, kick_seconds, scan_seconds);
+          // Inside run() (drift_ahead), forces nobody reads in the store stay in the thread's
+          // columns: the kicks read them from there.
+          if (columns_ahead) {
+            const force_columns out = thread_columns(ea);
+            finish_particles(ring, ea, eb, hooks, out);
+            kick_and_scan(ea, eb, bounds, drift_ahead, scan, kick_seconds, scan_seconds, &out);
+          } else {
+            finish_particles(ring, ea, eb, hooks, store_columns());
+            if (finish_step) kick_and_scan(ea, eb, bounds, drift_ahead, scan, kick_seconds, scan_seconds);
+          }
         };
         // Short of the end, bounds are whole groups of lane_width from the block's start
         // (update_touched()).
@@ -968,7 +1059,7 @@ private:
             const std::size_t e = std::min(to, b + integrate_chunk);
             if (!hooks) apply_gravity(b, e);
             for (int j = 0; j < m_threads; ++j) add_loads(j, b, e);
-            if (finish_step) kick_and_scan(b, e, bounds, scan, kick_seconds, scan_seconds);
+            if (finish_step) kick_and_scan(b, e, bounds, drift_ahead, scan, kick_seconds, scan_seconds);
           }
         m_thread_scans[k] = scan;
       }
@@ -988,6 +1079,14 @@ private:
       sum.kernels += own.kernels;
       sum.waiting += own.waiting;
       sum.finishing += own.finishing;
+    }
+    if (drift_ahead) {
+      m_drifted_beyond = 0;
+      for (const fault_scan& f : m_thread_scans) {
+        m_drifted_beyond += f.drifted_beyond;
+        times.drift_skipped = times.drift_skipped || f.drift_skipped;
+      }
+      times.drifted = !times.drift_skipped;
     }
     m_pair_stats = {};
     m_wall_stats = {};
@@ -1055,6 +1154,10 @@ private:
   struct fault_scan {
     std::uint64_t non_finite_bits = 0;
     std::size_t beyond = 0;
+    // With a drift ahead (advance()): the particles that then stood skin/2 or more from where
+    // the list was built, and whether a fault kept some from drifting.
+    std::size_t drifted_beyond = 0;
+    bool drift_skipped = false;
   };
 
   /// Whether a domain bound or max_speed is set (simulation_params).
@@ -1095,19 +1198,60 @@ private:
   }
 
   /// The step's second half kick of particles [begin, end), whose forces are final, then their
-  /// fault scan, added to `scan`; the wall time of each added to `kick_seconds` and
-  /// `scan_seconds` [s].
-  void kick_and_scan(std::size_t begin, std::size_t end, bool bounds, fault_scan& scan, double& kick_seconds,
-                     double& scan_seconds) {
+  /// fault scan, added to `scan`; with `drift_ahead`, if the scan found nothing, the next step's
+  /// half kick and drift, which drift_blocks() would do, and the count of those that moved
+  /// skin/2. The wall time of the kicks added to `kick_seconds`, of the scan to `scan_seconds`
+  /// [s].
+  void kick_and_scan(std::size_t begin, std::size_t end, bool bounds, bool drift_ahead, fault_scan& scan,
+                     double& kick_seconds, double& scan_seconds, const force_columns* columns = nullptr) {
     using clock = std::chrono::steady_clock;
+    const real dt = m_params.time_step;
     const auto t_loads = clock::now();
-    m_integrator.kick(m_store, 0.5 * m_params.time_step, begin, end);
+    kick(0.5 * dt, begin, end, columns);
     const auto t_kick = clock::now();
     const fault_scan found = scan_faults(begin, end, bounds);
     scan.non_finite_bits |= found.non_finite_bits;
     scan.beyond += found.beyond;
+    const auto t_scan = clock::now();
     kick_seconds += seconds_between(t_loads, t_kick);
-    scan_seconds += seconds_between(t_kick, clock::now());
+    scan_seconds += seconds_between(t_kick, t_scan);
+    if (!drift_ahead) return;
+    // A particle the scan caught keeps this step's state, for check_faults() to name it.
+    if (found.non_finite_bits != 0 || found.beyond != 0) {
+      scan.drift_skipped = true;
+      if (columns) copy_to_store(*columns, begin, end);  // the step's forces, as step() leaves them
+      return;
+    }
+    kick(0.5 * dt, begin, end, columns);
+    m_integrator.drift(m_store, dt, begin, end);
+    scan.drifted_beyond += m_list.moved_beyond_half_skin(m_store, begin, end);
+    kick_seconds += seconds_between(t_scan, clock::now());
+  }
+
+  /// The integrator's half kick by h of particles [begin, end), from the store's forces or from
+  /// `columns`.
+  void kick(real h, std::size_t begin, std::size_t end, const force_columns* columns) {
+    if constexpr (integrate::ColumnKickIntegrator<integrator>) {
+      if (columns) {
+        m_integrator.kick(m_store, h, begin, end, columns->from(begin));
+        return;
+      }
+    }
+    m_integrator.kick(m_store, h, begin, end);
+  }
+
+  /// Particles [begin, end)'s forces and torques from `columns` into the store.
+  void copy_to_store(const force_columns& c, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      const std::size_t k = i - c.first;
+      m_store.force.x[i] = c.fx[k];
+      m_store.force.y[i] = c.fy[k];
+      m_store.force.z[i] = c.fz[k];
+      m_store.torque.x[i] = c.tx[k];
+      m_store.torque.y[i] = c.ty[k];
+      m_store.torque.z[i] = c.tz[k];
+      m_store.rolling_torque[i] = c.rolling[k];
+    }
   }
 
   /// Throws for the first particle beyond the domain or max_speed (the scan counted one).
@@ -1155,6 +1299,10 @@ private:
   step_profile m_profile;
 
   bool m_prepared = false;
+  // The last step did the next one's half kick and drift (advance()); how many particles then
+  // stood skin/2 or more from where the list was built.
+  bool m_drifted = false;
+  std::size_t m_drifted_beyond = 0;
   real m_skin = 0;
   real m_time = 0;
   std::size_t m_step = 0;
@@ -1168,6 +1316,9 @@ private:
   // Each thread's load ring (contact::load_ring), m_load_slots lines each.
   std::vector<storage::aligned_vector<contact::kernel_load>> m_load_rings;
   std::size_t m_load_slots = 0;
+  // Each thread's forces, torques and rolling torques of a piece it finishes inside run()
+  // (force_columns), 7 columns of m_load_slots reals.
+  std::vector<storage::aligned_vector<real>> m_finish_columns;
   std::vector<std::pair<std::size_t, std::size_t>> m_touched;         // [lo, hi) each thread writes to
   std::vector<std::pair<std::size_t, std::size_t>> m_exclusive;       // each block's particles only its thread writes to
   std::vector<contact::kernel_stats> m_thread_stats, m_thread_wall_stats;

@@ -36,6 +36,8 @@ struct step_profile {
   };
 
   std::size_t steps = 0;
+  /// Steps whose half kick and drift the step before did, in its forces pass (simulation::run()).
+  std::size_t drifted_ahead = 0;
   double integrate = 0;   ///< both half kicks, the drift and moving the walls [s]
   double neighbours = 0;  ///< the rebuild check, rebuilds and re-sorts of the neighbour list, and
                           ///< the preparation after particles or walls were added [s]
@@ -74,6 +76,7 @@ struct step_profile {
   [[nodiscard]] step_profile since(const step_profile& earlier) const {
     step_profile d = *this;
     d.steps -= earlier.steps;
+    d.drifted_ahead -= earlier.drifted_ahead;
     d.integrate -= earlier.integrate;
     d.neighbours -= earlier.neighbours;
     d.contacts -= earlier.contacts;
