@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <limits>
 #include <random>
+#include <vector>
 
 using namespace granulartriax;
 
@@ -117,18 +118,39 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
     r.position.z[i] += dt * r.velocity.z[i];
   }
   // The whole store at once; two blocks; ranges of 1,000 (the last one short) and of 7.
-  for (const std::size_t piece : {n, (n + 1) / 2, std::size_t(1000), std::size_t(7)}) {
-    CAPTURE(piece);
+  // Each either from the store's forces or from columns apart from it (integrate::load_columns,
+  // as simulation::run() kicks), whose element 0 is the range's first particle.
+  static_assert(integrate::ColumnKickIntegrator<integrate::velocity_verlet>);
+  for (const std::size_t piece : {n, (n + 1) / 2, std::size_t(1000), std::size_t(7)})
+  for (const bool columns : {false, true}) {
+    CAPTURE(piece, columns);
     storage::particle_store x = s;
+    if (columns)  // the store's own forces must not be read
+      for (std::size_t i = 0; i < n; ++i) {
+        x.force.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+        x.torque.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+      }
     integrate::velocity_verlet vv;
     for (std::size_t b = 0; b < n; b += piece) {
       const std::size_t e = std::min(n, b + piece);
-      vv.kick(x, h, b, e);
+      if (columns) {
+        std::vector<double> c[7];
+        for (std::size_t i = b; i < e; ++i) {
+          c[0].push_back(s.force.x[i]), c[1].push_back(s.force.y[i]), c[2].push_back(s.force.z[i]);
+          c[3].push_back(s.torque.x[i]), c[4].push_back(s.torque.y[i]), c[5].push_back(s.torque.z[i]);
+          c[6].push_back(s.rolling_torque[i]);
+        }
+        std::fill(x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(b), x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(e),
+                  std::numeric_limits<double>::quiet_NaN());
+        vv.kick(x, h, b, e, {c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), c[6].data()});
+      } else {
+        vv.kick(x, h, b, e);
+      }
       vv.drift(x, dt, b, e);
     }
     std::size_t stopped = 0, differ = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      stopped += x.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
+      stopped += s.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
       for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
                             &storage::particle_store::angular_velocity})
         for (int c = 0; c < 3; ++c)
