@@ -52,6 +52,12 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
   catch_discover_tests(test_unit_contact_native TEST_PREFIX "unit/contact (native): " PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # The lane helpers of core/ too (largest_norm2 on 8 lanes, as the main job runs it).
+  add_executable(test_unit_core_native unit/core/test_lanes.cpp)
+  target_link_libraries(test_unit_core_native PRIVATE granulartriax_test_main)
+  target_compile_options(test_unit_core_native PRIVATE -march=native -ffp-contract=off -Wno-maybe-uninitialized)
+  catch_discover_tests(test_unit_core_native TEST_PREFIX "unit/core (native): " PROPERTIES LABELS "unit"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 # And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
 # the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits of

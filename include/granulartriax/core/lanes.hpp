@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <experimental/simd>
+#include <type_traits>
 
 namespace granulartriax {
 
@@ -67,6 +68,45 @@ struct lane3 {
   lane r = b;
   std::experimental::where(m, r) = a;
   return r;
+}
+
+/// The largest |p_i - q_i|^2 over i in [begin, end) (0 for an empty range), with p_i = (x, y,
+/// z)[i] and q_i = (x0, y0, z0)[i], or q_i = 0 when x0 is null: lane_width at a time, then one at
+/// a time, each square summed x, y, z as the scalar code sums it. For the largest speed of a
+/// range of particles, or its largest move since some positions.
+[[nodiscard]] inline real largest_norm2(const real* x, const real* y, const real* z, const real* x0, const real* y0,
+                                        const real* z0, std::size_t begin, std::size_t end) {
+  namespace stdx = std::experimental;
+  const auto sweep = [&](auto from) {
+    const auto ld = [](const real* p, std::size_t i) { return lane(p + i, stdx::element_aligned); };
+    real largest = 0;
+    std::size_t i = begin;
+    if constexpr (lane_width > 1) {
+      lane m(0);
+      for (; i + lane_width <= end; i += lane_width) {
+        lane dx = ld(x, i), dy = ld(y, i), dz = ld(z, i);
+        if constexpr (decltype(from)::value) {
+          dx = dx - ld(x0, i);
+          dy = dy - ld(y0, i);
+          dz = dz - ld(z0, i);
+        }
+        m = stdx::max(m, dx * dx + dy * dy + dz * dz);
+      }
+      largest = stdx::hmax(m);
+    }
+    for (; i < end; ++i) {
+      real dx = x[i], dy = y[i], dz = z[i];
+      if constexpr (decltype(from)::value) {
+        dx = dx - x0[i];
+        dy = dy - y0[i];
+        dz = dz - z0[i];
+      }
+      const real d2 = dx * dx + dy * dy + dz * dz;
+      largest = d2 > largest ? d2 : largest;
+    }
+    return largest;
+  };
+  return x0 ? sweep(std::true_type{}) : sweep(std::false_type{});
 }
 
 } // namespace granulartriax

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <granulartriax/core/binary_stream.hpp>
+#include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/cell_grid.hpp>
 #include <granulartriax/storage/particle_store.hpp>
@@ -66,6 +67,16 @@ public:
     return beyond;
   }
 
+  /// The largest squared distance [m^2] any of particles [begin, end) moved since the last build
+  /// (built_for() must hold), 0 for none: the squares moved_beyond_half_skin() compares.
+  [[nodiscard]] real largest_move2(const storage::particle_store& s, std::size_t begin, std::size_t end) const {
+    return largest_norm2(s.position.x.data(), s.position.y.data(), s.position.z.data(), m_x0.data(), m_y0.data(),
+                         m_z0.data(), begin, end);
+  }
+
+  /// The largest |coordinate| [m] of the positions at the last build (0 before one).
+  [[nodiscard]] real largest_coordinate() const noexcept { return m_largest_coordinate; }
+
   /// Whether some particle moved more than skin/2 since the last build (or none was done).
   [[nodiscard]] bool needs_rebuild(const storage::particle_store& s) const {
     return !built_for(s) || moved_beyond_half_skin(s, 0, s.size()) > 0;
@@ -115,6 +126,7 @@ public:
     m_x0.assign(s.position.x.begin(), s.position.x.end());
     m_y0.assign(s.position.y.begin(), s.position.y.end());
     m_z0.assign(s.position.z.begin(), s.position.z.end());
+    m_largest_coordinate = largest_abs();
     ++m_rebuilds;
   }
 
@@ -176,6 +188,7 @@ public:
     at_build.position.z.assign(l.m_z0.begin(), l.m_z0.end());
     l.m_grid.build(at_build, skin);
     l.m_rebuilds = rebuilds;
+    l.m_largest_coordinate = l.largest_abs();
     l.index_owners();
     *this = std::move(l);
   }
@@ -243,6 +256,14 @@ private:
   std::vector<index_t> m_old_offsets, m_old_neighbours;
   std::vector<real> m_old_history;
   std::vector<real> m_x0, m_y0, m_z0;
+  real m_largest_coordinate = 0;
+
+  [[nodiscard]] real largest_abs() const {
+    real m = 0;
+    for (const auto* a : {&m_x0, &m_y0, &m_z0})
+      for (const real v : *a) m = std::max(m, std::abs(v));
+    return m;
+  }
   std::size_t m_window_span = 0;
 };
 

@@ -8,6 +8,7 @@
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/error.hpp>
+#include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/integrate/concepts.hpp>
@@ -299,6 +300,7 @@ public:
   /// naming the field on a stream that does not fit.
   void load_state(binary_reader& r) {
     m_drifted = false;
+    m_move_bound_valid = false;
     r.expect_tag("SIMU");
     const real dt = r.get<real>("time step");
     if (std::bit_cast<std::uint64_t>(dt) != std::bit_cast<std::uint64_t>(m_params.time_step))
@@ -419,13 +421,16 @@ private:
       ++m_profile.drifted_ahead;
     } else {
       moved = drift_blocks(dt);
+      m_move_bound_valid = false;  // the caller may have moved particles since the last step
     }
     for (auto& w : m_planes) w.point += dt * w.velocity;
     for (auto& w : m_cylinders) w.radius += dt * w.radial_velocity;
     const auto t1 = clock::now();
-    if (moved)
+    if (moved) {
       rebuild();
-    else if (walls_moved())
+      m_move_bound = 0;  // the list's build positions are the positions now
+      m_move_bound_valid = true;
+    } else if (walls_moved())
       build_wall_lists();
     const auto t2 = clock::now();
     // The forces, then each thread's second half kick and fault scan of its own block
@@ -938,6 +943,12 @@ private:
     // Inside run(), with an integrator that kicks from columns, the particles the kernels finish
     // keep their forces out of the store: the next step overwrites them before anyone reads them.
     const bool columns_ahead = finish_step && drift_ahead && integrate::ColumnKickIntegrator<integrator>;
+    // How the drift ahead tells whether a particle moved skin/2: from the bound on every
+    // particle's move (move_bound_limit()) when it holds, else from the build positions.
+    const ahead_mode ahead = !(finish_step && drift_ahead) ? ahead_mode::none
+                             : m_move_bound_valid && !hooks && m_move_bound + 2 * m_move_step < move_bound_limit()
+                                 ? ahead_mode::bound
+                                 : ahead_mode::exact;
     for (auto& slot : m_thread_times) slot.time = {};
     if constexpr (contact::packed_kernels) size_rings();
     size_load_rings();
@@ -1017,10 +1028,10 @@ private:
           if (columns_ahead) {
             const force_columns out = thread_columns(ea);
             finish_particles(ring, ea, eb, hooks, out);
-            kick_and_scan(ea, eb, bounds, drift_ahead, scan, kick_seconds, scan_seconds, &out);
+            kick_and_scan(ea, eb, bounds, ahead, scan, kick_seconds, scan_seconds, &out);
           } else {
             finish_particles(ring, ea, eb, hooks, store_columns());
-            if (finish_step) kick_and_scan(ea, eb, bounds, drift_ahead, scan, kick_seconds, scan_seconds);
+            if (finish_step) kick_and_scan(ea, eb, bounds, ahead, scan, kick_seconds, scan_seconds);
           }
         };
         // Short of the end, bounds are whole groups of lane_width from the block's start
@@ -1059,7 +1070,7 @@ private:
             const std::size_t e = std::min(to, b + integrate_chunk);
             if (!hooks) apply_gravity(b, e);
             for (int j = 0; j < m_threads; ++j) add_loads(j, b, e);
-            if (finish_step) kick_and_scan(b, e, bounds, drift_ahead, scan, kick_seconds, scan_seconds);
+            if (finish_step) kick_and_scan(b, e, bounds, ahead, scan, kick_seconds, scan_seconds);
           }
         m_thread_scans[k] = scan;
       }
@@ -1080,13 +1091,29 @@ private:
       sum.waiting += own.waiting;
       sum.finishing += own.finishing;
     }
-    if (drift_ahead) {
-      m_drifted_beyond = 0;
+    if (ahead != ahead_mode::none) {
+      std::size_t beyond = 0;
+      real speed2 = 0, move2 = 0;
       for (const fault_scan& f : m_thread_scans) {
-        m_drifted_beyond += f.drifted_beyond;
+        beyond += f.drifted_beyond;
+        speed2 = std::max(speed2, f.largest_speed2);
+        move2 = std::max(move2, f.largest_move2);
         times.drift_skipped = times.drift_skipped || f.drift_skipped;
       }
       times.drifted = !times.drift_skipped;
+      // The drift moved no particle by more than dt |v| and the rounding of its position.
+      m_move_step = dt * std::sqrt(speed2) * (1 + 1e-12) + position_rounding();
+      bool from_bound = ahead == ahead_mode::bound;
+      if (from_bound && m_move_bound + m_move_step >= move_bound_limit()) {
+        // The bound no longer proves it: the build positions decide, and give a new bound.
+        const auto moves = exact_moves();
+        beyond = moves.first;
+        move2 = moves.second;
+        from_bound = false;
+      }
+      m_move_bound = from_bound ? m_move_bound + m_move_step : std::sqrt(move2) * (1 + 1e-12) + position_rounding();
+      m_drifted_beyond = beyond;
+      m_move_bound_valid = !hooks;  // a hook may move particles before the next drift
     }
     m_pair_stats = {};
     m_wall_stats = {};
@@ -1158,7 +1185,17 @@ private:
     // the list was built, and whether a fault kept some from drifting.
     std::size_t drifted_beyond = 0;
     bool drift_skipped = false;
+    // ... the largest |v|^2 after the drift's kick [m^2/s^2], and with ahead_mode::exact the
+    // largest squared move since the list was built [m^2].
+    real largest_speed2 = 0, largest_move2 = 0;
   };
+
+  /// Whether a step drifts ahead (advance()), and how it then tells that a particle moved skin/2:
+  /// `exact` from the list's build positions, as drift_blocks() does; `bound` from a bound on
+  /// every particle's move since the build (m_move_bound), which grows by dt max |v| a step, and
+  /// needs no build positions while it stays below move_bound_limit(). Either gives the same
+  /// answer: the bound only ever proves that none moved.
+  enum class ahead_mode { none, exact, bound };
 
   /// Whether a domain bound or max_speed is set (simulation_params).
   [[nodiscard]] bool bounds_active() const {
@@ -1202,7 +1239,7 @@ private:
   /// half kick and drift, which drift_blocks() would do, and the count of those that moved
   /// skin/2. The wall time of the kicks added to `kick_seconds`, of the scan to `scan_seconds`
   /// [s].
-  void kick_and_scan(std::size_t begin, std::size_t end, bool bounds, bool drift_ahead, fault_scan& scan,
+  void kick_and_scan(std::size_t begin, std::size_t end, bool bounds, ahead_mode ahead, fault_scan& scan,
                      double& kick_seconds, double& scan_seconds, const force_columns* columns = nullptr) {
     using clock = std::chrono::steady_clock;
     const real dt = m_params.time_step;
@@ -1215,7 +1252,7 @@ private:
     const auto t_scan = clock::now();
     kick_seconds += seconds_between(t_loads, t_kick);
     scan_seconds += seconds_between(t_kick, t_scan);
-    if (!drift_ahead) return;
+    if (ahead == ahead_mode::none) return;
     // A particle the scan caught keeps this step's state, for check_faults() to name it.
     if (found.non_finite_bits != 0 || found.beyond != 0) {
       scan.drift_skipped = true;
@@ -1224,8 +1261,48 @@ private:
     }
     kick(0.5 * dt, begin, end, columns);
     m_integrator.drift(m_store, dt, begin, end);
-    scan.drifted_beyond += m_list.moved_beyond_half_skin(m_store, begin, end);
+    scan.largest_speed2 = std::max(scan.largest_speed2, largest_speed2(begin, end));
+    if (ahead == ahead_mode::exact) {
+      scan.drifted_beyond += m_list.moved_beyond_half_skin(m_store, begin, end);
+      scan.largest_move2 = std::max(scan.largest_move2, m_list.largest_move2(m_store, begin, end));
+    }
     kick_seconds += seconds_between(t_scan, clock::now());
+  }
+
+  /// The largest |v|^2 [m^2/s^2] of particles [begin, end).
+  [[nodiscard]] real largest_speed2(std::size_t begin, std::size_t end) const {
+    return largest_norm2(m_store.velocity.x.data(), m_store.velocity.y.data(), m_store.velocity.z.data(), nullptr,
+                         nullptr, nullptr, begin, end);
+  }
+
+  /// How far below skin/2 the bound on every particle's move since the list was built must stay
+  /// to prove that none moved skin/2 [m]: 1 % below, far more than the rounding of the squared
+  /// distances the build positions would give (a few units in the last place).
+  [[nodiscard]] real move_bound_limit() const { return 0.99 * 0.5 * m_skin; }
+
+  /// What a drift's rounding may add to a particle's move, beyond dt |v| [m]: a few units in the
+  /// last place of its coordinates (at most the largest at the build plus skin/2), with room.
+  [[nodiscard]] real position_rounding() const { return 1e-14 * (m_list.largest_coordinate() + m_skin); }
+
+  /// Over the whole store, from the build positions: how many particles moved more than skin/2,
+  /// and the largest squared move [m^2]; each thread on its block, as drift_blocks() splits it.
+  [[nodiscard]] std::pair<std::size_t, real> exact_moves() const {
+    const std::size_t n = m_store.size();
+    std::size_t beyond = 0;
+    real move2 = 0;
+#pragma omp parallel num_threads(m_threads) reduction(+ : beyond) reduction(max : move2) if (m_threads > 1 && n >= parallel_drift_threshold)
+    {
+#ifdef _OPENMP
+      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+#else
+      const int t = 0, threads = 1;
+#endif
+      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
+      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
+      beyond += m_list.moved_beyond_half_skin(m_store, lo, hi);
+      move2 = std::max(move2, m_list.largest_move2(m_store, lo, hi));
+    }
+    return {beyond, move2};
   }
 
   /// The integrator's half kick by h of particles [begin, end), from the store's forces or from
@@ -1303,6 +1380,11 @@ private:
   // stood skin/2 or more from where the list was built.
   bool m_drifted = false;
   std::size_t m_drifted_beyond = 0;
+  // A bound on how far any particle moved since the list was built [m], valid when nothing but
+  // the drift moved them since it was computed (ahead_mode::bound), and the last drift's
+  // contribution to it [m].
+  bool m_move_bound_valid = false;
+  real m_move_bound = 0, m_move_step = 0;
   real m_skin = 0;
   real m_time = 0;
   std::size_t m_step = 0;

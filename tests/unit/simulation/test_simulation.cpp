@@ -798,3 +798,38 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
     }
   }
 }
+
+TEST_CASE("simulation: inside run(), the bound on the particles' moves never hides a rebuild", "[simulation][neighbours]") {
+  // Inside run() a step knows from the largest speed that no particle can have moved skin/2
+  // since the list was built, until the sum of dt max |v| comes near skin/2; then the build
+  // positions decide again. With a skin of a few micrometres, particles at 1 m/s cross skin/2
+  // every few steps, so every case of that (the bound, the build positions in the forces pass,
+  // and the whole store when the bound gave out in the middle of a step) decides rebuilds all
+  // the time, and a wrong answer changes the bits. Oracle: step() in a loop, which always reads
+  // the build positions.
+  for (const real skin : {3e-6, 3e-5}) {
+    for (int threads : {1, 2}) {
+      DYNAMIC_SECTION("skin " << skin << " m, " << threads << " thread(s)") {
+        const auto make = [&] {
+          auto p = material::paper_table_1();
+          simulation::simulation<> sim(p.table, {.time_step = 4e-7, .skin = skin, .resort_interval = 3, .threads = threads});
+          for (const auto& x : triaxial::fill_cylinder({.count = 500, .radius = 0.0015, .cylinder_radius = 0.01,
+                                                        .spacing = 1.02, .jitter = 0.01, .speed = 1.0, .seed = 5,
+                                                        .material = p.glass}))
+            sim.add_particle(x);
+          sim.add_plane({.name = "floor", .material = p.loading_plate});
+          sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});
+          // A few particles far faster than the rest: the largest speed jumps when they collide.
+          for (std::size_t i = 3; i < sim.particles().size(); i += 97) sim.particles().velocity.z[i] -= 4;
+          return sim;
+        };
+        auto by_run = make(), by_step = make();
+        by_run.run(1500);
+        for (int k = 0; k < 1500; ++k) by_step.step();
+        REQUIRE(by_step.neighbours().rebuilds() > (skin < 1e-5 ? 300u : 30u));
+        CHECK(state_differences(by_run, by_step) == 0);
+        CHECK(by_run.profile().drifted_ahead == 1499);
+      }
+    }
+  }
+}
