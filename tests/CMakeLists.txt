@@ -73,6 +73,14 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE AND NOT GRANULART
                          -Wno-uninitialized)
   catch_discover_tests(test_unit_contact_native_fma TEST_PREFIX "unit/contact (native, fma): " PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # run() against step() as the main job compiles them: with fused multiply-adds, the drift a
+  # step does ahead must take each particle in the same lane group as the drift pass does.
+  add_executable(test_unit_simulation_native_fma unit/simulation/test_run_ahead.cpp)
+  target_link_libraries(test_unit_simulation_native_fma PRIVATE granulartriax_test_main)
+  target_compile_options(test_unit_simulation_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized
+                         -Wno-uninitialized)
+  catch_discover_tests(test_unit_simulation_native_fma TEST_PREFIX "unit/simulation (native, fma): " PROPERTIES LABELS "unit"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endif()
 granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.

@@ -197,6 +197,11 @@ public:
   [[nodiscard]] const contact::kernel_stats& pair_stats() const noexcept { return m_pair_stats; }
   /// Particle-wall contact statistics of the last force evaluation.
   [[nodiscard]] const contact::kernel_stats& wall_stats() const noexcept { return m_wall_stats; }
+  /// The largest overlap / smaller radius of any contact, pair or wall, at the end of any step
+  /// since the simulation was made or reset_peak_overlap() [-]: what the steps inside a run()
+  /// reached, which pair_stats() and wall_stats() show for the last step only.
+  [[nodiscard]] real peak_overlap_ratio() const noexcept { return m_peak_overlap; }
+  void reset_peak_overlap() noexcept { m_peak_overlap = 0; }
 
   /// Validates the set-up and evaluates the forces at the current time: throws config_error on a
   /// time step above the stability limit or on particles overlapping too much. Called by the
@@ -446,6 +451,7 @@ private:
     // A fault scan that found something skipped the drift ahead, and check_faults() threw.
     GRANULARTRIAX_ASSERT(!f.drift_skipped, "a step drifted only part of the store ahead without a fault");
     m_drifted = f.drifted;
+    m_peak_overlap = std::max(m_peak_overlap, std::max(m_pair_stats.worst_overlap_ratio, m_wall_stats.worst_overlap_ratio));
     const auto t4 = clock::now();
     for (auto& [every, o] : m_observers)
       if (m_step % every == 0) o(*this);
@@ -849,17 +855,21 @@ private:
 #pragma omp parallel num_threads(m_threads) reduction(+ : beyond) if (m_threads > 1 && n >= parallel_drift_threshold)
     {
 #ifdef _OPENMP
-      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
+      const int t = omp_get_thread_num(), team = omp_get_num_threads();
 #else
-      const int t = 0, threads = 1;
+      const int t = 0, team = 1;
 #endif
-      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-      for (std::size_t b = lo; b < hi; b += integrate_chunk) {
-        const std::size_t e = std::min(hi, b + integrate_chunk);
-        m_integrator.kick(m_store, 0.5 * dt, b, e);
-        m_integrator.drift(m_store, dt, b, e);
-        beyond += m_list.moved_beyond_half_skin(m_store, b, e);
+      // By the blocks of the forces pass, even on fewer threads: the kick's lanes then start where
+      // they start when that pass kicks a block, or drifts it ahead inside run() (with fused
+      // multiply-adds, a particle's bits depend on whether it is in a lane group or the rest).
+      for (int block = t; block < m_threads; block += team) {
+        const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
+        for (std::size_t b = lo; b < hi; b += integrate_chunk) {
+          const std::size_t e = std::min(hi, b + integrate_chunk);
+          m_integrator.kick(m_store, 0.5 * dt, b, e);
+          m_integrator.drift(m_store, dt, b, e);
+          beyond += m_list.moved_beyond_half_skin(m_store, b, e);
+        }
       }
     }
     return beyond > 0;
@@ -1285,7 +1295,7 @@ private:
   [[nodiscard]] real position_rounding() const { return 1e-14 * (m_list.largest_coordinate() + m_skin); }
 
   /// Over the whole store, from the build positions: how many particles moved more than skin/2,
-  /// and the largest squared move [m^2]; each thread on its block, as drift_blocks() splits it.
+  /// and the largest squared move [m^2]; by blocks, as drift_blocks() splits the store.
   [[nodiscard]] std::pair<std::size_t, real> exact_moves() const {
     const std::size_t n = m_store.size();
     std::size_t beyond = 0;
@@ -1297,10 +1307,11 @@ private:
 #else
       const int t = 0, threads = 1;
 #endif
-      const std::size_t lo = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(threads);
-      const std::size_t hi = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(threads);
-      beyond += m_list.moved_beyond_half_skin(m_store, lo, hi);
-      move2 = std::max(move2, m_list.largest_move2(m_store, lo, hi));
+      for (int block = t; block < m_threads; block += threads) {
+        const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
+        beyond += m_list.moved_beyond_half_skin(m_store, lo, hi);
+        move2 = std::max(move2, m_list.largest_move2(m_store, lo, hi));
+      }
     }
     return {beyond, move2};
   }
@@ -1384,6 +1395,7 @@ private:
   // the drift moved them since it was computed (ahead_mode::bound), and the last drift's
   // contribution to it [m].
   bool m_move_bound_valid = false;
+  real m_peak_overlap = 0;  // peak_overlap_ratio()
   real m_move_bound = 0, m_move_step = 0;
   real m_skin = 0;
   real m_time = 0;

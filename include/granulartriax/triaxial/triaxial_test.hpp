@@ -513,8 +513,11 @@ public:
                                 std::to_string(r.applied_pressure) + " Pa");
       return false;
     };
+    // Several steps at a time (steps_before_look()) unless a servo acts after every step.
+    const bool servo = m_p.axial == axial_control::isotropic || m_p.confinement == confinement_model::servo_cylinder;
+    m_sim.reset_peak_overlap();
     for (;;) {
-      m_sim.step();
+      m_sim.run(servo ? 1 : steps_before_look(every, std::numeric_limits<std::size_t>::max()));
       note_overlap();
       if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
       follow_platens_with_wall();
@@ -554,8 +557,22 @@ public:
       snapshots_due(0);
       m_loop_started = true;
     }
+    // Several steps at a time (steps_before_look()), all of them short of the next snapshot and
+    // of the end: 2 steps short of where the stroke, growing by v dt a step, would reach them.
+    // With the servo wall, one at a time: it follows the platens after every step.
+    const auto steps_short_of = [&](real target) {
+      const real left = std::floor((target - (m_top0 - m_sim.plane(top_platen).point.z())) / (v * dt)) - 2;
+      return left >= 1 ? static_cast<std::size_t>(std::min<real>(left, 1e9)) : std::size_t(1);
+    };
+    m_sim.reset_peak_overlap();
     for (;;) {
-      m_sim.step();
+      std::size_t steps = 1;
+      if (m_p.confinement != confinement_model::servo_cylinder) {
+        steps = steps_short_of(m_p.stroke - 0.5 * v * dt);
+        if (next < pending.size()) steps = std::min(steps, steps_short_of(pending[next] - 0.25 * v * dt));
+        steps = steps_before_look(every, steps);
+      }
+      m_sim.run(steps);
       note_overlap();
       follow_platens_with_wall();
       const real stroke = m_top0 - m_sim.plane(top_platen).point.z();
@@ -1211,7 +1228,23 @@ private:
   }
 
   /// Keeps the largest overlap ratio of the steps since the last record row.
-  void note_overlap() { m_peak_overlap = std::max(m_peak_overlap, current_overlap_ratio()); }
+  /// The worst overlap of the steps since the last note (simulation::peak_overlap_ratio()).
+  void note_overlap() {
+    m_peak_overlap = std::max(m_peak_overlap, m_sim.peak_overlap_ratio());
+    m_sim.reset_peak_overlap();
+  }
+
+  /// How many steps a stage's loop may run at once (simulation::run(), where each step does the
+  /// next one's drift; the same bits as one at a time) before it must look at the specimen: up
+  /// to the next record (a step count that `every` divides), the next checkpoint check (every
+  /// every_steps, and every 64 steps for every_seconds; a stop request waits at most 64 steps),
+  /// and `most` (the steps the loop knows nothing else happens in); at least 1.
+  [[nodiscard]] std::size_t steps_before_look(std::size_t every, std::size_t most) const {
+    const std::size_t step = m_sim.step_count();
+    std::size_t steps = std::min<std::size_t>({most, every - step % every, 64 - step % 64});
+    if (m_ckpt.every_steps > 0) steps = std::min(steps, m_ckpt.every_steps - step % m_ckpt.every_steps);
+    return std::max<std::size_t>(steps, 1);
+  }
   [[nodiscard]] real current_overlap_ratio() const {
     return std::max(m_sim.pair_stats().worst_overlap_ratio, m_sim.wall_stats().worst_overlap_ratio);
   }
