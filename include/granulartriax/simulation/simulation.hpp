@@ -952,11 +952,14 @@ private:
     const bool bounds = bounds_active();
     // Inside run(), with an integrator that kicks from columns, the particles the kernels finish
     // keep their forces out of the store: the next step overwrites them before anyone reads them.
-    const bool columns_ahead = finish_step && drift_ahead && integrate::ColumnKickIntegrator<integrator>;
+    // (Not with hooks: they wrote the store's forces already, and the columns would only copy them.)
+    const bool columns_ahead = finish_step && drift_ahead && !hooks && integrate::ColumnKickIntegrator<integrator>;
     // How the drift ahead tells whether a particle moved skin/2: from the bound on every
     // particle's move (move_bound_limit()) when it holds, else from the build positions.
+    // With hooks, which may move particles, only the build positions (and no bound is kept).
     const ahead_mode ahead = !(finish_step && drift_ahead) ? ahead_mode::none
-                             : m_move_bound_valid && !hooks && m_move_bound + 2 * m_move_step < move_bound_limit()
+                             : hooks ? ahead_mode::exact_only
+                             : m_move_bound_valid && m_move_bound + 2 * m_move_step < move_bound_limit()
                                  ? ahead_mode::bound
                                  : ahead_mode::exact;
     for (auto& slot : m_thread_times) slot.time = {};
@@ -1203,9 +1206,10 @@ private:
   /// Whether a step drifts ahead (advance()), and how it then tells that a particle moved skin/2:
   /// `exact` from the list's build positions, as drift_blocks() does; `bound` from a bound on
   /// every particle's move since the build (m_move_bound), which grows by dt max |v| a step, and
-  /// needs no build positions while it stays below move_bound_limit(). Either gives the same
+  /// needs no build positions while it stays below move_bound_limit(); `exact_only` as `exact`
+  /// without keeping the bound (force hooks, which may move particles, ran). Each gives the same
   /// answer: the bound only ever proves that none moved.
-  enum class ahead_mode { none, exact, bound };
+  enum class ahead_mode { none, exact_only, exact, bound };
 
   /// Whether a domain bound or max_speed is set (simulation_params).
   [[nodiscard]] bool bounds_active() const {
@@ -1271,11 +1275,10 @@ private:
     }
     kick(0.5 * dt, begin, end, columns);
     m_integrator.drift(m_store, dt, begin, end);
-    scan.largest_speed2 = std::max(scan.largest_speed2, largest_speed2(begin, end));
-    if (ahead == ahead_mode::exact) {
-      scan.drifted_beyond += m_list.moved_beyond_half_skin(m_store, begin, end);
+    if (ahead != ahead_mode::exact_only) scan.largest_speed2 = std::max(scan.largest_speed2, largest_speed2(begin, end));
+    if (ahead != ahead_mode::bound) scan.drifted_beyond += m_list.moved_beyond_half_skin(m_store, begin, end);
+    if (ahead == ahead_mode::exact)
       scan.largest_move2 = std::max(scan.largest_move2, m_list.largest_move2(m_store, begin, end));
-    }
     kick_seconds += seconds_between(t_scan, clock::now());
   }
 
