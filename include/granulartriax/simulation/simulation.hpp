@@ -244,6 +244,8 @@ public:
   /// Advances by `steps` time steps: bitwise the same as calling step() `steps` times, and
   /// faster. Between two steps that no observer or caller can look at, the next step's half kick
   /// and drift run in the step before, as each particle gets its second half kick (advance()).
+  /// If a step throws instability_error, the particles it had finished stand at the next step's
+  /// positions (the one it names does not): repeat with step() to see the failed step whole.
   void run(std::size_t steps) {
     for (std::size_t s = 0; s < steps; ++s) advance(s + 1 < steps);
   }
