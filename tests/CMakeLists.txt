@@ -38,49 +38,43 @@ foreach(folder IN LISTS unit_folders)
     endif()
   endif()
 endforeach()
-# The lane kernels once more, compiled for this machine's widest vectors (AVX-512 here: 8 lanes,
-# the load lines in one vector), which the builds above (SSE2, 2 lanes) do not reach. Multiply-adds
-# are not contracted, so the lanes must still give the scalar kernel's results bit for bit.
+# A test file compiled once more for this machine's widest vectors (-march=native, AVX-512
+# here), with `ARGN` as further options: its own executable, its tests prefixed "<prefix>: ".
+# -Wno-maybe-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd,
+# GCC bug 105593), not in our code.
+function(granulartriax_add_native_test name source prefix)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE granulartriax_test_main)
+  target_compile_options(${name} PRIVATE -march=native -Wno-maybe-uninitialized ${ARGN})
+  catch_discover_tests(${name} TEST_PREFIX "${prefix}: " PROPERTIES LABELS "unit"
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+# The lane kernels once more, compiled for this machine's widest vectors (8 lanes, the load
+# lines in one vector), which the builds above (SSE2, 2 lanes) do not reach. Multiply-adds are
+# not contracted, so the lanes must still give the scalar kernel's results bit for bit.
 include(CheckCXXCompilerFlag)
 check_cxx_compiler_flag("-march=native" GRANULARTRIAX_HAS_MARCH_NATIVE)
 if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
-  add_executable(test_unit_contact_native unit/contact/test_pair_kernel_lanes.cpp)
-  target_link_libraries(test_unit_contact_native PRIVATE granulartriax_test_main)
-  # -Wno-maybe-uninitialized: GCC 12 warns inside its own avx512fintrin.h (_mm512_undefined_pd,
-  # GCC bug 105593), not in our code.
-  target_compile_options(test_unit_contact_native PRIVATE -march=native -ffp-contract=off -Wno-maybe-uninitialized)
+  granulartriax_add_native_test(test_unit_contact_native unit/contact/test_pair_kernel_lanes.cpp
+                                "unit/contact (native)" -ffp-contract=off)
   target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
-  catch_discover_tests(test_unit_contact_native TEST_PREFIX "unit/contact (native): " PROPERTIES LABELS "unit"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   # The lane helpers of core/ too (largest_norm2 on 8 lanes, as the main job runs it).
-  add_executable(test_unit_core_native unit/core/test_lanes.cpp)
-  target_link_libraries(test_unit_core_native PRIVATE granulartriax_test_main)
-  target_compile_options(test_unit_core_native PRIVATE -march=native -ffp-contract=off -Wno-maybe-uninitialized)
-  catch_discover_tests(test_unit_core_native TEST_PREFIX "unit/core (native): " PROPERTIES LABELS "unit"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  granulartriax_add_native_test(test_unit_core_native unit/core/test_lanes.cpp "unit/core (native)" -ffp-contract=off)
 endif()
 # And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
 # the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits of
 # the test one entry at a time, which the store-view case compares. Not under the sanitizers:
 # their instrumentation changes which products the compiler fuses where the kernels are inlined,
 # and then the array and the store view differ in the wall kernels too (seen with asan).
+# -Wno-uninitialized: at -O3 GCC 12 can also give the warning above as certain (the undefined
+# upper half of _mm512_castpd256_pd512, in avx512fintrin.h).
 if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE AND NOT GRANULARTRIAX_SANITIZE)
-  add_executable(test_unit_contact_native_fma unit/contact/test_pair_kernel_lanes.cpp)
-  target_link_libraries(test_unit_contact_native_fma PRIVATE granulartriax_test_main)
-  # -Wno-uninitialized: at -O3 GCC 12 can also give the warning above as
-  # certain (the undefined upper half of _mm512_castpd256_pd512, in avx512fintrin.h).
-  target_compile_options(test_unit_contact_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized
-                         -Wno-uninitialized)
-  catch_discover_tests(test_unit_contact_native_fma TEST_PREFIX "unit/contact (native, fma): " PROPERTIES LABELS "unit"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  granulartriax_add_native_test(test_unit_contact_native_fma unit/contact/test_pair_kernel_lanes.cpp
+                                "unit/contact (native, fma)" -O3 -Wno-uninitialized)
   # run() against step() as the main job compiles them: with fused multiply-adds, the drift a
   # step does ahead must take each particle in the same lane group as the drift pass does.
-  add_executable(test_unit_simulation_native_fma unit/simulation/test_run_ahead.cpp)
-  target_link_libraries(test_unit_simulation_native_fma PRIVATE granulartriax_test_main)
-  target_compile_options(test_unit_simulation_native_fma PRIVATE -O3 -march=native -Wno-maybe-uninitialized
-                         -Wno-uninitialized)
-  catch_discover_tests(test_unit_simulation_native_fma TEST_PREFIX "unit/simulation (native, fma): " PROPERTIES LABELS "unit"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  granulartriax_add_native_test(test_unit_simulation_native_fma unit/simulation/test_run_ahead.cpp
+                                "unit/simulation (native, fma)" -O3 -Wno-uninitialized)
 endif()
 granulartriax_add_test_folder(numeric LABEL numeric)
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.

@@ -7,6 +7,7 @@
 #include <granulartriax/bond/concepts.hpp>
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/error.hpp>
+#include <granulartriax/core/threads.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
@@ -18,9 +19,6 @@
 #include <utility>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
 
 namespace granulartriax::bond {
 
@@ -122,11 +120,8 @@ private:
     real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
 #pragma omp parallel num_threads(t) if (t > 1)
     {
-#ifdef _OPENMP
-      const int thread = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-      const int thread = 0, team = 1;
-#endif
+      const team_place place = this_team_place();
+      const int thread = place.thread, team = place.size;
       // Pass 1 over ranges of bonds [first, last) (bond_range()), range k by thread k (by thread
       // k mod the team's size, should OpenMP give fewer threads than asked): each bond's force to
       // its slots and its share to its particles' sums; lane_width bonds at a time when the law

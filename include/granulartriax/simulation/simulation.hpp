@@ -9,6 +9,7 @@
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/lanes.hpp>
+#include <granulartriax/core/threads.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/integrate/concepts.hpp>
@@ -856,11 +857,8 @@ private:
     std::size_t beyond = 0;
 #pragma omp parallel num_threads(m_threads) reduction(+ : beyond) if (m_threads > 1 && n >= parallel_drift_threshold)
     {
-#ifdef _OPENMP
-      const int t = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-      const int t = 0, team = 1;
-#endif
+      const team_place place = this_team_place();
+      const int t = place.thread, team = place.size;
       // By the blocks of the forces pass, even on fewer threads: the kick's lanes then start where
       // they start when that pass kicks a block, or drifts it ahead inside run() (with fused
       // multiply-adds, a particle's bits depend on whether it is in a lane group or the rest).
@@ -969,11 +967,8 @@ private:
     size_load_rings();
 #pragma omp parallel num_threads(m_threads) if (m_threads > 1)
     {
-#ifdef _OPENMP
-      const int t = omp_get_thread_num(), team = omp_get_num_threads();
-#else
-      const int t = 0, team = 1;
-#endif
+      const team_place place = this_team_place();
+      const int t = place.thread, team = place.size;
       // Static blocks of rows: the same split for the same thread count. A team smaller than
       // asked (step() called inside the caller's own parallel region, a thread limit) still
       // does every block: thread t takes blocks t, t + team, ..., each into its own buffers, so
@@ -1307,11 +1302,8 @@ private:
     real move2 = 0;
 #pragma omp parallel num_threads(m_threads) reduction(+ : beyond) reduction(max : move2) if (m_threads > 1 && n >= parallel_drift_threshold)
     {
-#ifdef _OPENMP
-      const int t = omp_get_thread_num(), threads = omp_get_num_threads();
-#else
-      const int t = 0, threads = 1;
-#endif
+      const team_place place = this_team_place();
+      const int t = place.thread, threads = place.size;
       for (int block = t; block < m_threads; block += threads) {
         const std::size_t lo = block_begin(block), hi = block_begin(block + 1);
         beyond += m_list.moved_beyond_half_skin(m_store, lo, hi);

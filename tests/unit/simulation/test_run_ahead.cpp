@@ -123,6 +123,22 @@ TEST_CASE("simulation: run() and run_until() give the bits of step() in a loop, 
   }
 }
 
+namespace {
+
+/// The message of the instability_error that `steps` steps end with, by run() or by step() in a
+/// loop, or "no fault".
+std::string fault_message(simulation::simulation<>& sim, bool by_run, int steps) {
+  try {
+    if (by_run) sim.run(static_cast<std::size_t>(steps));
+    for (int k = 0; !by_run && k < steps; ++k) sim.step();
+  } catch (const instability_error& e) {
+    return e.what();
+  }
+  return "no fault";
+}
+
+} // namespace
+
 TEST_CASE("simulation: a fault inside run() stops it at the step and particle that step() names", "[simulation][errors][threads]") {
   // A NaN velocity set by a force hook at step 90, and a particle thrown out of the domain: run()
   // must name the same step and particle as step() does, however far the others drifted ahead.
@@ -133,13 +149,7 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
         sim.add_force_hook([](auto& self) {
           if (self.step_count() == 89) self.particles().velocity.y[123] = std::numeric_limits<real>::quiet_NaN();
         });
-        try {
-          if (by_run) sim.run(200);
-          for (int k = 0; !by_run && k < 200; ++k) sim.step();
-        } catch (const instability_error& e) {
-          return std::string(e.what());
-        }
-        return std::string("no fault");
+        return fault_message(sim, by_run, 200);
       };
       const std::string nan_by_step = nan_message(false);
       CHECK_THAT(nan_by_step, Contains("step 90") && Contains("non-finite"));
@@ -162,13 +172,7 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
         sim.add_plane({.name = "floor", .material = p.loading_plate});
         sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});
         sim.particles().velocity.z[top] = 3;
-        try {
-          if (by_run) sim.run(5000);
-          for (int k = 0; !by_run && k < 5000; ++k) sim.step();
-        } catch (const instability_error& e) {
-          return std::string(e.what());
-        }
-        return std::string("no fault");
+        return fault_message(sim, by_run, 5000);
       };
       const std::string out_by_step = out_message(false);
       CHECK_THAT(out_by_step, Contains("left the domain"));
