@@ -471,6 +471,8 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
       {"label = \"\"\"a \\\n  \xc3\xa9\"\"\"\n", ":2:3: a non-ASCII character after a line-ending backslash"},
       {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = 0.005\nshare = 0.7\n",
        "shares add up to 1.4"},
+      {"[checks]\nmax_overlap = 1.5\n", ":2: checks.max_overlap must lie in (0, 1), got 1.5"},
+      {"[checks]\nmax_overlap = 0\n", ":2: checks.max_overlap must lie in (0, 1), got 0"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string file = write_config("bad" + std::to_string(k) + ".toml", cases[k].text);
@@ -555,6 +557,14 @@ records = 20
   const io::snapshot c1 = io::read_snapshot_csv(out + "/consolidated.csv");
   const io::snapshot c2 = io::read_snapshot_csv(in_scratch("tiny2") + "/consolidated.csv");
   CHECK(c1.size() == c2.size());
+
+  // checks.max_overlap reaches the simulation: the consolidated grains rest on each other with
+  // overlaps far above 1e-5 of their radius (the glass is 100 times softer), so the first step
+  // stops with an instability that names the limit.
+  const std::string tight = write_config("tight.toml", read_text(again) + "[checks]\nmax_overlap = 1e-5\n");
+  const result r3 = run({"run", tight, "--output", in_scratch("tight")});
+  REQUIRE_STATUS(r3, 1);
+  CHECK(r3.err.find("above max_overlap = 0.000010") != std::string::npos);
 }
 
 // ---- granulartriax report -------------------------------------------------------------------

@@ -41,7 +41,7 @@ namespace detail {
 
 inline std::string show_real(real v) { return format("%.6g", v); }
 
-enum class check { any, positive, non_negative };
+enum class check { any, positive, non_negative, fraction };
 
 inline const char* type_name(const toml::node& n) {
   switch (n.type()) {
@@ -62,6 +62,7 @@ inline std::string real_from(const toml::node& n, real& out, check c) {
   if (auto v = n.value<double>(); v && (n.is_floating_point() || n.is_integer())) {
     if (c == check::positive && !(*v > 0)) return "must be positive, got " + show_real(*v);
     if (c == check::non_negative && !(*v >= 0)) return "must be >= 0, got " + show_real(*v);
+    if (c == check::fraction && !(*v > 0 && *v < 1)) return "must lie in (0, 1), got " + show_real(*v);
     if (!std::isfinite(*v)) return "must be finite";
     out = *v;
     return "";
@@ -191,6 +192,8 @@ inline const std::vector<config_key>& config_keys() {
                    r.test.snapshot_strokes = v;
                    return "";
                  }});
+    k.push_back(real_key("checks.max_overlap", "-", "stop when two particles overlap by more than this x the smaller radius",
+                         [](run_config& r) -> real& { return r.test.max_overlap; }, check::fraction));
     return k;
   }();
   return keys;
@@ -301,7 +304,7 @@ inline void read_table(const std::string& file, const toml::table& t, const std:
     }
     if (const toml::table* sub = value.as_table()) {
       if (prefix.empty() && (name == "specimen" || name == "material" || name == "time" || name == "consolidate" ||
-                             name == "membrane" || name == "confine" || name == "shear")) {
+                             name == "membrane" || name == "confine" || name == "shear" || name == "checks")) {
         read_table(file, *sub, name + ".", c, by_name);
         continue;
       }

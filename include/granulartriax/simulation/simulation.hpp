@@ -1170,7 +1170,8 @@ private:
       throw instability_error("granulartriax::simulation: at step " + std::to_string(m_step) + " (t = " +
                               std::to_string(m_time) + " s) " + worst_contact_text(w, pair) + " overlap by " + std::to_string(w.worst_overlap_ratio) +
                               " of the smaller radius, above max_overlap = " + std::to_string(m_params.max_overlap) +
-                              "; the time step is probably too large or a velocity exploded");
+                              "; a time step too large or a velocity that exploded does this, and so does a load that the"
+                              " contact's stiffness carries only at a larger overlap (a soft particle pinched against a fixed one)");
     fault_scan found;
     for (const fault_scan& f : m_thread_scans) {
       found.non_finite_bits |= f.non_finite_bits;
