@@ -77,6 +77,8 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE AND NOT GRANULART
                                 "unit/simulation (native, fma)" -O3 -Wno-uninitialized)
 endif()
 granulartriax_add_test_folder(numeric LABEL numeric)
+# Reference tables made by other codes (tests/numeric/data/README.md says which and how).
+target_compile_definitions(test_numeric PRIVATE GRANULARTRIAX_NUMERIC_DATA="${CMAKE_CURRENT_SOURCE_DIR}/numeric/data")
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
 granulartriax_add_test_folder(numeric/slow LABEL slow)
 granulartriax_add_test_folder(oracle LABEL oracle)

@@ -34,7 +34,7 @@ concept DampingModel = requires(const T m, const material::pair_constants& c, re
 
 /// TangentialModel: the tangential force on i [N] from the tangential relative velocity, with
 /// `T::history_size` reals of per-contact history updated in place; uses the damping model.
-/// Models: mindlin_no_slip, no_tangential.
+/// Models: mindlin<SlipRule, NormalForceMeasure> (mindlin_no_slip, mindlin_liggghts_history), no_tangential.
 template <class T, class Damping>
 concept TangentialModel =
     DampingModel<Damping> &&
@@ -45,7 +45,8 @@ concept TangentialModel =
     };
 
 /// RollingModel: sets the rolling-torque magnitudes of a contact_result.
-/// Models: constant_torque_rolling, no_rolling.
+/// Models: constant_torque<NormalForceMeasure, Lever> (constant_torque_rolling,
+/// constant_torque_liggghts_cdt), no_rolling.
 template <class T>
 concept RollingModel = requires(const T m, const material::pair_constants& c,
                                 const contact_geometry& g, const normal_state& ns,

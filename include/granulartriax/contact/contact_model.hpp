@@ -30,8 +30,8 @@ concept has_lane_forms = requires(const Normal n, const Damping d, const Tangent
 /// normal elastic force, normal damping, F_crit = mu_s |F_n|, tangential, rolling.
 /// \tparam Normal a NormalModel (hertz)
 /// \tparam Damping a DampingModel (restitution_damping, no_damping)
-/// \tparam Tangential a TangentialModel (mindlin_no_slip, no_tangential)
-/// \tparam Rolling a RollingModel (constant_torque_rolling, no_rolling)
+/// \tparam Tangential a TangentialModel (mindlin<SlipRule, NormalForceMeasure>, no_tangential)
+/// \tparam Rolling a RollingModel (constant_torque<NormalForceMeasure, Lever>, no_rolling)
 template <NormalModel Normal, DampingModel Damping, class Tangential,
           RollingModel Rolling = no_rolling>
   requires TangentialModel<Tangential, Damping>
@@ -95,11 +95,19 @@ struct contact_model {
 using hertz_mindlin_rolling =
     contact_model<hertz, restitution_damping, mindlin_no_slip, constant_torque_rolling>;
 
+/// LIGGGHTS 3.8's `model hertz tangential history rolling_friction cdt` (with its default
+/// tangential damping), for reproducing a LIGGGHTS run: docs/contact-model.md, "Variants".
+using liggghts_hertz_history_cdt =
+    contact_model<hertz, restitution_damping, mindlin_liggghts_history, constant_torque_liggghts_cdt>;
+
 static_assert(NormalModel<hertz>);
 static_assert(DampingModel<restitution_damping> && DampingModel<no_damping>);
-static_assert(TangentialModel<mindlin_no_slip, restitution_damping>);
-static_assert(RollingModel<constant_torque_rolling> && RollingModel<no_rolling>);
-static_assert(ContactLaw<hertz_mindlin_rolling>);
-static_assert(LaneContactLaw<hertz_mindlin_rolling>);
+static_assert(TangentialModel<mindlin_no_slip, restitution_damping> &&
+              TangentialModel<mindlin_liggghts_history, restitution_damping> &&
+              TangentialModel<mindlin<total_cap_elastic_share>, restitution_damping> &&
+              TangentialModel<no_tangential, restitution_damping>);
+static_assert(RollingModel<constant_torque_rolling> && RollingModel<constant_torque_liggghts_cdt> &&
+              RollingModel<constant_torque<total_normal_force>> && RollingModel<no_rolling>);
+static_assert(LaneContactLaw<hertz_mindlin_rolling> && LaneContactLaw<liggghts_hertz_history_cdt>);
 
 } // namespace granulartriax::contact

@@ -7,6 +7,7 @@
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
+#include <granulartriax/core/engineering.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/threads.hpp>
@@ -31,6 +32,7 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <span>
 #include <string>
 #include <utility>
@@ -203,6 +205,14 @@ public:
   /// reached, which pair_stats() and wall_stats() show for the last step only.
   [[nodiscard]] real peak_overlap_ratio() const noexcept { return m_peak_overlap; }
   void reset_peak_overlap() noexcept { m_peak_overlap = 0; }
+
+  /// Above this fraction of the smallest Rayleigh step, prepare() warns that the restitution is off
+  /// (the largest error measured by integrate::restitution_error: about 1 % for glass at e = 0.7,
+  /// 2.5 % at e = 0.5, 5 % at e = 0.3 there) [-].
+  static constexpr real restitution_warning_fraction = 0.3;
+  /// What prepare() found questionable but not wrong, each once, in the order found: today, a time
+  /// step above restitution_warning_fraction of the Rayleigh step.
+  [[nodiscard]] const std::vector<std::string>& warnings() const noexcept { return m_warnings; }
 
   /// Validates the set-up and evaluates the forces at the current time: throws config_error on a
   /// time step above the stability limit or on particles overlapping too much. Called by the
@@ -384,6 +394,7 @@ public:
     m_skin = skin;
     m_prepared = prepared == 1;
     if (m_prepared) {
+      check_time_step();  // the warnings the saved run's prepare() gave
       allocate_work_buffers();
       build_wall_lists();
     }
@@ -549,7 +560,11 @@ private:
     return std::isfinite(r) ? r : 1e-3;
   }
 
-  void check_time_step() const {
+  /// Refuses a time step above max_time_step_fraction of the smallest Rayleigh step, and warns
+  /// (warnings()) above restitution_warning_fraction of it, where the integrated restitution of
+  /// the particle's own material drifts from the input by more than a percent or so
+  /// (integrate::restitution_error, which the warning quotes; docs/contact-model.md).
+  void check_time_step() {
     std::size_t worst = 0;
     real best = std::numeric_limits<real>::infinity();
     for (std::size_t i = 0; i < m_store.size(); ++i) {
@@ -557,12 +572,28 @@ private:
       const real t = integrate::rayleigh_time_step(m_store.radius[i], m.youngs_modulus, m.poisson_ratio, m.density);
       if (t < best) { best = t; worst = i; }
     }
-    if (m_store.size() > 0 && m_params.time_step > m_params.max_time_step_fraction * best)
-      throw config_error("granulartriax::simulation: time_step " + std::to_string(m_params.time_step) +
-                         " s exceeds max_time_step_fraction = " + std::to_string(m_params.max_time_step_fraction) +
-                         " of the Rayleigh step " + std::to_string(best) + " s of particle " +
-                         std::to_string(m_store.id[worst]) + " (radius " + std::to_string(m_store.radius[worst]) +
-                         " m, material '" + m_materials[m_store.material[worst]].name + "')");
+    if (m_store.size() == 0) return;
+    const real fraction = m_params.time_step / best;
+    const auto& material = m_materials[m_store.material[worst]];
+    const std::string of = " of the Rayleigh step " + engineering(best, "s") + " of particle " +
+                           std::to_string(m_store.id[worst]) + " (radius " + engineering(m_store.radius[worst], "m") +
+                           ", material '" + material.name + "')";
+    if (fraction > m_params.max_time_step_fraction)
+      throw config_error("granulartriax::simulation: time_step " + engineering(m_params.time_step, "s") + " is " +
+                         significant(fraction, 3) + of + ", above max_time_step_fraction = " +
+                         significant(m_params.max_time_step_fraction, 3));
+    const auto& pair = m_materials.constants(m_store.material[worst], m_store.material[worst]);
+    if (fraction > restitution_warning_fraction && pair.restitution < 1) {
+      const real r = m_store.radius[worst];
+      const real mass = material.density * 4 * std::numbers::pi_v<real> / 3 * r * r * r;
+      const real error =
+          integrate::restitution_error(mass / 2, r / 2, pair.effective_youngs, pair.restitution, m_params.time_step);
+      std::string text = "time_step " + engineering(m_params.time_step, "s") + " is " + significant(fraction, 3) + of +
+                         ", above " + significant(restitution_warning_fraction, 3) +
+                         " of it: two such particles meeting head-on at 0.1-1 m/s rebound with a restitution up to " +
+                         significant(100 * error, 2) + " % off its input " + significant(pair.restitution, 3);
+      if (std::find(m_warnings.begin(), m_warnings.end(), text) == m_warnings.end()) m_warnings.push_back(std::move(text));
+    }
   }
 
   void rebuild() {
@@ -1427,6 +1458,7 @@ private:
   std::vector<index_t> m_permutation;
   std::vector<unsigned char> m_scratch;
   std::vector<real> m_history_scratch;
+  std::vector<std::string> m_warnings;  // what prepare() found worth saying, each once
 };
 
 } // namespace granulartriax::simulation

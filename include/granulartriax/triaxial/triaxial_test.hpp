@@ -219,9 +219,13 @@ public:
   /// All stages (or, after resume(), the rest of them).
   void run() {
     if (m_stage == stage::consolidate) consolidate();
+    take_simulation_warnings();
     if (m_stage == stage::membrane) build_membrane();
+    take_simulation_warnings();
     if (m_stage == stage::confine) confine();
+    take_simulation_warnings();
     if (m_stage == stage::shear) shear();
+    take_simulation_warnings();
   }
 
   /// Sets when and where checkpoints are written; they are written from within the stages'
@@ -978,6 +982,13 @@ private:
 
   /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
   /// was asked for (then interrupted_error).
+  /// The simulation's warnings (a coarse time step) into the summary, each once.
+  void take_simulation_warnings() {
+    for (const auto& w : m_sim.warnings())
+      if (std::find(m_summary.warnings.begin(), m_summary.warnings.end(), w) == m_summary.warnings.end())
+        m_summary.warnings.push_back(w);
+  }
+
   void checkpoint_point() {
     const bool stop = m_ckpt.stop_requested && m_ckpt.stop_requested();
     bool due = stop;

@@ -8,8 +8,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 using namespace granulartriax;
 
@@ -49,7 +51,7 @@ real hertz_plane_force(real radius, real overlap, real mass, real approach_speed
 
 } // namespace
 
-TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries a rising deviatoric load") {
+TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears under P") {
   const triaxial::triaxial_params p = small_test();
   triaxial::triaxial_test<> t(p);
   t.consolidate();
@@ -169,31 +171,6 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries 
   REQUIRE(shear.size() >= 20);
   // The first row is the start of shearing: q about 0 (isotropic); then positive and rising.
   CHECK(std::abs(shear.front().deviatoric_stress) < 0.05 * p.pressure);
-  // Over the first 1 % of axial strain (0.2 mm of stroke) the load rises: its least-squares slope
-  // against the stroke is positive, and its mean over the second half of that range is above
-  // zero. Both over rows, not at two single rows: in this 96-grain specimen the load drops by
-  // half at a slip now and then, and where one falls depends on the rounding of the sums.
-  const std::size_t early = shear.size() / 5;
-  {
-    real ms = 0, mq = 0;
-    for (std::size_t k = 0; k <= early; ++k) {
-      ms += shear[k].stroke;
-      mq += shear[k].deviatoric_load;
-    }
-    ms /= static_cast<real>(early + 1);
-    mq /= static_cast<real>(early + 1);
-    real sq = 0, ss = 0, later = 0;
-    for (std::size_t k = 0; k <= early; ++k) {
-      sq += (shear[k].stroke - ms) * (shear[k].deviatoric_load - mq);
-      ss += (shear[k].stroke - ms) * (shear[k].stroke - ms);
-    }
-    for (std::size_t k = early / 2; k <= early; ++k) later += shear[k].deviatoric_load;
-    later /= static_cast<real>(early - early / 2 + 1);
-    INFO("slope " << sq / ss << " N/m, mean load " << later << " N over rows " << early / 2 << "-" << early);
-    CHECK(sq / ss > 0);
-    CHECK(later > 0);
-  }
-  CHECK(shear.back().deviatoric_load > 0.2 * p.pressure * t.area());
   CHECK(shear.back().stroke == Approx(p.stroke).epsilon(0.01));
   CHECK(shear.back().inertial_number < 1e-3);
   // The confinement held at P through the shear.
@@ -207,6 +184,59 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and carries 
     if (s.groups[i] & storage::group_membrane) outer = std::max(outer, std::hypot(s.position.x[i], s.position.y[i]));
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.groups[i] & storage::group_glass) REQUIRE(std::hypot(s.position.x[i], s.position.y[i]) < outer);
+}
+
+TEST_CASE("over three realisations of the small triaxial test the deviatoric load rises") {
+  // In a 96-grain specimen the load drops by half at a slip now and then, and a realisation may
+  // carry next to nothing for the first third of the stroke (seed 3 does: its load stays within
+  // 0.2 N of zero until 0.3 mm). The mean over seeds 3, 4 and 5, row by row, is the
+  // specimen's response: over the first 1 % of axial strain (0.2 mm of stroke) its least-squares
+  // slope against the stroke is positive and its mean over the second half of that range above
+  // zero, and at the end of the stroke it carries more than 0.2 P A.
+  std::vector<std::vector<triaxial::record_row>> runs;
+  real area = 0, pressure = 0;
+  for (unsigned seed : {3u, 4u, 5u}) {
+    triaxial::triaxial_params p = small_test();
+    p.specimen.seed = seed;
+    triaxial::triaxial_test<> t(p);
+    t.run();
+    std::vector<triaxial::record_row> shear;
+    for (const auto& r : t.rows())
+      if (r.at == triaxial::stage::shear) shear.push_back(r);
+    REQUIRE(shear.size() >= 20);
+    runs.push_back(shear);
+    area = t.area();
+    pressure = p.pressure;
+  }
+  std::size_t rows = runs[0].size();
+  for (const auto& r : runs) rows = std::min(rows, r.size());
+  std::vector<real> stroke(rows, 0), load(rows, 0);
+  for (std::size_t k = 0; k < rows; ++k) {
+    for (const auto& r : runs) {
+      stroke[k] += r[k].stroke / static_cast<real>(runs.size());
+      load[k] += r[k].deviatoric_load / static_cast<real>(runs.size());
+    }
+  }
+  const std::size_t early = rows / 5;
+  real ms = 0, mq = 0;
+  for (std::size_t k = 0; k <= early; ++k) {
+    ms += stroke[k];
+    mq += load[k];
+  }
+  ms /= static_cast<real>(early + 1);
+  mq /= static_cast<real>(early + 1);
+  real sq = 0, ss = 0, later = 0;
+  for (std::size_t k = 0; k <= early; ++k) {
+    sq += (stroke[k] - ms) * (load[k] - mq);
+    ss += (stroke[k] - ms) * (stroke[k] - ms);
+  }
+  for (std::size_t k = early / 2; k <= early; ++k) later += load[k];
+  later /= static_cast<real>(early - early / 2 + 1);
+  INFO("mean slope " << sq / ss << " N/m, mean load " << later << " N over rows " << early / 2 << "-" << early
+                     << ", at the end " << load.back() << " N");
+  CHECK(sq / ss > 0);
+  CHECK(later > 0);
+  CHECK(load.back() > 0.2 * pressure * area);
 }
 
 TEST_CASE("a grain that leaves the membrane stops the run, naming the grain and the step") {

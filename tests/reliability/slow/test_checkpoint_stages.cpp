@@ -64,7 +64,7 @@ TEST_CASE("triaxial test: checkpoints written between stages resume bitwise too"
       t.resume(newest(t), "before the shear");
       REQUIRE(t.current_stage() == triaxial::stage::shear);
       t.run();
-      REQUIRE(t.summary().warnings.empty());
+      REQUIRE(unexpected_warnings(t.summary().warnings).empty());
       binary_writer w;
       t.sim().save_state(w);
       final_state = w.take();

@@ -38,22 +38,6 @@ TEST_CASE("mindlin: the spring turns into the new tangent plane and keeps its le
   CHECK((spring - (vec3(1e-6, 0, -1e-6) / std::sqrt(2.0) + vt * 1e-7)).norm() < 1e-15);
 }
 
-TEST_CASE("mindlin: the Coulomb cap limits |F_t| to mu |F_n| and rescales the spring", "[contact][tangential]") {
-  vec3 spring(2e-6, 0, 0);
-  const vec3 vt(0.01, 0, 0);
-  const double k = 1e6, eta = 10, cap = 0.5;
-  const vec3 f = coulomb_capped_force(spring, vt, k, eta, cap);
-  CHECK(f.norm() == Approx(cap));
-  CHECK(f.x() < 0);
-  // The spring is consistent with the capped force: -k xi - eta v = F.
-  CHECK((-k * spring - eta * vt - f).norm() < 1e-12);
-  // Below the cap nothing changes.
-  vec3 small(1e-8, 0, 0);
-  const vec3 g = coulomb_capped_force(small, vec3::Zero(), k, 0, cap);
-  CHECK(g.x() == Approx(-1e-2));
-  CHECK(small.x() == 1e-8);
-}
-
 TEST_CASE("constant torque rolling: |tau| = mu_r |F_n| R", "[contact][rolling]") {
   CHECK(constant_torque_magnitude(0.01, 2.0, 1.5e-3) == Approx(3e-5));
   CHECK(constant_torque_magnitude(0.01, -2.0, 1.5e-3) == Approx(3e-5));
@@ -75,5 +59,6 @@ TEST_CASE("contact_model: a head-on contact has no tangential force or torque", 
   CHECK(r.torque_i.norm() == 0);
   // Approaching: elastic plus damping, more than the elastic part alone.
   CHECK(r.force.x() > hertz_force(3.678e10, 7.5e-4, 1e-6));
-  CHECK(r.rolling_i == Approx(0.01 * r.force.x() * 1.5e-3));
+  // eq. 5's F_n is the elastic force of eq. 1 (the paper's nomenclature), not the damped one.
+  CHECK(r.rolling_i == Approx(0.01 * hertz_force(3.678e10, 7.5e-4, 1e-6) * 1.5e-3));
 }

@@ -4,6 +4,7 @@
 
 #include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/normal_force_measure.hpp>
 #include <granulartriax/material/material_table.hpp>
 
 #include <cstddef>
@@ -20,23 +21,65 @@ constexpr Scalar constant_torque_magnitude(Scalar rolling_friction, Scalar norma
   return rolling_friction * (normal_force < 0 ? -normal_force : normal_force) * lever;
 }
 
-/// Rolling model: constant directional torque (paper eq. 5).
-struct constant_torque_rolling {
-  static constexpr std::size_t history_size = 0;
-  /// Sets the rolling-torque magnitudes of both bodies in `r` [N m].
-  void evaluate(const material::pair_constants& c, const contact_geometry& g,
-                const normal_state& ns, contact_result& r) const {
-    r.rolling_i = constant_torque_magnitude(c.rolling_friction, ns.total_force, g.lever_i);
-    r.rolling_j = constant_torque_magnitude(c.rolling_friction, ns.total_force, g.lever_j);
+/// The lever of the rolling torque on each body: the distance from its centre to the contact
+/// point, R_i of eq. 5 (r_i - delta/2 for a pair; EDEM, the paper).
+struct contact_point_lever {
+  template <class Geometry>
+  [[nodiscard, gnu::always_inline]] static auto on_i(const Geometry& g) {
+    return g.lever_i;
   }
-  /// evaluate() on lane_width contacts (|F_n| as the scalar form takes it, -0 kept as -0).
-  [[gnu::always_inline]] void evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
-                                             const normal_lanes& ns, result_lanes& r) const {
-    const lane magnitude = select(ns.total_force < 0, -ns.total_force, ns.total_force);
-    r.rolling_i = c.rolling_friction * magnitude * g.lever_i;
-    r.rolling_j = c.rolling_friction * magnitude * g.lever_j;
+  template <class Geometry>
+  [[nodiscard, gnu::always_inline]] static auto on_j(const Geometry& g) {
+    return g.lever_j;
   }
 };
+
+/// The lever of LIGGGHTS 3.8 `rolling_friction cdt`: the reduced radius R* on both bodies (r_i on
+/// a wall contact).
+struct reduced_radius_lever {
+  template <class Geometry>
+  [[nodiscard, gnu::always_inline]] static auto on_i(const Geometry& g) {
+    return g.radius;
+  }
+  template <class Geometry>
+  [[nodiscard, gnu::always_inline]] static auto on_j(const Geometry& g) {
+    return g.radius;
+  }
+};
+
+/// Rolling model: constant directional torque (paper eq. 5), |tau_i| = mu_r F_n lever_i on each
+/// body, along -omega_hat_i, the body's own spin (EDEM; LIGGGHTS' `cdt` turns the pair's torque
+/// against the relative spin omega_i - omega_j, the same on a wall contact, not here).
+/// \tparam Normal the NormalForceMeasure F_n (elastic_normal_force, eq. 5's F_n, the default;
+///   total_normal_force)
+/// \tparam Lever contact_point_lever (the default) or reduced_radius_lever
+template <NormalForceMeasure Normal = elastic_normal_force, class Lever = contact_point_lever>
+struct constant_torque {
+  static constexpr std::size_t history_size = 0;
+
+  template <class Geometry, class NormalState, class Result>
+  [[gnu::always_inline]] static void torques(const auto& rolling_friction, const Geometry& g, const NormalState& ns,
+                                             Result& r) {
+    const auto force = Normal::of(ns);
+    r.rolling_i = rolling_friction * force * Lever::on_i(g);
+    r.rolling_j = rolling_friction * force * Lever::on_j(g);
+  }
+  /// Sets the rolling-torque magnitudes of both bodies in `r` [N m].
+  void evaluate(const material::pair_constants& c, const contact_geometry& g, const normal_state& ns,
+                contact_result& r) const {
+    torques(c.rolling_friction, g, ns, r);
+  }
+  /// evaluate() on lane_width contacts.
+  [[gnu::always_inline]] void evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
+                                             const normal_lanes& ns, result_lanes& r) const {
+    torques(c.rolling_friction, g, ns, r);
+  }
+};
+
+/// The paper's rolling friction (eq. 5): mu_r F_n R_i with the elastic F_n and the contact point's lever.
+using constant_torque_rolling = constant_torque<>;
+/// LIGGGHTS 3.8 `rolling_friction cdt`'s magnitude: mu_r F_n R* with the elastic F_n.
+using constant_torque_liggghts_cdt = constant_torque<elastic_normal_force, reduced_radius_lever>;
 
 /// Rolling model: none.
 struct no_rolling {

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
-// Mindlin no-slip tangential force with history and a Coulomb cap (paper eq. 2 and 4).
+// Mindlin no-slip tangential force with history, bounded by a slip rule (paper eq. 2 and 4).
 #pragma once
 
 #include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/normal_force_measure.hpp>
+#include <granulartriax/contact/tangential/slip_rules.hpp>
 #include <granulartriax/material/material_table.hpp>
 
 #include <cmath>
@@ -63,55 +65,30 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
   spring = spring + v_t * lane(dt);
 }
 
-/// Tangential force F_t = -S_t xi - eta_t v_t, capped at |F_t| <= F_crit = mu_s |F_n| (Coulomb).
-/// When the cap acts, the spring is rescaled so that it is consistent with the capped force:
-/// xi = -(F_t + eta_t v_t) / S_t (as LAMMPS pair granular does), so sliding does not store
-/// elastic energy that would spring back.
-inline vec3 coulomb_capped_force(vec3& spring, const vec3& v_t, real stiffness, real damping,
-                                 real critical_force) {
-  vec3 f = -stiffness * spring - damping * v_t;
-  const real f2 = f.squaredNorm();
-  if (f2 > critical_force * critical_force) {
-    f *= critical_force / std::sqrt(f2);
-    spring = stiffness > 0 ? vec3(-(f + damping * v_t) / stiffness) : vec3::Zero();
-  }
-  return f;
-}
-
-/// coulomb_capped_force() on lane_width contacts. The cap's square root and divisions are
-/// skipped when no lane slides.
-[[gnu::always_inline]] inline lane3 coulomb_capped_force(lane3& spring, const lane3& v_t, const lane& stiffness,
-                                                         const lane& damping, const lane& critical_force) {
-  lane3 f = (-stiffness) * spring - damping * v_t;
-  const lane f2 = dot(f, f);
-  const lane_mask slides = f2 > critical_force * critical_force;
-  if (std::experimental::any_of(slides)) {
-    const lane3 capped = f * (critical_force / sqrt(f2));
-    const lane3 sum = capped + damping * v_t;
-    lane3 reset{-sum.x / stiffness, -sum.y / stiffness, -sum.z / stiffness};
-    assign_where(!(stiffness > 0), reset, lane3{lane(0), lane(0), lane(0)});
-    assign_where(slides, f, capped);
-    assign_where(slides, spring, reset);
-  }
-  return f;
-}
-
-/// Tangential model: Mindlin no-slip with a history spring of 3 components (paper eq. 2, 4).
-struct mindlin_no_slip {
+/// Tangential model: Mindlin no-slip with a history spring of 3 components (paper eq. 2, 4):
+/// F_t = -S_t xi - eta_t v_t with S_t = 8 G* sqrt(R* delta), bounded by the Coulomb limit
+/// F_crit = mu_s F_n as the slip rule says (tangential/slip_rules.hpp).
+/// \tparam Rule a SlipRule (elastic_cap, the default; elastic_cap_damped_sticking;
+///   total_cap_elastic_share)
+/// \tparam CapNormal the NormalForceMeasure F_n of the Coulomb limit (elastic_normal_force, the
+///   default, as eq. 1-5 define F_n; total_normal_force)
+template <SlipRule Rule = elastic_cap, NormalForceMeasure CapNormal = elastic_normal_force>
+struct mindlin {
+  using slip_rule = Rule;
+  using cap_normal = CapNormal;
   static constexpr std::size_t history_size = 3;
 
   /// Tangential force on i [N]. `v_t` is the tangential relative velocity of i against j at the
   /// contact point [m/s]; `history` holds the spring xi [m] (x, y, z), updated in place.
   template <class Damping>
-  vec3 evaluate(const material::pair_constants& c, const contact_geometry& g,
-                const normal_state& ns, const vec3& v_t, real dt, const Damping& damping,
-                real* history) const {
+  vec3 evaluate(const material::pair_constants& c, const contact_geometry& g, const normal_state& ns,
+                const vec3& v_t, real dt, const Damping& damping, real* history) const {
     vec3 spring(history[0], history[1], history[2]);
     rotate_and_advance_spring(spring, g.normal, v_t, dt);
     const real stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
     const real eta = damping.coefficient(c, stiffness, g.mass);
-    const real critical = c.static_friction * std::abs(ns.total_force);
-    const vec3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
+    const real critical = c.static_friction * CapNormal::of(ns);
+    const vec3 f = Rule::force(spring, v_t, stiffness, eta, critical);
     history[0] = spring.x();
     history[1] = spring.y();
     history[2] = spring.z();
@@ -127,14 +104,19 @@ struct mindlin_no_slip {
     rotate_and_advance_spring(spring, g.normal, v_t, dt);
     const lane stiffness = mindlin_stiffness(c.effective_shear, ns.contact_radius);
     const lane eta = damping.coefficient_lanes(c, stiffness, g.mass);
-    const lane critical = c.static_friction * abs(ns.total_force);
-    const lane3 f = coulomb_capped_force(spring, v_t, stiffness, eta, critical);
+    const lane critical = c.static_friction * CapNormal::of(ns);
+    const lane3 f = Rule::force(spring, v_t, stiffness, eta, critical);
     history[0] = spring.x;
     history[1] = spring.y;
     history[2] = spring.z;
     return f;
   }
 };
+
+/// EDEM's "Hertz-Mindlin (no slip)" tangential part as the paper states it: the default.
+using mindlin_no_slip = mindlin<>;
+/// LIGGGHTS 3.8 `tangential history`: the cap mu_s |F_n + F_n^d|, damping only while sticking.
+using mindlin_liggghts_history = mindlin<elastic_cap_damped_sticking, total_normal_force>;
 
 /// Tangential model: none (frictionless contacts).
 struct no_tangential {
