@@ -58,6 +58,10 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   granulartriax_add_native_test(test_unit_contact_native unit/contact/test_pair_kernel_lanes.cpp
                                 "unit/contact (native)" -ffp-contract=off)
   target_compile_definitions(test_unit_contact_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
+  # The slip rules on 8 lanes against their scalar form.
+  granulartriax_add_native_test(test_unit_contact_slip_native unit/contact/test_slip_rules.cpp
+                                "unit/contact slip rules (native)" -ffp-contract=off)
+  target_compile_definitions(test_unit_contact_slip_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
   # The lane helpers of core/ too (largest_norm2 on 8 lanes, as the main job runs it).
   granulartriax_add_native_test(test_unit_core_native unit/core/test_lanes.cpp "unit/core (native)" -ffp-contract=off)
 endif()

@@ -40,12 +40,17 @@ TEST_CASE("oblique glass impact: gross sliding gives the rigid-body spin within 
   // rigid-body limit (an instantaneous impact) does not have, and tan(theta) magnifies it in the
   // normal rebound: Omega is 4.56 there for glass. Beads 1000 times stiffer touch 16 times
   // shorter; at 75 and 80 degrees that leaves 0.2 % and 0.4 % (at 85, still 1 %).
-  for (double deg : {75.0, 80.0}) {
-    DYNAMIC_SECTION("bead on bead, 1000 times stiffer, " << deg << " deg") {
-      const auto r = oblique_impact({.incidence_deg = deg, .rolling = 0, .youngs = 70e12, .on_bead = true});
-      INFO("Theta1 " << r.theta1 << " Omega " << r.omega);
-      REQUIRE(r.theta1 >= 7);
-      CHECK(r.omega == Approx(5).epsilon(0.005));
+  for (double e : {0.7, 0.98}) {
+    for (double deg : {75.0, 80.0}) {
+      for (double mu_r : {0.0, 0.01}) {
+        DYNAMIC_SECTION("bead on bead, 1000 times stiffer, e " << e << ", " << deg << " deg, mu_r " << mu_r) {
+          const auto r = oblique_impact(
+              {.incidence_deg = deg, .restitution = e, .rolling = mu_r, .youngs = 70e12, .on_bead = true});
+          INFO("Theta1 " << r.theta1 << " Omega " << r.omega);
+          REQUIRE(r.theta1 >= 7);
+          CHECK(r.omega == Approx(5 * (1 - mu_r / 0.5)).epsilon(0.005));
+        }
+      }
     }
   }
 }
@@ -134,12 +139,14 @@ TEST_CASE(
       const double omega_y = ours.omega * scale / (2 * test::glass_radius);
       const double vz = ours.normal_restitution * vn;
       const double vx = ours.tangential_restitution * vt + test::glass_radius * omega_y;
-      CHECK(vx == Approx(row.vx).epsilon(0.01));
-      CHECK(vz == Approx(row.vz).epsilon(0.01));
-      CHECK(omega_y == Approx(row.omega_y).epsilon(0.01));
+      // The issue asked for 1 %; the two codes agree to about 1e-5. What is left is how each
+      // turns the spring and where it puts a wall's lever (docs/contact-model.md, "Variants").
+      CHECK(vx == Approx(row.vx).epsilon(1e-3));
+      CHECK(vz == Approx(row.vz).epsilon(1e-3));
+      CHECK(omega_y == Approx(row.omega_y).epsilon(1e-3));
       // The default law differs from LIGGGHTS' where the damping at contact onset exceeds the
       // Coulomb limit, which LIGGGHTS lets through: 20 % in spin at 20 degrees, 5 % at 80.
-      if (row.deg == 20 || row.deg == 80) {
+      if ((row.deg == 20 || row.deg == 80) && row.dt > 5e-10) {
         const auto paper = oblique_impact(c);
         CHECK(std::abs(paper.omega / ours.omega - 1) > 0.04);
       }

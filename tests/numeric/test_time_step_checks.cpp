@@ -41,10 +41,13 @@ const double glass_rayleigh = integrate::rayleigh_time_step(1.5e-3, 70e9, 0.22, 
 
 } // namespace
 
-TEST_CASE("time step: above max_time_step_fraction the refusal names the times in engineering notation",
+TEST_CASE("time step: exactly max_time_step_fraction passes, and above it the refusal names the times in "
+          "engineering notation",
           "[numeric][time_step]") {
   // verification.md: the 3 mm glass bead's Rayleigh step is 1.525 us.
   const pair_impact p(0.7);
+  auto at_limit = p.make(0.5 * glass_rayleigh);
+  CHECK_NOTHROW(at_limit.prepare());
   auto sim = p.make(0.6 * glass_rayleigh);
   try {
     sim.prepare();
@@ -62,7 +65,7 @@ TEST_CASE("time step: above max_time_step_fraction the refusal names the times i
 TEST_CASE("time step: above 0.3 of the Rayleigh step a warning says how far off the restitution is",
           "[numeric][time_step]") {
   const pair_impact p(0.7);
-  auto quiet = p.make(0.3 * glass_rayleigh);
+  auto quiet = p.make(0.29 * glass_rayleigh);
   quiet.prepare();
   CHECK(quiet.warnings().empty());
   auto coarse = p.make(0.45 * glass_rayleigh);
@@ -71,7 +74,15 @@ TEST_CASE("time step: above 0.3 of the Rayleigh step a warning says how far off 
   const std::string w = coarse.warnings()[0];
   INFO(w);
   CHECK(w.find("is 0.45 of the Rayleigh step 1.525 µs") != std::string::npos);
-  CHECK(w.find("restitution up to") != std::string::npos);
+  // The figure it quotes is restitution_error's for two of these beads (checked below against the
+  // engine's own impact).
+  const auto& c = p.table.constants(p.glass, p.glass);
+  const double mass = 2500 * 4 * std::numbers::pi / 3 * std::pow(1.5e-3, 3);
+  const double error =
+      integrate::restitution_error(mass / 2, 0.75e-3, c.effective_youngs, 0.7, 0.45 * glass_rayleigh);
+  CHECK(error > 0.005); // about 1.5 % at 0.45 of the Rayleigh step for e = 0.7 (docs/contact-model.md)
+  CHECK(w.find("'glass'-'glass' (input restitution 0.7) at 0.1-1 m/s rebounds up to " +
+               significant(100 * error, 2) + " % off") != std::string::npos);
   // Preparing again does not repeat it.
   coarse.add_particle({.position = vec3(1, 0, 0), .radius = 1.5e-3, .material = p.glass});
   coarse.prepare();

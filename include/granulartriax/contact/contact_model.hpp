@@ -27,7 +27,7 @@ concept has_lane_forms = requires(const Normal n, const Damping d, const Tangent
 
 /// Contact law = normal + damping + tangential + rolling, each a value type chosen at compile
 /// time (the roles of LAMMPS's granular sub-models). Evaluation order, fixed: geometry (given),
-/// normal elastic force, normal damping, F_crit = mu_s |F_n|, tangential, rolling.
+/// normal elastic force, normal damping, tangential (with its Coulomb limit), rolling.
 /// \tparam Normal a NormalModel (hertz)
 /// \tparam Damping a DampingModel (restitution_damping, no_damping)
 /// \tparam Tangential a TangentialModel (mindlin<SlipRule, NormalForceMeasure>, no_tangential)

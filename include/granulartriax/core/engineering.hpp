@@ -2,6 +2,7 @@
 // Quantities in engineering notation for messages: 1.525 µs, 612 ns, 70 GPa.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -28,7 +29,8 @@ inline std::string engineering(double value, std::string_view unit, int digits =
   if (value == 0 || !std::isfinite(value) || std::abs(value) < 1e-12 || std::abs(value) >= 1e15) {
     out = significant(value, digits) + ' ';
   } else {
-    int exponent3 = static_cast<int>(std::floor(std::log10(std::abs(value)) / 3));
+    // log10 of a value just below 1e15 rounds to 15: clamp to the prefixes there are.
+    int exponent3 = std::clamp(static_cast<int>(std::floor(std::log10(std::abs(value)) / 3)), -4, 4);
     out = significant(value / std::pow(10.0, 3 * exponent3), digits);
     // Rounding to `digits` may carry the mantissa to 1000 (999.96 -> 1000): take the next prefix.
     if (std::abs(std::strtod(out.c_str(), nullptr)) >= 1000 && exponent3 < 4) {

@@ -9,8 +9,11 @@
 
 namespace granulartriax {
 
-/// a . b, summed x, y, z as Eigen sums a fixed-size 3-vector (and as dot() of lane3 does).
-[[nodiscard, gnu::always_inline]] inline real dot(const vec3& a, const vec3& b) { return a.dot(b); }
+/// a . b summed x, y, z left to right, as dot() of lane3 does (written out, not Eigen's dot, whose
+/// association depends on how Eigen vectorises a 3-vector).
+[[nodiscard, gnu::always_inline]] inline real dot(const vec3& a, const vec3& b) {
+  return a.x() * b.x() + a.y() * b.y() + a.z() * b.z();
+}
 
 /// Whether the condition holds (in any lane, for a lane_mask).
 [[nodiscard, gnu::always_inline]] inline bool any_of(bool m) { return m; }

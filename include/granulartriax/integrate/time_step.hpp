@@ -65,6 +65,7 @@ inline real restitution_error(real mass, real radius, real effective_youngs, rea
   for (real speed : {real(0.1), real(1)})
     for (int k = 0; k < 16; ++k) {
       const real e = integrated_restitution(mass, radius, effective_youngs, beta, speed, dt, k / real(16));
+      if (!std::isfinite(e)) return std::numeric_limits<real>::infinity();  // the bodies never parted
       worst = std::max(worst, std::abs(e - restitution) / restitution);
     }
   return worst;

@@ -392,11 +392,13 @@ public:
     m_step = step;
     m_rebuilds_since_sort = since_sort;
     m_skin = skin;
-    m_prepared = prepared == 1;
-    if (m_prepared) {
-      check_time_step();  // the warnings the saved run's prepare() gave
+    m_prepared = false;
+    m_warnings.clear();
+    if (prepared == 1) {
+      check_time_step();  // the warnings the saved run's prepare() gave (it passed its checks)
       allocate_work_buffers();
       build_wall_lists();
+      m_prepared = true;
     }
   }
 
@@ -561,39 +563,66 @@ private:
   }
 
   /// Refuses a time step above max_time_step_fraction of the smallest Rayleigh step, and warns
-  /// (warnings()) above restitution_warning_fraction of it, where the integrated restitution of
-  /// the particle's own material drifts from the input by more than a percent or so
-  /// (integrate::restitution_error, which the warning quotes; docs/contact-model.md).
+  /// (warnings()) above restitution_warning_fraction of it with how far off the restitution is:
+  /// integrate::restitution_error for every pair of materials present whose restitution is set
+  /// below 1, for the smallest particle of each, the worst of them quoted (docs/contact-model.md).
   void check_time_step() {
     std::size_t worst = 0;
     real best = std::numeric_limits<real>::infinity();
+    const std::size_t materials = m_materials.size();
+    std::vector<std::size_t> smallest(materials, m_store.size());  // per material, its smallest particle
     for (std::size_t i = 0; i < m_store.size(); ++i) {
-      const auto& m = m_materials[m_store.material[i]];
+      const auto k = m_store.material[i];
+      const auto& m = m_materials[k];
       const real t = integrate::rayleigh_time_step(m_store.radius[i], m.youngs_modulus, m.poisson_ratio, m.density);
       if (t < best) { best = t; worst = i; }
+      if (smallest[k] == m_store.size() || m_store.radius[i] < m_store.radius[smallest[k]]) smallest[k] = i;
     }
     if (m_store.size() == 0) return;
-    const real fraction = m_params.time_step / best;
+    const real dt = m_params.time_step;
+    // Enough digits to tell the fraction from a limit it is close to.
+    const auto fraction_text = [&](real limit) {
+      const real f = dt / best;
+      int digits = 3;
+      while (digits < 12 && significant(f, digits) == significant(limit, digits)) ++digits;
+      return significant(f, digits);
+    };
     const auto& material = m_materials[m_store.material[worst]];
     const std::string of = " of the Rayleigh step " + engineering(best, "s") + " of particle " +
                            std::to_string(m_store.id[worst]) + " (radius " + engineering(m_store.radius[worst], "m") +
                            ", material '" + material.name + "')";
-    if (fraction > m_params.max_time_step_fraction)
-      throw config_error("granulartriax::simulation: time_step " + engineering(m_params.time_step, "s") + " is " +
-                         significant(fraction, 3) + of + ", above max_time_step_fraction = " +
+    if (dt > m_params.max_time_step_fraction * best)
+      throw config_error("granulartriax::simulation: time_step " + engineering(dt, "s") + " is " +
+                         fraction_text(m_params.max_time_step_fraction) + of + ", above max_time_step_fraction = " +
                          significant(m_params.max_time_step_fraction, 3));
-    const auto& pair = m_materials.constants(m_store.material[worst], m_store.material[worst]);
-    if (fraction > restitution_warning_fraction && pair.restitution < 1) {
-      const real r = m_store.radius[worst];
-      const real mass = material.density * 4 * std::numbers::pi_v<real> / 3 * r * r * r;
-      const real error =
-          integrate::restitution_error(mass / 2, r / 2, pair.effective_youngs, pair.restitution, m_params.time_step);
-      std::string text = "time_step " + engineering(m_params.time_step, "s") + " is " + significant(fraction, 3) + of +
-                         ", above " + significant(restitution_warning_fraction, 3) +
-                         " of it: two such particles meeting head-on at 0.1-1 m/s rebound with a restitution up to " +
-                         significant(100 * error, 2) + " % off its input " + significant(pair.restitution, 3);
-      if (std::find(m_warnings.begin(), m_warnings.end(), text) == m_warnings.end()) m_warnings.push_back(std::move(text));
+    if (!(dt > restitution_warning_fraction * best)) return;
+    real error = 0;
+    std::string pair_name;
+    for (std::size_t a = 0; a < materials; ++a) {
+      for (std::size_t b = a; b < materials; ++b) {
+        if (smallest[a] == m_store.size() || smallest[b] == m_store.size()) continue;
+        const auto ma = static_cast<material::material_id>(a), mb = static_cast<material::material_id>(b);
+        const auto& pair = m_materials.constants(ma, mb);
+        if (!m_materials.pair_is_set(ma, mb) || !(pair.restitution < 1)) continue;
+        const std::size_t i = smallest[a], j = smallest[b];
+        const real inverse = m_store.inv_mass[i] + m_store.inv_mass[j];  // 1/m* (0 for a fixed particle)
+        const real ri = m_store.radius[i], rj = m_store.radius[j];
+        if (!(inverse > 0)) continue;
+        const real e =
+            integrate::restitution_error(1 / inverse, ri * rj / (ri + rj), pair.effective_youngs, pair.restitution, dt);
+        if (e > error) {
+          error = e;
+          pair_name = "'" + m_materials[ma].name + "'-'" + m_materials[mb].name + "' (input restitution " +
+                      significant(pair.restitution, 3) + ")";
+        }
+      }
     }
+    if (pair_name.empty()) return;
+    std::string text = "time_step " + engineering(dt, "s") + " is " + fraction_text(restitution_warning_fraction) + of +
+                       ", above " + significant(restitution_warning_fraction, 3) +
+                       " of it: the restitution is off there; a head-on impact of the smallest particles of the pair " +
+                       pair_name + " at 0.1-1 m/s rebounds up to " + significant(100 * error, 2) + " % off";
+    if (std::find(m_warnings.begin(), m_warnings.end(), text) == m_warnings.end()) m_warnings.push_back(std::move(text));
   }
 
   void rebuild() {

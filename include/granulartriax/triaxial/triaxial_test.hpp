@@ -219,13 +219,9 @@ public:
   /// All stages (or, after resume(), the rest of them).
   void run() {
     if (m_stage == stage::consolidate) consolidate();
-    take_simulation_warnings();
     if (m_stage == stage::membrane) build_membrane();
-    take_simulation_warnings();
     if (m_stage == stage::confine) confine();
-    take_simulation_warnings();
     if (m_stage == stage::shear) shear();
-    take_simulation_warnings();
   }
 
   /// Sets when and where checkpoints are written; they are written from within the stages'
@@ -398,6 +394,7 @@ public:
   /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
   /// Writes consolidated.csv, reusable through use_consolidated().
   void consolidate() {
+    const warnings_at_exit take_warnings{*this};
     expect(stage::consolidate, "consolidate");
     const stage_clock timing(*this, stage::consolidate);
     if (m_phase == consolidation::not_started) {
@@ -444,6 +441,7 @@ public:
   /// of radius-r_m particles on the cylinder just outside the outermost grain, from the bottom
   /// platen to the top one, bonded to their six neighbours, end rings clamped to the platens.
   void build_membrane() {
+    const warnings_at_exit take_warnings{*this};
     expect(stage::membrane, "build_membrane");
     const stage_clock timing(*this, stage::membrane);
     const auto& s = m_sim.particles();
@@ -477,6 +475,7 @@ public:
   /// within axial_tolerance of P; with servo_cylinder, the wall's pressure too) and hold_time has
   /// passed. convergence_error after max_hold_time.
   void confine() {
+    const warnings_at_exit take_warnings{*this};
     expect(stage::confine, "confine");
     const stage_clock timing(*this, stage::confine);
     if (!m_loop_started) {
@@ -536,6 +535,7 @@ public:
   /// Moves the top platen down at loading_rate x rate_scale until the stroke is reached, the
   /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
   void shear() {
+    const warnings_at_exit take_warnings{*this};
     expect(stage::shear, "shear");
     const stage_clock timing(*this, stage::shear);
     const real v = m_p.loading_rate * m_p.rate_scale;
@@ -980,15 +980,21 @@ private:
     }, m_confinement);
   }
 
-  /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
-  /// was asked for (then interrupted_error).
   /// The simulation's warnings (a coarse time step) into the summary, each once.
   void take_simulation_warnings() {
     for (const auto& w : m_sim.warnings())
       if (std::find(m_summary.warnings.begin(), m_summary.warnings.end(), w) == m_summary.warnings.end())
         m_summary.warnings.push_back(w);
   }
+  /// Takes the simulation's warnings when a stage ends, normally or by an exception: the tool runs
+  /// the stages one by one, then prints the summary's warnings.
+  struct warnings_at_exit {
+    triaxial_test& test;
+    ~warnings_at_exit() { test.take_simulation_warnings(); }
+  };
 
+  /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
+  /// was asked for (then interrupted_error).
   void checkpoint_point() {
     const bool stop = m_ckpt.stop_requested && m_ckpt.stop_requested();
     bool due = stop;

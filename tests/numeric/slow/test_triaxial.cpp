@@ -204,6 +204,8 @@ TEST_CASE("over three realisations of the small triaxial test the deviatoric loa
     for (const auto& r : t.rows())
       if (r.at == triaxial::stage::shear) shear.push_back(r);
     REQUIRE(shear.size() >= 20);
+    INFO("seed " << seed << ": " << shear.back().deviatoric_load << " N at the end of the stroke");
+    CHECK(shear.back().deviatoric_load > 0.1 * p.pressure * t.area());  // each carries load
     runs.push_back(shear);
     area = t.area();
     pressure = p.pressure;

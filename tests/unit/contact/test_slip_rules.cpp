@@ -96,7 +96,14 @@ TEMPLATE_TEST_CASE("slip rules: on random states the spring force stays within t
     for (std::size_t l = 0; l < lane_width; ++l) {
       springs[l] = vec3(u(rng), u(rng), u(rng)) * 1e-6;
       vts[l] = vec3(u(rng), u(rng), u(rng));
-      const double k = 1e6 * pos(rng), eta = 3 * pos(rng), cap = pos(rng);
+      double k = 1e6 * pos(rng), eta = 3 * pos(rng), cap = pos(rng);
+      // The lanes a kernel pads a batch with (all zero), and a contact with no Coulomb limit:
+      // where the masked arithmetic divides by zero, and nothing of it may leak.
+      if (trial % 7 == 0 && l == 0) {
+        springs[l] = vts[l] = vec3::Zero();
+        k = eta = cap = 0;
+      }
+      if (trial % 5 == 0 && l == lane_width - 1) cap = 0;
       sl.x[l] = springs[l].x();
       sl.y[l] = springs[l].y();
       sl.z[l] = springs[l].z();
@@ -114,7 +121,10 @@ TEMPLATE_TEST_CASE("slip rules: on random states the spring force stays within t
       if (TestType::bounds_force) CHECK(forces[l].norm() <= cap * (1 + 1e-12));
       // ... and a rule only shortens the spring, never turns it.
       CHECK(springs[l].dot(before) >= 0);
-      CHECK((springs[l] - before.normalized() * springs[l].norm()).norm() <= 1e-12 * before.norm());
+      if (before.norm() > 0)
+        CHECK((springs[l] - before.normalized() * springs[l].norm()).norm() <= 1e-12 * before.norm());
+      CHECK(forces[l].allFinite());
+      CHECK(springs[l].allFinite());
     }
     const lane3 fl = TestType::force(sl, vl, kl, el, cl);
     for (std::size_t l = 0; l < lane_width; ++l) {

@@ -38,9 +38,25 @@ TEST_CASE("mindlin: the spring turns into the new tangent plane and keeps its le
   CHECK((spring - (vec3(1e-6, 0, -1e-6) / std::sqrt(2.0) + vt * 1e-7)).norm() < 1e-15);
 }
 
-TEST_CASE("constant torque rolling: |tau| = mu_r |F_n| R", "[contact][rolling]") {
-  CHECK(constant_torque_magnitude(0.01, 2.0, 1.5e-3) == Approx(3e-5));
-  CHECK(constant_torque_magnitude(0.01, -2.0, 1.5e-3) == Approx(3e-5));
+TEST_CASE("constant torque rolling: |tau| = mu_r F_n lever, with the elastic or the total F_n", "[contact][rolling]") {
+  contact_geometry g;
+  g.radius = 7.5e-4;
+  g.lever_i = 1.4e-3;
+  g.lever_j = 1.3e-3;
+  normal_state ns;
+  ns.elastic_force = 2.0;
+  ns.total_force = -0.5;  // the tensile damping tail at the end of an impact
+  material::pair_constants c;
+  c.rolling_friction = 0.01;
+  contact_result r;
+  constant_torque_rolling{}.evaluate(c, g, ns, r);
+  CHECK(r.rolling_i == Approx(0.01 * 2.0 * 1.4e-3));
+  CHECK(r.rolling_j == Approx(0.01 * 2.0 * 1.3e-3));
+  constant_torque<total_normal_force>{}.evaluate(c, g, ns, r);
+  CHECK(r.rolling_i == Approx(0.01 * 0.5 * 1.4e-3));
+  constant_torque_liggghts_cdt{}.evaluate(c, g, ns, r);
+  CHECK(r.rolling_i == Approx(0.01 * 2.0 * 7.5e-4));
+  CHECK(r.rolling_j == Approx(0.01 * 2.0 * 7.5e-4));
 }
 
 TEST_CASE("contact_model: a head-on contact has no tangential force or torque", "[contact][model]") {

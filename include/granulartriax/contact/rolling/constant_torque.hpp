@@ -7,19 +7,10 @@
 #include <granulartriax/contact/normal_force_measure.hpp>
 #include <granulartriax/material/material_table.hpp>
 
+#include <concepts>
 #include <cstddef>
 
 namespace granulartriax::contact {
-
-/// Magnitude of the rolling-friction torque on one body, |tau| = mu_r |F_n| R_i [N m]
-/// (paper eq. 5). The torque acts along -omega_hat_i, the body's own spin direction; the
-/// integrator applies it so that it never reverses the spin within one step.
-/// \param rolling_friction mu_r [-] \param normal_force |F_n| [N] \param lever R_i [m]
-template <class Scalar>
-constexpr Scalar constant_torque_magnitude(Scalar rolling_friction, Scalar normal_force,
-                                           Scalar lever) {
-  return rolling_friction * (normal_force < 0 ? -normal_force : normal_force) * lever;
-}
 
 /// The lever of the rolling torque on each body: the distance from its centre to the contact
 /// point, R_i of eq. 5 (r_i - delta/2 for a pair; EDEM, the paper).
@@ -34,8 +25,9 @@ struct contact_point_lever {
   }
 };
 
-/// The lever of LIGGGHTS 3.8 `rolling_friction cdt`: the reduced radius R* on both bodies (r_i on
-/// a wall contact).
+/// The lever of LIGGGHTS 3.8 `rolling_friction cdt` between two particles: the reduced radius R*
+/// on both bodies. On a wall contact R* = r_i here, where LIGGGHTS takes the distance to the
+/// contact point (0.3 % apart for glass at 3.9 m/s).
 struct reduced_radius_lever {
   template <class Geometry>
   [[nodiscard, gnu::always_inline]] static auto on_i(const Geometry& g) {
@@ -47,13 +39,24 @@ struct reduced_radius_lever {
   }
 };
 
+/// RollingLever: `T::on_i(g)` and `T::on_j(g)`, the levers [m] of the rolling torque on the two
+/// bodies, for contact_geometry (real) and geometry_lanes (lane).
+/// Models: contact_point_lever, reduced_radius_lever.
+template <class T>
+concept RollingLever = requires(const contact_geometry& g, const geometry_lanes& l) {
+  { T::on_i(g) } -> std::same_as<real>;
+  { T::on_j(g) } -> std::same_as<real>;
+  { T::on_i(l) } -> std::same_as<lane>;
+  { T::on_j(l) } -> std::same_as<lane>;
+};
+
 /// Rolling model: constant directional torque (paper eq. 5), |tau_i| = mu_r F_n lever_i on each
 /// body, along -omega_hat_i, the body's own spin (EDEM; LIGGGHTS' `cdt` turns the pair's torque
 /// against the relative spin omega_i - omega_j, the same on a wall contact, not here).
 /// \tparam Normal the NormalForceMeasure F_n (elastic_normal_force, eq. 5's F_n, the default;
 ///   total_normal_force)
 /// \tparam Lever contact_point_lever (the default) or reduced_radius_lever
-template <NormalForceMeasure Normal = elastic_normal_force, class Lever = contact_point_lever>
+template <NormalForceMeasure Normal = elastic_normal_force, RollingLever Lever = contact_point_lever>
 struct constant_torque {
   static constexpr std::size_t history_size = 0;
 
