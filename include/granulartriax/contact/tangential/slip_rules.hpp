@@ -10,6 +10,30 @@
 
 namespace granulartriax::contact {
 
+namespace detail {
+/// The spring force -S_t xi capped at F_crit, where it exceeds it (`slides`) the spring rescaled
+/// along itself to the capped length: the first half of elastic_cap and of
+/// elastic_cap_damped_sticking. Where nothing slides, the force is -S_t xi untouched.
+template <class V, class S> struct capped_spring {
+  V force;
+  decltype(S() > S()) slides;
+};
+template <class V, class S>
+[[nodiscard, gnu::always_inline]] inline capped_spring<V, S> cap_spring(V& spring, const S& stiffness,
+                                                                        const S& critical) {
+  using std::sqrt;
+  capped_spring<V, S> out{(-stiffness) * spring, {}};
+  const S e2 = dot(out.force, out.force);
+  out.slides = e2 > critical * critical;
+  if (any_of(out.slides)) {
+    const S ratio = critical / sqrt(e2); // used only where the spring slides, so e2 > 0
+    out.force = select(out.slides, out.force * ratio, out.force);
+    spring = select(out.slides, spring * ratio, spring);
+  }
+  return out;
+}
+} // namespace detail
+
 /// The default rule. The spring force -S_t xi is capped at F_crit (the paper's ceiling on the
 /// tangential stiffness; EDEM's manual limits F_t = -S_t delta_t, the elastic part, by
 /// mu_s F_n), and a capped spring keeps the capped length, xi <- xi F_crit / |S_t xi|, so it
@@ -28,14 +52,7 @@ struct elastic_cap {
   [[nodiscard, gnu::always_inline]] static V force(V& spring, const V& v_t, const S& stiffness,
                                                    const S& damping, const S& critical) {
     using std::sqrt;
-    V elastic = (-stiffness) * spring;
-    const S e2 = dot(elastic, elastic);
-    const auto slides = e2 > critical * critical;
-    if (any_of(slides)) {
-      const S ratio = critical / sqrt(e2); // used only where the spring slides, so e2 > 0
-      elastic = select(slides, elastic * ratio, elastic);
-      spring = select(slides, spring * ratio, spring);
-    }
+    const V elastic = detail::cap_spring(spring, stiffness, critical).force;
     V f = elastic - damping * v_t;
     const S f2 = dot(f, f);
     const auto over = f2 > critical * critical;
@@ -53,17 +70,8 @@ struct elastic_cap_damped_sticking {
   template <class V, class S>
   [[nodiscard, gnu::always_inline]] static V force(V& spring, const V& v_t, const S& stiffness,
                                                    const S& damping, const S& critical) {
-    using std::sqrt;
-    V elastic = (-stiffness) * spring;
-    const S e2 = dot(elastic, elastic);
-    const auto slides = e2 > critical * critical;
-    V f = elastic - damping * v_t;
-    if (any_of(slides)) {
-      const S ratio = critical / sqrt(e2);
-      f = select(slides, elastic * ratio, f);
-      spring = select(slides, spring * ratio, spring);
-    }
-    return f;
+    const auto capped = detail::cap_spring(spring, stiffness, critical);
+    return select(capped.slides, capped.force, capped.force - damping * v_t);
   }
 };
 
