@@ -67,9 +67,11 @@ template <class Law = contact::hertz_mindlin_rolling> oblique_rebound oblique_im
     sim.add_plane({.name = "plane", .material = glass});
   }
   const auto& p = sim.particles();
-  const double reach = c.start_gap / vn + 20 * 2.87 *
-                                              std::pow(radius * radius / (c.youngs * c.youngs * vn), 0.2) *
-                                              std::pow(2500 * radius * radius, 0.4);
+  const double mass = 2500 * 4 * std::numbers::pi / 3 * radius * radius * radius * (c.on_bead ? 0.5 : 1);
+  const double reduced = c.on_bead ? radius / 2 : radius;
+  const double reach =
+      c.start_gap / vn +
+      20 * integrate::hertz_contact_time(mass, reduced, table.constants(glass, glass).effective_youngs, vn);
   const auto steps = static_cast<std::size_t>(reach / dt) + 100;
   bool touched = false;
   std::size_t s = 0;

@@ -2,7 +2,10 @@
 // Time-step helpers: the Rayleigh step and the Hertz contact duration.
 #pragma once
 
+#include <granulartriax/contact/damping/restitution_damping.hpp>
+#include <granulartriax/contact/normal/hertz.hpp>
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/material/material_table.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -35,12 +38,11 @@ inline real hertz_contact_time(real mass, real radius, real effective_youngs, re
 /// \param beta ln e / sqrt(ln^2 e + pi^2) [-] \param speed approach speed [m/s] \param dt [s]
 inline real integrated_restitution(real mass, real radius, real effective_youngs, real beta, real speed, real dt,
                                    real start_phase) {
-  const real sqrt_radius = std::sqrt(radius);
   const auto acceleration = [&](real overlap, real rate) {  // of the overlap, rate = d overlap / dt
     if (overlap <= 0) return real(0);
-    const real stiffness = 2 * effective_youngs * sqrt_radius * std::sqrt(overlap);
-    const real damping = real(-1.8257418583505537) * beta * std::sqrt(stiffness * mass);
-    return -(real(2) / 3 * stiffness * overlap + damping * rate) / mass;
+    const real stiffness = contact::hertz_stiffness(effective_youngs, radius, overlap);
+    const real damping = contact::restitution_damping_coefficient(beta, stiffness, mass);
+    return -(contact::hertz_force(effective_youngs, radius, overlap) + damping * rate) / mass;
   };
   real overlap = -speed * dt * start_phase, rate = speed, a = 0;
   bool touched = false;
@@ -59,8 +61,7 @@ inline real integrated_restitution(real mass, real radius, real effective_youngs
 /// speeds 0.1 and 1 m/s [-]: how far off a coarse time step puts the restitution, in the range
 /// of impact speeds of pouring and settling grains.
 inline real restitution_error(real mass, real radius, real effective_youngs, real restitution, real dt) {
-  const real beta = std::log(restitution) / std::sqrt(std::log(restitution) * std::log(restitution) +
-                                                       std::numbers::pi_v<real> * std::numbers::pi_v<real>);
+  const real beta = material::restitution_beta(restitution);
   real worst = 0;
   for (real speed : {real(0.1), real(1)})
     for (int k = 0; k < 16; ++k) {

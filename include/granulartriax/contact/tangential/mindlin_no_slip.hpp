@@ -74,8 +74,6 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
 ///   default, as eq. 1-5 define F_n; total_normal_force)
 template <SlipRule Rule = elastic_cap, NormalForceMeasure CapNormal = elastic_normal_force>
 struct mindlin {
-  using slip_rule = Rule;
-  using cap_normal = CapNormal;
   static constexpr std::size_t history_size = 3;
 
   /// Tangential force on i [N]. `v_t` is the tangential relative velocity of i against j at the
