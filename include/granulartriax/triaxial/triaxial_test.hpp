@@ -23,6 +23,8 @@
 #include <granulartriax/simulation/contact_forces.hpp>
 #include <granulartriax/simulation/diagnostics.hpp>
 #include <granulartriax/simulation/simulation.hpp>
+#include <granulartriax/triaxial/checkpoint_fields.hpp>
+#include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
 #include <granulartriax/triaxial/settle.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
@@ -41,141 +43,11 @@
 #include <sstream>
 #include <unordered_map>
 #include <string>
+#include <type_traits>
 #include <variant>
 #include <vector>
 
 namespace granulartriax::triaxial {
-
-/// Which confinement policy the confine stage installs.
-enum class confinement_model {
-  radial_body_force,  ///< the paper's eq. 6-8 on the membrane particles
-  follower_pressure,  ///< P on the membrane's own triangles (beyond the paper)
-  servo_cylinder,     ///< a rigid cylinder around the membrane, its radius servo-controlled to hold P
-};
-
-/// What holds the top platen while the confinement ramps up.
-enum class axial_control {
-  isotropic,  ///< a servo keeps the axial stress equal to the applied pressure (isotropic consolidation)
-  fixed,      ///< the platen stays where it is
-};
-
-/// The radial force balance of the free (not clamped) membrane particles at one instant, each
-/// term the sum over them of the radial components of one kind of force [N] (docs/pressure.md).
-/// Quasi-statically contact_outward = confinement_inward + bond_inward + self_contact_inward; the
-/// residual is the membrane's inertia. What the grains feel (contact_outward) falls short of the
-/// applied confinement by the membrane's own load: stretched bonds pull in (> 0), a hoop
-/// compressed until its particles touch pushes out (self_contact_inward < 0). Contacts on the
-/// clamped end rings are listed apart: the platens hold them.
-struct membrane_balance {
-  real contact_outward = 0;       ///< membrane-grain contact forces on the free particles, outward
-  real confinement_inward = 0;    ///< the confinement policy's forces on them, inward
-  real bond_inward = 0;           ///< the bonds' forces on them, inward
-  real self_contact_inward = 0;   ///< membrane-membrane contact forces on them, inward
-  real ring_contact_outward = 0;  ///< membrane-grain contact forces on the clamped rings, outward
-  std::size_t free_particles = 0;
-  std::size_t ring_particles = 0;
-  /// contact_outward - confinement_inward - bond_inward - self_contact_inward [N].
-  [[nodiscard]] real residual() const { return contact_outward - confinement_inward - bond_inward - self_contact_inward; }
-};
-
-/// Species written for the membrane particles in snapshots (the grains carry their layer index).
-inline constexpr std::int32_t membrane_species = 100;
-
-/// Every parameter of a triaxial test. SI units; the defaults are the paper's (§2-3, Table 1).
-struct triaxial_params {
-  specimen_params specimen;        ///< layers, amount, mould (default: 3 mm beads, 80 mm, R = 19 mm)
-  real youngs_scale = 1;           ///< multiplies the glass's Young's modulus (softening; membrane and plate keep theirs) [-]
-  real time_step = 0;              ///< [s]; 0: time_step_fraction of the smallest Rayleigh step
-  real time_step_fraction = 0.4;   ///< [-]
-  real gravity = 9.81;             ///< [m/s^2], along -z
-  int threads = 0;                 ///< OpenMP threads (0: the simulation's default)
-  /// A particle faster than this stops the test at that step (an explosion; the pour reaches
-  /// about sqrt(2 g h), 1.5 m/s for the paper's specimens) [m/s].
-  real max_speed = 50;
-  /// An overlap above this fraction of the smaller radius stops the test at that step as unstable
-  /// (simulation_params::max_overlap) [-].
-  real max_overlap = 0.2;
-
-  // consolidate: pour under gravity in the mould, then the top platen is laid on the specimen
-  settle_criterion pour{.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 3.0, .check_every = 200};
-  settle_criterion platen_settle{.energy_ratio = 1e-4, .min_time = 0.01, .max_time = 1.0, .check_every = 200};
-
-  // membrane
-  real membrane_particle_radius = 0.5e-3;  ///< r_m [m] (paper: a third of the smallest bead radius)
-  bond::linear_bond bond{};                ///< 300 N/m normal, 150 N/m tangential (paper §3.2)
-
-  // confine
-  confinement_model confinement = confinement_model::radial_body_force;
-  real pressure = 100e3;           ///< P [Pa]
-  real ramp_time = 1.0;            ///< the confinement grows linearly over this time [s] (paper: 1 s)
-  real hold_time = 0.05;           ///< at least this long at full pressure before shearing [s]
-  real max_hold_time = 2.0;        ///< equilibrium must be reached within this time after the ramp [s]
-  real equilibrium_ratio = 0.01;   ///< unbalanced-force ratio below which the specimen is in equilibrium [-]
-  real axial_tolerance = 0.02;     ///< isotropic: |sigma_a - P| / P allowed at the end of the stage [-]
-  axial_control axial = axial_control::isotropic;
-  real platen_max_speed = 5e-3;    ///< the axial servo never moves the platen faster [m/s]
-  real platen_servo_band = 0.1;    ///< the servo reaches max speed at an error of this fraction of P A [-]
-  real wall_servo_gain = 4e-8;     ///< servo_cylinder: wall speed per pascal of pressure error [m/(s Pa)]
-  real wall_max_speed = 0.01;      ///< servo_cylinder: the wall never moves faster [m/s]
-
-  // shear
-  real loading_rate = 5e-3 / 60;   ///< top platen speed [m/s] (paper: 5 mm/min)
-  real rate_scale = 1;             ///< multiplies loading_rate [-]
-  real stroke = 10e-3;             ///< total travel of the top platen [m] (paper: 10 mm)
-
-  // records
-  std::size_t records_per_stage = 200;             ///< rows of the record over confine and over shear
-  std::vector<real> snapshot_strokes{0, 5e-3, 10e-3};  ///< [m]; 0 = the start of shearing
-  std::string output_dir;          ///< where the record and snapshots go ("" = no files)
-  std::string label;               ///< name of the specimen in messages and files
-};
-
-/// What the progress callback receives at every record.
-struct progress_info {
-  stage at = stage::consolidate;
-  real fraction = 0;      ///< of the stage [0, 1]
-  real time = 0;          ///< simulated time [s]
-  real stroke = 0;        ///< [m]
-  const record_row* row = nullptr;  ///< the last record row (confine and shear)
-};
-
-/// What the test measured besides the record.
-struct triaxial_summary {
-  std::size_t grains = 0, membrane_particles = 0, bonds = 0;
-  real time_step = 0;
-  real initial_height = 0;         ///< h0, platen separation after consolidation [m]
-  real initial_radius = 0;         ///< r0 of the specimen (membrane inner surface) [m]
-  real packing_fraction = 0;       ///< grain volume / (pi r0^2 h0) [-]
-  real mean_diameter = 0;          ///< [m]
-  real max_inertial_number = 0;    ///< over the shear stage [-]
-  real peak_deviatoric_load = 0;   ///< [N]
-  /// Largest overlap of any contact over the smaller radius in the confine and shear stages [-]
-  /// (the run stops above the simulation's max_overlap)
-  real peak_overlap_ratio = 0;
-  std::vector<std::string> warnings;
-  std::vector<std::string> files;  ///< every file written
-};
-
-/// The wall time of one stage as this process ran it (a resumed stage counts from the resume).
-struct stage_timing {
-  stage at = stage::consolidate;
-  double wall_seconds = 0;   ///< from the stage's start to its end (or the error that ended it) [s]
-  std::size_t particles = 0; ///< in the simulation at the end of the stage
-  granulartriax::simulation::step_profile steps;  ///< the stage's steps, phase by phase
-  bool completed = false;    ///< false when an error or an interrupt ended the stage
-};
-
-/// When and where a test writes checkpoints, and how it is asked to stop (docs/checkpoints.md).
-struct checkpoint_options {
-  std::string directory;        ///< "" : output_dir/checkpoints (no checkpoints without either)
-  std::size_t every_steps = 0;  ///< a checkpoint every so many steps (0: not by step count)
-  double every_seconds = 0;     ///< a checkpoint every so many seconds of wall time (0: not by time)
-  std::size_t keep = 2;         ///< newest checkpoints kept (>= 1); older ones are deleted
-  std::string note;             ///< stored in every checkpoint (the tool keeps its command line there)
-  /// Polled after every step (keep it cheap: an atomic flag). When it returns true the test
-  /// writes a checkpoint and throws interrupted_error.
-  std::function<bool()> stop_requested;
-};
 
 /// The staged triaxial test. Stages run in order, each once: consolidate() (or
 /// use_consolidated()), build_membrane(), confine(), shear(); run() does them all.
@@ -309,11 +181,11 @@ private:
     if (r.get<std::uint32_t>("triaxial layout") != triaxial_layout) r.fail("triaxial layout", "another layout of the test's state");
     (void)r.get_string("note");
     const std::string saved = r.get_string("parameters");
-    compare_parameters(saved, parameter_text(), source);
+    compare_parameters(saved, parameter_text(m_p, m_sim.time_step()), source);
     const int threads = r.get<int>("thread count");
     m_stage = r.get<stage>("stage");
     if (static_cast<int>(m_stage) < 0 || m_stage > stage::done) r.fail("stage", "not a stage");
-    m_loop_started = flag(r, "loop started");
+    m_loop_started = read_flag(r, "loop started");
     m_phase = r.get<consolidation>("consolidation phase");
     if (m_phase > consolidation::platen) r.fail("consolidation phase", "not a phase");
     m_settle_from = r.get<settle_start>("settle start");
@@ -322,15 +194,15 @@ private:
     m_shear_height = r.get<real>("height at the start of shearing");
     m_shear_membrane_radius = r.get<real>("membrane radius at the start of shearing");
     m_snapshot_next = static_cast<std::size_t>(r.get<std::uint64_t>("next snapshot"));
-    m_warned = flag(r, "inertia warning");
+    m_warned = read_flag(r, "inertia warning");
     m_membrane_radius0 = r.get<real>("membrane radius");
     m_membrane_pitch = r.get<real>("membrane pitch");
     m_peak_overlap = r.get<real>("peak overlap since the last row");
-    read_summary(r);
-    read_rows(r);
+    m_summary = read_summary(r);
+    m_rows = read_record_rows(r);
     m_balance_rows = static_cast<std::size_t>(r.get<std::uint64_t>("balance rows"));
     const auto balance_bytes = r.get<std::uint64_t>("balance file size");
-    const bool recorder_open = flag(r, "recorder open");
+    const bool recorder_open = read_flag(r, "recorder open");
     m_sim.load_state(r);
     r.expect_tag("BOND");
     std::vector<particle_id> bond_i, bond_j;
@@ -355,7 +227,7 @@ private:
     r.expect_tag("TRIS");
     std::vector<std::array<particle_id, 3>> triangle_ids;
     r.get_array(triangle_ids, "membrane triangles");
-    m_triangles = slots_of(triangle_ids, r);
+    m_triangles = slots_of(triangle_ids, m_sim.particles(), r);
     r.expect_end();
 
     // The hooks, in the order the stages installed them.
@@ -1016,12 +888,6 @@ private:
                               " s, stage " + stage_name(m_stage) + "); checkpoint " + path);
   }
 
-  static bool flag(binary_reader& r, const char* field) {
-    const auto v = r.get<std::uint8_t>(field);
-    if (v > 1) r.fail(field, "neither 0 nor 1");
-    return v == 1;
-  }
-
   /// Layout of the test's part of a checkpoint (io::checkpoint_version covers the file).
   static constexpr std::uint32_t triaxial_layout = 2;
 
@@ -1030,7 +896,7 @@ private:
     w.tag("TRIX");
     w.put(triaxial_layout);
     w.put_string(m_ckpt.note);
-    w.put_string(parameter_text());
+    w.put_string(parameter_text(m_p, m_sim.time_step()));
     w.put(m_sim.prepared() ? m_sim.threads() : 0);
     w.put(m_stage);
     w.put<std::uint8_t>(m_loop_started ? 1 : 0);
@@ -1045,8 +911,8 @@ private:
     w.put(m_membrane_radius0);
     w.put(m_membrane_pitch);
     w.put(m_peak_overlap);
-    write_summary(w);
-    write_rows(w);
+    write_summary(w, m_summary);
+    write_record_rows(w, m_rows);
     w.put<std::uint64_t>(m_balance_rows);
     std::error_code ec;
     const std::string balance = m_p.output_dir.empty() ? std::string() : file("membrane_balance.csv");
@@ -1084,164 +950,6 @@ private:
       for (const auto& t : triangles) ids.push_back({st.id[t[0]], st.id[t[1]], st.id[t[2]]});
     w.put_array(ids);
     return w.take();
-  }
-
-  /// The record rows field by field (the struct has padding, whose bytes are not state).
-  void write_rows(binary_writer& w) const {
-    w.put<std::uint64_t>(m_rows.size());
-    for (const record_row& x : m_rows) {
-      w.put(x.time); w.put(x.at); w.put<std::uint64_t>(x.step);
-      for (real v : {x.stroke, x.axial_strain, x.top_force, x.bottom_force, x.deviatoric_load, x.deviatoric_stress,
-                     x.applied_pressure, x.membrane_radius, x.volumetric_strain, x.kinetic_energy, x.inertial_number})
-        w.put(v);
-      w.put<std::uint64_t>(x.contacts);
-      w.put(x.coordination_number); w.put(x.unbalanced_force_ratio); w.put(x.height); w.put(x.peak_overlap_ratio);
-    }
-  }
-  void read_rows(binary_reader& r) {
-    const auto n = r.get<std::uint64_t>("record rows");
-    if (n > 100000000) r.fail("record rows", "implausibly many");
-    m_rows.clear();
-    for (std::uint64_t k = 0; k < n; ++k) {
-      record_row x;
-      x.time = r.get<real>("record rows");
-      x.at = r.get<stage>("record rows");
-      if (static_cast<int>(x.at) < 0 || x.at > stage::done) r.fail("record rows", "not a stage");
-      x.step = static_cast<std::size_t>(r.get<std::uint64_t>("record rows"));
-      for (real* v : {&x.stroke, &x.axial_strain, &x.top_force, &x.bottom_force, &x.deviatoric_load, &x.deviatoric_stress,
-                      &x.applied_pressure, &x.membrane_radius, &x.volumetric_strain, &x.kinetic_energy, &x.inertial_number})
-        *v = r.get<real>("record rows");
-      x.contacts = static_cast<std::size_t>(r.get<std::uint64_t>("record rows"));
-      x.coordination_number = r.get<real>("record rows");
-      x.unbalanced_force_ratio = r.get<real>("record rows");
-      x.height = r.get<real>("record rows");
-      x.peak_overlap_ratio = r.get<real>("record rows");
-      m_rows.push_back(x);
-    }
-  }
-
-  void write_summary(binary_writer& w) const {
-    const triaxial_summary& m = m_summary;
-    w.put<std::uint64_t>(m.grains); w.put<std::uint64_t>(m.membrane_particles); w.put<std::uint64_t>(m.bonds);
-    for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.mean_diameter,
-                   m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
-      w.put(x);
-    for (const auto* list : {&m.warnings, &m.files}) {
-      w.put<std::uint64_t>(list->size());
-      for (const auto& t : *list) w.put_string(t);
-    }
-  }
-  void read_summary(binary_reader& r) {
-    triaxial_summary& m = m_summary;
-    m.grains = r.get<std::uint64_t>("summary");
-    m.membrane_particles = r.get<std::uint64_t>("summary");
-    m.bonds = r.get<std::uint64_t>("summary");
-    for (real* x : {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.mean_diameter,
-                    &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
-      *x = r.get<real>("summary");
-    for (auto* list : {&m.warnings, &m.files}) {
-      const auto n = r.get<std::uint64_t>("summary lists");
-      if (n > 100000) r.fail("summary lists", "implausibly long");
-      list->clear();
-      for (std::uint64_t k = 0; k < n; ++k) list->push_back(r.get_string("summary lists"));
-    }
-  }
-
-  /// Membrane triangles by particle ids -> slots of the restored store.
-  std::vector<std::array<index_t, 3>> slots_of(const std::vector<std::array<particle_id, 3>>& ids,
-                                               const binary_reader& r) const {
-    const auto& s = m_sim.particles();
-    std::unordered_map<particle_id, index_t> slot;
-    for (std::size_t k = 0; k < s.size(); ++k) slot.emplace(s.id[k], static_cast<index_t>(k));
-    std::vector<std::array<index_t, 3>> out;
-    out.reserve(ids.size());
-    for (const auto& t : ids) {
-      std::array<index_t, 3> v{};
-      for (int c = 0; c < 3; ++c) {
-        const auto it = slot.find(t[c]);
-        if (it == slot.end()) r.fail("membrane triangles", "particle " + std::to_string(t[c]) + " is not in the store");
-        v[c] = it->second;
-      }
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  /// Every parameter that shapes the run, one `name = value` line each (%.17g): a checkpoint
-  /// keeps it, and resume() refuses parameters that differ. Output folder and threads excluded.
-  std::string parameter_text() const {
-    std::string t;
-    auto line = [&](const std::string& name, double v) {
-      char b[64];
-      std::snprintf(b, sizeof b, "%.17g", v);
-      t += name + " = " + b + "\n";
-    };
-    const auto& sp = m_p.specimen;
-    for (std::size_t k = 0; k < sp.layers.size(); ++k) {
-      const std::string l = "specimen.layers[" + std::to_string(k) + "].";
-      line(l + "diameter", sp.layers[k].diameter);
-      line(l + "diameter_max", sp.layers[k].diameter_max);
-      line(l + "share", sp.layers[k].share);
-    }
-    line("specimen.basis", static_cast<int>(sp.basis));
-    line("specimen.amount", sp.amount);
-    line("specimen.packing_fraction", sp.packing_fraction);
-    line("specimen.mould_radius", sp.mould_radius);
-    line("specimen.centre_x", sp.centre_x);
-    line("specimen.centre_y", sp.centre_y);
-    line("specimen.z_bottom", sp.z_bottom);
-    line("specimen.spacing", sp.spacing);
-    line("specimen.jitter", sp.jitter);
-    line("specimen.speed", sp.speed);
-    line("specimen.seed", static_cast<double>(sp.seed));
-    line("youngs_scale", m_p.youngs_scale);
-    line("max_speed", m_p.max_speed);
-    line("time_step", m_sim.time_step());
-    line("gravity", m_p.gravity);
-    for (const auto& [name, c] : {std::pair{"pour", m_p.pour}, std::pair{"platen_settle", m_p.platen_settle}}) {
-      line(std::string(name) + ".energy_ratio", c.energy_ratio);
-      line(std::string(name) + ".min_time", c.min_time);
-      line(std::string(name) + ".max_time", c.max_time);
-      line(std::string(name) + ".check_every", static_cast<double>(c.check_every));
-    }
-    line("membrane_particle_radius", m_p.membrane_particle_radius);
-    line("bond.normal_stiffness", m_p.bond.normal_stiffness);
-    line("bond.tangential_stiffness", m_p.bond.tangential_stiffness);
-    line("bond.normal_damping", m_p.bond.normal_damping);
-    line("bond.tangential_damping", m_p.bond.tangential_damping);
-    line("confinement", static_cast<int>(m_p.confinement));
-    line("pressure", m_p.pressure);
-    line("ramp_time", m_p.ramp_time);
-    line("hold_time", m_p.hold_time);
-    line("max_hold_time", m_p.max_hold_time);
-    line("equilibrium_ratio", m_p.equilibrium_ratio);
-    line("axial_tolerance", m_p.axial_tolerance);
-    line("axial", static_cast<int>(m_p.axial));
-    line("platen_max_speed", m_p.platen_max_speed);
-    line("platen_servo_band", m_p.platen_servo_band);
-    line("wall_servo_gain", m_p.wall_servo_gain);
-    line("wall_max_speed", m_p.wall_max_speed);
-    line("loading_rate", m_p.loading_rate);
-    line("rate_scale", m_p.rate_scale);
-    line("stroke", m_p.stroke);
-    line("records_per_stage", static_cast<double>(m_p.records_per_stage));
-    for (std::size_t k = 0; k < m_p.snapshot_strokes.size(); ++k)
-      line("snapshot_strokes[" + std::to_string(k) + "]", m_p.snapshot_strokes[k]);
-    t += "label = " + m_p.label + "\n";
-    return t;
-  }
-
-  static void compare_parameters(const std::string& saved, const std::string& now, const std::string& source) {
-    if (saved == now) return;
-    std::istringstream a(saved), b(now);
-    std::string la, lb;
-    while (true) {
-      const bool ga = static_cast<bool>(std::getline(a, la)), gb = static_cast<bool>(std::getline(b, lb));
-      if (!ga && !gb) break;
-      if (ga && gb && la == lb) continue;
-      throw config_error("granulartriax::triaxial: " + source + " was written with other parameters: checkpoint has '" +
-                         (ga ? la : std::string("(nothing)")) + "', this run '" + (gb ? lb : std::string("(nothing)")) + "'");
-    }
   }
 
   /// Keeps the largest overlap ratio of the steps since the last record row.
