@@ -4,6 +4,7 @@
 
 #include <granulartriax/bond/concepts.hpp>
 #include <granulartriax/core/error.hpp>
+#include <granulartriax/core/spring_turn.hpp>
 #include <granulartriax/core/types.hpp>
 
 #include <cmath>
@@ -14,12 +15,14 @@ namespace granulartriax::bond {
 /// Turns the tangential spring `spring` [m] into the plane normal to `n`, keeping its length
 /// (the bond frame turns with the pair), then adds this step's tangential displacement v_t dt.
 /// The same update as the contact law's tangential spring (contact/tangential/mindlin_no_slip).
+/// A spring along n has nothing in the plane to keep and is dropped (spring_turn_floor).
 inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, real dt) {
   const real length2 = spring.squaredNorm();
   if (length2 > 0) {
     vec3 projected = spring - spring.dot(n) * n;
     const real p2 = projected.squaredNorm();
-    if (p2 > 0) projected *= std::sqrt(length2 / p2);
+    if (p2 > spring_turn_floor * length2) projected *= std::sqrt(length2 / p2);
+    else projected = vec3::Zero();
     spring = projected;
   }
   spring += v_t * dt;
@@ -32,7 +35,9 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
   const lane length2 = dot(spring, spring);
   lane3 projected = spring - dot(spring, n) * n;
   const lane p2 = dot(projected, projected);
-  assign_where(p2 > zero, projected, projected * std::experimental::sqrt(length2 / p2));
+  const lane_mask kept = p2 > lane(spring_turn_floor) * length2;
+  assign_where(kept, projected, projected * std::experimental::sqrt(length2 / p2));
+  assign_where(!kept, projected, lane3{zero, zero, zero});
   assign_where(length2 > zero, spring, projected);
   spring = spring + v_t * lane(dt);
 }

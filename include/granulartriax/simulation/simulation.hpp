@@ -90,7 +90,7 @@ public:
   /// Below this many particles the half kick and the drift that open a step run on one thread:
   /// a parallel region costs more. On this 2-core machine kick, drift, kick on 2 threads took
   /// 15 ns per particle against 12.5 on one at 2,000 particles, and 8.8 against 10.3 at 5,000
-  /// (bench/README.md, 16 Dec 2026). The second half kick and the fault scans share the
+  /// (bench/README.md, "What paid"). The second half kick and the fault scans share the
   /// contacts' parallel region, so they use every thread at any size.
   static constexpr std::size_t parallel_drift_threshold = 4096;
 
@@ -575,7 +575,8 @@ private:
       const auto k = m_store.material[i];
       const auto& m = m_materials[k];
       const real t = integrate::rayleigh_time_step(m_store.radius[i], m.youngs_modulus, m.poisson_ratio, m.density);
-      if (t < best) { best = t; worst = i; }
+      // Ties to the smallest id, so that the particle named does not depend on the store's order.
+      if (t < best || (t == best && m_store.id[i] < m_store.id[worst])) { best = t; worst = i; }
       if (smallest[k] == m_store.size() || m_store.radius[i] < m_store.radius[smallest[k]]) smallest[k] = i;
     }
     if (m_store.size() == 0) return;
@@ -746,7 +747,7 @@ private:
   /// by (size class, cell) alone, every bead-membrane contact joined the two ends of the store,
   /// one thread got nearly all of those contacts, every load buffer was written over the whole
   /// store, and 2 threads ran the confined specimen slower than 1; sorted by the coarsest class's
-  /// cell first, one thread ran 9 % slower than with either (bench/README.md, session 16).
+  /// cell first, one thread ran 9 % slower than with either (bench/README.md, "What paid").
   void resort() {
     const neighbour::cell_grid& grid = m_list.grid();
     const std::size_t n = m_store.size();
@@ -851,7 +852,7 @@ private:
   /// The forces of particles [begin, end), which only this thread's kernels added to: their
   /// lines of `ring` added to what the hooks left in the store (`hooks`) or to gravity, and
   /// cleared, into `out`. On one thread without hooks, m g + the load in one expression, as the
-  /// one pass over the store that did it before (session 21); else gravity (or the hooks'
+  /// one pass over the store that did it before; else gravity (or the hooks'
   /// forces), then the load, in two loops, as the two passes did: each rounds as it did.
   void finish_particles(const contact::load_ring& ring, std::size_t begin, std::size_t end, bool hooks,
                         const force_columns& out) {
@@ -983,7 +984,7 @@ private:
   /// L2. Particles another thread also adds to go to the thread's side buffer instead
   /// (m_loads); after a barrier each thread adds every buffer's share of those of its block in
   /// thread order, then kicks and scans them. A given thread count gives bitwise the same result,
-  /// and the same as adding whole load buffers after the kernels did (up to session 21).
+  /// and the same as adding whole load buffers after the kernels.
   /// With `drift_ahead` (and `finish_step`), each particle then also gets the next step's half
   /// kick and drift (advance()).
   force_times compute_forces(bool finish_step = false, bool drift_ahead = false) {

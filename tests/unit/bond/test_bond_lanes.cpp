@@ -82,8 +82,14 @@ lattice make_lattice(std::mt19937_64& rng) {
   return l;
 }
 
+/// With fused multiply-adds, the two forms round differently: a bond's force is some 64
+/// operations of 2^-53 each, amplified up to 100 times where the stretch d - d0 cancels (rest
+/// lengths within 1 % of the distance here), then summed over a particle's bonds and 3 steps:
+/// 1e-12 of the largest value bounds it (measured: 7e-16).
+constexpr real fused_tolerance = 1e-12;
+
 bool same(real a, real b, real scale) {
-  return bitwise ? std::memcmp(&a, &b, sizeof(real)) == 0 : std::abs(a - b) <= 1e-9 * scale;
+  return bitwise ? std::memcmp(&a, &b, sizeof(real)) == 0 : std::abs(a - b) <= fused_tolerance * scale;
 }
 
 } // namespace
@@ -119,14 +125,22 @@ TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bo
     REQUIRE(fmax > 0);
     REQUIRE(tmax > 0);
     std::size_t differ = 0;
+    real worst_force = 0, worst_torque = 0, worst_spring = 0;  // relative to the scale
     for (std::size_t i = 0; i < start.store.size(); ++i)
       for (int c = 0; c < 3; ++c) {
         differ += !same(scalar.store.force(i)[c], lanes.store.force(i)[c], fmax);
         differ += !same(scalar.store.torque(i)[c], lanes.store.torque(i)[c], tmax);
+        worst_force = std::max(worst_force, std::abs(scalar.store.force(i)[c] - lanes.store.force(i)[c]) / fmax);
+        worst_torque = std::max(worst_torque, std::abs(scalar.store.torque(i)[c] - lanes.store.torque(i)[c]) / tmax);
       }
     for (std::size_t b = 0; b < start.bonds.size(); ++b)
-      for (int c = 0; c < 3; ++c) differ += !same(scalar.bonds.spring(b)[c], lanes.bonds.spring(b)[c], 1e-6);
-    INFO(threads << " threads, " << start.bonds.size() << " bonds: " << differ << " values differ");
+      for (int c = 0; c < 3; ++c) {
+        differ += !same(scalar.bonds.spring(b)[c], lanes.bonds.spring(b)[c], 1e-6);
+        worst_spring = std::max(worst_spring, std::abs(scalar.bonds.spring(b)[c] - lanes.bonds.spring(b)[c]) / 1e-6);
+      }
+    INFO(threads << " threads, " << start.bonds.size() << " bonds: " << differ << " values differ; worst differences "
+                 << worst_force << " of the largest force, " << worst_torque << " of the largest torque, "
+                 << worst_spring << " of 1 um of spring");
     CHECK(differ == 0);
   }
 }

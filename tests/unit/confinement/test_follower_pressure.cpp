@@ -120,5 +120,10 @@ TEST_CASE("follower_pressure: triangles follow a re-sort of the store", "[confin
   }
   double worst = 0;
   for (std::size_t i = 0; i < s.size(); ++i) worst = std::max(worst, (s.force(i) - expected[static_cast<std::size_t>(s.id[i])]).norm());
-  CHECK(worst < 1e-12);
+  double largest = 0;
+  for (const auto& f : expected) largest = std::max(largest, f.norm());
+  INFO("worst difference " << worst << " N of a largest force of " << largest << " N");
+  // A wrong triangle after the re-sort is off by the order of the largest force; rounding (of
+  // the store's sums, and fused multiply-adds in a native build) by 1e-16 of it.
+  CHECK(worst <= 1e-14 * largest);
 }

@@ -2,6 +2,8 @@
 // Velocity Verlet: second order, and the rolling torque never reverses a spin.
 #include <granulartriax/granulartriax.hpp>
 
+#include "bitwise.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -60,7 +62,8 @@ TEST_CASE("rolling torque slows a spin to zero and never reverses it", "[integra
   CHECK(s.angular_velocity(0).norm() == 0.0);
 }
 
-TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[integrate]") {
+TEST_CASE("the kicks and the drift equal the plain scalar loops (bit for bit without fused multiply-adds)",
+          "[integrate]") {
   // Whatever the compiler makes of the integrator's loops (vector lanes), and however the
   // simulation cuts the store (threads' blocks, chunks of them), each particle must get the
   // arithmetic of the plain loop below, in its order. 5,003 particles (not a multiple of a
@@ -148,14 +151,24 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops bit for bit", "[
       }
       vv.drift(x, dt, b, e);
     }
+    // Without fused multiply-adds each particle gets the plain loop's bits. With them the
+    // compiler fuses other products in the two (v + k f, w + h t/I, w - h T_r/I): each value is
+    // then within a few roundings (2^-53) of the largest of its kind, 1e-14 of it.
+    const auto f_fields = {&storage::particle_store::position, &storage::particle_store::velocity,
+                           &storage::particle_store::angular_velocity};
     std::size_t stopped = 0, differ = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      stopped += s.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
-      for (const auto f : {&storage::particle_store::position, &storage::particle_store::velocity,
-                            &storage::particle_store::angular_velocity})
-        for (int c = 0; c < 3; ++c)
-          differ += std::bit_cast<std::uint64_t>((x.*f)(i)[c]) != std::bit_cast<std::uint64_t>((r.*f)(i)[c]);
+    for (const auto f : f_fields) {
+      double scale = 0;
+      for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, (r.*f)(i).cwiseAbs().maxCoeff());
+      for (std::size_t i = 0; i < n; ++i)
+        for (int c = 0; c < 3; ++c) {
+          const double a = (x.*f)(i)[c], b = (r.*f)(i)[c];
+          differ += test::bitwise ? std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b)
+                                  : !(std::abs(a - b) <= 1e-14 * scale);
+        }
     }
+    for (std::size_t i = 0; i < n; ++i)
+      stopped += s.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
     CHECK(differ == 0);
     CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
   }

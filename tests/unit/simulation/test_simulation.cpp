@@ -3,6 +3,7 @@
 #include <granulartriax/granulartriax.hpp>
 #include <granulartriax/triaxial/cylinder_fill.hpp>
 
+#include "bitwise.hpp"
 #include "fixtures.hpp"
 
 #include <catch2/catch.hpp>
@@ -607,9 +608,25 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           REQUIRE(pairs.contacts > n);
           REQUIRE(floor.contacts > 20);
           REQUIRE(side.contacts >= (order == "lone" ? 600 : 24));
+          // The same bits without fused multiply-adds. With them, the simulation's m g + load in
+          // one expression and the test's two additions round differently: a few operations of
+          // 2^-53 on each value, so 1e-14 of the largest (the comparison at the same slot still
+          // catches a load added to the wrong particle or twice).
+          real fmax = 0, tmax = 0, rmax = 0;
+          for (std::size_t i = 0; i < n; ++i) {
+            fmax = std::max(fmax, force[i].norm());
+            tmax = std::max(tmax, torque[i].norm());
+            rmax = std::max(rmax, std::abs(rolling[i]));
+          }
+          const auto near = [](const auto& got, const auto& want, real scale) {
+            if constexpr (test::bitwise) return got == want;
+            else return std::abs(vec3(got - want).norm()) <= 1e-14 * scale;
+          };
           std::size_t differ = 0;
           for (std::size_t i = 0; i < n; ++i)
-            differ += s.force(i) != force[i] || s.torque(i) != torque[i] || s.rolling_torque[i] != rolling[i];
+            differ += !near(s.force(i), force[i], fmax) || !near(s.torque(i), torque[i], tmax) ||
+                      !(test::bitwise ? s.rolling_torque[i] == rolling[i]
+                                      : std::abs(s.rolling_torque[i] - rolling[i]) <= 1e-14 * rmax);
           CHECK(differ == 0);
           CHECK(sim.pair_stats().contacts == pairs.contacts);
           CHECK(sim.pair_stats().worst_overlap_ratio == pairs.worst_overlap_ratio);

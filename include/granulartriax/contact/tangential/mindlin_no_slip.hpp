@@ -6,6 +6,7 @@
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/contact/normal_force_measure.hpp>
 #include <granulartriax/contact/tangential/slip_rules.hpp>
+#include <granulartriax/core/spring_turn.hpp>
 #include <granulartriax/material/material_table.hpp>
 
 #include <cmath>
@@ -26,7 +27,8 @@ constexpr Scalar mindlin_stiffness(Scalar effective_shear, Scalar contact_radius
 /// The projection s - (s.n) n shortens the spring by the factor sqrt(1 - x), x = (s.n)^2 / |s|^2,
 /// so the length is restored by 1 / sqrt(1 - x). The normal turns by a tiny angle per step
 /// (x ~ 1e-12 or less), and there 1 + x/2 + 3x^2/8 equals that factor to 5x^3/16 < 4e-19
-/// (below double rounding), without a square root; larger turns take the exact form.
+/// (below double rounding), without a square root; larger turns take the exact form. A spring
+/// along n is dropped (spring_turn_floor).
 inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v_t, real dt) {
   const real length2 = spring.squaredNorm();
   if (length2 > 0) {
@@ -37,7 +39,8 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
       projected *= 1 + x * (real(0.5) + real(0.375) * x);
     } else {
       const real p2 = projected.squaredNorm();
-      if (p2 > 0) projected *= std::sqrt(length2 / p2);
+      if (p2 > spring_turn_floor * length2) projected *= std::sqrt(length2 / p2);
+      else projected = vec3::Zero();  // along n: nothing in the plane to keep
     }
     spring = projected;
   }
@@ -59,7 +62,7 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
   if (!std::experimental::all_of(small || !stored)) {
     const lane p2 = dot(projected, projected);
     const lane exact = sqrt(length2 / p2);
-    std::experimental::where(!small, factor) = select(p2 > 0, exact, lane(1));
+    std::experimental::where(!small, factor) = select(p2 > lane(spring_turn_floor) * length2, exact, lane(0));
   }
   assign_where(stored, spring, projected * factor);
   spring = spring + v_t * lane(dt);
