@@ -8,9 +8,20 @@ find_package(Threads REQUIRED)
 add_executable(granulartriax_tool
   granulartriax/main.cpp
   granulartriax/pressure_command.cpp
+  granulartriax/provenance.cpp
   granulartriax/run_command.cpp)
+# The commit the tool is built from, stamped on what it writes (provenance.cpp): refreshed at
+# every build, rewritten only when it changes.
+set(_gt_commit_header "${CMAKE_CURRENT_BINARY_DIR}/generated/source_commit.hpp")
+add_custom_target(granulartriax_source_commit
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${_gt_commit_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_commit.cmake
+  BYPRODUCTS ${_gt_commit_header} VERBATIM)
+add_dependencies(granulartriax_tool granulartriax_source_commit)
+target_include_directories(granulartriax_tool PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 if(GRANULARTRIAX_HAS_CGAL)
-  target_sources(granulartriax_tool PRIVATE granulartriax/strain_command.cpp granulartriax/report_command.cpp)
+  target_sources(granulartriax_tool PRIVATE granulartriax/strain_command.cpp granulartriax/report_command.cpp
+                                            granulartriax/results_markdown.cpp)
 else()
   message(STATUS "granulartriax tool: CGAL not found, the `strain` subcommand is left out")
 endif()

@@ -48,14 +48,20 @@ add_test(NAME "package: install into a temporary prefix"
 set_tests_properties("package: install into a temporary prefix" PROPERTIES
                      FIXTURES_SETUP granulartriax_installed LABELS package)
 
+# NO_BUILD_TYPE configures the consumer as the README's commands do, without CMAKE_BUILD_TYPE;
+# the others are built Release.
 function(granulartriax_consumer_test name)
-  cmake_parse_arguments(ARG "" "SOURCE;EXPECT_FAIL;RUN" "ARGS" ${ARGN})
+  cmake_parse_arguments(ARG "NO_BUILD_TYPE" "SOURCE;EXPECT_FAIL;RUN" "ARGS" ${ARGN})
+  set(build_type Release)
+  if(ARG_NO_BUILD_TYPE)
+    set(build_type "")
+  endif()
   set(bin "${CMAKE_CURRENT_BINARY_DIR}/consumers/${name}")
   string(REPLACE ";" "|" args "${ARG_ARGS}")
   add_test(NAME "package: ${name}"
            COMMAND ${CMAKE_COMMAND} -DGENERATOR=${CMAKE_GENERATOR} -DCXX=${CMAKE_CXX_COMPILER}
                    -DSOURCE=${ARG_SOURCE} -DBINARY=${bin} -DPREFIX=${prefix} "-DARGS=${args}"
-                   "-DEXPECT_FAIL=${ARG_EXPECT_FAIL}" -DRUN=${ARG_RUN}
+                   "-DEXPECT_FAIL=${ARG_EXPECT_FAIL}" -DRUN=${ARG_RUN} "-DBUILD_TYPE=${build_type}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/run_consumer.cmake)
   set_tests_properties("package: ${name}" PROPERTIES FIXTURES_REQUIRED granulartriax_installed
                        LABELS package)
@@ -84,6 +90,9 @@ add_test(NAME "package: README consumer extracted"
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/extract_readme.cmake)
 set_tests_properties("package: README consumer extracted" PROPERTIES
                      FIXTURES_SETUP granulartriax_readme LABELS package)
-granulartriax_consumer_test("README consumer builds and runs" SOURCE ${readme_consumer} RUN my_triaxial)
+# Configured as a user copies the README's commands: no build type on the command line, so the
+# consumer's own default has to make it fast. Built unoptimised it ran for more than 8 minutes;
+# Release builds and runs it in well under one, so the timeout catches a lost default.
+granulartriax_consumer_test("README consumer builds and runs" SOURCE ${readme_consumer} RUN my_triaxial NO_BUILD_TYPE)
 set_tests_properties("package: README consumer builds and runs" PROPERTIES
-                     FIXTURES_REQUIRED "granulartriax_installed;granulartriax_readme")
+                     FIXTURES_REQUIRED "granulartriax_installed;granulartriax_readme" TIMEOUT 300)

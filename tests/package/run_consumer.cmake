@@ -1,12 +1,15 @@
 # SPDX-License-Identifier: MIT
 # Configures, builds and runs a consumer project against an install prefix.
 #   -DSOURCE -DBINARY -DPREFIX -DGENERATOR -DCXX -DARGS=a|b|c -DRUN=<exe> -DEXPECT_FAIL=<text>
+#   -DBUILD_TYPE=<type> (empty: none given, as a user who copies the README's commands)
 # With EXPECT_FAIL, the configure step must fail and its output must contain <text>.
 string(REPLACE "|" ";" args "${ARGS}")
+if(BUILD_TYPE)
+  list(APPEND args "-DCMAKE_BUILD_TYPE=${BUILD_TYPE}")
+endif()
 file(REMOVE_RECURSE "${BINARY}")
 execute_process(COMMAND ${CMAKE_COMMAND} -S "${SOURCE}" -B "${BINARY}" -G "${GENERATOR}"
-                        -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${PREFIX}
-                        -DCMAKE_BUILD_TYPE=Release ${args}
+                        -DCMAKE_CXX_COMPILER=${CXX} -DCMAKE_PREFIX_PATH=${PREFIX} ${args}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(EXPECT_FAIL)
   if(rc EQUAL 0)

@@ -3,8 +3,11 @@
 # and on the malformed files of data/, and checks outputs, messages and exit statuses.
 find_package(Catch2 2.13 REQUIRED)
 include(Catch)
-add_executable(test_tools main.cpp test_cli.cpp test_resume.cpp)
-target_link_libraries(test_tools PRIVATE granulartriax Catch2::Catch2)
+find_package(CLI11 2 CONFIG REQUIRED)
+find_package(tomlplusplus 3 CONFIG REQUIRED)
+add_executable(test_tools main.cpp test_cli.cpp test_configs.cpp test_resume.cpp)
+# test_configs.cpp reads the tool's own config code (tools/granulartriax/run_config.hpp).
+target_link_libraries(test_tools PRIVATE granulartriax Catch2::Catch2 CLI11::CLI11 tomlplusplus::tomlplusplus)
 if(TARGET granulartriax_project_flags)
   target_link_libraries(test_tools PRIVATE granulartriax_project_flags)
 endif()
@@ -16,6 +19,7 @@ endif()
 target_compile_definitions(test_tools PRIVATE
   "GRANULARTRIAX_TOOL=\"$<TARGET_FILE:granulartriax_tool>\""
   "GRANULARTRIAX_TOOL_DATA=\"${CMAKE_CURRENT_SOURCE_DIR}/data\""
+  "GRANULARTRIAX_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\""
   GRANULARTRIAX_TOOL_HAS_STRAIN=${_gt_tool_has_strain})
 add_dependencies(test_tools granulartriax_tool)
 catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES LABELS tools

@@ -6,6 +6,7 @@
 #include <granulartriax/io/snapshot_csv.hpp>
 
 #include "../unit/strain/strain_test_support.hpp"
+#include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -25,66 +26,13 @@
 #include <vector>
 
 using namespace granulartriax;
+using namespace granulartriax::test_tool;
 
 namespace {
 
 namespace fs = std::filesystem;
 
-/// The per-process scratch folder, removed at exit.
-const fs::path& scratch() {
-  struct folder {
-    fs::path path = fs::temp_directory_path() / ("granulartriax-tool-test-" + std::to_string(::getpid()));
-    folder() { fs::create_directories(path); }
-    folder(const folder&) = delete;
-    folder& operator=(const folder&) = delete;
-    ~folder() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const folder f;
-  return f.path;
-}
-
-std::string in_scratch(const std::string& name) { return (scratch() / name).string(); }
 std::string data(const std::string& name) { return std::string(GRANULARTRIAX_TOOL_DATA) + "/" + name; }
-
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-/// What a run of the tool gave.
-struct result {
-  int status = -1; ///< exit status, -1 when killed by a signal
-  std::string out, err;
-};
-
-/// Runs `granulartriax ARGS` (arguments single-quoted for the shell) and collects its output.
-result run(const std::vector<std::string>& args) {
-  static int counter = 0;
-  const std::string out = in_scratch("stdout-" + std::to_string(counter)),
-                    err = in_scratch("stderr-" + std::to_string(counter));
-  ++counter;
-  std::string cmd = "'" + std::string(GRANULARTRIAX_TOOL) + "'";
-  for (const auto& a : args) cmd += " '" + a + "'";
-  cmd += " >'" + out + "' 2>'" + err + "'";
-  const int raw = std::system(cmd.c_str());
-  result r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
-}
-
-#define REQUIRE_STATUS(r, s)                                                                                          \
-  do {                                                                                                                \
-    INFO("stdout: " << (r).out);                                                                                      \
-    INFO("stderr: " << (r).err);                                                                                      \
-    REQUIRE((r).status == (s));                                                                                       \
-  } while (0)
 
 /// The rows of the strain output: id -> (E_xx, E_yy, E_zz, E_xy, E_yz, E_zx, elements).
 struct strain_rows {
@@ -440,15 +388,6 @@ TEST_CASE("granulartriax pressure on bad input: the file, line and column, and e
 
 // ---- granulartriax run ----------------------------------------------------------------------
 
-namespace {
-
-std::string write_config(const std::string& name, const std::string& text) {
-  const std::string path = in_scratch(name);
-  std::ofstream(path) << text;
-  return path;
-}
-
-} // namespace
 
 TEST_CASE("run: a config file's unknown key, wrong type or impossible value names the file, line and key") {
   struct bad {
@@ -490,7 +429,7 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
 TEST_CASE("run: --help lists every config key with its default") {
   const result r = run({"run", "--help"});
   REQUIRE_STATUS(r, 0);
-  for (const char* key : {"confine.pressure", "100000", "shear.loading_rate", "8.33333e-05", "membrane.normal_stiffness",
+  for (const char* key : {"confine.pressure", "100000", "shear.loading_rate", "8.333333333333333e-05", "membrane.normal_stiffness",
                           "300", "specimen.mould_radius", "0.019", "[[specimen.layers]]"})
     CHECK(r.out.find(key) != std::string::npos);
 }

@@ -2,6 +2,8 @@
 // Faults injected into real runs of the tool: killed with SIGKILL at random moments and resumed,
 // stopped by SIGINT/SIGTERM, a corrupt newest checkpoint, a file-size limit (a full disk) and a
 // blocked checkpoint folder. Every resumed run must end with the files of the uninterrupted one.
+#include "tool_runner.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <chrono>
@@ -28,27 +30,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path& scratch() {
-  struct folder {
-    fs::path path = fs::temp_directory_path() / ("granulartriax-resume-test-" + std::to_string(::getpid()));
-    folder() { fs::create_directories(path); }
-    folder(const folder&) = delete;
-    folder& operator=(const folder&) = delete;
-    ~folder() {
-      std::error_code ec;
-      fs::remove_all(path, ec);
-    }
-  };
-  static const folder f;
-  return f.path;
-}
+using granulartriax::test_tool::scratch;
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_text(const fs::path& path) { return granulartriax::test_tool::read_text(path.string()); }
 
 /// The tiny test of test_cli.cpp: ~140,000 steps, a few seconds.
 const std::string& config_file() {

@@ -64,11 +64,16 @@ struct run_invocation {
   std::string config_path;  ///< as given (for messages)
   std::string config_text;  ///< the file's content at the start of the run
   int threads = 0;          ///< as run (the paper command runs one thread per specimen)
+  std::vector<std::string> overrides;  ///< --set KEY=VALUE, applied after the config, in order
 };
 
 inline std::string encode(const run_invocation& r) {
   return "granulartriax run 1\nspecimen=" + r.specimen + "\nsize=" + r.size + "\nconfig=" + r.config_path +
-         "\nthreads=" + std::to_string(r.threads) + "\n---\n" + r.config_text;
+         "\nthreads=" + std::to_string(r.threads) + "\n" + [&r] {
+           std::string sets;
+           for (const auto& o : r.overrides) sets += "set=" + o + "\n";  // one line each: --set refuses newlines
+           return sets;
+         }() + "---\n" + r.config_text;
 }
 
 /// Throws error when `note` was not written by encode().
@@ -84,6 +89,7 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
     if (key == "specimen") r.specimen = value;
     else if (key == "size") r.size = value;
     else if (key == "config") r.config_path = value;
+    else if (key == "set") r.overrides.push_back(value);
     else if (key == "threads") {
       try {
         r.threads = std::stoi(value);
@@ -102,6 +108,7 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
 inline run_config config_of(const run_invocation& r) {
   run_config c = preset(r.specimen, r.size);
   if (!r.config_path.empty()) apply_config(r.config_text, r.config_path, c);
+  apply_overrides(r.overrides, c);
   if (r.threads != 0) c.test.threads = r.threads;
   return c;
 }

@@ -3,6 +3,7 @@
 // at every snapshot, §3.4; per-particle Green strain over the stroke, §4.2; Table 2) and their
 // figures (load-stroke, confinement pressure against stroke, E_zx histograms and slices).
 #include "analysis_commands.hpp"
+#include "results_markdown.hpp"
 
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/io/detail/csv_table.hpp>
@@ -72,6 +73,7 @@ struct test_result {
   std::vector<snapshot_file> snapshots;
   real target_pressure = 0;  ///< [Pa]
   std::optional<strain_outcome> strain;
+  std::vector<std::pair<real, real>> confinement;  ///< (stroke [mm], deviation [%]) per snapshot
 };
 
 /// The test folders of `dir`: itself when it holds record.csv, else its sub-folders that do, the
@@ -196,8 +198,9 @@ std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
 }
 
 /// Writes table2.md and table2.csv: the paper's Table 2 from the tests, signed means and means
-/// of magnitudes, with the paper's values beside the rows that match its specimens.
-void write_table_2(const std::vector<test_result>& tests, const std::string& component, const std::string& estimator,
+/// of magnitudes, with the paper's values beside the rows that match its specimens. Returns the
+/// section of the means of magnitudes, for results.md.
+std::string write_table_2(const std::vector<test_result>& tests, const std::string& component, const std::string& estimator,
                    const fs::path& out_dir, std::ostream& out) {
   const auto rows = table_rows(tests);
   const std::string E = "E_" + component;
@@ -211,7 +214,9 @@ void write_table_2(const std::vector<test_result>& tests, const std::string& com
         ".\n";
   std::string csv = "assembly,statistic,small_mean,small_se,large_mean,large_se,difference,difference_se,small_particles,"
                     "large_particles\n";
+  std::size_t magnitudes_at = 0;
   for (const bool magnitude : {false, true}) {
+    if (magnitude) magnitudes_at = md.size();
     md += magnitude ? "\n## Means of |" + E + "|\n\n" : "\n## Means of signed " + E + "\n\n";
     md += "| assembly | " + E + " small | " + E + " large | difference (small - large) |";
     const bool with_paper = component == "zx";
@@ -238,6 +243,7 @@ void write_table_2(const std::vector<test_result>& tests, const std::string& com
       csv += std::to_string(s.count) + ',' + std::to_string(l.count) + '\n';
     }
   }
+  const std::string magnitudes = md.substr(magnitudes_at);
   md += "\n## Per test and species\n\n| test | species | mean diameter | particles | signed " + E + " | |" + E +
         "| |\n|---|---|---|---|---|---|\n";
   for (const auto& t : tests) {
@@ -252,6 +258,8 @@ void write_table_2(const std::vector<test_result>& tests, const std::string& com
   write_text_file((out_dir / "table2.md").string(), md);
   write_text_file((out_dir / "table2.csv").string(), csv);
   out << "Table 2 (" << rows.size() << " rows) written to " << (out_dir / "table2.md").string() << " and table2.csv\n";
+  return "Table 2, mean |" + E + "| from the start of shearing to the last snapshot, mean ± standard error:\n" +
+         magnitudes.substr(magnitudes.find("\n\n| assembly") + 1);
 }
 
 /// The folder of the figure scripts: --scripts, $GRANULARTRIAX_SCRIPTS, the installed
@@ -358,6 +366,7 @@ void run_report(const report_options& o, std::ostream& out) {
       const pressure_outcome p = run_pressure(r, log);
       const real dev = 100 * (p.mesh.mean_pressure - t.target_pressure) / t.target_pressure;
       if (std::abs(dev) > std::abs(worst)) worst = dev;
+      t.confinement.emplace_back(s.stroke_mm, dev);
       append_real(evolution, s.stroke_mm);
       for (const real v : {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
                            p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
@@ -417,7 +426,10 @@ void run_report(const report_options& o, std::ostream& out) {
     if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
     tests.push_back(std::move(t));
   }
-  write_table_2(tests, o.component, o.estimator, out_dir, out);
+  const std::string table_2 = write_table_2(tests, o.component, o.estimator, out_dir, out);
+  std::vector<specimen_outcome> outcomes;
+  for (const auto& t : tests) outcomes.push_back({t.name, t.folder, t.confinement});
+  write_results_markdown(outcomes, table_2, out_dir / "results.md", out);
   if (o.no_figures) return;
   draw_figures(o, dir, out_dir, out);
 }

@@ -2,6 +2,7 @@
 // `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
 // specimens. A progress bar on a terminal, plain lines otherwise.
 #include "checkpointing.hpp"
+#include "provenance.hpp"
 #include "run_config.hpp"
 #include "stage_breakdown.hpp"
 #include "tool_support.hpp"
@@ -225,6 +226,7 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
     r.summary = test.summary();
     if (!test.rows().empty()) r.last = test.rows().back();
     for (const auto& w : r.summary.warnings) display.message(r.label + ": warning: " + w);
+    write_run_summary(c.test.output_dir, c, plan.invocation, r.summary, r.last);
     r.ok = true;
   } catch (const interrupted_error& e) {
     r.interrupted = true;
@@ -270,6 +272,7 @@ void print_result(std::ostream& out, const job_result& r) {
 
 struct run_options {
   std::string config, specimen = "mono3", size = "paper", output, resume;
+  std::vector<std::string> overrides;
   double checkpoint_minutes = 30;
   std::size_t checkpoint_steps = 0;
 };
@@ -283,8 +286,16 @@ void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) 
       ->capture_default_str();
 }
 
+/// The --set option of run and paper.
+void add_set_option(CLI::App* app, std::vector<std::string>& overrides) {
+  app->add_option("--set", overrides,
+                  "KEY=VALUE: a config key (as `run --help` lists them) set after the config file, e.g. --set "
+                  "confine.pressure=50e3; may be repeated");
+}
+
 struct paper_options {
   std::string size = "quick", output = "triaxial";
+  std::vector<std::string> overrides;
   std::vector<std::string> only;
   int jobs = 2;
   double checkpoint_minutes = 30;
@@ -304,8 +315,9 @@ command add_run_command(CLI::App& parent) {
                                  "Continue the run whose output folder this is from its newest good checkpoint "
                                  "(the config is the one the checkpoint recorded)")
                      ->check(CLI::ExistingDirectory);
+  add_set_option(app, o->overrides);
   resume->excludes(app->get_option("config"))->excludes(app->get_option("--specimen"))
-      ->excludes(app->get_option("--size"))->excludes(app->get_option("--output"));
+      ->excludes(app->get_option("--size"))->excludes(app->get_option("--output"))->excludes(app->get_option("--set"));
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   app->footer(config_help());
   return {app, [o](std::ostream& out) {
@@ -337,6 +349,8 @@ command add_run_command(CLI::App& parent) {
                 plan.invocation.config_text = config_text(o->config);
                 apply_config(plan.invocation.config_text, o->config, c);
               }
+              plan.invocation.overrides = o->overrides;
+              apply_overrides(o->overrides, c);
               if (!o->output.empty()) c.test.output_dir = o->output;
               if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
               refuse_earlier_checkpoints(c.test.output_dir);
@@ -361,11 +375,13 @@ command add_paper_command(CLI::App& parent) {
   app->add_option("--jobs", o->jobs, "Specimens run at once (one thread each)")->check(CLI::Range(1, 64))->capture_default_str();
   app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
+  add_set_option(app, o->overrides);
   return {app, [o](std::ostream& out) {
             std::vector<run_config> configs;
             std::vector<checkpoint_plan> plans;
             for (const auto& name : o->only.empty() ? paper_specimens() : o->only) {
               run_config c = preset(name, o->size);
+              apply_overrides(o->overrides, c);
               c.test.output_dir = (std::filesystem::path(o->output) / name).string();
               c.test.threads = 1;
               refuse_earlier_checkpoints(c.test.output_dir);
@@ -376,6 +392,7 @@ command add_paper_command(CLI::App& parent) {
               plan.invocation.specimen = name;
               plan.invocation.size = o->size;
               plan.invocation.threads = 1;
+              plan.invocation.overrides = o->overrides;
             }
             install_stop_handlers();
             std::vector<std::string> labels;
@@ -390,8 +407,9 @@ command add_paper_command(CLI::App& parent) {
                   if (stop_signal() != 0) {  // stopped before this specimen began
                     results[k].label = configs[k].test.label;
                     results[k].not_started = true;
-                    results[k].rerun = "granulartriax paper --only " + configs[k].test.label + " --size " + o->size +
-                                       " --output " + o->output;
+                    results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen + " --size " +
+                                       o->size + " --output " + o->output;
+                    for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
                     continue;
                   }
                   results[k] = run_test(configs[k], display, k, plans[k]);

@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -39,7 +40,27 @@ struct config_key {
 
 namespace detail {
 
-inline std::string show_real(real v) { return format("%.6g", v); }
+/// The shortest %g text that reads back as exactly `v`, so that what --help and run_summary.toml
+/// show is the value the test used.
+inline std::string show_real(real v) {
+  for (int digits = 6; digits < 17; ++digits) {
+    std::string s = format("%.*g", digits, v);
+    if (std::strtod(s.c_str(), nullptr) == v) return s;
+  }
+  return format("%.17g", v);
+}
+
+/// `s` as a TOML basic string: quoted, with quotes, backslashes and control characters escaped.
+inline std::string toml_quoted(const std::string& s) {
+  std::string out = "\"";
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (ch == '"' || ch == '\\') out += std::string("\\") + ch;
+    else if (u < 0x20 || u == 0x7f) out += format("\\u%04x", u);
+    else out += ch;
+  }
+  return out + "\"";
+}
 
 enum class check { any, positive, non_negative, fraction };
 
@@ -115,7 +136,7 @@ config_key enum_key(std::string name, std::string help, std::function<E&(run_con
 
 inline config_key string_key(std::string name, std::string help, std::function<std::string&(run_config&)> get) {
   return {std::move(name), "", std::move(help),
-          [get](const run_config& r) { return "\"" + get(const_cast<run_config&>(r)) + "\""; },
+          [get](const run_config& r) { return toml_quoted(get(const_cast<run_config&>(r))); },
           [get](run_config& r, const toml::node& n) -> std::string {
             auto v = n.value<std::string>();
             if (!n.is_string() || !v) return "must be a string";
@@ -422,6 +443,19 @@ inline void apply_config(const std::string& text, const std::string& file, run_c
   std::map<std::string, const config_key*> by_name;
   for (const auto& k : config_keys()) by_name[k.name] = &k;
   detail::read_table(file, t, "", c, by_name);
+}
+
+/// Applies each `KEY=VALUE` of `overrides` (the command line's --set, in order) to `c`, as if it
+/// were a line `KEY = VALUE` of a config file named "--set KEY=VALUE". Throws config_error for a
+/// missing '=', a newline, or whatever apply_config refuses.
+inline void apply_overrides(const std::vector<std::string>& overrides, run_config& c) {
+  for (const auto& o : overrides) {
+    const std::string where = "--set " + o;
+    const auto eq = o.find('=');
+    if (eq == std::string::npos || eq == 0) throw config_error(where + ": expected KEY=VALUE, e.g. confine.pressure=50e3");
+    if (o.find_first_of("\r\n") != std::string::npos) throw config_error(where + ": a value on one line only");
+    apply_config(o.substr(0, eq) + " = " + o.substr(eq + 1) + "\n", where, c);
+  }
 }
 
 /// Applies the config file `path` to `c` (what `granulartriax run CONFIG` does). Throws io_error

@@ -56,8 +56,8 @@ static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius)
 /// aligned) and r, vx, vy, vz, 1/m, wx, wy, wz as 8 in `motion` (64-byte aligned); particle q
 /// sits in slot q mod slots. With slots >= verlet_list::window_span() no particle is overwritten
 /// while an entry still reads it. The ring stays in L2 at any N: a copy of the whole store made
-/// each step (session 20) was written out to memory and read back from it above some 20,000
-/// particles, 96 bytes per particle each way (bench/README.md, session 21).
+/// each step was written out to memory and read back from it above some 20,000
+/// particles, 96 bytes per particle each way (bench/README.md, "What paid").
 struct packing_window {
   real* xyzr = nullptr;
   real* motion = nullptr;
@@ -72,7 +72,7 @@ struct packing_window {
 /// once inlined the compiler keeps only the loads a kernel uses (the distance test reads x, y, z
 /// and the radius). Reading the store in place replaced a 96-byte copy of every particle made
 /// each step, which cost more in the writes it took than it saved in cache lines: 1.07-1.11x on
-/// one thread at N = 5,000 to 200,000 (bench/README.md, session 14).
+/// one thread at N = 5,000 to 200,000 (bench/README.md, "What paid").
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;
@@ -120,7 +120,7 @@ inline void pack_particles(const store_particles& p, std::size_t begin, std::siz
     // The store's lines 512 particles ahead: the kernel packs a few hundred particles at a
     // time, too few for the hardware's prefetch to run ahead of 11 streams; without this the
     // window lost 2 % against the copy of the whole store at N = 20,000 (bench/README.md,
-    // session 21).
+    // "What paid").
     for (std::size_t i = b & ~std::size_t(7); i < e; i += 8) {
       const std::size_t f = std::min(i + 512, p.count - 1);
       for (const real* a : {p.x, p.y, p.z, p.r, p.vx, p.vy, p.vz, p.im, p.wx, p.wy, p.wz}) __builtin_prefetch(a + f);
@@ -200,7 +200,7 @@ static_assert(sizeof(kernel_load) == 64 && offsetof(kernel_load, torque) == 3 * 
 /// simulation's pair kernel adds into one while it walks the list and the particles it has
 /// passed are finished and their lines cleared for the particles the next entries reach
 /// (pair_forces(), `on_final`). Above the L3 cache a load buffer of the whole store was read
-/// and written twice a step, 256 bytes per particle-step (bench/README.md, session 22).
+/// and written twice a step, 256 bytes per particle-step (bench/README.md, "What paid").
 struct load_ring {
   kernel_load* lines = nullptr;
   std::size_t mask = 0;
@@ -494,7 +494,7 @@ void pair_forces_scalar(const P& p, neighbour::verlet_list& list,
 /// every entry into the next free slot of the batch and counts the slot only if the pair
 /// touches; a second pass gathers the rest of what the law needs of the touching pairs, from
 /// lines the test has just brought in. (The same done to the additions afterwards, selects
-/// instead of the branch on a new row, was slower: bench/README.md, 17 Dec 2026.)
+/// instead of the branch on a new row, was slower: bench/README.md, "What did not pay".)
 ///
 /// With `on_final`, the kernel walks the list a chunk (verlet_list::window_chunk entries) at a
 /// time; entering a chunk whose window starts above the last one's, it first adds in what it
@@ -613,7 +613,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
 
   // The entries of rows [row_begin, row_end) in one loop, each with its row from list.owners:
   // a loop per row ends after each row's 3-4 entries on a branch no predictor learns. At
-  // N = 20,000 this ran 1.10x faster; at 5,000 the same (bench/README.md, session 18).
+  // N = 20,000 this ran 1.10x faster; at 5,000 the same (bench/README.md, "What paid").
   GRANULARTRIAX_ASSERT(list.owners.size() == list.neighbours.size(),
                        "pair_forces_lanes: the list's owners are not indexed (verlet_list::index_owners())");
   const index_t* own = list.owners.data();
@@ -696,7 +696,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list,
       for (; k + 8 <= k_stop && n + 8 <= batch_t::capacity; k += 8) {
         // The list's lines 128 entries ahead (the history's three, and the rows' and the j's):
         // above the L3 cache the hardware's prefetch alone left the test waiting on them, 1.09x
-        // at N = 200,000 (bench/README.md, session 21). Up to the list's end, not past it.
+        // at N = 200,000 (bench/README.md, "What paid"). Up to the list's end, not past it.
         const std::size_t ahead = std::min<std::size_t>(std::size_t(k) + 128, k_end);
         const real* h = hist + ahead * hs;
         for (std::size_t line = 0; line < hs; ++line) __builtin_prefetch(h + 8 * line, 1);

@@ -1,0 +1,147 @@
+// SPDX-License-Identifier: MIT
+#include "results_markdown.hpp"
+
+#include "provenance.hpp"
+#include "tool_support.hpp"
+
+#include <cmath>
+#include <map>
+#include <optional>
+#include <set>
+#include <toml++/toml.h>
+
+namespace granulartriax::tool {
+
+namespace {
+
+// The paper's packing fraction (§2: "a packing density of 60 %") and its confinement criterion
+// (§3.4: the reconstructed pressure within 5 % of the applied one).
+constexpr real paper_packing_fraction = 0.60;
+constexpr real paper_confinement_tolerance_percent = 5;
+
+// The settings a reader needs to tell one main job from another, in this order.
+const char* const key_settings[] = {"material.glass_youngs_scale",
+                                    "time.time_step_fraction",
+                                    "shear.loading_rate",
+                                    "shear.rate_scale",
+                                    "shear.stroke",
+                                    "confine.model",
+                                    "confine.pressure",
+                                    "confine.ramp_time",
+                                    "checks.max_overlap"};
+
+/// A run_summary.toml, read.
+struct run_summary {
+  toml::table table;
+  std::string path;
+
+  [[nodiscard]] std::optional<real> result(const char* key) const {
+    return table["result"][key].value<double>();
+  }
+  /// A setting as TOML text ("" when absent).
+  [[nodiscard]] std::string setting(const std::string& key) const {
+    const toml::node* n =
+        table["settings"].as_table() ? table["settings"].as_table()->at_path(key).node() : nullptr;
+    if (!n) return "";
+    if (n->is_string()) return *n->value<std::string>();
+    if (n->is_integer()) return std::to_string(*n->value<long long>());
+    if (n->is_floating_point()) return detail::show_real(*n->value<double>());
+    return "?";
+  }
+  [[nodiscard]] std::string provenance(const char* key) const {
+    return table["provenance"][key].value_or(std::string());
+  }
+};
+
+std::optional<run_summary> read_run_summary(const std::filesystem::path& folder) {
+  const std::filesystem::path p = folder / run_summary_file;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) return std::nullopt;
+  try {
+    return run_summary{toml::parse_file(p.string()), p.string()};
+  } catch (const toml::parse_error& e) {
+    throw io_error(p.string(), static_cast<std::size_t>(e.source().begin.line), "",
+                   std::string(e.description()));
+  }
+}
+
+std::string or_dash(const std::optional<real>& v, const char* fmt, real scale = 1) {
+  return v ? format(fmt, scale * *v) : std::string("–");
+}
+
+} // namespace
+
+void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
+                            const std::filesystem::path& path, std::ostream& out) {
+  std::vector<std::optional<run_summary>> summaries;
+  for (const auto& t : tests) summaries.push_back(read_run_summary(t.folder));
+
+  std::string md = "<!-- Written by `granulartriax report`; run it again rather than edit this. -->\n";
+  // Provenance: the commits, and how the tests were run.
+  std::set<std::string> commits, versions, sizes;
+  std::size_t without = 0;
+  for (const auto& s : summaries) {
+    if (!s) {
+      ++without;
+      continue;
+    }
+    commits.insert(s->provenance("commit"));
+    versions.insert(s->provenance("version"));
+    sizes.insert(s->provenance("size"));
+  }
+  auto joined = [](const std::set<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : ", ") + ("`" + x + "`");
+    return s;
+  };
+  md += "\nMade by granulartriax " + joined(versions) + " at commit " + joined(commits) + ", size " +
+        joined(sizes) + " (every setting of a test is in its run_summary.toml).";
+  if (without)
+    md += format(
+        " %zu of the %zu tests have no run_summary.toml (written by an earlier tool, or not finished).",
+        without, tests.size());
+  md += "\n";
+  // The settings all tests share, then those that differ.
+  const run_summary* first = nullptr;
+  for (const auto& s : summaries)
+    if (s && !first) first = &*s;
+  if (first) {
+    std::string shared, differing;
+    for (const char* key : key_settings) {
+      const std::string v = first->setting(key);
+      bool same = true;
+      for (const auto& s : summaries)
+        if (s && s->setting(key) != v) same = false;
+      (same ? shared : differing) +=
+          std::string(same ? (shared.empty() ? "" : ", ") : (differing.empty() ? "" : ", ")) + "`" + key +
+          (same ? " = " + v : std::string()) + "`";
+    }
+    md += "Settings: " + shared + (differing.empty() ? "" : "; differing between the tests: " + differing) +
+          ".\n";
+  }
+
+  md +=
+      format("\n| specimen | grains | h0 [mm] | packing fraction (paper: %.2f) | peak deviatoric load [N] | "
+             "q at the "
+             "end [kPa] | volumetric strain at the end | membrane pressure from the contacts, start → end of "
+             "shearing (paper: within %g %%) |\n|---|---|---|---|---|---|---|---|\n",
+             paper_packing_fraction, paper_confinement_tolerance_percent);
+  for (std::size_t k = 0; k < tests.size(); ++k) {
+    const auto& s = summaries[k];
+    auto r = [&](const char* key) { return s ? s->result(key) : std::nullopt; };
+    std::string confinement = "–";
+    if (!tests[k].confinement.empty())
+      confinement = format("%+.1f %% → %+.1f %% (at %.1f mm)", tests[k].confinement.front().second,
+                           tests[k].confinement.back().second, tests[k].confinement.back().first);
+    md += "| " + tests[k].name + " | " + or_dash(r("grains"), "%.0f") + " | " +
+          or_dash(r("initial_height"), "%.2f", 1e3) + " | " + or_dash(r("packing_fraction"), "%.3f") + " | " +
+          or_dash(r("peak_deviatoric_load"), "%.1f") + " | " +
+          or_dash(r("final_deviatoric_stress"), "%.1f", 1e-3) + " | " +
+          or_dash(r("final_volumetric_strain"), "%.4f") + " | " + confinement + " |\n";
+  }
+  md += "\n" + table_2;
+  write_text_file(path.string(), md);
+  out << "results written to " << path.string() << "\n";
+}
+
+} // namespace granulartriax::tool
