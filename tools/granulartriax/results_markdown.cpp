@@ -33,7 +33,6 @@ const char* const key_settings[] = {"material.glass_youngs_scale",
 /// A run_summary.toml, read.
 struct run_summary {
   toml::table table;
-  std::string path;
 
   [[nodiscard]] std::optional<real> result(const char* key) const {
     return table["result"][key].value<double>();
@@ -58,7 +57,7 @@ std::optional<run_summary> read_run_summary(const std::filesystem::path& folder)
   std::error_code ec;
   if (!std::filesystem::is_regular_file(p, ec)) return std::nullopt;
   try {
-    return run_summary{toml::parse_file(p.string()), p.string()};
+    return run_summary{toml::parse_file(p.string())};
   } catch (const toml::parse_error& e) {
     throw io_error(p.string(), static_cast<std::size_t>(e.source().begin.line), "",
                    std::string(e.description()));
@@ -112,9 +111,8 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
       bool same = true;
       for (const auto& s : summaries)
         if (s && s->setting(key) != v) same = false;
-      (same ? shared : differing) +=
-          std::string(same ? (shared.empty() ? "" : ", ") : (differing.empty() ? "" : ", ")) + "`" + key +
-          (same ? " = " + v : std::string()) + "`";
+      std::string& list = same ? shared : differing;
+      list += (list.empty() ? "`" : ", `") + std::string(key) + (same ? " = " + v : std::string()) + "`";
     }
     md += "Settings: " + shared + (differing.empty() ? "" : "; differing between the tests: " + differing) +
           ".\n";

@@ -620,7 +620,7 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           }
           const auto near = [](const auto& got, const auto& want, real scale) {
             if constexpr (test::bitwise) return got == want;
-            else return std::abs(vec3(got - want).norm()) <= 1e-14 * scale;
+            else return vec3(got - want).norm() <= 1e-14 * scale;
           };
           std::size_t differ = 0;
           for (std::size_t i = 0; i < n; ++i)
