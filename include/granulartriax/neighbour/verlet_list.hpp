@@ -6,6 +6,7 @@
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/cell_grid.hpp>
+#include <granulartriax/neighbour/concepts.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
 #include <algorithm>
@@ -266,5 +267,7 @@ private:
   }
   std::size_t m_window_span = 0;
 };
+
+static_assert(NeighbourList<verlet_list>);
 
 } // namespace granulartriax::neighbour
