@@ -6,6 +6,7 @@
 #include <granulartriax/contact/concepts.hpp>
 #include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/pair_geometry.hpp>
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/material/material_table.hpp>
 
@@ -131,9 +132,9 @@ struct alignas(64) contact_batch {
     for (std::size_t h = 0; h < HistorySize; ++h) in[history + h][m] = history_k[h];
   }
 
-  /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is that of
-  /// the scalar pair kernel (pair_forces_scalar), operation for operation. Lanes past `size` in
-  /// the last vector repeat the last contact and are ignored.
+  /// Runs `law` on the batch: fills `out` and updates the history rows. The geometry is
+  /// pair_geometry()'s lane form, the scalar pair kernel's operation for operation. Lanes past
+  /// `size` in the last vector repeat the last contact and are ignored.
   /// Returns whether some contact has overlap > worst_ratio min(r_i, r_j), the comparison of
   /// kernel_stats::record() against the worst at the batch's start. If none has, recording them
   /// one by one would change nothing but the count: no comparison would pass, so that worst would
@@ -163,19 +164,11 @@ struct alignas(64) contact_batch {
     lane_mask worse(false);
     for (std::size_t m = 0; m < padded; m += lane_width) {
       const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
-      const lane s = ld(sum), ims = ld(inv_mass_sum), ri = ld(radius_i), rj = ld(radius_j);
-      const lane d = sqrt(ld(d2));
-      // One division for three reciprocals, as in the scalar kernel.
-      const lane inv = 1 / (d * s * ims);
-      geometry_lanes g;
-      g.normal = lane3{ld(dx), ld(dy), ld(dz)} * (s * ims * inv);
-      g.overlap = s - d;
-      g.radius = ri * rj * (d * ims * inv);
-      g.mass = d * s * inv;
-      g.lever_i = ri - lane(0.5) * g.overlap;
-      g.lever_j = rj - lane(0.5) * g.overlap;
+      const lane ri = ld(radius_i), rj = ld(radius_j);
       const lane3 wi{ld(wix), ld(wiy), ld(wiz)}, wj{ld(wjx), ld(wjy), ld(wjz)};
-      const lane3 v_rel = lane3{ld(dvx), ld(dvy), ld(dvz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
+      lane3 v_rel;
+      const geometry_lanes g = pair_geometry(lane3{ld(dx), ld(dy), ld(dz)}, ld(d2), ld(sum), ri, rj,
+                                             ld(inv_mass_sum), lane3{ld(dvx), ld(dvy), ld(dvz)}, wi, wj, v_rel);
       const result_lanes r = uniform ? rows::run_law(law, in, one_pair, history, m, g, v_rel, dt)
                                      : rows::run_law(law, in, youngs, m, g, v_rel, dt);
       const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
