@@ -4,11 +4,12 @@
 #pragma once
 
 #include <granulartriax/contact/contact_state.hpp>
+#include <granulartriax/contact/kernel_particles.hpp>
+#include <granulartriax/contact/pair_geometry.hpp>
 #include <granulartriax/core/types.hpp>
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <cstddef>
 
 namespace granulartriax::simulation {
@@ -36,31 +37,26 @@ void for_each_contact(const Sim& sim, Visit&& visit) {
   const auto& law = sim.law();
   const auto& materials = sim.materials();
   std::array<real, hs == 0 ? 1 : hs> history{};
+  // The particles and the geometry as the pair kernels see them (contact/pair_geometry.hpp).
+  const contact::store_particles p(s);
   for (std::size_t i = 0; i + 1 < list.offsets.size(); ++i) {
+    const contact::kernel_particle a = p[i];
     for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
       const index_t j = list.neighbours[k];
-      const vec3 dx = s.position(i) - s.position(j);
-      const real sum = s.radius[i] + s.radius[j];
-      const real d2 = dx.squaredNorm();
-      if (d2 >= sum * sum || d2 == 0) continue;
-      const real d = std::sqrt(d2);
-      contact::contact_geometry g;
-      g.normal = dx / d;
-      g.overlap = sum - d;
-      g.radius = s.radius[i] * s.radius[j] / sum;
-      g.mass = 1 / (s.inv_mass[i] + s.inv_mass[j]);
-      g.lever_i = s.radius[i] - 0.5 * g.overlap;
-      g.lever_j = s.radius[j] - 0.5 * g.overlap;
-      const vec3 v_rel = s.velocity(i) - s.velocity(j) -
-                         (g.lever_i * s.angular_velocity(i) + g.lever_j * s.angular_velocity(j)).cross(g.normal);
+      const contact::kernel_particle b = p[j];
+      vec3 dx;
+      real d2, sum;
+      if (!contact::touching(a, b, dx, d2, sum) || d2 == 0) continue;
+      vec3 v_rel;
+      const contact::contact_geometry g = contact::pair_geometry(a, b, dx, d2, sum, v_rel);
       std::copy_n(list.history.data() + static_cast<std::size_t>(k) * hs, hs, history.data());
-      const contact::contact_result r =
-          law.evaluate(materials.constants(s.material[i], s.material[j]), g, v_rel, sim.time_step(), history.data());
+      const contact::contact_result r = law.evaluate(materials.constants(a.material, b.material), g, v_rel,
+                                                     sim.time_step(), history.data());
       contact_view c;
       c.i = static_cast<index_t>(i);
       c.j = j;
       c.normal = g.normal;
-      c.point = s.position(i) - g.lever_i * g.normal;
+      c.point = contact::contact_point(a.position, g);
       c.overlap = g.overlap;
       c.force = r.force;
       c.normal_force = r.force.dot(g.normal);
