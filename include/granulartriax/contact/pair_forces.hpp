@@ -19,7 +19,8 @@
 #include <granulartriax/contact/wall_forces.hpp>
 // IWYU pragma: end_exports
 #include <granulartriax/material/material_table.hpp>
-#include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/neighbour/concepts.hpp>
+#include <granulartriax/neighbour/verlet_list.hpp>  // the default NeighbourList
 
 #include <cstddef>
 
@@ -31,12 +32,13 @@ namespace granulartriax::contact {
 /// `on_final(q)`, when given, is called with bounds that only grow, at points where every
 /// particle below q has received all of this call's contributions (and no later entry reads
 /// it): the caller may finish those particles and reuse their lines of a load_ring. Entries
-/// read only particles of their chunk's window (verlet_list::window_lo, window_hi), so a ring
+/// read only particles of their chunk's window (NeighbourList: window_lo, window_hi), so a ring
 /// of window_span() lines suffices for the lane form, and the largest window_hi[c + 1] -
 /// window_lo[c] for the scalar one. The last particles are the caller's to finish after the
 /// call.
-template <ContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
-void pair_forces(const P& p, neighbour::verlet_list& list, const material::material_table& materials,
+template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
+          class Final = no_flush>
+void pair_forces(const P& p, List& list, const material::material_table& materials,
                  const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
                  kernel_stats& stats, Final&& on_final = {}) {
   if constexpr (LaneContactLaw<Law>)

@@ -15,7 +15,7 @@
 #include <granulartriax/contact/pair_geometry.hpp>
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/material/material_table.hpp>
-#include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/neighbour/concepts.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -45,12 +45,13 @@ inline constexpr bool packed_kernels = std::same_as<detail::simd_tag, detail::av
 /// lines the test has just brought in. (The same done to the additions afterwards, selects
 /// instead of the branch on a new row, was slower: bench/README.md, "What did not pay".)
 ///
-/// With `on_final`, the kernel walks the list a chunk (verlet_list::window_chunk entries) at a
+/// With `on_final`, the kernel walks the list a chunk (List::window_chunk entries) at a
 /// time; entering a chunk whose window starts above the last one's, it first adds in what it
 /// holds (the batch, the open row's sums) and calls on_final(window_lo): every particle below
 /// has all of this call's contributions in `out`.
-template <LaneContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
-void pair_forces_lanes(const P& p, neighbour::verlet_list& list, const material::material_table& materials,
+template <LaneContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
+          class Final = no_flush>
+void pair_forces_lanes(const P& p, List& list, const material::material_table& materials,
                        const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
                        kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
@@ -141,7 +142,7 @@ void pair_forces_lanes(const P& p, neighbour::verlet_list& list, const material:
   index_t k = row_begin < row_end ? off[row_begin] : 0;
   const index_t k_end = row_begin < row_end ? off[row_end] : 0;
   constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
-  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  constexpr std::size_t chunk = List::window_chunk;
   GRANULARTRIAX_ASSERT(!tell || list.window_lo.size() == (list.size() + chunk - 1) / chunk,
                        "pair_forces_lanes: the list's windows are not indexed (verlet_list::index_owners())");
   if constexpr (std::same_as<L, load_ring>)

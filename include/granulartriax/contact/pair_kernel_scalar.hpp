@@ -9,7 +9,7 @@
 #include <granulartriax/contact/kernel_particles.hpp>
 #include <granulartriax/contact/pair_geometry.hpp>
 #include <granulartriax/material/material_table.hpp>
-#include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/neighbour/concepts.hpp>
 
 #include <algorithm>
 #include <concepts>
@@ -24,8 +24,9 @@ namespace granulartriax::contact {
 /// j receives its share per contact. `on_final(q)` as in pair_forces(), at the start of each row
 /// whose first entry opens a new chunk of the list (so a load ring must hold two chunks'
 /// windows: the row may run into the next chunk).
-template <ContactLaw Law, KernelParticles P, KernelLoads L = kernel_load*, class Final = no_flush>
-void pair_forces_scalar(const P& p, neighbour::verlet_list& list, const material::material_table& materials,
+template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
+          class Final = no_flush>
+void pair_forces_scalar(const P& p, List& list, const material::material_table& materials,
                         const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
                         kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
@@ -36,7 +37,7 @@ void pair_forces_scalar(const P& p, neighbour::verlet_list& list, const material
   real* hist = list.history.data();
   kernel_stats st = stats; // a local copy stays in registers
   constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
-  constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+  constexpr std::size_t chunk = List::window_chunk;
   std::size_t told_chunk = ~std::size_t(0);
 
   for (std::size_t i = row_begin; i < row_end; ++i) {

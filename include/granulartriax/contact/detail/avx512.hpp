@@ -12,7 +12,7 @@
 #include <granulartriax/contact/kernel_particles.hpp>
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/types.hpp>
-#include <granulartriax/neighbour/verlet_list.hpp>
+#include <granulartriax/neighbour/concepts.hpp>
 
 #include <algorithm>
 #include <bit>
@@ -72,9 +72,11 @@ template <class Batch, std::size_t HistorySize, class L>
 /// The packing of the particles into their window as the kernel enters each chunk of the list:
 /// none (active() is false, so the kernel walks the list by chunks only for `on_final`).
 template <class Tag, class P> struct window_packing {
-  window_packing(const P&, const packed_particles&, const neighbour::verlet_list&, index_t, index_t) {}
+  template <class List>
+  window_packing(const P&, const packed_particles&, const List&, index_t, index_t) {}
   [[nodiscard]] static constexpr bool active() { return false; }
-  void enter(const P&, const neighbour::verlet_list&, std::size_t) {}
+  template <class List>
+  void enter(const P&, const List&, std::size_t) {}
 };
 
 #ifdef GRANULARTRIAX_CONTACT_AVX512
@@ -326,10 +328,11 @@ template <class P> struct window_packing<avx512_tag, P> {
   std::size_t last_hi = 0;    ///< the end of the last chunk's window
   bool packing = false;
 
-  window_packing([[maybe_unused]] const P& p, const packed_particles& pos, const neighbour::verlet_list& list,
+  template <class List>
+  window_packing([[maybe_unused]] const P& p, const packed_particles& pos, const List& list,
                  index_t k, index_t k_end) {
     if constexpr (std::same_as<P, store_particles>) {
-      constexpr std::size_t chunk = neighbour::verlet_list::window_chunk;
+      constexpr std::size_t chunk = List::window_chunk;
       last_hi = k < k_end ? list.window_hi[(k_end - 1) / chunk] : 0;
       packing = pos.xyzr != nullptr;
       GRANULARTRIAX_ASSERT(
@@ -339,7 +342,8 @@ template <class P> struct window_packing<avx512_tag, P> {
     }
   }
   [[nodiscard]] bool active() const { return packing; }
-  void enter(const P& p, const neighbour::verlet_list& list, std::size_t c) {
+  template <class List>
+  void enter(const P& p, const List& list, std::size_t c) {
     if constexpr (std::same_as<P, store_particles>) {
       if (packing && list.window_hi[c] > packed_end) {
         const std::size_t from = std::max<std::size_t>(list.window_lo[c], packed_end);
