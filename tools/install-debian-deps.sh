@@ -13,6 +13,7 @@ packages=(
   python3-matplotlib          # figures
   clang libclang-rt-14-dev    # clang++ 14 and its libFuzzer (-fsanitize=fuzzer): the fuzz preset, fuzz/
   libomp-14-dev               # LLVM OpenMP with Archer (ThreadSanitizer-aware OpenMP): the tsan preset
+  clang-format                # clang-format 14: the layout of the C++ files, checked by tools/check-format.sh
 )
 missing=()
 for p in "${packages[@]}"; do
