@@ -17,7 +17,7 @@
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/triaxial/cylinder_fill.hpp>
 #include <granulartriax/triaxial/settle.hpp>
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 #include <granulartriax/io/checkpoint_file.hpp>
 
 #include <benchmark/benchmark.h>
@@ -260,7 +260,7 @@ double pair_kernel_seconds(const contact::store_particles& p, std::size_t n, con
 void run_confined(benchmark::State& state, int threads) {
   for (auto _ : state) {
     const triaxial::triaxial_params params = confined_specimen(threads);
-    std::optional<triaxial::triaxial_test<>> test(std::in_place, params);
+    std::optional<triaxial::triaxial_protocol<confinement::radial_body_force>> test(std::in_place, params);
     const std::string dir = test->checkpoint_directory();
     const auto saved = std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
     bool resumed = false;

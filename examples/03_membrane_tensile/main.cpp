@@ -5,7 +5,7 @@
 //   03_membrane_tensile [r_m in mm, default 0.5] [k_n N/m, default 300] [k_t N/m, default 150]
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/membrane/membrane.hpp>
-#include <granulartriax/membrane/strip_tensile_test.hpp>
+#include <granulartriax/membrane/strip_tensile.hpp>
 
 #include <cstdio>
 #include <cstdlib>
@@ -23,7 +23,7 @@ membrane::strip_tensile_result pull(const material::paper_materials& p, double r
   q.strip.material = p.membrane;  // Table 1: E 0.25 GPa, nu 0.25, rho 1100 kg/m^3
   q.law = {.normal_stiffness = k_n, .tangential_stiffness = k_t};
   q.strain = 1e-3;                // a slow pull to 0.1 % over 3 periods of the strip's first mode
-  return membrane::strip_tensile_test(p.table, q);
+  return membrane::strip_tensile(p.table, q);
 }
 
 } // namespace

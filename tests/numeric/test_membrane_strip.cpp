@@ -3,7 +3,7 @@
 // bonded lattice approaches the plane-stress theory of docs/membrane.md as the lattice is refined.
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/membrane/membrane.hpp>
-#include <granulartriax/membrane/strip_tensile_test.hpp>
+#include <granulartriax/membrane/strip_tensile.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -19,7 +19,7 @@ membrane::strip_tensile_result pull(double particle_radius, double k_t = 150) {
   q.strip.particle_radius = particle_radius;
   q.strip.material = p.membrane;
   q.law = {.normal_stiffness = 300, .tangential_stiffness = k_t};
-  return membrane::strip_tensile_test(p.table, q);
+  return membrane::strip_tensile(p.table, q);
 }
 } // namespace
 

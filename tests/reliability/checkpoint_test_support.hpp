@@ -6,7 +6,8 @@
 #include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/simulation/simulation.hpp>
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/confinement/confinement.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -144,10 +145,14 @@ struct reference_run {
   std::vector<std::size_t> stage_steps;
 };
 
-inline reference_run run_reference(const triaxial::triaxial_params& p) {
+/// The paper's protocol, under its radial body force.
+using paper_protocol = triaxial::triaxial_protocol<confinement::radial_body_force>;
+
+template <class Protocol = paper_protocol>
+reference_run run_reference(const triaxial::triaxial_params& p) {
   reference_run ref;
   {
-    triaxial::triaxial_test<> t(p);
+    Protocol t(p);
     t.consolidate();
     ref.stage_steps.push_back(t.sim().step_count());
     t.build_membrane();
@@ -165,10 +170,11 @@ inline reference_run run_reference(const triaxial::triaxial_params& p) {
 
 /// Runs `p` stopping (stop_requested) at each of `stops`, resuming from disk each time in a new
 /// test object; returns the final state.
-inline std::string run_with_stops(const triaxial::triaxial_params& p, const std::vector<std::size_t>& stops) {
+template <class Protocol = paper_protocol>
+std::string run_with_stops(const triaxial::triaxial_params& p, const std::vector<std::size_t>& stops) {
   std::size_t next_stop = 0, resumes = 0;
   for (;;) {
-    triaxial::triaxial_test<> t(p);
+    Protocol t(p);
     triaxial::checkpoint_options o;
     o.every_steps = 997;  // periodic ones too, which the resume must skip past
     o.keep = 2;
@@ -178,7 +184,7 @@ inline std::string run_with_stops(const triaxial::triaxial_params& p, const std:
     if (resumes > 0) {
       const auto g = io::newest_good_checkpoint(t.checkpoint_directory());
       REQUIRE(g);
-      REQUIRE(triaxial::triaxial_test<>::checkpoint_note(g->payload, g->path) == "test");
+      REQUIRE(triaxial::checkpoint_note(g->payload, g->path) == "test");
       t.resume(g->payload, g->path);
     }
     try {

@@ -5,7 +5,7 @@
 #include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/simulation/simulation.hpp>
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -173,13 +173,13 @@ TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoint
           "[checkpoint][triaxial]") {
   const fs::path dir = fresh_dir("earlier");
   {
-    triaxial::triaxial_test<> t(tiny_test(dir));
+    paper_protocol t(tiny_test(dir));
     triaxial::checkpoint_options o;
     o.stop_requested = [&] { return t.sim().step_count() >= 300; };
     t.set_checkpoints(o);
     REQUIRE_THROWS_AS(t.run(), interrupted_error);
   }
-  triaxial::triaxial_test<> t(tiny_test(dir));
+  paper_protocol t(tiny_test(dir));
   triaxial::checkpoint_options o;
   o.every_steps = 100;
   t.set_checkpoints(o);
@@ -188,7 +188,7 @@ TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoint
   // A payload cut in the middle: resume throws, and the half-restored test refuses to run.
   const auto g = io::newest_good_checkpoint((dir / "checkpoints").string());
   REQUIRE(g);
-  triaxial::triaxial_test<> u(tiny_test(dir));
+  paper_protocol u(tiny_test(dir));
   REQUIRE_THROWS_AS(u.resume(g->payload.substr(0, g->payload.size() / 2), "cut"), io_error);
   REQUIRE_THROWS_WITH(u.run(), Catch::Contains("resume() failed"));
   fs::remove_all(dir);
@@ -199,7 +199,7 @@ TEST_CASE("triaxial test: resume refuses other parameters, naming the first that
   auto p = tiny_test(dir);
   std::string payload;
   {
-    triaxial::triaxial_test<> t(p);
+    paper_protocol t(p);
     triaxial::checkpoint_options o;
     std::size_t target = 200;
     o.stop_requested = [&] { return t.sim().step_count() >= target; };
@@ -210,10 +210,10 @@ TEST_CASE("triaxial test: resume refuses other parameters, naming the first that
     payload = g->payload;
   }
   p.pressure = 50e3;
-  triaxial::triaxial_test<> t(p);
+  paper_protocol t(p);
   REQUIRE_THROWS_WITH(t.resume(payload, "ck.gtxc"),
                       Catch::Contains("ck.gtxc") && Catch::Contains("pressure = 100000") && Catch::Contains("pressure = 50000"));
-  triaxial::triaxial_test<> u(tiny_test(dir));
+  paper_protocol u(tiny_test(dir));
   u.consolidate();
   REQUIRE_THROWS_WITH(u.resume(payload, "ck.gtxc"), Catch::Contains("before any stage"));
   fs::remove_all(dir);

@@ -7,7 +7,7 @@
 #include "checkpointing.hpp"
 #include "run_config.hpp"
 
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/parameters.hpp>
 #include <string>
 
 namespace granulartriax::tool {

@@ -2,6 +2,7 @@
 // `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
 // specimens. A progress bar on a terminal, plain lines otherwise.
 #include "checkpointing.hpp"
+#include "protocols.hpp"
 #include "provenance.hpp"
 #include "run_config.hpp"
 #include "stage_breakdown.hpp"
@@ -9,7 +10,7 @@
 
 #include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/checkpoint_fields.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -169,14 +170,17 @@ struct checkpoint_plan {
   const io::good_checkpoint* resume = nullptr;  ///< continue from this one
 };
 
-job_result run_test(const run_config& c, progress_display& display, std::size_t job, const checkpoint_plan& plan) {
+/// One test with the protocol `Protocol`.
+template <class Protocol>
+job_result run_test_with(const run_config& c, progress_display& display, std::size_t job,
+                         const checkpoint_plan& plan) {
   job_result r;
   r.label = c.test.label;
   r.output_dir = c.test.output_dir;
   const auto t0 = clock_type::now();
   try {
     const real stroke_end = c.test.stroke;
-    triaxial::triaxial_test<> test(c.test, [&](const triaxial::progress_info& i) { display.update(job, i, stroke_end); });
+    Protocol test(c.test, [&](const triaxial::progress_info& i) { display.update(job, i, stroke_end); });
     triaxial::checkpoint_options checkpoints;
     checkpoints.every_steps = plan.steps;
     checkpoints.every_seconds = 60 * plan.minutes;
@@ -236,6 +240,22 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
   }
   r.wall_seconds = std::chrono::duration<double>(clock_type::now() - t0).count();
   return r;
+}
+
+/// One test with the protocol of its confinement (chosen here, once).
+job_result run_test(const run_config& c, progress_display& display, std::size_t job,
+                    const checkpoint_plan& plan) {
+  try {
+    return with_protocol(c.confinement, [&]<class Protocol>(std::type_identity<Protocol>) {
+      return run_test_with<Protocol>(c, display, job, plan);
+    });
+  } catch (const std::exception& e) {  // an unknown name, which the config reader refuses first
+    job_result r;
+    r.label = c.test.label;
+    r.output_dir = c.test.output_dir;
+    r.error = e.what();
+    return r;
+  }
 }
 
 /// The message and exit status of runs stopped by a signal.
@@ -335,7 +355,7 @@ command add_run_command(CLI::App& parent) {
                 for (const auto& w : why) text += "\n  " + w;
                 throw error(text);
               }
-              plan.invocation = decode_invocation(triaxial::triaxial_test<>::checkpoint_note(found->payload, found->path),
+              plan.invocation = decode_invocation(triaxial::checkpoint_note(found->payload, found->path),
                                                   found->path);
               plan.resume = &*found;
               c = config_of(plan.invocation);

@@ -6,7 +6,9 @@
 
 #include "tool_support.hpp"
 
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include "protocols.hpp"
+
+#include <granulartriax/triaxial/parameters.hpp>
 
 #include <toml++/toml.h>
 
@@ -25,6 +27,7 @@ namespace granulartriax::tool {
 /// What a config file describes: the test and where its files go.
 struct run_config {
   triaxial::triaxial_params test;
+  std::string confinement = "radial_body_force";  ///< confine.model: which protocol runs (protocols.hpp)
   std::string consolidated;  ///< a consolidated.csv to start from instead of pouring ("" = pour)
 };
 
@@ -175,10 +178,13 @@ inline const std::vector<config_key>& config_keys() {
     k.push_back(real_key("membrane.tangential_stiffness", "N/m", "bond k_t", [](run_config& r) -> real& { return r.test.bond.tangential_stiffness; }, check::non_negative));
     k.push_back(real_key("membrane.normal_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.normal_damping; }, check::non_negative));
     k.push_back(real_key("membrane.tangential_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.tangential_damping; }, check::non_negative));
-    k.push_back(enum_key<triaxial::confinement_model>("confine.model", "confinement policy", [](run_config& r) -> triaxial::confinement_model& { return r.test.confinement; },
-                                                      {{"radial_body_force", triaxial::confinement_model::radial_body_force},
-                                                       {"follower_pressure", triaxial::confinement_model::follower_pressure},
-                                                       {"servo_cylinder", triaxial::confinement_model::servo_cylinder}}));
+    k.push_back(enum_key<std::string>(
+        "confine.model", "confinement policy", [](run_config& r) -> std::string& { return r.confinement; },
+        [] {
+          std::vector<std::pair<std::string, std::string>> choices;
+          for (const auto& name : confinement_names()) choices.emplace_back(name, name);
+          return choices;
+        }()));
     k.push_back(real_key("confine.pressure", "Pa", "confining pressure P", [](run_config& r) -> real& { return r.test.pressure; }));
     k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time", [](run_config& r) -> real& { return r.test.ramp_time; }));
     k.push_back(real_key("confine.hold_time", "s", "at least this long at full P before shearing", [](run_config& r) -> real& { return r.test.hold_time; }, check::non_negative));

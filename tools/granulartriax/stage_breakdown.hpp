@@ -6,7 +6,7 @@
 
 #include "tool_support.hpp"
 
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/parameters.hpp>
 
 #include <sys/resource.h>
 

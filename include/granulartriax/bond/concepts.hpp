@@ -42,6 +42,14 @@ concept BondLaw = requires(const T law, const bond_geometry& g, const vec3& v, r
   { law.evaluate(g, v, dt, spring) } -> std::same_as<bond_result>;
 };
 
+/// DescribedBondLaw: a BondLaw that names its parameters, as the triaxial protocol needs them
+/// for its checkpoints (which refuse to resume with other values).
+/// Requirement: `law.for_each_parameter(f)` calls `f(const char* name, real value)` for each
+/// parameter, always in the same order. Models: linear_bond.
+template <class T>
+concept DescribedBondLaw =
+    BondLaw<T> && requires(const T law) { law.for_each_parameter([](const char*, real) {}); };
+
 /// bond_geometry of lane_width bonds, one per lane (core/lanes.hpp).
 struct bond_geometry_lanes {
   lane3 normal;

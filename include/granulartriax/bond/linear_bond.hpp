@@ -71,6 +71,15 @@ struct linear_bond {
       throw config_error(who + "tangential_damping must be >= 0, got " + std::to_string(tangential_damping) + " N s/m");
   }
 
+  /// f(name, value) for the four parameters, in the order above.
+  template <class F>
+  void for_each_parameter(F&& f) const {
+    f("normal_stiffness", normal_stiffness);
+    f("tangential_stiffness", tangential_stiffness);
+    f("normal_damping", normal_damping);
+    f("tangential_damping", tangential_damping);
+  }
+
   /// Force on i and torques of one bond; advances the tangential spring `spring` [m].
   /// \param g geometry of the bond \param v_rel velocity of i's contact point relative to j's
   /// [m/s] \param dt time step [s]
@@ -107,6 +116,6 @@ struct linear_bond {
   }
 };
 
-static_assert(LaneBondLaw<linear_bond>);
+static_assert(LaneBondLaw<linear_bond> && DescribedBondLaw<linear_bond>);
 
 } // namespace granulartriax::bond

@@ -3,6 +3,7 @@
 // P A n, shared among its three vertices (beyond the paper, which states the limits of eq. 8).
 #pragma once
 
+#include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/confinement/ramp.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -11,7 +12,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <memory>
 #include <string>
 #include <vector>
 
@@ -42,35 +42,59 @@ inline vec3 triangle_vertex_force(const vec3& a, const vec3& b, const vec3& c, r
 /// add up to zero exactly, whatever its shape.
 class follower_pressure {
 public:
-  follower_pressure(follower_pressure_params p, std::vector<std::array<index_t, 3>> triangles)
-      : m_p(p), m_state(std::make_shared<state>()) {
-    const std::string who = "granulartriax::follower_pressure";
-    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
-      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
-    if (triangles.empty()) throw config_error(who + ": no triangles to load");
-    if (!(p.area_scale > 0 && p.area_scale <= 1))
-      throw config_error(who + ": area_scale must lie in (0, 1], got " + std::to_string(p.area_scale));
-    p.ramp.validate(who);
-    m_state->triangles = std::move(triangles);
+  /// Unset: the protocol sets it up with install(sim, frame).
+  follower_pressure() = default;
+  follower_pressure(follower_pressure_params p, std::vector<std::array<index_t, 3>> triangles) : m_p(p) {
+    m_triangles = std::move(triangles);
+    validate();
   }
 
+  static constexpr bool follows_every_step = false;
+  static constexpr int parameter_code = 1;
+
+  template <class Sim>
+  void prepare(Sim&, const confinement_frame&) {}
+  /// P on the frame's triangles, scaled by (R_c - r_m) / R_c so that the contact pressure on the
+  /// specimen's surface is P; then install(sim).
+  template <class Sim>
+  void install(Sim& sim, const confinement_frame& f) {
+    m_p = {.pressure = f.pressure,
+           .ramp = f.ramp,
+           .area_scale = (f.membrane_radius - f.particle_radius) / f.membrane_radius};
+    m_triangles = f.triangles ? *f.triangles : std::vector<std::array<index_t, 3>>{};
+    m_axis_x = f.axis_x;
+    m_axis_y = f.axis_y;
+    validate();
+    install(sim);
+  }
+  template <class Sim>
+  void after_steps(Sim&) {}
+  /// An imposed pressure: it holds P by construction.
+  template <class Sim>
+  [[nodiscard]] bool holds_pressure(const Sim&, real) const { return true; }
+  /// Its triangles go into the checkpoint through triangles(): a 0 keeps the layout.
+  void save(binary_writer& w) const { w.put<real>(0); }
+  void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
+
+  /// Registers the force hook and the permute hook that keeps the triangles right through
+  /// re-sorts. Both read this object: it must stay where it is while the simulation runs.
   template <class Sim>
   void install(Sim& sim) {
     const std::size_t n = sim.particles().size();
-    for (const auto& t : m_state->triangles)
+    for (const auto& t : m_triangles)
       for (index_t v : t)
         if (v >= n)
           throw config_error("granulartriax::follower_pressure: triangle vertex " + std::to_string(v) +
                              " is not a particle (" + std::to_string(n) + " particles)");
-    auto st = m_state;
-    const follower_pressure_params p = m_p;
-    sim.add_force_hook([st, p](Sim& x) { apply(x.particles(), p.ramp(x.time()) * p.pressure * p.area_scale, st->triangles); },
-                      "confinement");
-    sim.add_permute_hook([st](const std::vector<index_t>& new_to_old) {
-      st->old_to_new.resize(new_to_old.size());
-      for (std::size_t k = 0; k < new_to_old.size(); ++k) st->old_to_new[new_to_old[k]] = static_cast<index_t>(k);
-      for (auto& t : st->triangles)
-        for (index_t& v : t) v = st->old_to_new[v];
+    sim.add_force_hook([this](Sim& x) {
+      apply(x.particles(), m_p.ramp(x.time()) * m_p.pressure * m_p.area_scale, m_triangles);
+    }, "confinement");
+    sim.add_permute_hook([this](const std::vector<index_t>& new_to_old) {
+      m_old_to_new.resize(new_to_old.size());
+      for (std::size_t k = 0; k < new_to_old.size(); ++k)
+        m_old_to_new[new_to_old[k]] = static_cast<index_t>(k);
+      for (auto& t : m_triangles)
+        for (index_t& v : t) v = m_old_to_new[v];
     });
   }
 
@@ -78,6 +102,11 @@ public:
   template <class Sim>
   [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
 
+  /// radial_inward_force() about the frame's axis (the origin before install(sim, frame)).
+  template <class Sim>
+  [[nodiscard]] real radial_inward_force(const Sim& sim) const {
+    return radial_inward_force(sim, m_axis_x, m_axis_y);
+  }
   /// The sum of the inward radial components (about the vertical axis through (axis_x, axis_y)
   /// [m]) of the forces it applies now to the free (not group_fixed) vertices [N]: the
   /// confinement term of the membrane's force balance.
@@ -86,7 +115,7 @@ public:
     const auto& s = sim.particles();
     const real p = m_p.ramp(sim.time()) * m_p.pressure * m_p.area_scale;
     real sum = 0;
-    for (const auto& t : m_state->triangles) {
+    for (const auto& t : m_triangles) {
       const vec3 f = triangle_vertex_force(s.position(t[0]), s.position(t[1]), s.position(t[2]), p);
       for (index_t v : t) {
         if (s.groups[v] & storage::group_fixed) continue;
@@ -96,7 +125,8 @@ public:
     }
     return sum;
   }
-  [[nodiscard]] const std::vector<std::array<index_t, 3>>& triangles() const { return m_state->triangles; }
+  /// The triangles it loads, as slots of the store now.
+  [[nodiscard]] const std::vector<std::array<index_t, 3>>& triangles() const { return m_triangles; }
 
   /// Adds -p A n / 3 to the three vertices of every triangle.
   static void apply(storage::particle_store& s, real p, const std::vector<std::array<index_t, 3>>& triangles) {
@@ -108,12 +138,22 @@ public:
   }
 
 private:
-  struct state {
-    std::vector<std::array<index_t, 3>> triangles;
-    std::vector<index_t> old_to_new;
-  };
+  void validate() const {
+    const std::string who = "granulartriax::follower_pressure";
+    if (!(m_p.pressure > 0) || !std::isfinite(m_p.pressure))
+      throw config_error(who + ": pressure must be positive, got " + std::to_string(m_p.pressure) + " Pa");
+    if (m_triangles.empty()) throw config_error(who + ": no triangles to load");
+    if (!(m_p.area_scale > 0 && m_p.area_scale <= 1))
+      throw config_error(who + ": area_scale must lie in (0, 1], got " + std::to_string(m_p.area_scale));
+    m_p.ramp.validate(who);
+  }
+
   follower_pressure_params m_p;
-  std::shared_ptr<state> m_state;
+  std::vector<std::array<index_t, 3>> m_triangles;
+  std::vector<index_t> m_old_to_new;  ///< scratch of the permute hook
+  real m_axis_x = 0, m_axis_y = 0;    ///< the specimen axis of radial_inward_force(sim) [m]
 };
+
+static_assert(ConfinementPolicy<follower_pressure>);
 
 } // namespace granulartriax::confinement

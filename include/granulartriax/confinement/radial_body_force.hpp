@@ -3,6 +3,7 @@
 // horizontally towards the specimen axis (triaxial-segregated-dem.tex §3.3, eq. 6-8).
 #pragma once
 
+#include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/confinement/ramp.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -10,7 +11,6 @@
 
 #include <cmath>
 #include <cstddef>
-#include <memory>
 #include <numbers>
 #include <string>
 
@@ -49,18 +49,40 @@ struct radial_body_force_params {
 /// F_c (N_p - N_rings) / N_p; without clamped particles, to F_c.
 class radial_body_force {
 public:
-  explicit radial_body_force(radial_body_force_params p) : m_p(p) {
-    const std::string who = "granulartriax::radial_body_force";
-    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
-      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
-    if (!(p.initial_radius > 0))
-      throw config_error(who + ": initial_radius must be positive, got " + std::to_string(p.initial_radius) + " m");
-    if (!(p.loaded_radius >= 0) || !(p.loaded_radius <= p.initial_radius))
-      throw config_error(who + ": loaded_radius must lie in [0, initial_radius], got " + std::to_string(p.loaded_radius) + " m");
-    if (!(p.initial_height > 0))
-      throw config_error(who + ": initial_height must be positive, got " + std::to_string(p.initial_height) + " m");
-    p.ramp.validate(who);
+  /// Unset: the protocol sets it up with install(sim, frame).
+  radial_body_force() = default;
+  explicit radial_body_force(radial_body_force_params p) : m_p(p) { validate(m_p); }
+
+  static constexpr bool follows_every_step = false;
+  static constexpr int parameter_code = 0;
+
+  /// Nothing to add before the force acts.
+  template <class Sim>
+  void prepare(Sim&, const confinement_frame&) {}
+  /// The paper's set-up from the specimen: r0 the membrane's centres, F_c on the specimen's
+  /// surface (loaded_radius = R_c - r_m), h0 after consolidation; then install(sim).
+  template <class Sim>
+  void install(Sim& sim, const confinement_frame& f) {
+    m_p = {.pressure = f.pressure,
+           .initial_radius = f.membrane_radius,
+           .initial_height = f.initial_height,
+           .loaded_radius = f.membrane_radius - f.particle_radius,
+           .ramp = f.ramp,
+           .axis_x = f.axis_x,
+           .axis_y = f.axis_y,
+           .top_platen = f.top_platen,
+           .bottom_platen = f.bottom_platen};
+    validate(m_p);
+    install(sim);
   }
+  template <class Sim>
+  void after_steps(Sim&) {}
+  /// An imposed force: it holds P by construction.
+  template <class Sim>
+  [[nodiscard]] bool holds_pressure(const Sim&, real) const { return true; }
+  /// No state of its own beyond what install() recomputes: a 0 keeps the checkpoint's layout.
+  void save(binary_writer& w) const { w.put<real>(0); }
+  void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
 
   /// Counts the membrane particles (N_p) and registers the body force as a force hook.
   template <class Sim>
@@ -75,11 +97,10 @@ public:
       throw config_error("granulartriax::radial_body_force: the simulation has no free membrane particle to load");
     if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
       throw config_error("granulartriax::radial_body_force: top_platen/bottom_platen name planes the simulation does not have");
-    m_state->loaded = n;
-    m_state->initial_force = total_force() / static_cast<real>(n);
-    auto shared = m_state;
-    const radial_body_force_params p = m_p;
-    sim.add_force_hook([shared, p](Sim& x) { apply(x, p, *shared); }, "confinement");
+    m_state.loaded = n;
+    m_state.initial_force = total_force() / static_cast<real>(n);
+    // The hook reads this object: it must stay where it is while the simulation runs.
+    sim.add_force_hook([this](Sim& x) { apply(x, m_p, m_state); }, "confinement");
   }
 
   /// F_c = P 2 pi r0 h0 [N] (eq. 6), r0 = loaded_radius when given.
@@ -88,9 +109,9 @@ public:
     return m_p.pressure * 2 * std::numbers::pi_v<real> * r * m_p.initial_height;
   }
   /// F_init = F_c / N_p [N] (eq. 7); valid after install().
-  [[nodiscard]] real initial_particle_force() const { return m_state->initial_force; }
+  [[nodiscard]] real initial_particle_force() const { return m_state.initial_force; }
   /// N_p: the membrane particles counted in eq. 7, clamped rings included; valid after install().
-  [[nodiscard]] std::size_t loaded_particles() const { return m_state->loaded; }
+  [[nodiscard]] std::size_t loaded_particles() const { return m_state.loaded; }
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   /// The nominal pressure applied now, ramp(t) P [Pa].
   template <class Sim>
@@ -102,7 +123,7 @@ public:
   [[nodiscard]] real radial_inward_force(const Sim& sim) const {
     const real height = sim.plane(m_p.top_platen).point.z() - sim.plane(m_p.bottom_platen).point.z();
     const real scale =
-        m_p.ramp(sim.time()) * (height / m_p.initial_height) * m_state->initial_force / m_p.initial_radius;
+        m_p.ramp(sim.time()) * (height / m_p.initial_height) * m_state.initial_force / m_p.initial_radius;
     const auto& s = sim.particles();
     real sum = 0;
     for (std::size_t i = 0; i < s.size(); ++i)
@@ -111,6 +132,22 @@ public:
   }
 
 private:
+  static void validate(const radial_body_force_params& p) {
+    const std::string who = "granulartriax::radial_body_force";
+    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
+      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
+    if (!(p.initial_radius > 0))
+      throw config_error(who + ": initial_radius must be positive, got " + std::to_string(p.initial_radius) +
+                         " m");
+    if (!(p.loaded_radius >= 0) || !(p.loaded_radius <= p.initial_radius))
+      throw config_error(who + ": loaded_radius must lie in [0, initial_radius], got " +
+                         std::to_string(p.loaded_radius) + " m");
+    if (!(p.initial_height > 0))
+      throw config_error(who + ": initial_height must be positive, got " + std::to_string(p.initial_height) +
+                         " m");
+    p.ramp.validate(who);
+  }
+
   struct state {
     std::size_t loaded = 0;
     real initial_force = 0;
@@ -136,7 +173,9 @@ private:
   }
 
   radial_body_force_params m_p;
-  std::shared_ptr<state> m_state = std::make_shared<state>();
+  state m_state;
 };
+
+static_assert(ConfinementPolicy<radial_body_force>);
 
 } // namespace granulartriax::confinement

@@ -3,14 +3,15 @@
 // radial pressure at P (the rigid-wall method of LIGGGHTS and Yade users).
 #pragma once
 
+#include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/confinement/ramp.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/geometry/walls.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
-#include <memory>
 #include <numbers>
 #include <string>
 
@@ -42,18 +43,55 @@ struct servo_cylinder_params {
 /// packing's own elastic frequency, or the wall oscillates.
 class servo_cylinder {
 public:
-  explicit servo_cylinder(servo_cylinder_params p) : m_p(p) {
-    const std::string who = "granulartriax::servo_cylinder";
-    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
-      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
-    if (!(p.gain > 0) || !std::isfinite(p.gain))
-      throw config_error(who + ": gain must be positive, got " + std::to_string(p.gain) + " m/(s Pa)");
-    if (!(p.max_speed > 0) || !std::isfinite(p.max_speed))
-      throw config_error(who + ": max_speed must be positive, got " + std::to_string(p.max_speed) + " m/s");
-    if (!(p.surface_offset >= 0) || !std::isfinite(p.surface_offset))
-      throw config_error(who + ": surface_offset must be >= 0, got " + std::to_string(p.surface_offset) + " m");
-    p.ramp.validate(who);
+  /// Unset: the protocol sets it up with prepare(sim, frame) and install(sim, frame).
+  servo_cylinder() = default;
+  explicit servo_cylinder(servo_cylinder_params p) : m_p(p) { validate(m_p); }
+
+  /// The wall's span follows the platens after every step.
+  static constexpr bool follows_every_step = true;
+  static constexpr int parameter_code = 2;
+
+  /// Adds the wall around the membrane's outer side (radius R_c + r_m), spanning the free rings
+  /// (after_steps()).
+  template <class Sim>
+  void prepare(Sim& sim, const confinement_frame& f) {
+    sim.add_cylinder({.name = "servo_wall", .centre_x = f.axis_x, .centre_y = f.axis_y,
+                      .radius = f.membrane_radius + f.particle_radius, .material = f.wall_material});
+    span_free_rings(sim, f);
   }
+  /// Controls the simulation's last cylinder (the wall prepare() added) with the frame's gain and
+  /// speed limit, dividing by the specimen's surface, 2 r_m inside the wall; then install(sim).
+  template <class Sim>
+  void install(Sim& sim, const confinement_frame& f) {
+    m_p = {.pressure = f.pressure,
+           .gain = f.wall_servo_gain,
+           .max_speed = f.wall_max_speed,
+           .ramp = f.ramp,
+           .cylinder = sim.cylinders() - 1,
+           .top_platen = f.top_platen,
+           .bottom_platen = f.bottom_platen,
+           .surface_offset = 2 * f.particle_radius};
+    validate(m_p);
+    m_edge = f.particle_radius + 0.5 * f.ring_pitch;
+    install(sim);
+  }
+  /// The wall spans the free membrane rings: from half a pitch above the bottom ring to half a
+  /// pitch below the top one, which moves with the top platen.
+  template <class Sim>
+  void after_steps(Sim& sim) {
+    auto& w = sim.cylinder(m_p.cylinder);
+    w.z_min = sim.plane(m_p.bottom_platen).point.z() + m_edge;
+    w.z_max = sim.plane(m_p.top_platen).point.z() - m_edge;
+  }
+  /// Whether the measured pressure lies within `tolerance` P of P.
+  template <class Sim>
+  [[nodiscard]] bool holds_pressure(const Sim&, real tolerance) const {
+    return std::abs(m_measured - m_p.pressure) <= tolerance * m_p.pressure;
+  }
+  /// The measured pressure [Pa]: the first record after a restart reads it before the next step
+  /// measures again.
+  void save(binary_writer& w) const { w.put<real>(m_measured); }
+  void load(binary_reader& r) { m_measured = r.get<real>("servo pressure"); }
 
   template <class Sim>
   void install(Sim& sim) {
@@ -62,19 +100,15 @@ public:
                          " does not exist (" + std::to_string(sim.cylinders()) + " cylinders)");
     if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
       throw config_error("granulartriax::servo_cylinder: top_platen/bottom_platen name planes the simulation does not have");
-    auto shared = m_state;
-    const servo_cylinder_params p = m_p;
-    sim.add_force_hook([shared, p](Sim& x) { control(x, p, *shared); }, "confinement");
+    // The hook reads and writes this object: it must stay where it is while the simulation runs.
+    sim.add_force_hook([this](Sim& x) { m_measured = control(x, m_p); }, "confinement");
   }
 
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   /// The pressure the wall measured in the last step [Pa].
   template <class Sim>
-  [[nodiscard]] real applied_pressure(const Sim&) const { return m_state->measured; }
-  /// The measured pressure as state [Pa]: a checkpoint keeps it (the first record after a
-  /// restart reads it before the next step measures again).
-  [[nodiscard]] real measured_pressure() const { return m_state->measured; }
-  void set_measured_pressure(real p) { m_state->measured = p; }
+  [[nodiscard]] real applied_pressure(const Sim&) const { return m_measured; }
+  [[nodiscard]] real measured_pressure() const { return m_measured; }
 
   /// The wall's radial load on the particles it touches now (its normal contact forces) [N]: the
   /// confinement term of the membrane's force balance.
@@ -86,24 +120,49 @@ public:
   }
 
 private:
-  struct state {
-    real measured = 0;
-  };
+  static void validate(const servo_cylinder_params& p) {
+    const std::string who = "granulartriax::servo_cylinder";
+    if (!(p.pressure > 0) || !std::isfinite(p.pressure))
+      throw config_error(who + ": pressure must be positive, got " + std::to_string(p.pressure) + " Pa");
+    if (!(p.gain > 0) || !std::isfinite(p.gain))
+      throw config_error(who + ": gain must be positive, got " + std::to_string(p.gain) + " m/(s Pa)");
+    if (!(p.max_speed > 0) || !std::isfinite(p.max_speed))
+      throw config_error(who + ": max_speed must be positive, got " + std::to_string(p.max_speed) + " m/s");
+    if (!(p.surface_offset >= 0) || !std::isfinite(p.surface_offset))
+      throw config_error(who + ": surface_offset must be >= 0, got " + std::to_string(p.surface_offset) +
+                         " m");
+    p.ramp.validate(who);
+  }
 
+  /// The wall span of after_steps() before install() (the frame's platens).
   template <class Sim>
-  static void control(Sim& sim, const servo_cylinder_params& p, state& st) {
+  void span_free_rings(Sim& sim, const confinement_frame& f) {
+    auto& w = sim.cylinder(sim.cylinders() - 1);
+    const real edge = f.particle_radius + 0.5 * f.ring_pitch;
+    w.z_min = sim.plane(f.bottom_platen).point.z() + edge;
+    w.z_max = sim.plane(f.top_platen).point.z() - edge;
+  }
+
+  /// Sets the wall's speed from the pressure it measured; returns that pressure [Pa].
+  template <class Sim>
+  static real control(Sim& sim, const servo_cylinder_params& p) {
     auto& wall = sim.cylinder(p.cylinder);
     // The loaded height: the platen separation, or the part of it the wall covers.
     const real top = std::min(sim.plane(p.top_platen).point.z(), wall.z_max);
     const real bottom = std::max(sim.plane(p.bottom_platen).point.z(), wall.z_min);
     const real height = top - bottom;
-    st.measured = pressure_on(sim.cylinder_load(p.cylinder).normal_force, wall.radius - p.surface_offset, height);
+    const real measured =
+        pressure_on(sim.cylinder_load(p.cylinder).normal_force, wall.radius - p.surface_offset, height);
     const real target = p.ramp(sim.time()) * p.pressure;
-    wall.radial_velocity = std::clamp(p.gain * (st.measured - target), -p.max_speed, p.max_speed);
+    wall.radial_velocity = std::clamp(p.gain * (measured - target), -p.max_speed, p.max_speed);
+    return measured;
   }
 
   servo_cylinder_params m_p;
-  std::shared_ptr<state> m_state = std::make_shared<state>();
+  real m_measured = 0;  ///< the pressure the wall measured in the last step [Pa]
+  real m_edge = 0;      ///< the wall's ends from the platens: r_m + half a ring pitch [m]
 };
+
+static_assert(ConfinementPolicy<servo_cylinder>);
 
 } // namespace granulartriax::confinement

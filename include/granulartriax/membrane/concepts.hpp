@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: MIT
-// The role of a membrane builder, as a C++20 concept.
+// The roles of a membrane builder, as C++20 concepts: any membrane, and the triaxial protocol's.
 #pragma once
 
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/material/material_table.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include <array>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace granulartriax::membrane {
@@ -31,5 +34,34 @@ concept MembraneBuilder = requires(const B b, const storage::particle_store& s) 
   { b.expected_bonds() } -> std::convertible_to<std::size_t>;
   b.check_specimen(s);
 };
+
+/// Where the triaxial protocol asks for its membrane: a cylinder about a vertical axis, from the
+/// bottom ring's centres to the top ring's. SI units.
+struct membrane_cylinder {
+  real radius = 0;              ///< of the cylinder through the particle centres [m]
+  real z_bottom = 0, z_top = 0; ///< centre heights of the bottom and top rings [m]
+  real particle_radius = 0;     ///< r_m [m]
+  real centre_x = 0, centre_y = 0; ///< the axis [m]
+  material::material_id material = 0;
+  std::int32_t species = 0;     ///< label written to snapshots
+};
+
+/// CylinderMembraneBuilder: a MembraneBuilder the triaxial protocol lays around its specimen.
+/// Refines MembraneBuilder. Requirements:
+///  - constructible from a `membrane_cylinder` (throws config_error naming the parameter);
+///  - `b.triangles(index_t first) -> std::vector<std::array<index_t, 3>>`: the membrane's
+///    surface as triangles of store slots when its first particle sits at slot `first`, each
+///    area vector (b - a) x (c - a) pointing away from the axis (what a pressure on the
+///    membrane's own surface loads);
+///  - `b.ring_pitch() -> real`: the axial distance between rings [m] (a wall spanning the free
+///    membrane keeps half of it from the clamped end rings).
+/// Models: hexagonal_membrane.
+template <class B>
+concept CylinderMembraneBuilder =
+    MembraneBuilder<B> && std::constructible_from<B, const membrane_cylinder&> &&
+    requires(const B b, index_t first) {
+      { b.triangles(first) } -> std::same_as<std::vector<std::array<index_t, 3>>>;
+      { b.ring_pitch() } -> std::convertible_to<real>;
+    };
 
 } // namespace granulartriax::membrane

@@ -138,6 +138,18 @@ public:
     m_layout.rest_overlap = std::max<real>(0, (two_r - closest) / r);
   }
 
+  /// The membrane of the triaxial protocol: the paper's spacing and bond formation factor on the
+  /// cylinder asked for.
+  explicit hexagonal_membrane(const membrane_cylinder& c)
+      : hexagonal_membrane(hexagonal_membrane_params{.radius = c.radius,
+                                                     .z_bottom = c.z_bottom,
+                                                     .z_top = c.z_top,
+                                                     .particle_radius = c.particle_radius,
+                                                     .centre_x = c.centre_x,
+                                                     .centre_y = c.centre_y,
+                                                     .material = c.material,
+                                                     .species = c.species}) {}
+
   [[nodiscard]] const hexagonal_membrane_params& params() const noexcept { return m_p; }
   [[nodiscard]] const hexagonal_layout& layout() const noexcept { return m_layout; }
 
@@ -196,6 +208,7 @@ public:
     return out;
   }
 
+  [[nodiscard]] real ring_pitch() const noexcept { return m_layout.pitch; }
   [[nodiscard]] real bond_formation_factor() const noexcept { return m_p.bond_formation_factor; }
   [[nodiscard]] std::size_t expected_bonds() const noexcept { return m_layout.bonds; }
 
@@ -231,6 +244,6 @@ private:
   hexagonal_layout m_layout;
 };
 
-static_assert(MembraneBuilder<hexagonal_membrane>);
+static_assert(CylinderMembraneBuilder<hexagonal_membrane>);
 
 } // namespace granulartriax::membrane

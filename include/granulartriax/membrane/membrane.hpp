@@ -11,5 +11,5 @@
 #include <granulartriax/membrane/lattice_stiffness.hpp>
 #include <granulartriax/membrane/platen_tie.hpp>
 #include <granulartriax/membrane/specimen_extent.hpp>
-#include <granulartriax/membrane/strip_tensile_test.hpp>
+#include <granulartriax/membrane/strip_tensile.hpp>
 // IWYU pragma: end_exports

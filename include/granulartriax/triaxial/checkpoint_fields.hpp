@@ -1,18 +1,22 @@
 // SPDX-License-Identifier: MIT
-// The triaxial test's own fields in a checkpoint (docs/checkpoints.md): the record rows, the
-// summary, the membrane triangles by particle id, and the parameter text that resume() compares.
-// The simulation's state is its own (simulation::save_state); the protocol's progress is written
-// by triaxial_test::checkpoint_payload, which calls these.
+// The triaxial protocol's own fields in a checkpoint (docs/checkpoints.md): its progress through
+// the stages, the record rows, the summary, the bonds, the membrane triangles by particle id, and
+// the parameter text that resume() compares. The simulation's state is its own
+// (simulation::save_state), the confinement policy's its own (save/load); the protocol's
+// checkpoint_payload and resume() put them in order.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <granulartriax/bond/bond_list.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
+#include <granulartriax/triaxial/settle.hpp>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -21,6 +25,29 @@
 #include <vector>
 
 namespace granulartriax::triaxial {
+
+/// Where consolidate() is: a checkpoint inside it resumes the right settle.
+enum class consolidation : std::uint8_t { not_started, pour, platen };
+
+/// The protocol's progress through its stages, which a checkpoint keeps.
+struct protocol_progress {
+  stage at = stage::consolidate;
+  bool loop_started = false;  ///< the current stage's set-up is done and its loop is running
+  consolidation phase = consolidation::not_started;
+  settle_start settle_from;
+  real confine_t0 = 0;             ///< start of the confinement ramp [s]
+  real top0 = 0;                   ///< top platen at the start of shearing [m]
+  real shear_height = 0;           ///< platen separation at the start of shearing [m]
+  real shear_membrane_radius = 0;  ///< mean membrane radius at the start of shearing [m]
+  std::size_t snapshot_next = 0;   ///< the next snapshot stroke, by index in sorted order
+  bool warned = false;             ///< the inertial-number warning was given
+  real membrane_radius0 = 0;       ///< the membrane's centres from the axis, as built [m]
+  real membrane_pitch = 0;         ///< axial distance between membrane rings [m]
+  real peak_overlap = 0;           ///< largest overlap ratio since the last record row [-]
+  triaxial_summary summary;
+  std::vector<record_row> rows;
+  std::size_t balance_rows = 0;    ///< rows of membrane_balance.csv
+};
 
 /// A byte that must be 0 or 1.
 [[nodiscard]] inline bool read_flag(binary_reader& r, const char* field) {
@@ -91,6 +118,104 @@ inline void write_summary(binary_writer& w, const triaxial_summary& m) {
   return m;
 }
 
+/// The progress, field by field.
+inline void write_progress(binary_writer& w, const protocol_progress& s) {
+  w.put(s.at);
+  w.put<std::uint8_t>(s.loop_started ? 1 : 0);
+  w.put(s.phase);
+  w.put(s.settle_from);
+  w.put(s.confine_t0);
+  w.put(s.top0);
+  w.put(s.shear_height);
+  w.put(s.shear_membrane_radius);
+  w.put<std::uint64_t>(s.snapshot_next);
+  w.put<std::uint8_t>(s.warned ? 1 : 0);
+  w.put(s.membrane_radius0);
+  w.put(s.membrane_pitch);
+  w.put(s.peak_overlap);
+  write_summary(w, s.summary);
+  write_record_rows(w, s.rows);
+  w.put<std::uint64_t>(s.balance_rows);
+}
+[[nodiscard]] inline protocol_progress read_progress(binary_reader& r) {
+  protocol_progress s;
+  s.at = r.get<stage>("stage");
+  if (static_cast<int>(s.at) < 0 || s.at > stage::done) r.fail("stage", "not a stage");
+  s.loop_started = read_flag(r, "loop started");
+  s.phase = r.get<consolidation>("consolidation phase");
+  if (s.phase > consolidation::platen) r.fail("consolidation phase", "not a phase");
+  s.settle_from = r.get<settle_start>("settle start");
+  s.confine_t0 = r.get<real>("confinement start");
+  s.top0 = r.get<real>("top platen at the start of shearing");
+  s.shear_height = r.get<real>("height at the start of shearing");
+  s.shear_membrane_radius = r.get<real>("membrane radius at the start of shearing");
+  s.snapshot_next = static_cast<std::size_t>(r.get<std::uint64_t>("next snapshot"));
+  s.warned = read_flag(r, "inertia warning");
+  s.membrane_radius0 = r.get<real>("membrane radius");
+  s.membrane_pitch = r.get<real>("membrane pitch");
+  s.peak_overlap = r.get<real>("peak overlap since the last row");
+  s.summary = read_summary(r);
+  s.rows = read_record_rows(r);
+  s.balance_rows = static_cast<std::size_t>(r.get<std::uint64_t>("balance rows"));
+  return s;
+}
+
+/// The bonds by particle id, with their springs and the forces of the last step.
+inline void write_bonds(binary_writer& w, const bond::bond_list& bonds) {
+  w.tag("BOND");
+  std::vector<particle_id> bond_i, bond_j;
+  std::vector<real> bond_rest, bond_spring;
+  for (const bond::bond_state& b : bonds.state()) {
+    bond_i.push_back(b.id_i);
+    bond_j.push_back(b.id_j);
+    bond_rest.push_back(b.rest_length);
+    bond_spring.insert(bond_spring.end(), {b.spring.x(), b.spring.y(), b.spring.z()});
+  }
+  w.put_array(bond_i);
+  w.put_array(bond_j);
+  w.put_array(bond_rest);
+  w.put_array(bond_spring);
+  std::vector<real> bond_force;
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const vec3 f = bonds.force(b);
+    bond_force.insert(bond_force.end(), {f.x(), f.y(), f.z()});
+  }
+  w.put_array(bond_force);
+}
+/// Restores what write_bonds() wrote into `bonds`, onto the restored store `s`.
+template <class Store>
+void read_bonds(binary_reader& r, const Store& s, bond::bond_list& bonds) {
+  r.expect_tag("BOND");
+  std::vector<particle_id> bond_i, bond_j;
+  std::vector<real> bond_rest, bond_spring;
+  r.get_array(bond_i, "bonds");
+  r.get_array(bond_j, "bonds", bond_i.size());
+  r.get_array(bond_rest, "bond rest lengths", bond_i.size());
+  r.get_array(bond_spring, "bond springs", 3 * bond_i.size());
+  std::vector<real> bond_force;
+  r.get_array(bond_force, "bond forces", 3 * bond_i.size());
+  std::vector<bond::bond_state> states(bond_i.size());
+  for (std::size_t k = 0; k < states.size(); ++k)
+    states[k] = {bond_i[k], bond_j[k], bond_rest[k],
+                 vec3(bond_spring[3 * k], bond_spring[3 * k + 1], bond_spring[3 * k + 2])};
+  try {
+    bonds.restore(s, states);
+  } catch (const config_error& e) {
+    r.fail("bonds", e.what());
+  }
+  // The forces of the last step (the membrane's force balance reads them before the next).
+  std::copy(bond_force.begin(), bond_force.end(), bonds.force_data());
+}
+
+/// The note stored in a checkpoint payload (what checkpoint_options::note held), read without
+/// restoring anything: the tool rebuilds its parameters, and so its protocol, from it.
+[[nodiscard]] inline std::string checkpoint_note(const std::string& payload, const std::string& source) {
+  binary_reader r(payload, source);
+  r.expect_tag("TRIX");
+  (void)r.get<std::uint32_t>("triaxial layout");
+  return r.get_string("note");
+}
+
 /// Membrane triangles by particle ids -> slots of the restored store.
 template <class Store>
 [[nodiscard]] std::vector<std::array<index_t, 3>> slots_of(const std::vector<std::array<particle_id, 3>>& ids,
@@ -112,9 +237,12 @@ template <class Store>
   return out;
 }
 
-/// Every parameter that shapes the run, one `name = value` line each (%.17g): a checkpoint
-/// keeps it, and resume() refuses parameters that differ. Output folder and threads excluded.
-[[nodiscard]] inline std::string parameter_text(const triaxial_params& p, real time_step) {
+/// Every parameter that shapes the run, one `name = value` line each (%.17g), the confinement
+/// policy by its parameter_code: a checkpoint keeps it, and resume() refuses parameters that
+/// differ. Output folder and threads excluded.
+template <bond::DescribedBondLaw Bond>
+[[nodiscard]] std::string parameter_text(const basic_triaxial_params<Bond>& p, real time_step,
+                                         int confinement_code) {
   std::string t;
   auto line = [&](const std::string& name, double v) {
     char b[64];
@@ -150,11 +278,8 @@ template <class Store>
     line(std::string(name) + ".check_every", static_cast<double>(c.check_every));
   }
   line("membrane_particle_radius", p.membrane_particle_radius);
-  line("bond.normal_stiffness", p.bond.normal_stiffness);
-  line("bond.tangential_stiffness", p.bond.tangential_stiffness);
-  line("bond.normal_damping", p.bond.normal_damping);
-  line("bond.tangential_damping", p.bond.tangential_damping);
-  line("confinement", static_cast<int>(p.confinement));
+  p.bond.for_each_parameter([&](const char* name, real v) { line(std::string("bond.") + name, v); });
+  line("confinement", confinement_code);
   line("pressure", p.pressure);
   line("ramp_time", p.ramp_time);
   line("hold_time", p.hold_time);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// What a triaxial test is given and what it gives back besides its record: every parameter
+// What a triaxial protocol is given and what it gives back besides its record: every parameter
 // (the paper's values as defaults), the summary, the stage timings, the checkpoint options and
 // the membrane's force balance. SI units.
 #pragma once
@@ -17,13 +17,6 @@
 #include <vector>
 
 namespace granulartriax::triaxial {
-
-/// Which confinement policy the confine stage installs.
-enum class confinement_model {
-  radial_body_force, ///< the paper's eq. 6-8 on the membrane particles
-  follower_pressure, ///< P on the membrane's own triangles (beyond the paper)
-  servo_cylinder,    ///< a rigid cylinder around the membrane, its radius servo-controlled to hold P
-};
 
 /// What holds the top platen while the confinement ramps up.
 enum class axial_control {
@@ -55,8 +48,11 @@ struct membrane_balance {
 /// Species written for the membrane particles in snapshots (the grains carry their layer index).
 inline constexpr std::int32_t membrane_species = 100;
 
-/// Every parameter of a triaxial test. SI units; the defaults are the paper's (§2-3, Table 1).
-struct triaxial_params {
+/// Every parameter of a triaxial test but its policies' types (the protocol's template
+/// arguments), with the bond law's parameters as `Bond` holds them. SI units; the defaults are
+/// the paper's (§2-3, Table 1).
+template <class Bond>
+struct basic_triaxial_params {
   specimen_params specimen; ///< layers, amount, mould (default: 3 mm beads, 80 mm, R = 19 mm)
   real youngs_scale =
       1; ///< multiplies the glass's Young's modulus (softening; membrane and plate keep theirs) [-]
@@ -77,10 +73,9 @@ struct triaxial_params {
 
   // membrane
   real membrane_particle_radius = 0.5e-3; ///< r_m [m] (paper: a third of the smallest bead radius)
-  bond::linear_bond bond{};               ///< 300 N/m normal, 150 N/m tangential (paper §3.2)
+  Bond bond{};                            ///< linear_bond: 300 N/m normal, 150 N/m tangential (paper §3.2)
 
   // confine
-  confinement_model confinement = confinement_model::radial_body_force;
   real pressure = 100e3;         ///< P [Pa]
   real ramp_time = 1.0;          ///< the confinement grows linearly over this time [s] (paper: 1 s)
   real hold_time = 0.05;         ///< at least this long at full pressure before shearing [s]
@@ -90,8 +85,8 @@ struct triaxial_params {
   axial_control axial = axial_control::isotropic;
   real platen_max_speed = 5e-3; ///< the axial servo never moves the platen faster [m/s]
   real platen_servo_band = 0.1; ///< the servo reaches max speed at an error of this fraction of P A [-]
-  real wall_servo_gain = 4e-8;  ///< servo_cylinder: wall speed per pascal of pressure error [m/(s Pa)]
-  real wall_max_speed = 0.01;   ///< servo_cylinder: the wall never moves faster [m/s]
+  real wall_servo_gain = 4e-8;  ///< servo-controlled walls: speed per pascal of pressure error [m/(s Pa)]
+  real wall_max_speed = 0.01;   ///< servo-controlled walls: the wall never moves faster [m/s]
 
   // shear
   real loading_rate = 5e-3 / 60; ///< top platen speed [m/s] (paper: 5 mm/min)
@@ -104,6 +99,9 @@ struct triaxial_params {
   std::string output_dir;                             ///< where the record and snapshots go ("" = no files)
   std::string label;                                  ///< name of the specimen in messages and files
 };
+
+/// The parameters with the paper's bond law.
+using triaxial_params = basic_triaxial_params<bond::linear_bond>;
 
 /// What the progress callback receives at every record.
 struct progress_info {

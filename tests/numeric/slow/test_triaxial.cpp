@@ -4,7 +4,8 @@
 // the specimen equilibrium, the deviatoric load is positive and rises at the start of shearing,
 // the recorded platen force equals the Hertz forces of the particles touching the platen
 // (recomputed here from eq. 1 and 3), and every grain stays inside the membrane.
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/confinement/confinement.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -14,6 +15,10 @@
 #include <vector>
 
 using namespace granulartriax;
+
+namespace {
+using paper_protocol = triaxial::triaxial_protocol<confinement::radial_body_force>;
+}
 
 namespace {
 
@@ -53,7 +58,7 @@ real hertz_plane_force(real radius, real overlap, real mass, real approach_speed
 
 TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears under P") {
   const triaxial::triaxial_params p = small_test();
-  triaxial::triaxial_test<> t(p);
+  paper_protocol t(p);
   t.consolidate();
   INFO("grains " << t.summary().grains << ", h0 " << t.summary().initial_height);
   REQUIRE(t.summary().grains > 60);
@@ -112,8 +117,8 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
     for (std::size_t i = 0; i < s.size(); ++i)
       if ((s.groups[i] & storage::group_membrane) && !(s.groups[i] & storage::group_fixed))
         rho += std::hypot(s.position.x[i] - p.specimen.centre_x, s.position.y[i] - p.specimen.centre_y);
-    const real h = t.sim().plane(triaxial::triaxial_test<>::top_platen).point.z() -
-                   t.sim().plane(triaxial::triaxial_test<>::bottom_platen).point.z();
+    const real h = t.sim().plane(paper_protocol::top_platen).point.z() -
+                   t.sim().plane(paper_protocol::bottom_platen).point.z();
     const real r0 = std::sqrt(t.area() / std::numbers::pi_v<real>), rs = r0 + p.membrane_particle_radius;
     const real n_p = static_cast<real>(b.free_particles + b.ring_particles);
     CHECK(b.confinement_inward == Approx(p.pressure * 2 * std::numbers::pi_v<real> * r0 * h * rho / (rs * n_p)).epsilon(1e-9));
@@ -122,7 +127,7 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
   // The recorded platen force is the sum of the Hertz forces of what touches the platen.
   {
     const auto& s = t.sim().particles();
-    const auto& top = t.sim().plane(triaxial::triaxial_test<>::top_platen);
+    const auto& top = t.sim().plane(paper_protocol::top_platen);
     const auto& mats = t.materials();
     real sum = 0;
     std::size_t touching = 0;
@@ -140,7 +145,7 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
     INFO(touching << " particles touch the top platen");
     REQUIRE(touching > 5);
     // The kernel saw the velocities half a kick earlier; at equilibrium the damping part is tiny.
-    CHECK(t.sim().plane_load(triaxial::triaxial_test<>::top_platen).force.z() == Approx(sum).epsilon(0.01));
+    CHECK(t.sim().plane_load(paper_protocol::top_platen).force.z() == Approx(sum).epsilon(0.01));
   }
 
   // The lattice held together under the pressure: every bond shorter than twice its rest length.
@@ -198,7 +203,7 @@ TEST_CASE("over three realisations of the small triaxial test the deviatoric loa
   for (unsigned seed : {3u, 4u, 5u}) {
     triaxial::triaxial_params p = small_test();
     p.specimen.seed = seed;
-    triaxial::triaxial_test<> t(p);
+    paper_protocol t(p);
     t.run();
     std::vector<triaxial::record_row> shear;
     for (const auto& r : t.rows())
@@ -243,7 +248,7 @@ TEST_CASE("over three realisations of the small triaxial test the deviatoric loa
 
 TEST_CASE("a grain that leaves the membrane stops the run, naming the grain and the step") {
   triaxial::triaxial_params p = small_test();
-  triaxial::triaxial_test<> t(p);
+  paper_protocol t(p);
   t.consolidate();
   t.build_membrane();
   auto& s = t.sim().particles();
@@ -261,16 +266,14 @@ TEST_CASE("a grain that leaves the membrane stops the run, naming the grain and 
 }
 
 TEST_CASE("the small triaxial test confines with the follower pressure and with the servo cylinder too") {
-  for (const auto model : {triaxial::confinement_model::follower_pressure, triaxial::confinement_model::servo_cylinder}) {
-    triaxial::triaxial_params p = small_test();
-    p.confinement = model;
-    triaxial::triaxial_test<> t(p);
+  auto check = [&]<class Confinement>(std::type_identity<Confinement>, const char* name) {
+    const triaxial::triaxial_params p = small_test();
+    triaxial::triaxial_protocol<Confinement> t(p);
     t.consolidate();
     t.build_membrane();
     t.confine();
     const triaxial::record_row& r = t.rows().back();
-    INFO((model == triaxial::confinement_model::servo_cylinder ? "servo_cylinder" : "follower_pressure")
-         << ": applied " << r.applied_pressure << " Pa, axial " << r.top_force / t.area() << " Pa");
+    INFO(name << ": applied " << r.applied_pressure << " Pa, axial " << r.top_force / t.area() << " Pa");
     // The servo reports the pressure its wall measures; the follower pressure the ramped target.
     CHECK(r.applied_pressure == Approx(p.pressure).epsilon(0.02));
     CHECK(r.top_force / t.area() == Approx(p.pressure).epsilon(0.02));
@@ -280,5 +283,7 @@ TEST_CASE("the small triaxial test confines with the follower pressure and with 
                            << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward << " N");
     CHECK(b.confinement_inward > 0);
     CHECK(std::abs(b.residual()) < 0.01 * b.contact_outward);
-  }
+  };
+  check(std::type_identity<confinement::follower_pressure>{}, "follower_pressure");
+  check(std::type_identity<confinement::servo_cylinder>{}, "servo_cylinder");
 }

@@ -3,7 +3,7 @@
 // written all along, must not grow in resident memory once it is running.
 #include "../checkpoint_test_support.hpp"
 
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -35,7 +35,7 @@ TEST_CASE("soak: a confined specimen sheared for 150,000 steps, checkpoints incl
   p.rate_scale = 12;
   p.records_per_stage = 10;  // the record rows are kept in memory by design: few of them
   p.snapshot_strokes = {};
-  triaxial::triaxial_test<> t(p);
+  checkpoint_test::paper_protocol t(p);
   triaxial::checkpoint_options o;
   o.every_steps = 10000;
   t.set_checkpoints(o);

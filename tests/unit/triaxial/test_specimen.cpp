@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Specimen builders: counts by count, mass and height against hand computation; layers in order
 // and without overlap; bad layers rejected naming the parameter.
+#include <granulartriax/confinement/radial_body_force.hpp>
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
-#include <granulartriax/triaxial/triaxial_test.hpp>
+#include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
 
@@ -12,6 +13,7 @@
 
 using namespace granulartriax;
 using triaxial::amount_basis;
+using paper_protocol = triaxial::triaxial_protocol<confinement::radial_body_force>;
 
 TEST_CASE("plan_specimen turns count, mass and height into particle counts") {
   const auto paper = material::paper_table_1();
@@ -93,13 +95,13 @@ TEST_CASE("bad specimens are rejected, naming the parameter") {
   CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table), Catch::Contains("amount must be positive"));
 }
 
-TEST_CASE("triaxial_test: max_overlap reaches the simulation, and a value outside (0, 1) is refused") {
+TEST_CASE("triaxial_protocol: max_overlap reaches the simulation, and a value outside (0, 1) is refused") {
   triaxial::triaxial_params p;
   p.max_overlap = 0.3;
-  const triaxial::triaxial_test<> test(p);
+  const paper_protocol test(p);
   CHECK(test.sim().params().max_overlap == 0.3);
   for (const double bad : {0.0, 1.0, -0.1, std::nan("")}) {
     p.max_overlap = bad;
-    CHECK_THROWS_WITH(triaxial::triaxial_test<>(p), Catch::Contains("max_overlap must lie in (0, 1)"));
+    CHECK_THROWS_WITH(paper_protocol(p), Catch::Contains("max_overlap must lie in (0, 1)"));
   }
 }

@@ -75,8 +75,8 @@ struct strip_tensile_result {
 /// Throws config_error on a parameter out of range (named).
 /// \tparam Policies the simulation's policy bundle (the contact law between membrane particles)
 template <class Policies = simulation::default_policies>
-strip_tensile_result strip_tensile_test(const material::material_table& materials, const strip_tensile_params& p) {
-  const std::string who = "granulartriax::membrane::strip_tensile_test: ";
+strip_tensile_result strip_tensile(const material::material_table& materials, const strip_tensile_params& p) {
+  const std::string who = "granulartriax::membrane::strip_tensile: ";
   if (!(p.strain > 0) || !std::isfinite(p.strain)) throw config_error(who + "strain must be positive");
   if (!(p.loading_periods > 0) || !std::isfinite(p.loading_periods)) throw config_error(who + "loading_periods must be positive");
   if (!(p.hold_periods >= 0) || !std::isfinite(p.hold_periods)) throw config_error(who + "hold_periods must be >= 0");

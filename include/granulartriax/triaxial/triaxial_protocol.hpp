@@ -1,0 +1,757 @@
+// SPDX-License-Identifier: MIT
+// The triaxial protocol (paper §3): consolidate in the mould -> membrane -> confine -> shear,
+// over its confinement, membrane builder and bond law, with its recorder and snapshots.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <granulartriax/bond/attach.hpp>
+#include <granulartriax/bond/bond_list.hpp>
+#include <granulartriax/bond/concepts.hpp>
+#include <granulartriax/bond/linear_bond.hpp>
+#include <granulartriax/confinement/concepts.hpp>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/io/checkpoint_file.hpp>
+#include <granulartriax/io/snapshot_csv.hpp>
+#include <granulartriax/material/presets.hpp>
+#include <granulartriax/membrane/build.hpp>
+#include <granulartriax/membrane/concepts.hpp>
+#include <granulartriax/membrane/hexagonal_membrane.hpp>
+#include <granulartriax/membrane/platen_tie.hpp>
+#include <granulartriax/membrane/specimen_extent.hpp>
+#include <granulartriax/simulation/contact_forces.hpp>
+#include <granulartriax/simulation/diagnostics.hpp>
+#include <granulartriax/simulation/simulation.hpp>
+#include <granulartriax/triaxial/checkpoint_fields.hpp>
+#include <granulartriax/triaxial/measurements.hpp>
+#include <granulartriax/triaxial/parameters.hpp>
+#include <granulartriax/triaxial/protocol_setup.hpp>
+#include <granulartriax/triaxial/recorder.hpp>
+#include <granulartriax/triaxial/settle.hpp>
+#include <granulartriax/triaxial/snapshot_files.hpp>
+#include <granulartriax/triaxial/specimen.hpp>
+#include <granulartriax/triaxial/stage_clock.hpp>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace granulartriax::triaxial {
+
+/// The staged triaxial protocol over its policies: `Confinement` confines the specimen
+/// (confinement::ConfinementPolicy), `Membrane` lays out the membrane around it
+/// (membrane::CylinderMembraneBuilder), `Bond` bonds the membrane (bond::DescribedBondLaw), and
+/// `Policies` composes the simulation. Stages run in order, each once: consolidate() (or
+/// use_consolidated()), build_membrane(), confine(), shear(); run() does them all. Not copyable
+/// or movable: the simulation's hooks point at its bond list and its confinement.
+template <class Confinement, membrane::CylinderMembraneBuilder Membrane = membrane::hexagonal_membrane,
+          bond::DescribedBondLaw Bond = bond::linear_bond,
+          class Policies = granulartriax::simulation::default_policies>
+requires confinement::ConfinementPolicy<Confinement>
+class triaxial_protocol {
+public:
+  using sim_type = granulartriax::simulation::simulation<Policies>;
+  using params_type = basic_triaxial_params<Bond>;
+  using confinement_type = Confinement;
+  using progress_callback = std::function<void(const progress_info&)>;
+  static_assert(confinement::ConfinementPolicyFor<Confinement, sim_type>,
+                "the confinement policy's members must accept this protocol's simulation");
+  static constexpr std::size_t bottom_platen = 0, top_platen = 1;
+
+  /// `confinement`: the policy as the user configured it (install() sets it up from the
+  /// specimen when the confine stage begins).
+  explicit triaxial_protocol(params_type p, progress_callback progress = {}, Confinement confinement = {})
+      : m_p(std::move(p)), m_progress(std::move(progress)),
+        m_paper(material::paper_table_1(m_p.youngs_scale)),
+        m_plan(plan_specimen(with_material(m_p.specimen, m_paper.glass), m_paper.table)),
+        m_sim(m_paper.table, simulation_params_of(m_p, m_paper, m_plan)),
+        m_confinement(std::move(confinement)) {
+    validate_params(m_p, m_plan);
+    m_p.specimen.material = m_paper.glass;
+    // Progress while the pour settles (its length is not known beforehand: a fraction that
+    // approaches 0.8 with the time constant min_time).
+    if (m_progress)
+      m_sim.add_observer(1000, [this](const sim_type& s) {
+        if (m_s.at == stage::consolidate)
+          report(stage::consolidate,
+                 0.8 * (1 - std::exp(-s.time() / std::max<real>(m_p.pour.min_time, 1e-3))));
+      });
+    if (!m_p.output_dir.empty()) std::filesystem::create_directories(m_p.output_dir);
+  }
+  triaxial_protocol(const triaxial_protocol&) = delete;
+  triaxial_protocol& operator=(const triaxial_protocol&) = delete;
+
+  [[nodiscard]] sim_type& sim() noexcept { return m_sim; }
+  [[nodiscard]] const sim_type& sim() const noexcept { return m_sim; }
+  [[nodiscard]] const params_type& params() const noexcept { return m_p; }
+  [[nodiscard]] const triaxial_summary& summary() const noexcept { return m_s.summary; }
+  [[nodiscard]] const std::vector<record_row>& rows() const noexcept { return m_s.rows; }
+  [[nodiscard]] const bond::bond_list& bonds() const noexcept { return m_bonds; }
+  [[nodiscard]] const Confinement& confinement() const noexcept { return m_confinement; }
+  [[nodiscard]] stage current_stage() const noexcept { return m_s.at; }
+  /// Every stage this process ran (or started), in order, with its wall time by phase.
+  [[nodiscard]] const std::vector<stage_timing>& stage_timings() const noexcept { return m_timings; }
+  [[nodiscard]] const material::paper_materials& materials() const noexcept { return m_paper; }
+
+  /// All stages (or, after resume(), the rest of them).
+  void run() {
+    if (m_s.at == stage::consolidate) consolidate();
+    if (m_s.at == stage::membrane) build_membrane();
+    if (m_s.at == stage::confine) confine();
+    if (m_s.at == stage::shear) shear();
+  }
+
+  /// Sets when and where checkpoints are written; they are written from within the stages'
+  /// loops (the settles of consolidate, confine, shear) at the end of a step. Throws
+  /// config_error on keep = 0 or a negative interval.
+  void set_checkpoints(checkpoint_options o) {
+    if (o.keep == 0) throw config_error("granulartriax::triaxial: checkpoint keep must be >= 1");
+    if (!(o.every_seconds >= 0))
+      throw config_error("granulartriax::triaxial: checkpoint every_seconds must be >= 0");
+    m_ckpt = std::move(o);
+    m_ckpt_last = std::chrono::steady_clock::now();
+  }
+  /// Where checkpoints go ("" when nowhere).
+  [[nodiscard]] std::string checkpoint_directory() const {
+    if (!m_ckpt.directory.empty()) return m_ckpt.directory;
+    return m_p.output_dir.empty() ? std::string() : file("checkpoints");
+  }
+
+  /// Writes a checkpoint of the whole test now and returns its path (keeping the newest
+  /// checkpoint_options::keep). Valid between stages and, through the stages' own calls, inside
+  /// their loops. Throws io_error when it cannot be written; older checkpoints stay.
+  std::string write_checkpoint() {
+    const std::string dir = checkpoint_directory();
+    if (dir.empty())
+      throw config_error("granulartriax::triaxial: no checkpoint directory (no output_dir either)");
+    if (m_s.at == stage::consolidate && m_s.phase == consolidation::not_started)
+      throw config_error("granulartriax::triaxial: nothing to checkpoint before consolidate()");
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw io_error(dir, 0, "", "cannot create the checkpoint folder: " + ec.message());
+    // A new run must not mix its checkpoints with an earlier run's (pruning would keep theirs).
+    if (!m_resumed && m_checkpoints_written == 0 && !io::list_checkpoints(dir).empty())
+      throw config_error("granulartriax::triaxial" + label_suffix() + ": " + dir +
+                         " holds checkpoints of an earlier run (" +
+                         io::list_checkpoints(dir).front().filename().string() +
+                         "): resume that run, or remove them to start anew");
+    const std::uint64_t step = m_sim.step_count();
+    const std::string path = io::checkpoint_path(dir, step);
+    io::write_checkpoint_file(path, checkpoint_payload());
+    // Keep the newest `keep` up to this step (this one included); never touch later ones.
+    std::size_t kept = 0;
+    for (const auto& old : io::list_checkpoints(dir)) {
+      if (io::checkpoint_step(old) > step) continue;
+      if (++kept > m_ckpt.keep) std::filesystem::remove(old, ec);
+    }
+    // Temporary files of writes a kill interrupted.
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+      if (e.path().extension() == ".tmp" && e.path().stem().extension() == ".gtxc")
+        std::filesystem::remove(e.path(), ec);
+    m_ckpt_last = std::chrono::steady_clock::now();
+    ++m_checkpoints_written;
+    return path;
+  }
+  /// Checkpoints written by this object.
+  [[nodiscard]] std::size_t checkpoints_written() const noexcept { return m_checkpoints_written; }
+
+  /// The note stored in a checkpoint payload (triaxial::checkpoint_note).
+  [[nodiscard]] static std::string checkpoint_note(const std::string& payload, const std::string& source) {
+    return triaxial::checkpoint_note(payload, source);
+  }
+
+  /// Continues from a checkpoint payload (io::read_checkpoint_file): call it on a protocol made
+  /// with the same parameters and policies, before any stage, then run() (or the stages still to
+  /// come). With the same thread count the rest of the run is bitwise the one the checkpoint
+  /// interrupted; record.csv is rewritten to the rows recorded up to the checkpoint and
+  /// membrane_balance.csv cut back to them, so neither has a duplicate or missing row. Throws
+  /// config_error naming the first parameter that differs, io_error on a payload that does not fit.
+  void resume(const std::string& payload, const std::string& source) {
+    try {
+      resume_from(payload, source);
+    } catch (...) {
+      m_unusable = true; // partly restored: no stage may run on it
+      throw;
+    }
+  }
+  /// Whether this protocol continues a checkpoint.
+  [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
+
+  /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour),
+  /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
+  /// Writes consolidated.csv, reusable through use_consolidated().
+  void consolidate() {
+    const warnings_at_exit take_warnings{*this};
+    expect(stage::consolidate, "consolidate");
+    const stage_clock timing(m_timings, m_sim, stage::consolidate);
+    if (m_s.phase == consolidation::not_started) {
+      for (const auto& q : insert_specimen(m_p.specimen, m_paper.table)) m_sim.add_particle(q);
+      add_mould_and_floor();
+      report(stage::consolidate, 0);
+      m_s.phase = consolidation::pour;
+      m_s.settle_from = {m_sim.time(), m_sim.step_count()};
+    }
+    if (m_s.phase == consolidation::pour)
+      settle(m_sim, m_p.pour, m_s.settle_from, [this] { checkpoint_point(); });
+    finish_consolidation();
+  }
+
+  /// Starts from a consolidated specimen (a snapshot CSV written by consolidate(), or any packing
+  /// of grains resting on z = specimen.z_bottom inside the mould): positions, radii and species
+  /// from the file, at rest. Then the top platen is laid on it as in consolidate().
+  void use_consolidated(const io::snapshot& s, const std::string& source = "snapshot") {
+    expect(stage::consolidate, "use_consolidated");
+    const stage_clock timing(m_timings, m_sim, stage::consolidate);
+    if (m_s.phase != consolidation::not_started)
+      throw config_error("granulartriax::triaxial: use_consolidated() after the consolidation began");
+    if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
+    const auto& sp = m_p.specimen;
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      storage::particle_init q;
+      q.id = s.id[k];
+      q.position = s.position[k];
+      q.radius = s.radius[k];
+      q.species = s.species[k];
+      q.material = m_paper.glass;
+      q.groups = storage::group_glass;
+      const real rho = std::hypot(q.position.x() - sp.centre_x, q.position.y() - sp.centre_y);
+      if (rho + q.radius > sp.mould_radius * (1 + 1e-3) ||
+          q.position.z() - q.radius < sp.z_bottom - 1e-3 * q.radius)
+        throw config_error("granulartriax::triaxial: " + source + ": particle " + std::to_string(q.id) +
+                           " lies outside the mould (radius " + std::to_string(sp.mould_radius) +
+                           " m, floor " + std::to_string(sp.z_bottom) + " m)");
+      m_sim.add_particle(q);
+    }
+    add_mould_and_floor();
+    m_s.phase = consolidation::pour; // (none: the file is the poured specimen)
+    finish_consolidation();
+  }
+
+  /// Takes the mould away and builds the membrane around the specimen (Membrane: by default
+  /// hexagonal close packing of radius-r_m particles on the cylinder just outside the outermost
+  /// grain, from the bottom platen to the top one, bonded to their six neighbours), end rings
+  /// clamped to the platens, bonds acting with the law m_p.bond.
+  void build_membrane() {
+    const warnings_at_exit take_warnings{*this};
+    expect(stage::membrane, "build_membrane");
+    const stage_clock timing(m_timings, m_sim, stage::membrane);
+    const auto& s = m_sim.particles();
+    const membrane::specimen_extent e =
+        membrane::measure_specimen(s, m_p.specimen.centre_x, m_p.specimen.centre_y);
+    const real rm = m_p.membrane_particle_radius;
+    const real inner = std::max(m_p.specimen.mould_radius, e.outer_radius);
+    const real z0 = m_sim.plane(bottom_platen).point.z(), z1 = m_sim.plane(top_platen).point.z();
+    m_sim.remove_cylinders();
+    const Membrane builder(membrane::membrane_cylinder{.radius = inner + rm,
+                                                       .z_bottom = z0 + rm,
+                                                       .z_top = z1 - rm,
+                                                       .particle_radius = rm,
+                                                       .centre_x = m_p.specimen.centre_x,
+                                                       .centre_y = m_p.specimen.centre_y,
+                                                       .material = m_paper.membrane,
+                                                       .species = membrane_species});
+    const membrane::build_result b = membrane::build(m_sim, builder, m_bonds);
+    m_triangles = builder.triangles(b.first);
+    m_s.membrane_pitch = builder.ring_pitch();
+    bond::attach(m_sim, m_bonds, m_p.bond);
+    membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen);
+    m_s.membrane_radius0 = inner + rm;
+    m_s.summary.membrane_particles = b.particles();
+    m_s.summary.bonds = b.bonds;
+    m_s.at = stage::confine;
+    report(stage::membrane, 1);
+  }
+
+  /// Ramps the confinement up over ramp_time, then holds it until the specimen is in equilibrium
+  /// (unbalanced-force ratio <= equilibrium_ratio; with the isotropic servo, the axial stress
+  /// within axial_tolerance of P; the policy holding P within axial_tolerance) and hold_time has
+  /// passed. convergence_error after max_hold_time.
+  void confine() {
+    const warnings_at_exit take_warnings{*this};
+    expect(stage::confine, "confine");
+    const stage_clock timing(m_timings, m_sim, stage::confine);
+    if (!m_s.loop_started) {
+      m_s.confine_t0 = m_sim.time();
+      m_confinement.prepare(m_sim, confinement_frame());
+      install_confinement();
+      open_recorder(true);
+      m_s.loop_started = true;
+    }
+    const real t0 = m_s.confine_t0;
+    const real dt = m_sim.time_step();
+    const real t_ramp_end = t0 + m_p.ramp_time, t_limit = t_ramp_end + m_p.max_hold_time;
+    const auto every =
+        std::max<std::size_t>(1, static_cast<std::size_t>((m_p.ramp_time + m_p.hold_time) / dt /
+                                                          static_cast<real>(m_p.records_per_stage)));
+    // Whether the record of this step shows the specimen in equilibrium.
+    auto equilibrated = [&] {
+      const record_row& r = record(stage::confine, 0);
+      report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
+      if (m_sim.time() < t_ramp_end + m_p.hold_time) return false;
+      const bool balanced = r.unbalanced_force_ratio <= m_p.equilibrium_ratio;
+      const real axial_error = std::abs(r.top_force / area() - m_p.pressure) / m_p.pressure;
+      const bool axial_ok = m_p.axial == axial_control::fixed || axial_error <= m_p.axial_tolerance;
+      // A servo-controlled confinement holds P only as well as its control: wait until it does.
+      const bool radial_ok = m_confinement.holds_pressure(m_sim, m_p.axial_tolerance);
+      if (balanced && axial_ok && radial_ok) return true;
+      if (m_sim.time() > t_limit)
+        throw convergence_error("granulartriax::triaxial" + label_suffix() + ": no equilibrium " +
+                                std::to_string(m_p.max_hold_time) +
+                                " s after the confinement ramp: unbalanced-force ratio " +
+                                std::to_string(r.unbalanced_force_ratio) +
+                                " (bound equilibrium_ratio = " + std::to_string(m_p.equilibrium_ratio) +
+                                "), axial stress off P by " + std::to_string(100 * axial_error) +
+                                " % (bound axial_tolerance = " + std::to_string(100 * m_p.axial_tolerance) +
+                                " %), applied pressure " + std::to_string(r.applied_pressure) + " Pa");
+      return false;
+    };
+    // Several steps at a time (steps_before_look()) unless a servo acts after every step.
+    const bool servo = m_p.axial == axial_control::isotropic || Confinement::follows_every_step;
+    m_sim.reset_peak_overlap();
+    for (;;) {
+      m_sim.run(servo ? 1 : steps_before_look(every, std::numeric_limits<std::size_t>::max()));
+      note_overlap();
+      if (m_p.axial == axial_control::isotropic) servo_top_platen(applied_pressure());
+      m_confinement.after_steps(m_sim);
+      if (m_sim.step_count() % every == 0 && equilibrated()) break;
+      checkpoint_point();
+    }
+    m_sim.plane(top_platen).velocity = vec3::Zero();
+    m_s.at = stage::shear;
+    m_s.loop_started = false;
+  }
+
+  /// Moves the top platen down at loading_rate x rate_scale until the stroke is reached, the
+  /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
+  void shear() {
+    const warnings_at_exit take_warnings{*this};
+    expect(stage::shear, "shear");
+    const stage_clock timing(m_timings, m_sim, stage::shear);
+    const real v = m_p.loading_rate * m_p.rate_scale;
+    const real dt = m_sim.time_step();
+    const auto every = std::max<std::size_t>(
+        1, static_cast<std::size_t>(m_p.stroke / v / dt / static_cast<real>(m_p.records_per_stage)));
+    std::vector<real> pending = m_p.snapshot_strokes;
+    std::sort(pending.begin(), pending.end());
+    std::size_t& next = m_s.snapshot_next;
+    auto snapshots_due = [&](real stroke) {
+      while (next < pending.size() && stroke >= pending[next] - 0.25 * v * dt)
+        write_snapshot(pending[next++]);
+    };
+    if (!m_s.loop_started) {
+      open_recorder(true);
+      m_s.top0 = m_sim.plane(top_platen).point.z();
+      m_s.shear_height = m_s.top0 - m_sim.plane(bottom_platen).point.z();
+      m_s.shear_membrane_radius = measure(stage::confine, 0).membrane_radius;
+      m_sim.plane(top_platen).velocity = vec3(0, 0, -v);
+      next = 0;
+      m_s.warned = false;
+      record(stage::shear, v);
+      snapshots_due(0);
+      m_s.loop_started = true;
+    }
+    // Several steps at a time (steps_before_look()), all of them short of the next snapshot and
+    // of the end: 2 steps short of where the stroke, growing by v dt a step, would reach them.
+    // One at a time when the confinement follows every step.
+    const auto steps_short_of = [&](real target) {
+      const real left = std::floor((target - (m_s.top0 - m_sim.plane(top_platen).point.z())) / (v * dt)) - 2;
+      return left >= 1 ? static_cast<std::size_t>(std::min<real>(left, 1e9)) : std::size_t(1);
+    };
+    m_sim.reset_peak_overlap();
+    for (;;) {
+      std::size_t steps = 1;
+      if (!Confinement::follows_every_step) {
+        steps = steps_short_of(m_p.stroke - 0.5 * v * dt);
+        if (next < pending.size()) steps = std::min(steps, steps_short_of(pending[next] - 0.25 * v * dt));
+        steps = steps_before_look(every, steps);
+      }
+      m_sim.run(steps);
+      note_overlap();
+      m_confinement.after_steps(m_sim);
+      const real stroke = m_s.top0 - m_sim.plane(top_platen).point.z();
+      const bool end = stroke >= m_p.stroke - 0.5 * v * dt;
+      if (m_sim.step_count() % every == 0 || end) {
+        const record_row& r = record(stage::shear, v);
+        m_s.summary.max_inertial_number = std::max(m_s.summary.max_inertial_number, r.inertial_number);
+        m_s.summary.peak_deviatoric_load = std::max(m_s.summary.peak_deviatoric_load, r.deviatoric_load);
+        if (r.inertial_number > 1e-3 && !m_s.warned) {
+          m_s.warned = true;
+          m_s.summary.warnings.push_back(
+              "inertial number " + std::to_string(r.inertial_number) +
+              " exceeds 1e-3: the shearing is no longer quasi-static (lower rate_scale)");
+        }
+        report(stage::shear, std::min<real>(1, stroke / m_p.stroke));
+      }
+      if (end) break;
+      snapshots_due(stroke);
+      checkpoint_point();
+    }
+    while (next < pending.size()) write_snapshot(pending[next++]); // those at the full stroke
+    m_sim.plane(top_platen).velocity = vec3::Zero();
+    m_s.at = stage::done;
+    m_s.loop_started = false;
+    report(stage::done, 1);
+  }
+
+  /// The record row of the present state (also used by the stages). `platen_speed` [m/s] gives
+  /// the inertial number.
+  [[nodiscard]] record_row measure(stage at, real platen_speed) const {
+    return measure_record(m_sim, m_p, m_s, bottom_platen, top_platen, m_paper.table[m_paper.glass].density,
+                          at, platen_speed, applied_pressure(), area());
+  }
+
+  /// The confinement applied now [Pa] (0 before the confine stage installs it).
+  [[nodiscard]] real applied_pressure() const {
+    return m_installed ? m_confinement.applied_pressure(m_sim) : 0;
+  }
+
+  /// Cross-section of the specimen, pi r0^2 [m^2] (r0 = the membrane's inner surface at the start).
+  [[nodiscard]] real area() const { return std::numbers::pi_v<real> * area_radius() * area_radius(); }
+  [[nodiscard]] real area_radius() const { return m_s.membrane_radius0 - m_p.membrane_particle_radius; }
+
+  [[nodiscard]] real radial_distance(const storage::particle_store& s, std::size_t i) const {
+    return triaxial::radial_distance(s, i, m_p.specimen.centre_x, m_p.specimen.centre_y);
+  }
+
+  /// Throws instability_error naming the grain when one has left the membrane (its centre beyond
+  /// the outermost membrane particle's centre) or the space between the platens.
+  void check_leaks() const {
+    triaxial::check_leaks(m_sim, m_p.specimen.centre_x, m_p.specimen.centre_y, bottom_platen, top_platen,
+                          "granulartriax::triaxial" + label_suffix());
+  }
+
+  /// The membrane-grain contacts now: id_i the membrane particle, force on it.
+  [[nodiscard]] io::contact_dump membrane_contacts() const { return triaxial::membrane_contacts(m_sim); }
+
+  /// The radial force balance of the free membrane now (after build_membrane(); the confinement
+  /// term is 0 before confine()). Uses the forces of the last step: the bonds' as the bond list
+  /// keeps them, the contacts re-evaluated on a copy of the history, the policy's recomputed.
+  [[nodiscard]] membrane_balance membrane_force_balance() const {
+    return triaxial::membrane_force_balance(m_sim, m_bonds, m_p.specimen.centre_x, m_p.specimen.centre_y,
+                                            m_installed ? m_confinement.radial_inward_force(m_sim) : 0);
+  }
+
+private:
+  static specimen_params with_material(specimen_params s, material::material_id m) {
+    s.material = m;
+    return s;
+  }
+
+  /// What the confinement policy is set up from.
+  [[nodiscard]] confinement::confinement_frame confinement_frame() const {
+    return {.pressure = m_p.pressure,
+            .ramp = confinement::linear_ramp{m_s.confine_t0, m_p.ramp_time},
+            .membrane_radius = m_s.membrane_radius0,
+            .particle_radius = m_p.membrane_particle_radius,
+            .initial_height = m_s.summary.initial_height,
+            .ring_pitch = m_s.membrane_pitch,
+            .axis_x = m_p.specimen.centre_x,
+            .axis_y = m_p.specimen.centre_y,
+            .bottom_platen = bottom_platen,
+            .top_platen = top_platen,
+            .wall_material = m_paper.loading_plate,
+            .wall_servo_gain = m_p.wall_servo_gain,
+            .wall_max_speed = m_p.wall_max_speed,
+            .triangles = &m_triangles};
+  }
+
+  /// Installs the confinement, its ramp starting at the progress's confine_t0.
+  void install_confinement() {
+    m_confinement.install(m_sim, confinement_frame());
+    m_installed = true;
+  }
+
+  /// Layout of the protocol's part of a checkpoint (io::checkpoint_version covers the file).
+  static constexpr std::uint32_t triaxial_layout = 2;
+
+  [[nodiscard]] std::string parameters() const {
+    return parameter_text(m_p, m_sim.time_step(), Confinement::parameter_code);
+  }
+
+  std::string checkpoint_payload() const {
+    binary_writer w;
+    w.tag("TRIX");
+    w.put(triaxial_layout);
+    w.put_string(m_ckpt.note);
+    w.put_string(parameters());
+    w.put(m_sim.prepared() ? m_sim.threads() : 0);
+    write_progress(w, m_s);
+    std::error_code ec;
+    const std::string balance = m_p.output_dir.empty() ? std::string() : file("membrane_balance.csv");
+    w.put<std::uint64_t>(m_s.balance_rows > 0 ? std::filesystem::file_size(balance, ec) : 0);
+    w.put<std::uint8_t>(m_recorder.is_open() ? 1 : 0);
+    m_sim.save_state(w);
+    write_bonds(w, m_bonds);
+    m_confinement.save(w);
+    w.tag("TRIS");
+    // The triangles in use: the policy's (kept right through re-sorts) once it is installed, the
+    // membrane's as built until then.
+    const std::vector<std::array<index_t, 3>>* triangles = nullptr;
+    if constexpr (requires { m_confinement.triangles(); })
+      if (m_installed) triangles = &m_confinement.triangles();
+    if (!triangles && m_s.at == stage::confine && !m_s.loop_started) triangles = &m_triangles;
+    std::vector<std::array<particle_id, 3>> ids;
+    const auto& st = m_sim.particles();
+    if (triangles)
+      for (const auto& t : *triangles) ids.push_back({st.id[t[0]], st.id[t[1]], st.id[t[2]]});
+    w.put_array(ids);
+    return w.take();
+  }
+
+  void resume_from(const std::string& payload, const std::string& source) {
+    if (m_s.at != stage::consolidate || m_s.phase != consolidation::not_started ||
+        m_sim.particles().size() != 0)
+      throw config_error("granulartriax::triaxial: resume() must come before any stage");
+    binary_reader r(payload, source);
+    r.expect_tag("TRIX");
+    if (r.get<std::uint32_t>("triaxial layout") != triaxial_layout)
+      r.fail("triaxial layout", "another layout of the test's state");
+    (void)r.get_string("note");
+    compare_parameters(r.get_string("parameters"), parameters(), source);
+    const int threads = r.get<int>("thread count");
+    m_s = read_progress(r);
+    const auto balance_bytes = r.get<std::uint64_t>("balance file size");
+    const bool recorder_open = read_flag(r, "recorder open");
+    m_sim.load_state(r);
+    read_bonds(r, m_sim.particles(), m_bonds);
+    m_confinement.load(r);
+    r.expect_tag("TRIS");
+    std::vector<std::array<particle_id, 3>> triangle_ids;
+    r.get_array(triangle_ids, "membrane triangles");
+    m_triangles = slots_of(triangle_ids, m_sim.particles(), r);
+    r.expect_end();
+
+    // The hooks, in the order the stages installed them.
+    if (m_s.at > stage::membrane) {
+      bond::attach(m_sim, m_bonds, m_p.bond);
+      membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen, false);
+    }
+    if ((m_s.at == stage::confine && m_s.loop_started) || m_s.at > stage::confine) install_confinement();
+    // (A simulation not yet prepared has no thread count of its own yet: nothing to compare.)
+    if (m_sim.prepared() && threads > 0 && m_sim.threads() != threads)
+      m_s.summary.warnings.push_back("resumed with " + std::to_string(m_sim.threads()) +
+                                     " threads from a checkpoint of " + std::to_string(threads) +
+                                     ": not bitwise the uninterrupted run");
+    // The files as they were at the checkpoint.
+    if (!m_p.output_dir.empty()) {
+      if (recorder_open) {
+        open_recorder(false);
+        for (const auto& row : m_s.rows) m_recorder.write(row);
+      }
+      const std::string balance = file("membrane_balance.csv");
+      std::error_code ec;
+      if (m_s.balance_rows > 0) {
+        if (!std::filesystem::exists(balance) || std::filesystem::file_size(balance) < balance_bytes)
+          throw io_error(balance, 0, "",
+                         "shorter than at the checkpoint " + source + ": was the folder changed?");
+        std::filesystem::resize_file(balance, balance_bytes);
+      } else {
+        std::filesystem::remove(balance, ec);
+      }
+    }
+    m_resumed = true;
+  }
+
+  void add_mould_and_floor() {
+    const auto& sp = m_p.specimen;
+    m_sim.add_plane({.name = "bottom_platen",
+                     .point = vec3(sp.centre_x, sp.centre_y, sp.z_bottom),
+                     .normal = vec3::UnitZ(),
+                     .material = m_paper.loading_plate});
+    m_sim.add_cylinder({.name = "mould",
+                        .centre_x = sp.centre_x,
+                        .centre_y = sp.centre_y,
+                        .radius = sp.mould_radius,
+                        .material = m_paper.loading_plate});
+    const auto& s = m_sim.particles();
+    m_s.summary.grains = s.size();
+    real d = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) d += 2 * s.radius[i];
+    m_s.summary.mean_diameter = d / static_cast<real>(s.size());
+    m_s.summary.time_step = m_sim.time_step();
+  }
+
+  /// The top platen on the highest grain, a settle, the consolidated snapshot.
+  void finish_consolidation() {
+    const auto& s = m_sim.particles();
+    if (m_s.phase != consolidation::platen) {
+      real top = m_p.specimen.z_bottom;
+      for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
+      m_sim.add_plane({.name = "top_platen",
+                       .point = vec3(m_p.specimen.centre_x, m_p.specimen.centre_y, top),
+                       .normal = -vec3::UnitZ(),
+                       .material = m_paper.loading_plate});
+      m_s.phase = consolidation::platen;
+      m_s.settle_from = {m_sim.time(), m_sim.step_count()};
+    }
+    settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
+    const real top = m_sim.plane(top_platen).point.z(); // the platen stays where it was laid
+    m_s.summary.initial_height = top - m_p.specimen.z_bottom;
+    real volume = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
+    const real R = m_p.specimen.mould_radius;
+    m_s.summary.packing_fraction = volume / (std::numbers::pi_v<real> * R * R * m_s.summary.initial_height);
+    if (!m_p.output_dir.empty()) {
+      const std::string path = file("consolidated.csv");
+      io::write_snapshot_csv(path, io::snapshot_of(s),
+                             "consolidated specimen" + label_suffix() +
+                                 ": platens at z = " + std::to_string(m_p.specimen.z_bottom) + " and " +
+                                 std::to_string(top) + " m, mould radius " + std::to_string(R) + " m");
+      m_s.summary.files.push_back(path);
+    }
+    m_s.at = stage::membrane;
+    report(stage::consolidate, 1);
+  }
+
+  /// Sets the top platen's speed from the axial stress error: v = v_max clamp(e / (band P A)),
+  /// upwards when the specimen pushes harder than `pressure` asks.
+  void servo_top_platen(real pressure) {
+    const real target = pressure * area();
+    const real error = m_sim.plane_load(top_platen).force.z() - target;
+    const real band = m_p.platen_servo_band * m_p.pressure * area();
+    m_sim.plane(top_platen).velocity =
+        vec3(0, 0, m_p.platen_max_speed * std::clamp(error / band, real(-1), real(1)));
+  }
+
+  /// Creates record.csv (`listed`: and adds it to the summary's files).
+  void open_recorder(bool listed) {
+    if (!m_p.output_dir.empty() && !m_recorder.is_open()) {
+      m_recorder = recorder(file("record.csv"));
+      if (listed) m_s.summary.files.push_back(m_recorder.path());
+    }
+  }
+
+  /// The simulation's warnings (a coarse time step) into the summary, each once.
+  void take_simulation_warnings() {
+    auto& list = m_s.summary.warnings;
+    for (const auto& w : m_sim.warnings())
+      if (std::find(list.begin(), list.end(), w) == list.end()) list.push_back(w);
+  }
+  /// Takes the simulation's warnings when a stage ends, normally or by an exception: the tool runs
+  /// the stages one by one, then prints the summary's warnings.
+  struct warnings_at_exit {
+    triaxial_protocol& protocol;
+    ~warnings_at_exit() { protocol.take_simulation_warnings(); }
+  };
+
+  /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
+  /// was asked for (then interrupted_error).
+  void checkpoint_point() {
+    const bool stop = m_ckpt.stop_requested && m_ckpt.stop_requested();
+    bool due = stop;
+    if (m_ckpt.every_steps > 0 && m_sim.step_count() % m_ckpt.every_steps == 0) due = true;
+    if (m_ckpt.every_seconds > 0 && m_sim.step_count() % 64 == 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - m_ckpt_last).count() >=
+            m_ckpt.every_seconds)
+      due = true;
+    if (!due) return;
+    const std::string who = "granulartriax::triaxial" + label_suffix() + ": stopped on request at step " +
+                            std::to_string(m_sim.step_count());
+    if (checkpoint_directory().empty()) {
+      if (stop) throw interrupted_error(who + " (no output folder: no checkpoint written)");
+      return;
+    }
+    const std::string path = write_checkpoint();
+    if (stop)
+      throw interrupted_error(who + " (t = " + std::to_string(m_sim.time()) + " s, stage " +
+                              stage_name(m_s.at) + "); checkpoint " + path);
+  }
+
+  /// The worst overlap of the steps since the last note (simulation::peak_overlap_ratio()).
+  void note_overlap() {
+    m_s.peak_overlap = std::max(m_s.peak_overlap, m_sim.peak_overlap_ratio());
+    m_sim.reset_peak_overlap();
+  }
+
+  /// How many steps a stage's loop may run at once (simulation::run(), where each step does the
+  /// next one's drift; the same bits as one at a time) before it must look at the specimen: up
+  /// to the next record (a step count that `every` divides), the next checkpoint check (every
+  /// every_steps, and every 64 steps for every_seconds; a stop request waits at most 64 steps),
+  /// and `most` (the steps the loop knows nothing else happens in); at least 1.
+  [[nodiscard]] std::size_t steps_before_look(std::size_t every, std::size_t most) const {
+    const std::size_t step = m_sim.step_count();
+    std::size_t steps = std::min<std::size_t>({most, every - step % every, 64 - step % 64});
+    if (m_ckpt.every_steps > 0) steps = std::min(steps, m_ckpt.every_steps - step % m_ckpt.every_steps);
+    return std::max<std::size_t>(steps, 1);
+  }
+  [[nodiscard]] real current_overlap_ratio() const {
+    return std::max(m_sim.pair_stats().worst_overlap_ratio, m_sim.wall_stats().worst_overlap_ratio);
+  }
+
+  const record_row& record(stage at, real platen_speed) {
+    check_leaks();
+    auto& rows = m_s.rows;
+    rows.push_back(measure(at, platen_speed));
+    rows.back().peak_overlap_ratio = std::max(m_s.peak_overlap, current_overlap_ratio());
+    m_s.peak_overlap = 0;
+    m_s.summary.peak_overlap_ratio = std::max(m_s.summary.peak_overlap_ratio, rows.back().peak_overlap_ratio);
+    m_recorder.write(rows.back());
+    return rows.back();
+  }
+
+  void report(stage at, real fraction) {
+    if (!m_progress) return;
+    progress_info i;
+    i.at = at;
+    i.fraction = fraction;
+    i.time = m_sim.time();
+    i.stroke = m_s.rows.empty() ? 0 : m_s.rows.back().stroke;
+    i.row = m_s.rows.empty() ? nullptr : &m_s.rows.back();
+    m_progress(i);
+  }
+
+  /// The snapshot files at `stroke` [m] and a row of membrane_balance.csv (with its header at the
+  /// first snapshot).
+  void write_snapshot(real stroke) {
+    if (m_p.output_dir.empty()) return;
+    const auto written = write_snapshot_files(m_p.output_dir, label_suffix(), m_sim, stroke);
+    m_s.summary.files.insert(m_s.summary.files.end(), written.begin(), written.end());
+    const std::string path = file("membrane_balance.csv");
+    const bool first = m_s.balance_rows++ == 0;
+    const membrane_balance b = membrane_force_balance();
+    if (first) m_s.summary.files.push_back(path);
+    append_balance_row(path, first, label_suffix(), stroke, m_sim.time(), b);
+  }
+
+  void expect(stage s, const char* what) const {
+    if (m_unusable)
+      throw config_error(std::string("granulartriax::triaxial: ") + what +
+                         "() on a test whose resume() failed: make a new one");
+    if (m_s.at != s)
+      throw config_error(std::string("granulartriax::triaxial: ") + what + "() called in stage '" +
+                         stage_name(m_s.at) + "', but it belongs to stage '" + stage_name(s) + "'");
+  }
+
+  [[nodiscard]] std::string label_suffix() const { return m_p.label.empty() ? "" : " (" + m_p.label + ")"; }
+
+  [[nodiscard]] std::string file(const std::string& name) const {
+    return (std::filesystem::path(m_p.output_dir) / name).string();
+  }
+
+  params_type m_p;
+  progress_callback m_progress;
+  material::paper_materials m_paper;
+  std::vector<layer_plan> m_plan;
+  sim_type m_sim;
+  bond::bond_list m_bonds;
+  /// The membrane's triangles as built (slots; after the confinement's install, a policy that
+  /// loads them keeps its own copy right).
+  std::vector<std::array<index_t, 3>> m_triangles;
+  Confinement m_confinement;
+  bool m_installed = false; ///< m_confinement's hooks are in the simulation
+  recorder m_recorder;
+  protocol_progress m_s;
+  std::vector<stage_timing> m_timings;
+  checkpoint_options m_ckpt;
+  std::chrono::steady_clock::time_point m_ckpt_last = std::chrono::steady_clock::now();
+  std::size_t m_checkpoints_written = 0;
+  bool m_resumed = false;
+  bool m_unusable = false; ///< a resume() failed half-way
+};
+
+} // namespace granulartriax::triaxial
