@@ -48,7 +48,8 @@ struct membrane_cylinder {
 
 /// CylinderMembraneBuilder: a MembraneBuilder the triaxial protocol lays around its specimen.
 /// Refines MembraneBuilder. Requirements:
-///  - constructible from a `membrane_cylinder` (throws config_error naming the parameter);
+///  - `B::around(const membrane_cylinder&) -> B`: the membrane on that cylinder (throws
+///    config_error naming the parameter);
 ///  - `b.triangles(index_t first) -> std::vector<std::array<index_t, 3>>`: the membrane's
 ///    surface as triangles of store slots when its first particle sits at slot `first`, each
 ///    area vector (b - a) x (c - a) pointing away from the axis (what a pressure on the
@@ -58,8 +59,8 @@ struct membrane_cylinder {
 /// Models: hexagonal_membrane.
 template <class B>
 concept CylinderMembraneBuilder =
-    MembraneBuilder<B> && std::constructible_from<B, const membrane_cylinder&> &&
-    requires(const B b, index_t first) {
+    MembraneBuilder<B> && requires(const B b, const membrane_cylinder& c, index_t first) {
+      { B::around(c) } -> std::same_as<B>;
       { b.triangles(first) } -> std::same_as<std::vector<std::array<index_t, 3>>>;
       { b.ring_pitch() } -> std::convertible_to<real>;
     };

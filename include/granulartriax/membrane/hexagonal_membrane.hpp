@@ -140,15 +140,16 @@ public:
 
   /// The membrane of the triaxial protocol: the paper's spacing and bond formation factor on the
   /// cylinder asked for.
-  explicit hexagonal_membrane(const membrane_cylinder& c)
-      : hexagonal_membrane(hexagonal_membrane_params{.radius = c.radius,
-                                                     .z_bottom = c.z_bottom,
-                                                     .z_top = c.z_top,
-                                                     .particle_radius = c.particle_radius,
-                                                     .centre_x = c.centre_x,
-                                                     .centre_y = c.centre_y,
-                                                     .material = c.material,
-                                                     .species = c.species}) {}
+  [[nodiscard]] static hexagonal_membrane around(const membrane_cylinder& c) {
+    return hexagonal_membrane({.radius = c.radius,
+                               .z_bottom = c.z_bottom,
+                               .z_top = c.z_top,
+                               .particle_radius = c.particle_radius,
+                               .centre_x = c.centre_x,
+                               .centre_y = c.centre_y,
+                               .material = c.material,
+                               .species = c.species});
+  }
 
   [[nodiscard]] const hexagonal_membrane_params& params() const noexcept { return m_p; }
   [[nodiscard]] const hexagonal_layout& layout() const noexcept { return m_layout; }

@@ -15,7 +15,6 @@
 #include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
-#include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/membrane/build.hpp>
@@ -23,12 +22,12 @@
 #include <granulartriax/membrane/hexagonal_membrane.hpp>
 #include <granulartriax/membrane/platen_tie.hpp>
 #include <granulartriax/membrane/specimen_extent.hpp>
-#include <granulartriax/simulation/contact_forces.hpp>
-#include <granulartriax/simulation/diagnostics.hpp>
 #include <granulartriax/simulation/simulation.hpp>
 #include <granulartriax/triaxial/checkpoint_fields.hpp>
+#include <granulartriax/triaxial/consolidation.hpp>
 #include <granulartriax/triaxial/measurements.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
+#include <granulartriax/triaxial/protocol_checkpoint.hpp>
 #include <granulartriax/triaxial/protocol_setup.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
 #include <granulartriax/triaxial/settle.hpp>
@@ -139,19 +138,7 @@ public:
                          " holds checkpoints of an earlier run (" +
                          io::list_checkpoints(dir).front().filename().string() +
                          "): resume that run, or remove them to start anew");
-    const std::uint64_t step = m_sim.step_count();
-    const std::string path = io::checkpoint_path(dir, step);
-    io::write_checkpoint_file(path, checkpoint_payload());
-    // Keep the newest `keep` up to this step (this one included); never touch later ones.
-    std::size_t kept = 0;
-    for (const auto& old : io::list_checkpoints(dir)) {
-      if (io::checkpoint_step(old) > step) continue;
-      if (++kept > m_ckpt.keep) std::filesystem::remove(old, ec);
-    }
-    // Temporary files of writes a kill interrupted.
-    for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-      if (e.path().extension() == ".tmp" && e.path().stem().extension() == ".gtxc")
-        std::filesystem::remove(e.path(), ec);
+    const std::string path = store_checkpoint(dir, m_sim.step_count(), checkpoint_payload(), m_ckpt.keep);
     m_ckpt_last = std::chrono::steady_clock::now();
     ++m_checkpoints_written;
     return path;
@@ -208,24 +195,7 @@ public:
     const stage_clock timing(m_timings, m_sim, stage::consolidate);
     if (m_s.phase != consolidation::not_started)
       throw config_error("granulartriax::triaxial: use_consolidated() after the consolidation began");
-    if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
-    const auto& sp = m_p.specimen;
-    for (std::size_t k = 0; k < s.size(); ++k) {
-      storage::particle_init q;
-      q.id = s.id[k];
-      q.position = s.position[k];
-      q.radius = s.radius[k];
-      q.species = s.species[k];
-      q.material = m_paper.glass;
-      q.groups = storage::group_glass;
-      const real rho = std::hypot(q.position.x() - sp.centre_x, q.position.y() - sp.centre_y);
-      if (rho + q.radius > sp.mould_radius * (1 + 1e-3) ||
-          q.position.z() - q.radius < sp.z_bottom - 1e-3 * q.radius)
-        throw config_error("granulartriax::triaxial: " + source + ": particle " + std::to_string(q.id) +
-                           " lies outside the mould (radius " + std::to_string(sp.mould_radius) +
-                           " m, floor " + std::to_string(sp.z_bottom) + " m)");
-      m_sim.add_particle(q);
-    }
+    for (const auto& q : consolidated_grains(s, m_p.specimen, m_paper.glass, source)) m_sim.add_particle(q);
     add_mould_and_floor();
     m_s.phase = consolidation::pour; // (none: the file is the poured specimen)
     finish_consolidation();
@@ -246,14 +216,14 @@ public:
     const real inner = std::max(m_p.specimen.mould_radius, e.outer_radius);
     const real z0 = m_sim.plane(bottom_platen).point.z(), z1 = m_sim.plane(top_platen).point.z();
     m_sim.remove_cylinders();
-    const Membrane builder(membrane::membrane_cylinder{.radius = inner + rm,
-                                                       .z_bottom = z0 + rm,
-                                                       .z_top = z1 - rm,
-                                                       .particle_radius = rm,
-                                                       .centre_x = m_p.specimen.centre_x,
-                                                       .centre_y = m_p.specimen.centre_y,
-                                                       .material = m_paper.membrane,
-                                                       .species = membrane_species});
+    const Membrane builder = Membrane::around({.radius = inner + rm,
+                                               .z_bottom = z0 + rm,
+                                               .z_top = z1 - rm,
+                                               .particle_radius = rm,
+                                               .centre_x = m_p.specimen.centre_x,
+                                               .centre_y = m_p.specimen.centre_y,
+                                               .material = m_paper.membrane,
+                                               .species = membrane_species});
     const membrane::build_result b = membrane::build(m_sim, builder, m_bonds);
     m_triangles = builder.triangles(b.first);
     m_s.membrane_pitch = builder.ring_pitch();
@@ -465,65 +435,32 @@ private:
     m_installed = true;
   }
 
-  /// Layout of the protocol's part of a checkpoint (io::checkpoint_version covers the file).
-  static constexpr std::uint32_t triaxial_layout = 2;
-
   [[nodiscard]] std::string parameters() const {
     return parameter_text(m_p, m_sim.time_step(), Confinement::parameter_code);
   }
 
+  /// The triangles in use: the policy's (kept right through re-sorts) once it is installed, the
+  /// membrane's as built until then.
   std::string checkpoint_payload() const {
-    binary_writer w;
-    w.tag("TRIX");
-    w.put(triaxial_layout);
-    w.put_string(m_ckpt.note);
-    w.put_string(parameters());
-    w.put(m_sim.prepared() ? m_sim.threads() : 0);
-    write_progress(w, m_s);
-    std::error_code ec;
-    const std::string balance = m_p.output_dir.empty() ? std::string() : file("membrane_balance.csv");
-    w.put<std::uint64_t>(m_s.balance_rows > 0 ? std::filesystem::file_size(balance, ec) : 0);
-    w.put<std::uint8_t>(m_recorder.is_open() ? 1 : 0);
-    m_sim.save_state(w);
-    write_bonds(w, m_bonds);
-    m_confinement.save(w);
-    w.tag("TRIS");
-    // The triangles in use: the policy's (kept right through re-sorts) once it is installed, the
-    // membrane's as built until then.
     const std::vector<std::array<index_t, 3>>* triangles = nullptr;
     if constexpr (requires { m_confinement.triangles(); })
       if (m_installed) triangles = &m_confinement.triangles();
     if (!triangles && m_s.at == stage::confine && !m_s.loop_started) triangles = &m_triangles;
-    std::vector<std::array<particle_id, 3>> ids;
-    const auto& st = m_sim.particles();
-    if (triangles)
-      for (const auto& t : *triangles) ids.push_back({st.id[t[0]], st.id[t[1]], st.id[t[2]]});
-    w.put_array(ids);
-    return w.take();
+    std::error_code ec;
+    const std::uint64_t balance_bytes =
+        m_s.balance_rows > 0 ? std::filesystem::file_size(file("membrane_balance.csv"), ec) : 0;
+    return protocol_payload(m_ckpt.note, parameters(), m_sim, m_s, balance_bytes, m_recorder.is_open(),
+                            m_bonds, m_confinement, triangles);
   }
 
   void resume_from(const std::string& payload, const std::string& source) {
     if (m_s.at != stage::consolidate || m_s.phase != consolidation::not_started ||
         m_sim.particles().size() != 0)
       throw config_error("granulartriax::triaxial: resume() must come before any stage");
-    binary_reader r(payload, source);
-    r.expect_tag("TRIX");
-    if (r.get<std::uint32_t>("triaxial layout") != triaxial_layout)
-      r.fail("triaxial layout", "another layout of the test's state");
-    (void)r.get_string("note");
-    compare_parameters(r.get_string("parameters"), parameters(), source);
-    const int threads = r.get<int>("thread count");
-    m_s = read_progress(r);
-    const auto balance_bytes = r.get<std::uint64_t>("balance file size");
-    const bool recorder_open = read_flag(r, "recorder open");
-    m_sim.load_state(r);
-    read_bonds(r, m_sim.particles(), m_bonds);
-    m_confinement.load(r);
-    r.expect_tag("TRIS");
-    std::vector<std::array<particle_id, 3>> triangle_ids;
-    r.get_array(triangle_ids, "membrane triangles");
-    m_triangles = slots_of(triangle_ids, m_sim.particles(), r);
-    r.expect_end();
+    restored_payload got =
+        read_protocol_payload(payload, source, parameters(), m_sim, m_bonds, m_confinement);
+    m_s = std::move(got.progress);
+    m_triangles = std::move(got.triangles);
 
     // The hooks, in the order the stages installed them.
     if (m_s.at > stage::membrane) {
@@ -532,46 +469,25 @@ private:
     }
     if ((m_s.at == stage::confine && m_s.loop_started) || m_s.at > stage::confine) install_confinement();
     // (A simulation not yet prepared has no thread count of its own yet: nothing to compare.)
-    if (m_sim.prepared() && threads > 0 && m_sim.threads() != threads)
+    if (m_sim.prepared() && got.threads > 0 && m_sim.threads() != got.threads)
       m_s.summary.warnings.push_back("resumed with " + std::to_string(m_sim.threads()) +
-                                     " threads from a checkpoint of " + std::to_string(threads) +
+                                     " threads from a checkpoint of " + std::to_string(got.threads) +
                                      ": not bitwise the uninterrupted run");
     // The files as they were at the checkpoint.
     if (!m_p.output_dir.empty()) {
-      if (recorder_open) {
+      if (got.recorder_open) {
         open_recorder(false);
         for (const auto& row : m_s.rows) m_recorder.write(row);
       }
-      const std::string balance = file("membrane_balance.csv");
-      std::error_code ec;
-      if (m_s.balance_rows > 0) {
-        if (!std::filesystem::exists(balance) || std::filesystem::file_size(balance) < balance_bytes)
-          throw io_error(balance, 0, "",
-                         "shorter than at the checkpoint " + source + ": was the folder changed?");
-        std::filesystem::resize_file(balance, balance_bytes);
-      } else {
-        std::filesystem::remove(balance, ec);
-      }
+      restore_balance_file(file("membrane_balance.csv"), m_s.balance_rows, got.balance_bytes, source);
     }
     m_resumed = true;
   }
 
   void add_mould_and_floor() {
-    const auto& sp = m_p.specimen;
-    m_sim.add_plane({.name = "bottom_platen",
-                     .point = vec3(sp.centre_x, sp.centre_y, sp.z_bottom),
-                     .normal = vec3::UnitZ(),
-                     .material = m_paper.loading_plate});
-    m_sim.add_cylinder({.name = "mould",
-                        .centre_x = sp.centre_x,
-                        .centre_y = sp.centre_y,
-                        .radius = sp.mould_radius,
-                        .material = m_paper.loading_plate});
-    const auto& s = m_sim.particles();
-    m_s.summary.grains = s.size();
-    real d = 0;
-    for (std::size_t i = 0; i < s.size(); ++i) d += 2 * s.radius[i];
-    m_s.summary.mean_diameter = d / static_cast<real>(s.size());
+    triaxial::add_mould_and_floor(m_sim, m_p.specimen, m_paper.loading_plate);
+    m_s.summary.grains = m_sim.particles().size();
+    m_s.summary.mean_diameter = mean_diameter(m_sim.particles());
     m_s.summary.time_step = m_sim.time_step();
   }
 
@@ -579,23 +495,15 @@ private:
   void finish_consolidation() {
     const auto& s = m_sim.particles();
     if (m_s.phase != consolidation::platen) {
-      real top = m_p.specimen.z_bottom;
-      for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
-      m_sim.add_plane({.name = "top_platen",
-                       .point = vec3(m_p.specimen.centre_x, m_p.specimen.centre_y, top),
-                       .normal = -vec3::UnitZ(),
-                       .material = m_paper.loading_plate});
+      lay_top_platen(m_sim, m_p.specimen, m_paper.loading_plate);
       m_s.phase = consolidation::platen;
       m_s.settle_from = {m_sim.time(), m_sim.step_count()};
     }
     settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
     const real top = m_sim.plane(top_platen).point.z(); // the platen stays where it was laid
     m_s.summary.initial_height = top - m_p.specimen.z_bottom;
-    real volume = 0;
-    for (std::size_t i = 0; i < s.size(); ++i)
-      volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
     const real R = m_p.specimen.mould_radius;
-    m_s.summary.packing_fraction = volume / (std::numbers::pi_v<real> * R * R * m_s.summary.initial_height);
+    m_s.summary.packing_fraction = packing_fraction_in(s, R, m_s.summary.initial_height);
     if (!m_p.output_dir.empty()) {
       const std::string path = file("consolidated.csv");
       io::write_snapshot_csv(path, io::snapshot_of(s),
@@ -643,13 +551,7 @@ private:
   /// was asked for (then interrupted_error).
   void checkpoint_point() {
     const bool stop = m_ckpt.stop_requested && m_ckpt.stop_requested();
-    bool due = stop;
-    if (m_ckpt.every_steps > 0 && m_sim.step_count() % m_ckpt.every_steps == 0) due = true;
-    if (m_ckpt.every_seconds > 0 && m_sim.step_count() % 64 == 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - m_ckpt_last).count() >=
-            m_ckpt.every_seconds)
-      due = true;
-    if (!due) return;
+    if (!checkpoint_due(m_ckpt, m_ckpt_last, m_sim.step_count(), stop)) return;
     const std::string who = "granulartriax::triaxial" + label_suffix() + ": stopped on request at step " +
                             std::to_string(m_sim.step_count());
     if (checkpoint_directory().empty()) {
@@ -668,16 +570,9 @@ private:
     m_sim.reset_peak_overlap();
   }
 
-  /// How many steps a stage's loop may run at once (simulation::run(), where each step does the
-  /// next one's drift; the same bits as one at a time) before it must look at the specimen: up
-  /// to the next record (a step count that `every` divides), the next checkpoint check (every
-  /// every_steps, and every 64 steps for every_seconds; a stop request waits at most 64 steps),
-  /// and `most` (the steps the loop knows nothing else happens in); at least 1.
+  /// triaxial::steps_before_look() from the present step.
   [[nodiscard]] std::size_t steps_before_look(std::size_t every, std::size_t most) const {
-    const std::size_t step = m_sim.step_count();
-    std::size_t steps = std::min<std::size_t>({most, every - step % every, 64 - step % 64});
-    if (m_ckpt.every_steps > 0) steps = std::min(steps, m_ckpt.every_steps - step % m_ckpt.every_steps);
-    return std::max<std::size_t>(steps, 1);
+    return triaxial::steps_before_look(m_ckpt, m_sim.step_count(), every, most);
   }
   [[nodiscard]] real current_overlap_ratio() const {
     return std::max(m_sim.pair_stats().worst_overlap_ratio, m_sim.wall_stats().worst_overlap_ratio);

@@ -1,0 +1,90 @@
+// SPDX-License-Identifier: MIT
+// The pieces of the triaxial protocol's consolidation: a consolidated snapshot's grains checked
+// against the mould, the mould and the platens as walls, and the specimen's packing fraction.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+#include <granulartriax/io/snapshot_csv.hpp>
+#include <granulartriax/material/material_table.hpp>
+#include <granulartriax/storage/particle_store.hpp>
+#include <granulartriax/triaxial/specimen.hpp>
+#include <numbers>
+#include <string>
+#include <vector>
+
+namespace granulartriax::triaxial {
+
+/// The grains of a consolidated snapshot `s` (named `source` in messages), at rest, of material
+/// `glass`. Throws config_error when it is empty or a grain lies outside the mould of `sp`.
+[[nodiscard]] inline std::vector<storage::particle_init> consolidated_grains(const io::snapshot& s,
+                                                                             const specimen_params& sp,
+                                                                             material::material_id glass,
+                                                                             const std::string& source) {
+  if (s.size() == 0) throw config_error("granulartriax::triaxial: " + source + " holds no particle");
+  std::vector<storage::particle_init> out;
+  out.reserve(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    storage::particle_init q;
+    q.id = s.id[k];
+    q.position = s.position[k];
+    q.radius = s.radius[k];
+    q.species = s.species[k];
+    q.material = glass;
+    q.groups = storage::group_glass;
+    const real rho = std::hypot(q.position.x() - sp.centre_x, q.position.y() - sp.centre_y);
+    if (rho + q.radius > sp.mould_radius * (1 + 1e-3) ||
+        q.position.z() - q.radius < sp.z_bottom - 1e-3 * q.radius)
+      throw config_error("granulartriax::triaxial: " + source + ": particle " + std::to_string(q.id) +
+                         " lies outside the mould (radius " + std::to_string(sp.mould_radius) + " m, floor " +
+                         std::to_string(sp.z_bottom) + " m)");
+    out.push_back(q);
+  }
+  return out;
+}
+
+/// Adds the bottom platen (the simulation's first plane) and the mould around the specimen of
+/// `sp`, both of material `plate`.
+template <class Sim>
+void add_mould_and_floor(Sim& sim, const specimen_params& sp, material::material_id plate) {
+  sim.add_plane({.name = "bottom_platen",
+                 .point = vec3(sp.centre_x, sp.centre_y, sp.z_bottom),
+                 .normal = vec3::UnitZ(),
+                 .material = plate});
+  sim.add_cylinder({.name = "mould",
+                    .centre_x = sp.centre_x,
+                    .centre_y = sp.centre_y,
+                    .radius = sp.mould_radius,
+                    .material = plate});
+}
+
+/// Adds the top platen (the simulation's second plane) on the highest grain.
+template <class Sim> void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id plate) {
+  const auto& s = sim.particles();
+  real top = sp.z_bottom;
+  for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
+  sim.add_plane({.name = "top_platen",
+                 .point = vec3(sp.centre_x, sp.centre_y, top),
+                 .normal = -vec3::UnitZ(),
+                 .material = plate});
+}
+
+/// Mean diameter of the particles of `s` [m].
+[[nodiscard]] inline real mean_diameter(const storage::particle_store& s) {
+  real d = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) d += 2 * s.radius[i];
+  return d / static_cast<real>(s.size());
+}
+
+/// Volume of the particles of `s` over that of the mould of radius `R` [m] up to `height` [m].
+[[nodiscard]] inline real packing_fraction_in(const storage::particle_store& s, real R, real height) {
+  real volume = 0;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
+  return volume / (std::numbers::pi_v<real> * R * R * height);
+}
+
+} // namespace granulartriax::triaxial
