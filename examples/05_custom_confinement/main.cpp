@@ -136,7 +136,7 @@ template <class Protocol> bool check(const Protocol& t, const char* when) {
 }
 
 int main(int argc, char** argv) try {
-  // The tiny specimen of the reliability tests: about 60 grains of 3 mm in a 10 mm mould, the
+  // The tiny specimen of the reliability tests: about 40 grains of 3 mm in a 10 mm mould, the
   // glass 100x softer, a 20 ms ramp, 0.4 mm of stroke at 240x the paper's rate.
   triaxial::triaxial_params p;
   p.specimen.mould_radius = 5e-3;
