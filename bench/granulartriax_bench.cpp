@@ -14,20 +14,20 @@
 // metres) in a cylinder of radius R [m] around the z axis with a floor at z = 0.
 #include <granulartriax/analysis/packing_fraction.hpp>
 #include <granulartriax/granulartriax.hpp>
+#include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/triaxial/cylinder_fill.hpp>
 #include <granulartriax/triaxial/settle.hpp>
 #include <granulartriax/triaxial/triaxial_protocol.hpp>
-#include <granulartriax/io/checkpoint_file.hpp>
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <optional>
@@ -50,7 +50,7 @@ struct packing {
   std::string name;
   io::snapshot beads;
   double cylinder_radius = 0;  // [m]
-  std::size_t pour = 0;        // beads still to pour (or read from the cache) on first use; 0: `beads` is ready
+  std::size_t pour = 0;  // beads still to pour (or read from the cache) on first use; 0: `beads` is ready
 };
 
 /// The mould for N beads: 19 mm radius (the paper's 38 mm specimen) for 5,000, widened with
@@ -78,10 +78,12 @@ std::vector<std::size_t> spatial_order(const io::snapshot& beads) {
 
 simulation::simulation<> make_simulation(const packing& p, int threads) {
   auto paper = material::paper_table_1();
-  simulation::simulation<> sim(paper.table, {.time_step = time_step, .skin = 0.1 * 2 * bead_radius,
-                                             .threads = threads});
+  simulation::simulation<> sim(paper.table,
+                               {.time_step = time_step, .skin = 0.1 * 2 * bead_radius, .threads = threads});
   for (std::size_t i : spatial_order(p.beads))
-    sim.add_particle({.id = p.beads.id[i], .position = p.beads.position[i], .radius = p.beads.radius[i],
+    sim.add_particle({.id = p.beads.id[i],
+                      .position = p.beads.position[i],
+                      .radius = p.beads.radius[i],
                       .material = paper.glass});
   sim.add_plane({.name = "floor", .material = paper.glass});
   sim.add_cylinder({.name = "mould", .radius = p.cylinder_radius, .material = paper.glass});
@@ -89,7 +91,8 @@ simulation::simulation<> make_simulation(const packing& p, int threads) {
 }
 
 /// Marks a cache written by the current pour; a file without it (an older pour) is made again.
-constexpr const char* pour_tag = "pour: spacing 1.08, jitter 0.035, speed 0.3 m/s, dt 7.5e-7 s, settled to 1e-4 m g d";
+constexpr const char* pour_tag =
+    "pour: spacing 1.08, jitter 0.035, speed 0.3 m/s, dt 7.5e-7 s, settled to 1e-4 m g d";
 
 /// Whether the first line of `file` carries pour_tag.
 bool current_pour(const std::string& file) {
@@ -112,13 +115,19 @@ packing make_packing(std::size_t n) {
     p.beads = io::read_snapshot_csv(file);
     return p;
   }
-  std::fprintf(stderr, "granulartriax_bench: pouring %zu beads into a mould of radius %.4f m (once; cached in %s)\n",
+  std::fprintf(stderr,
+               "granulartriax_bench: pouring %zu beads into a mould of radius %.4f m (once; cached in %s)\n",
                n, p.cylinder_radius, file.c_str());
   auto paper = material::paper_table_1();
   simulation::simulation<> sim(paper.table, {.time_step = 7.5e-7});
-  for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = bead_radius, .cylinder_radius = p.cylinder_radius,
-                                                .spacing = 1.08, .jitter = 0.035, .speed = 0.3, .seed = 2026,
-                                                .material = paper.glass}))
+  for (const auto& x : triaxial::fill_cylinder({.count = n,
+                       .radius = bead_radius,
+                       .cylinder_radius = p.cylinder_radius,
+                       .spacing = 1.08,
+                       .jitter = 0.035,
+                       .speed = 0.3,
+                       .seed = 2026,
+                       .material = paper.glass}))
     sim.add_particle(x);
   sim.add_plane({.name = "floor", .material = paper.glass});
   sim.add_cylinder({.name = "mould", .radius = p.cylinder_radius, .material = paper.glass});
@@ -129,8 +138,10 @@ packing make_packing(std::size_t n) {
   const double phi = analysis::packing_fraction(
       sim.particles(), {.radius = p.cylinder_radius - 2 * d, .z_min = 2 * d, .z_max = top - 2 * d}, d / 20);
   const double z = 2.0 * static_cast<double>(sim.pair_stats().contacts) / static_cast<double>(n);
-  std::fprintf(stderr, "granulartriax_bench: settled after %.3f s of simulated time; bulk solid fraction %.3f, "
-                       "%.2f contacts per bead\n", r.time, phi, z);
+  std::fprintf(stderr,
+               "granulartriax_bench: settled after %.3f s of simulated time; bulk solid fraction %.3f, "
+               "%.2f contacts per bead\n",
+               r.time, phi, z);
   const io::snapshot settled = io::snapshot_of(sim.particles());
   for (std::size_t i : spatial_order(settled)) {
     p.beads.id.push_back(settled.id[i]);
@@ -185,8 +196,10 @@ void profile_packing(const packing& p, std::size_t steps, int threads) {
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double n = static_cast<double>(p.beads.size());
   std::printf("%s: N=%zu threads=%d steps=%zu seconds=%.4f particle_steps_per_second=%.0f cpu/wall=%.2f "
-              "contacts_per_particle=%.3f list_entries_per_particle=%.3f near_floor=%zu near_mould=%zu rebuilds=%zu\n",
-              p.name.c_str(), p.beads.size(), sim.threads(), steps, wall, n * static_cast<double>(steps) / wall, cpu / wall,
+              "contacts_per_particle=%.3f list_entries_per_particle=%.3f near_floor=%zu near_mould=%zu "
+              "rebuilds=%zu\n",
+              p.name.c_str(), p.beads.size(), sim.threads(), steps, wall,
+              n * static_cast<double>(steps) / wall, cpu / wall,
               static_cast<double>(sim.pair_stats().contacts) / n,
               static_cast<double>(sim.neighbours().neighbours.size()) / n, sim.near_plane(0).size(),
               sim.near_cylinder(0).size(), sim.neighbours().rebuilds() - rebuilds);
@@ -194,8 +207,10 @@ void profile_packing(const packing& p, std::size_t steps, int threads) {
   // phase: how the cost of a phase grows with N shows which one leaves the caches.
   const simulation::step_profile& prof = sim.profile();
   const double per = 1e9 / (n * static_cast<double>(prof.steps));
-  std::printf("  ns per particle-step: integrate %.2f, contacts %.2f, neighbours %.2f, checks %.2f, observers %.2f",
-              per * prof.integrate, per * prof.contacts, per * prof.neighbours, per * prof.checks, per * prof.observers);
+  std::printf(
+      "  ns per particle-step: integrate %.2f, contacts %.2f, neighbours %.2f, checks %.2f, observers %.2f",
+      per * prof.integrate, per * prof.contacts, per * prof.neighbours, per * prof.checks,
+      per * prof.observers);
   for (std::size_t t = 0; t < prof.threads.size(); ++t)
     std::printf("; thread %zu kernels %.2f, waiting %.2f, finishing %.2f", t, per * prof.threads[t].kernels,
                 per * prof.threads[t].waiting, per * prof.threads[t].finishing);
@@ -215,8 +230,8 @@ triaxial::triaxial_params confined_specimen(int threads) {
   p.ramp_time = 0.05;
   p.hold_time = 0.01;
   p.max_hold_time = 0.5;
-  p.rate_scale = 200;    // 1 m/min: I ~ 1e-4 at 100 kPa
-  p.stroke = 0.05e-3;    // about 3,000 steps at dt ~ 0.6 us
+  p.rate_scale = 200;  // 1 m/min: I ~ 1e-4 at 100 kPa
+  p.stroke = 0.05e-3;  // about 3,000 steps at dt ~ 0.6 us
   p.records_per_stage = 10;
   p.snapshot_strokes = {};
   p.threads = threads;  // the checkpoint does not depend on it: any thread count resumes it
@@ -227,8 +242,9 @@ triaxial::triaxial_params confined_specimen(int threads) {
 /// Seconds per call of the pair kernel over the entries of `full` whose pair `keep(i, j)`
 /// selects, on the packed particles `p` (a copy of the list: the simulation's is not touched).
 template <class Keep>
-double pair_kernel_seconds(const contact::store_particles& p, std::size_t n, const neighbour::verlet_list& full,
-                           const simulation::simulation<>& sim, Keep keep, std::size_t& entries) {
+double pair_kernel_seconds(const contact::store_particles& p, std::size_t n,
+                           const neighbour::verlet_list& full, const simulation::simulation<>& sim, Keep keep,
+                           std::size_t& entries) {
   neighbour::verlet_list l(full.skin(), full.history_size());
   l.offsets.assign(n + 1, 0);
   const std::size_t h = full.history_size();
@@ -262,7 +278,8 @@ void run_confined(benchmark::State& state, int threads) {
     const triaxial::triaxial_params params = confined_specimen(threads);
     std::optional<triaxial::triaxial_protocol<confinement::radial_body_force>> test(std::in_place, params);
     const std::string dir = test->checkpoint_directory();
-    const auto saved = std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
+    const auto saved =
+        std::filesystem::exists(dir) ? io::list_checkpoints(dir) : std::vector<std::filesystem::path>{};
     bool resumed = false;
     if (!saved.empty()) {
       try {
@@ -270,22 +287,26 @@ void run_confined(benchmark::State& state, int threads) {
         resumed = true;
       } catch (const io_error& e) {
         // A cache written by another version (its state layout changed): made again, not used.
-        std::fprintf(stderr, "granulartriax_bench: the cached confined specimen cannot be read by this version (%s); "
-                             "removing %s and making it again\n", e.what(), params.output_dir.c_str());
+        std::fprintf(stderr,
+                     "granulartriax_bench: the cached confined specimen cannot be read by this version (%s); "
+                     "removing %s and making it again\n",
+                     e.what(), params.output_dir.c_str());
         std::filesystem::remove_all(params.output_dir);
         test.emplace(params);
       }
     }
     auto& t = *test;
     if (!resumed) {
-      std::fprintf(stderr, "granulartriax_bench: making the confined specimen (once; kept in %s)\n", dir.c_str());
+      std::fprintf(stderr, "granulartriax_bench: making the confined specimen (once; kept in %s)\n",
+                   dir.c_str());
       t.consolidate();
       t.build_membrane();
       t.confine();
       t.write_checkpoint();
     }
     if (t.current_stage() != triaxial::stage::shear)
-      throw config_error("granulartriax_bench: the checkpoint in " + dir + " is not at the start of shearing; remove the folder");
+      throw config_error("granulartriax_bench: the checkpoint in " + dir +
+                         " is not at the start of shearing; remove the folder");
     auto& sim = t.sim();
     sim.reset_profile();
     const auto t0 = std::chrono::steady_clock::now();
@@ -301,11 +322,16 @@ void run_confined(benchmark::State& state, int threads) {
     auto membrane = [&](index_t i) { return (s.groups[i] & storage::group_membrane) != 0; };
     std::size_t e_all = 0, e_beads = 0, e_membrane = 0;
     const auto& list = sim.neighbours();
-    const double k_all = pair_kernel_seconds(p, n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
-    const double k_beads = pair_kernel_seconds(p, n, list, sim, [&](std::size_t i, index_t j) {
-      return !membrane(static_cast<index_t>(i)) && !membrane(j); }, e_beads);
-    const double k_membrane = pair_kernel_seconds(p, n, list, sim, [&](std::size_t i, index_t j) {
-      return membrane(static_cast<index_t>(i)) || membrane(j); }, e_membrane);
+    const double k_all = pair_kernel_seconds(
+        p, n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
+    const double k_beads = pair_kernel_seconds(
+        p, n, list, sim,
+        [&](std::size_t i, index_t j) { return !membrane(static_cast<index_t>(i)) && !membrane(j); },
+        e_beads);
+    const double k_membrane = pair_kernel_seconds(
+        p, n, list, sim,
+        [&](std::size_t i, index_t j) { return membrane(static_cast<index_t>(i)) || membrane(j); },
+        e_membrane);
     const double total = prof.total(), steps = static_cast<double>(prof.steps);
     auto share = [&](double seconds) { return seconds / total; };
     // The contacts phase split in proportion to the kernels timed alone: bead-bead pairs, pairs
@@ -347,7 +373,7 @@ std::string take_flag(int& argc, char** argv, const char* name) {
   return {};
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) try {
   const std::string file = take_flag(argc, argv, "--packing");
@@ -359,10 +385,13 @@ int main(int argc, char** argv) try {
 
   static std::vector<packing> packings;
   if (!file.empty()) {
-    if (radius.empty()) throw config_error("granulartriax_bench: --packing needs --cylinder-radius=R (metres)");
-    packings.push_back({std::filesystem::path(file).stem().string(), io::read_snapshot_csv(file), std::stod(radius)});
+    if (radius.empty())
+      throw config_error("granulartriax_bench: --packing needs --cylinder-radius=R (metres)");
+    packings.push_back(
+        {std::filesystem::path(file).stem().string(), io::read_snapshot_csv(file), std::stod(radius)});
   } else {
-    for (std::size_t n : {5000u, 20000u}) packings.push_back({"settled_" + std::to_string(n), {}, mould_radius(n), n});
+    for (std::size_t n : {5000u, 20000u})
+      packings.push_back({"settled_" + std::to_string(n), {}, mould_radius(n), n});
   }
   if (!profile.empty()) {
     const int t = threads.empty() ? 1 : std::stoi(threads);
@@ -377,16 +406,18 @@ int main(int argc, char** argv) try {
 #endif
   for (auto& p : packings)
     for (int thread_count : {1, all}) {
-      benchmark::RegisterBenchmark(("dense_packing/" + p.name + "/threads:" + std::to_string(thread_count)).c_str(),
-                                   run_packing, &p, thread_count)
+      benchmark::RegisterBenchmark(
+          ("dense_packing/" + p.name + "/threads:" + std::to_string(thread_count)).c_str(), run_packing, &p,
+          thread_count)
           ->Unit(benchmark::kMillisecond)
           ->UseRealTime()  // wall time: CPU time of the main thread would hide the other threads
           ->MinTime(3.0);
       if (all == 1) break;
     }
   for (int thread_count : {1, all}) {
-    benchmark::RegisterBenchmark(("confined_specimen/mono3_paper/threads:" + std::to_string(thread_count)).c_str(),
-                                 run_confined, thread_count)
+    benchmark::RegisterBenchmark(
+        ("confined_specimen/mono3_paper/threads:" + std::to_string(thread_count)).c_str(), run_confined,
+        thread_count)
         ->Unit(benchmark::kSecond)
         ->UseManualTime()
         ->Iterations(1);

@@ -101,8 +101,9 @@ const std::pair<io::snapshot, io::snapshot>& snapshots(std::size_t n) {
   auto it = cache.find(n);
   if (it == cache.end()) {
     make_files(n);
-    it = cache.emplace(n, std::pair{io::read_snapshot_csv(csv_path("reference", n)),
-                                    io::read_snapshot_csv(csv_path("current", n))})
+    it = cache
+             .emplace(n, std::pair{io::read_snapshot_csv(csv_path("reference", n)),
+                                   io::read_snapshot_csv(csv_path("current", n))})
              .first;
   }
   return it->second;
@@ -125,10 +126,8 @@ void bare_cgal(benchmark::State& state) {
   for (auto _ : state) {
     CGAL::Delaunay_triangulation_3<kernel> dt(points.begin(), points.end());
     benchmark::DoNotOptimize(dt.number_of_finite_cells());
-    state.PauseTiming(); // the destruction of the triangulation is not part of the floor
-    {
-      auto gone = std::move(dt);
-    }
+    state.PauseTiming();  // the destruction of the triangulation is not part of the floor
+    { auto gone = std::move(dt); }
     state.ResumeTiming();
   }
   set_counters(state, n);
@@ -136,14 +135,14 @@ void bare_cgal(benchmark::State& state) {
 
 void pipeline_csv(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
-  (void)snapshots(n); // makes the files
+  (void)snapshots(n);  // makes the files
   for (auto _ : state) {
     const io::snapshot ref = io::read_snapshot_csv(csv_path("reference", n));
     const io::snapshot cur = io::read_snapshot_csv(csv_path("current", n));
     const strain::particle_strain e = strain::compute_strain(ref, cur);
     benchmark::DoNotOptimize(e.green.data());
   }
-  set_counters(state, n); // the same counters in every case: the CSV reporter needs that
+  set_counters(state, n);  // the same counters in every case: the CSV reporter needs that
 }
 
 void pipeline_memory(benchmark::State& state) {
@@ -171,7 +170,7 @@ void read_csv(benchmark::State& state) {
 /// The console output, plus the median wall time of every benchmark for the closing table.
 class table_reporter : public benchmark::ConsoleReporter {
 public:
-  std::map<std::string, std::map<std::size_t, double>> median, median_cpu; // case -> N -> s
+  std::map<std::string, std::map<std::size_t, double>> median, median_cpu;  // case -> N -> s
 
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs) {
@@ -179,7 +178,7 @@ public:
       const std::string name = r.run_name.function_name;
       const auto slash = r.run_name.args.find('/');
       const std::string arg = r.run_name.args.substr(0, slash);
-      median[name][std::stoul(arg)] = r.GetAdjustedRealTime(); // in the benchmark's unit (s)
+      median[name][std::stoul(arg)] = r.GetAdjustedRealTime();  // in the benchmark's unit (s)
       median_cpu[name][std::stoul(arg)] = r.GetAdjustedCPUTime();
     }
     ConsoleReporter::ReportRuns(runs);
@@ -200,19 +199,20 @@ public:
     std::map<std::size_t, int> sizes;
     for (const auto& [c, m] : t)
       for (const auto& [n, s] : m) sizes[n] = 1;
-    std::printf("\nmedian %s seconds\n      N | bare CGAL | pipeline (CSV) | ratio | pipeline (memory) | ratio | "
-                "read CSVs | bare CGAL us/particle | pipeline (CSV) us/particle\n",
-                clock);
+    std::printf(
+        "\nmedian %s seconds\n      N | bare CGAL | pipeline (CSV) | ratio | pipeline (memory) | ratio | "
+        "read CSVs | bare CGAL us/particle | pipeline (CSV) us/particle\n",
+        clock);
     for (const auto& [n, unused] : sizes) {
       const double a = get("bare_cgal", n), b = get("pipeline_csv", n), c = get("pipeline_memory", n),
                    r = get("read_csv", n);
-      std::printf("%7zu | %9.3f | %14.3f | %5.2f | %17.3f | %5.2f | %9.3f | %21.3f | %26.3f\n", n, a, b, b / a, c,
-                  c / a, r, 1e6 * a / static_cast<double>(n), 1e6 * b / static_cast<double>(n));
+      std::printf("%7zu | %9.3f | %14.3f | %5.2f | %17.3f | %5.2f | %9.3f | %21.3f | %26.3f\n", n, a, b,
+                  b / a, c, c / a, r, 1e6 * a / static_cast<double>(n), 1e6 * b / static_cast<double>(n));
     }
   }
 };
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) {
   std::vector<std::int64_t> sizes{20000, 200000, 1000000};
@@ -239,13 +239,10 @@ int main(int argc, char** argv) {
   int rest_argc = static_cast<int>(rest.size());
   benchmark::Initialize(&rest_argc, rest.data());
   for (const auto n : sizes) {
-    for (const auto& [name, fn] : {std::pair{"bare_cgal", &bare_cgal}, std::pair{"pipeline_csv", &pipeline_csv},
-                                   std::pair{"pipeline_memory", &pipeline_memory}, std::pair{"read_csv", &read_csv}})
-      benchmark::RegisterBenchmark(name, fn)
-          ->Arg(n)
-          ->Iterations(1)
-          ->UseRealTime()
-          ->Unit(benchmark::kSecond);
+    for (const auto& [name, fn] :
+         {std::pair{"bare_cgal", &bare_cgal}, std::pair{"pipeline_csv", &pipeline_csv},
+          std::pair{"pipeline_memory", &pipeline_memory}, std::pair{"read_csv", &read_csv}})
+      benchmark::RegisterBenchmark(name, fn)->Arg(n)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
   }
   table_reporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);

@@ -11,7 +11,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       (void)io::read_snapshot_csv(path);
     } catch (const error&) {
     }
-    (void)io::read_snapshot_csv(path, io::column_mapping{.id = "ID", .x = "pos_x", .y = "pos_y", .z = "pos_z",
-                                                         .radius = "r", .species = ""});
+    (void)io::read_snapshot_csv(
+        path, io::column_mapping{
+                  .id = "ID", .x = "pos_x", .y = "pos_y", .z = "pos_z", .radius = "r", .species = ""});
   });
 }

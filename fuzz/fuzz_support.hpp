@@ -7,6 +7,8 @@
 
 #include <granulartriax/core/error.hpp>
 
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -14,7 +16,6 @@
 #include <fstream>
 #include <string>
 #include <system_error>
-#include <unistd.h>
 
 namespace granulartriax::fuzz {
 
@@ -22,7 +23,8 @@ namespace granulartriax::fuzz {
 inline const std::string& input_path() {
   struct file {
     std::string path = (std::filesystem::temp_directory_path() /
-                        ("granulartriax-fuzz-" + std::to_string(::getpid()) + ".input")).string();
+                        ("granulartriax-fuzz-" + std::to_string(::getpid()) + ".input"))
+                           .string();
     file() = default;
     file(const file&) = delete;
     file& operator=(const file&) = delete;
@@ -43,7 +45,7 @@ int run_reader(const std::uint8_t* data, std::size_t size, Read&& read) {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
     out.close();
-    if (out.fail()) std::abort(); // the harness, not the reader, failed
+    if (out.fail()) std::abort();  // the harness, not the reader, failed
   }
   try {
     read(path);
@@ -53,4 +55,4 @@ int run_reader(const std::uint8_t* data, std::size_t size, Read&& read) {
   return 0;
 }
 
-} // namespace granulartriax::fuzz
+}  // namespace granulartriax::fuzz

@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v clang-format > /dev/null || { echo "check-format: clang-format is not installed (tools/install-debian-deps.sh)" >&2; exit 2; }
-mapfile -t files < <(git ls-files '*.hpp' '*.cpp' '*.hpp.in' '*.cpp.in')
+mapfile -t files < <(git ls-files '*.hpp' '*.cpp')
 if [ "${1:-}" = "--fix" ]; then
   clang-format -i "${files[@]}"
   exit 0

@@ -23,9 +23,13 @@ impact collide(double speed, double e) {
   const double r = 0.0015;
   simulation::simulation<Policies> sim(table, {.time_step = 2e-9, .gravity = vec3::Zero()});
   // Just apart, approaching at `speed` in total.
-  sim.add_particle({.position = vec3(-r - 1e-7, 0, 0), .radius = r, .material = glass,
+  sim.add_particle({.position = vec3(-r - 1e-7, 0, 0),
+                    .radius = r,
+                    .material = glass,
                     .velocity = vec3(0.5 * speed, 0, 0)});
-  sim.add_particle({.position = vec3(r + 1e-7, 0, 0), .radius = r, .material = glass,
+  sim.add_particle({.position = vec3(r + 1e-7, 0, 0),
+                    .radius = r,
+                    .material = glass,
                     .velocity = vec3(-0.5 * speed, 0, 0)});
   impact out;
   bool touched = false;
@@ -53,7 +57,7 @@ struct elastic : simulation::default_policies {
                                              contact::constant_torque_rolling>;
 };
 
-} // namespace
+}  // namespace
 
 int main() {
   const double speed = 1.0;  // relative approach speed [m/s]
@@ -67,9 +71,12 @@ int main() {
   const impact el = collide<elastic>(speed, 1.0);
   std::printf("Two 3 mm glass beads, head on at %.2f m/s (E = 70 GPa, nu = 0.22)\n\n", speed);
   std::printf("%-22s %14s %14s %9s\n", "undamped Hertz", "measured", "analytic", "error");
-  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "peak force [N]", el.peak_force, fmax, 100 * (el.peak_force / fmax - 1));
-  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "peak overlap [m]", el.peak_overlap, dmax, 100 * (el.peak_overlap / dmax - 1));
-  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "contact time [s]", el.contact_time, tc, 100 * (el.contact_time / tc - 1));
+  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "peak force [N]", el.peak_force, fmax,
+              100 * (el.peak_force / fmax - 1));
+  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "peak overlap [m]", el.peak_overlap, dmax,
+              100 * (el.peak_overlap / dmax - 1));
+  std::printf("%-22s %14.5g %14.5g %8.3f%%\n", "contact time [s]", el.contact_time, tc,
+              100 * (el.contact_time / tc - 1));
   std::printf("%-22s %14.5g %14.5g\n\n", "restitution [-]", el.restitution, 1.0);
 
   std::printf("%-22s %14s %14s\n", "with damping (eq. 3)", "measured e", "input e");

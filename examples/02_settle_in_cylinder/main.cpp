@@ -3,8 +3,8 @@
 // gravity, reports the packing fraction of the bulk and writes the packing as a snapshot CSV and
 // a VTU file for ParaView.
 //   02_settle_in_cylinder [COUNT] [OUTPUT_STEM]     (defaults: 2000 settled_packing)
-#include <granulartriax/granulartriax.hpp>
 #include <granulartriax/analysis/packing_fraction.hpp>
+#include <granulartriax/granulartriax.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/io/vtu.hpp>
 #include <granulartriax/triaxial/cylinder_fill.hpp>
@@ -25,10 +25,14 @@ int main(int argc, char** argv) try {
   auto paper = material::paper_table_1();
   // dt = 0.49 of the Rayleigh step of a 3 mm glass bead (1.525 us): enough for a pour.
   simulation::simulation<> sim(paper.table, {.time_step = 7.5e-7});
-  for (const auto& p : triaxial::fill_cylinder({.count = count, .radius = bead_radius,
-                                                .cylinder_radius = mould_radius, .spacing = 1.08,
-                                                .jitter = 0.035, .speed = 0.3, .seed = 42,
-                                                .material = paper.glass}))
+  for (const auto& p : triaxial::fill_cylinder({.count = count,
+                       .radius = bead_radius,
+                       .cylinder_radius = mould_radius,
+                       .spacing = 1.08,
+                       .jitter = 0.035,
+                       .speed = 0.3,
+                       .seed = 42,
+                       .material = paper.glass}))
     sim.add_particle(p);
   sim.add_plane({.name = "floor", .material = paper.glass});
   sim.add_cylinder({.name = "mould", .radius = mould_radius, .material = paper.glass});
@@ -50,10 +54,12 @@ int main(int argc, char** argv) try {
   const real phi = analysis::packing_fraction(
       sim.particles(), {.radius = mould_radius - 2 * d, .z_min = 2 * d, .z_max = top - 2 * d}, d / 20);
   std::printf("packing fraction of the bulk: %.4f (random loose 0.55 ... random close 0.64)\n", phi);
-  std::printf("coordination number: %.2f\n", 2.0 * static_cast<double>(sim.pair_stats().contacts) / static_cast<double>(count));
+  std::printf("coordination number: %.2f\n",
+              2.0 * static_cast<double>(sim.pair_stats().contacts) / static_cast<double>(count));
 
   const io::snapshot snap = io::snapshot_of(sim.particles());
-  io::write_snapshot_csv(stem + ".csv", snap, "settled packing: 3 mm glass beads, mould radius 0.019 m, floor z = 0");
+  io::write_snapshot_csv(stem + ".csv", snap,
+                         "settled packing: 3 mm glass beads, mould radius 0.019 m, floor z = 0");
   io::write_particles_vtu(stem + ".vtu", snap);
   std::printf("wrote %s.csv and %s.vtu\n", stem.c_str(), stem.c_str());
   return 0;

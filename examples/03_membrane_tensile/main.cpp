@@ -17,16 +17,16 @@ namespace {
 
 membrane::strip_tensile_result pull(const material::paper_materials& p, double r, double k_n, double k_t) {
   membrane::strip_tensile_params q;
-  q.strip.length = 8e-3;   // between the grips, along the bonds of each row
+  q.strip.length = 8e-3;  // between the grips, along the bonds of each row
   q.strip.width = 4e-3;
   q.strip.particle_radius = r;
   q.strip.material = p.membrane;  // Table 1: E 0.25 GPa, nu 0.25, rho 1100 kg/m^3
   q.law = {.normal_stiffness = k_n, .tangential_stiffness = k_t};
-  q.strain = 1e-3;                // a slow pull to 0.1 % over 3 periods of the strip's first mode
+  q.strain = 1e-3;  // a slow pull to 0.1 % over 3 periods of the strip's first mode
   return membrane::strip_tensile(p.table, q);
 }
 
-} // namespace
+}  // namespace
 
 int main(int argc, char** argv) try {
   const double r = argc > 1 ? std::atof(argv[1]) * 1e-3 : 0.5e-3;
@@ -38,22 +38,23 @@ int main(int argc, char** argv) try {
   const auto& l = res.layout;
   std::printf("Uniaxial tensile test of an 8 mm x 4 mm membrane strip (paper section 3.2)\n");
   std::printf("bonds: k_n = %g N/m, k_t = %g N/m; particles r_m = %g mm\n", k_n, k_t, r * 1e3);
-  std::printf("lattice: %zu rows x %zu particles = %zu particles, %zu bonds; rows along the pull\n", l.rows, l.per_row,
-              l.particles, res.bonds);
-  std::printf("         it stands for a sheet %.4f mm wide, %.4f mm between the grips\n", l.width * 1e3, l.gauge_length * 1e3);
-  std::printf("DEM: dt = %.3g s, %zu steps; first longitudinal mode T_1 = %.3g s\n\n", res.time_step, res.steps,
-              res.first_period);
+  std::printf("lattice: %zu rows x %zu particles = %zu particles, %zu bonds; rows along the pull\n", l.rows,
+              l.per_row, l.particles, res.bonds);
+  std::printf("         it stands for a sheet %.4f mm wide, %.4f mm between the grips\n", l.width * 1e3,
+              l.gauge_length * 1e3);
+  std::printf("DEM: dt = %.3g s, %zu steps; first longitudinal mode T_1 = %.3g s\n\n", res.time_step,
+              res.steps, res.first_period);
 
   std::printf("force-extension curve (the right grip pulled at constant speed, the left one fixed)\n");
   std::printf("%16s %16s\n", "extension [um]", "force [mN]");
   for (std::size_t k = 0; k < res.curve_force.size(); ++k)
     std::printf("%16.4f %16.5f\n", res.curve_extension[k] * 1e6, res.curve_force[k] * 1e3);
-  std::printf("held at %.4f um: pulled grip %.5f mN, fixed grip %.5f mN\n\n", res.extension * 1e6, res.force * 1e3,
-              res.reaction * 1e3);
+  std::printf("held at %.4f um: pulled grip %.5f mN, fixed grip %.5f mN\n\n", res.extension * 1e6,
+              res.force * 1e3, res.reaction * 1e3);
 
   const auto& m = res.moduli;
-  std::printf("strip stiffness, measured F / Delta:         %9.3f N/m (slope of the pull: %.3f N/m)\n", res.stiffness,
-              res.loading_stiffness);
+  std::printf("strip stiffness, measured F / Delta:         %9.3f N/m (slope of the pull: %.3f N/m)\n",
+              res.stiffness, res.loading_stiffness);
   std::printf("theory E t W / L, the lattice's W x L:       %9.3f N/m (%+.2f %%)\n", res.derived_stiffness,
               100 * (res.stiffness / res.derived_stiffness - 1));
   std::printf("theory E t W / L, W = 4 mm, L = 8 mm:        %9.3f N/m (%+.2f %%)\n", res.nominal_stiffness,
@@ -62,13 +63,13 @@ int main(int argc, char** argv) try {
               m.youngs_thickness, m.poisson_ratio);
 
   std::printf("refinement: the same strip on finer lattices (the edge effect shrinks)\n");
-  std::printf("%9s %9s %8s %11s %11s %8s %11s %8s\n", "r_m [mm]", "particles", "bonds", "K DEM", "K lattice", "error",
-              "K 4x8 mm", "error");
+  std::printf("%9s %9s %8s %11s %11s %8s %11s %8s\n", "r_m [mm]", "particles", "bonds", "K DEM", "K lattice",
+              "error", "K 4x8 mm", "error");
   for (double rr : {0.5e-3, 0.25e-3, 0.125e-3, 0.0625e-3}) {
     const auto q = pull(p, rr, k_n, k_t);
-    std::printf("%9.4f %9zu %8zu %11.3f %11.3f %7.2f%% %11.3f %7.2f%%\n", rr * 1e3, q.layout.particles, q.bonds, q.stiffness,
-                q.derived_stiffness, 100 * (q.stiffness / q.derived_stiffness - 1), q.nominal_stiffness,
-                100 * (q.stiffness / q.nominal_stiffness - 1));
+    std::printf("%9.4f %9zu %8zu %11.3f %11.3f %7.2f%% %11.3f %7.2f%%\n", rr * 1e3, q.layout.particles,
+                q.bonds, q.stiffness, q.derived_stiffness, 100 * (q.stiffness / q.derived_stiffness - 1),
+                q.nominal_stiffness, 100 * (q.stiffness / q.nominal_stiffness - 1));
   }
   return 0;
 } catch (const std::exception& e) {

@@ -14,15 +14,15 @@ namespace {
 
 /// Normal model: a linear spring, F_n = k delta [N], whatever the materials (a NormalModel).
 struct linear_spring {
-  static constexpr std::size_t history_size = 0; // no per-contact history
-  real stiffness = 1e5;                          ///< k [N/m]
+  static constexpr std::size_t history_size = 0;  // no per-contact history
+  real stiffness = 1e5;                           ///< k [N/m]
 
   [[nodiscard]] contact::normal_state evaluate(const material::pair_constants&,
                                                const contact::contact_geometry& g) const {
     contact::normal_state s;
     s.elastic_force = stiffness * g.overlap;
-    s.stiffness = stiffness;                            // dF_n / d delta
-    s.contact_radius = std::sqrt(g.radius * g.overlap); // for a tangential model, if one is used
+    s.stiffness = stiffness;                             // dF_n / d delta
+    s.contact_radius = std::sqrt(g.radius * g.overlap);  // for a tangential model, if one is used
     s.total_force = s.elastic_force;
     return s;
   }
@@ -33,7 +33,7 @@ static_assert(contact::NormalModel<linear_spring>);
 /// contact of stiffness S [N/m] between bodies of effective mass m* [kg] (a DampingModel).
 struct damping_ratio {
   static constexpr std::size_t history_size = 0;
-  real zeta = 0.2; ///< [-], 0 <= zeta < 1
+  real zeta = 0.2;  ///< [-], 0 <= zeta < 1
 
   [[nodiscard]] real coefficient(const material::pair_constants&, real stiffness, real mass) const {
     return 2 * zeta * std::sqrt(stiffness * mass);
@@ -53,8 +53,8 @@ struct spring_dashpot_policies : simulation::default_policies {
 };
 
 struct impact {
-  double contact_time = 0; ///< [s]
-  double restitution = 0;  ///< [-]
+  double contact_time = 0;  ///< [s]
+  double restitution = 0;   ///< [-]
 };
 
 /// Two equal glass spheres of radius `r` [m] approach at `speed` [m/s] in total; returns how long
@@ -87,7 +87,7 @@ impact collide(const spring_dashpot& law, double r, double speed, double dt) {
   return out;
 }
 
-} // namespace
+}  // namespace
 
 int main() {
   const double pi = 3.141592653589793;

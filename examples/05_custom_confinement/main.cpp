@@ -7,10 +7,11 @@
 // radial equilibrium under what the policy says it applies, and that this equals P times the
 // surface. Exit status 0 when both hold.
 //   05_custom_confinement [OUTPUT_DIR]     (default: no files)
-#include <cmath>
-#include <cstdio>
 #include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/triaxial/triaxial_protocol.hpp>
+
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
@@ -23,11 +24,13 @@ using namespace granulartriax;
 class surface_pressure {
 public:
   /// No wall or particle to add: the force acts on the membrane as it is.
-  template <class Sim> void prepare(Sim&, const confinement::confinement_frame&) {}
+  template <class Sim>
+  void prepare(Sim&, const confinement::confinement_frame&) {}
 
   /// Takes what the force law needs from the frame and registers the force hook. The hook points
   /// at this object, which the protocol holds as a member and never moves.
-  template <class Sim> void install(Sim& sim, const confinement::confinement_frame& f) {
+  template <class Sim>
+  void install(Sim& sim, const confinement::confinement_frame& f) {
     m_pressure = f.pressure;
     m_ramp = f.ramp;
     m_particle_radius = f.particle_radius;
@@ -38,20 +41,26 @@ public:
     sim.add_force_hook([this](Sim& s) { apply(s); }, "confinement");
   }
 
-  template <class Sim> void after_steps(Sim&) {}
+  template <class Sim>
+  void after_steps(Sim&) {}
   static constexpr bool follows_every_step = false;
   /// The checkpoint's parameter text records this number: a checkpoint of another policy is
   /// refused.
   static constexpr int parameter_code = 100;
 
   /// The ramped pressure [Pa].
-  template <class Sim> [[nodiscard]] real applied_pressure(const Sim& sim) const {
+  template <class Sim>
+  [[nodiscard]] real applied_pressure(const Sim& sim) const {
     return m_ramp(sim.time()) * m_pressure;
   }
   /// An imposed force holds P by construction.
-  template <class Sim> [[nodiscard]] bool holds_pressure(const Sim&, real) const { return true; }
+  template <class Sim>
+  [[nodiscard]] bool holds_pressure(const Sim&, real) const {
+    return true;
+  }
   /// The sum of the inward radial components of its forces now [N]: N F.
-  template <class Sim> [[nodiscard]] real radial_inward_force(const Sim& sim) const {
+  template <class Sim>
+  [[nodiscard]] real radial_inward_force(const Sim& sim) const {
     const share l = present_load(sim);
     return static_cast<real>(l.particles) * l.per_particle;
   }
@@ -61,8 +70,8 @@ public:
 
 private:
   struct share {
-    std::size_t particles = 0; ///< N, the free membrane particles
-    real per_particle = 0;     ///< F [N]
+    std::size_t particles = 0;  ///< N, the free membrane particles
+    real per_particle = 0;      ///< F [N]
   };
 
   static bool is_free_membrane(std::uint32_t g) {
@@ -72,7 +81,8 @@ private:
     return std::hypot(s.position.x[i] - m_axis_x, s.position.y[i] - m_axis_y);
   }
 
-  template <class Sim> [[nodiscard]] share present_load(const Sim& sim) const {
+  template <class Sim>
+  [[nodiscard]] share present_load(const Sim& sim) const {
     const auto& s = sim.particles();
     share l;
     real radius_sum = 0;
@@ -89,7 +99,8 @@ private:
     return l;
   }
 
-  template <class Sim> void apply(Sim& sim) const {
+  template <class Sim>
+  void apply(Sim& sim) const {
     const share l = present_load(sim);
     if (l.per_particle == 0) return;
     auto& s = sim.particles();
@@ -101,17 +112,18 @@ private:
     }
   }
 
-  real m_pressure = 0;                   ///< P [Pa]
-  confinement::linear_ramp m_ramp{0, 1}; ///< from the start of the confine stage
-  real m_particle_radius = 0;            ///< r_m [m]
-  real m_axis_x = 0, m_axis_y = 0;       ///< the specimen axis [m]
-  std::size_t m_bottom = 0, m_top = 1;   ///< the platens among the simulation's planes
+  real m_pressure = 0;                    ///< P [Pa]
+  confinement::linear_ramp m_ramp{0, 1};  ///< from the start of the confine stage
+  real m_particle_radius = 0;             ///< r_m [m]
+  real m_axis_x = 0, m_axis_y = 0;        ///< the specimen axis [m]
+  std::size_t m_bottom = 0, m_top = 1;    ///< the platens among the simulation's planes
 };
 
 static_assert(confinement::ConfinementPolicy<surface_pressure>);
 
 /// Prints the membrane's radial balance and checks it; returns whether both checks hold.
-template <class Protocol> bool check(const Protocol& t, const char* when) {
+template <class Protocol>
+bool check(const Protocol& t, const char* when) {
   const triaxial::record_row r = t.measure(
       t.current_stage() == triaxial::stage::done ? triaxial::stage::shear : triaxial::stage::confine, 0);
   const triaxial::membrane_balance b = t.membrane_force_balance();

@@ -28,9 +28,10 @@ const hertz_case cases[] = {
     {"paper 3 mm glass pair 1 m/s", 0.0015, 1.0, 70e9, 0.22, 2500, false, 3.065, 7.207, 9.020},
 };
 
-} // namespace
+}  // namespace
 
-TEST_CASE("Hertz impact: peak force, peak overlap and contact time within 1% of analytic", "[numeric][hertz]") {
+TEST_CASE("Hertz impact: peak force, peak overlap and contact time within 1% of analytic",
+          "[numeric][hertz]") {
   for (const hertz_case& c : cases) {
     SECTION(c.name) {
       material::material_table table;
@@ -40,17 +41,24 @@ TEST_CASE("Hertz impact: peak force, peak overlap and contact time within 1% of 
       simulation::simulation<test::undamped_policies> sim(table, {.time_step = dt, .gravity = vec3::Zero()});
       const double gap = 1e-3 * c.radius;
       if (c.on_plane) {
-        sim.add_particle({.position = vec3(0, 0, c.radius + gap), .radius = c.radius, .material = m,
+        sim.add_particle({.position = vec3(0, 0, c.radius + gap),
+                          .radius = c.radius,
+                          .material = m,
                           .velocity = vec3(0, 0, -c.speed)});
         sim.add_plane({.name = "plane", .material = rigid});
       } else {
-        sim.add_particle({.position = vec3(-c.radius - gap, 0, 0), .radius = c.radius, .material = m,
+        sim.add_particle({.position = vec3(-c.radius - gap, 0, 0),
+                          .radius = c.radius,
+                          .material = m,
                           .velocity = vec3(0.5 * c.speed, 0, 0)});
-        sim.add_particle({.position = vec3(c.radius + gap, 0, 0), .radius = c.radius, .material = m,
+        sim.add_particle({.position = vec3(c.radius + gap, 0, 0),
+                          .radius = c.radius,
+                          .material = m,
                           .velocity = vec3(-0.5 * c.speed, 0, 0)});
       }
       const auto r = test::run_impact(sim, !c.on_plane, 10 * c.time_us * 1e-6 + 4 * gap / c.speed);
-      INFO(c.name << ": overlap " << r.peak_overlap << " force " << r.peak_force << " time " << r.contact_time);
+      INFO(c.name << ": overlap " << r.peak_overlap << " force " << r.peak_force << " time "
+                  << r.contact_time);
       CHECK(r.peak_overlap == Approx(c.overlap_um * 1e-6).epsilon(0.01));
       CHECK(r.peak_force == Approx(c.force_n).epsilon(0.01));
       CHECK(r.contact_time == Approx(c.time_us * 1e-6).epsilon(0.01));

@@ -6,8 +6,9 @@
 // convergence in dt down to 1e-4 of the Rayleigh step is in slow/test_oblique_dt_sweep.cpp.
 #include "oblique.hpp"
 
-#include <algorithm>
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -119,7 +120,7 @@ std::vector<liggghts_row> liggghts_table() {
   return rows;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE(
     "oblique glass impact: the LIGGGHTS-compatible law reproduces LIGGGHTS 3.8 within 1% at every angle",
@@ -128,7 +129,7 @@ TEST_CASE(
   // on a primitive plane, the same case; its velocities and spin after the impact.
   const double rayleigh = integrate::rayleigh_time_step(test::glass_radius, 70e9, 0.22, 2500);
   for (const auto& row : liggghts_table()) {
-    if (row.dt < 5e-10) continue; // the dt = 1e-10 s rows show LIGGGHTS' own convergence
+    if (row.dt < 5e-10) continue;  // the dt = 1e-10 s rows show LIGGGHTS' own convergence
     DYNAMIC_SECTION(row.deg << " deg") {
       const oblique_case c{.incidence_deg = row.deg, .step_fraction = row.dt / rayleigh};
       const auto ours = oblique_impact<contact::liggghts_hertz_history_cdt>(c);

@@ -27,8 +27,8 @@ oblique_result oblique(double incidence_deg) {
   simulation::simulation<> sim(table, {.time_step = 2e-9, .gravity = vec3::Zero()});
   const double a = incidence_deg * std::numbers::pi / 180;
   const double vn = speed * std::cos(a), vt = speed * std::sin(a);
-  sim.add_particle({.position = vec3(0, 0, radius + 1e-7), .radius = radius, .material = m,
-                    .velocity = vec3(vt, 0, -vn)});
+  sim.add_particle(
+      {.position = vec3(0, 0, radius + 1e-7), .radius = radius, .material = m, .velocity = vec3(vt, 0, -vn)});
   sim.add_plane({.name = "plane", .material = rigid});
   const auto r = test::run_impact(sim, false, 1e-4);
   const double scale = mu * (1 + e) * vn;
@@ -37,7 +37,7 @@ oblique_result oblique(double incidence_deg) {
   return {2 * vt / scale, 2 * vcp / scale, 2 * radius * r.angular_velocity_out.y() / scale};
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("oblique impact: gross sliding on the rigid-body lines within 2%", "[numeric][oblique]") {
   for (double deg : {50.0, 60.0, 70.0, 80.0}) {
@@ -51,7 +51,8 @@ TEST_CASE("oblique impact: gross sliding on the rigid-body lines within 2%", "[n
   }
 }
 
-TEST_CASE("oblique impact: the contact point's tangential velocity reverses at small incidence", "[numeric][oblique]") {
+TEST_CASE("oblique impact: the contact point's tangential velocity reverses at small incidence",
+          "[numeric][oblique]") {
   // Below Theta1 = 7 the contact sticks for part of the impact and the tangential spring throws
   // the contact point back (Theta2 < 0), which a model without tangential history cannot do.
   // (At Theta1 < ~1.5 the total-form Mindlin spring of eq. 2 completes a whole oscillation during

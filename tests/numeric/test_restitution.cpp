@@ -20,13 +20,19 @@ TEST_CASE("restitution: measured -v_out/v_in equals the input e within 1%", "[nu
         simulation::simulation<> sim(table, {.time_step = 2e-9, .gravity = vec3::Zero()});
         const double gap = 1e-6;
         if (on_plane) {
-          sim.add_particle({.position = vec3(0, 0, radius + gap), .radius = radius, .material = m,
+          sim.add_particle({.position = vec3(0, 0, radius + gap),
+                            .radius = radius,
+                            .material = m,
                             .velocity = vec3(0, 0, -speed)});
           sim.add_plane({.name = "plane", .material = rigid});
         } else {
-          sim.add_particle({.position = vec3(-radius - gap, 0, 0), .radius = radius, .material = m,
+          sim.add_particle({.position = vec3(-radius - gap, 0, 0),
+                            .radius = radius,
+                            .material = m,
                             .velocity = vec3(0.5 * speed, 0, 0)});
-          sim.add_particle({.position = vec3(radius + gap, 0, 0), .radius = radius, .material = m,
+          sim.add_particle({.position = vec3(radius + gap, 0, 0),
+                            .radius = radius,
+                            .material = m,
                             .velocity = vec3(-0.5 * speed, 0, 0)});
         }
         const auto r = test::run_impact(sim, !on_plane, 1e-4);

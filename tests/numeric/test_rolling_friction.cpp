@@ -10,7 +10,8 @@
 
 using namespace granulartriax;
 
-TEST_CASE("rolling friction: a rolling sphere stops in the predicted time and distance within 1%", "[numeric][rolling]") {
+TEST_CASE("rolling friction: a rolling sphere stops in the predicted time and distance within 1%",
+          "[numeric][rolling]") {
   const double radius = 0.0015, g = 9.81, v0 = 0.01;
   for (double mu_r : {0.05, 0.2}) {
     DYNAMIC_SECTION("mu_r = " << mu_r) {
@@ -22,8 +23,11 @@ TEST_CASE("rolling friction: a rolling sphere stops in the predicted time and di
       const double mass = 2500 * 4.0 / 3.0 * 3.141592653589793 * std::pow(radius, 3);
       const double estar = 1 / (2 * (1 - 0.22 * 0.22) / 70e9);
       const double delta = std::pow(mass * g / (4.0 / 3.0 * estar * std::sqrt(radius)), 2.0 / 3.0);
-      sim.add_particle({.position = vec3(0, 0, radius - delta), .radius = radius, .material = glass,
-                        .velocity = vec3(v0, 0, 0), .angular_velocity = vec3(0, v0 / radius, 0)});
+      sim.add_particle({.position = vec3(0, 0, radius - delta),
+                        .radius = radius,
+                        .material = glass,
+                        .velocity = vec3(v0, 0, 0),
+                        .angular_velocity = vec3(0, v0 / radius, 0)});
       sim.add_plane({.name = "plane", .material = glass});
       const double a = 5.0 / 7.0 * mu_r * g;
       const double t_stop = v0 / a, x_stop = v0 * v0 / (2 * a);

@@ -5,6 +5,7 @@
 #include "impact.hpp"
 
 #include <catch2/catch.hpp>
+
 #include <cmath>
 #include <numbers>
 #include <string>
@@ -39,7 +40,7 @@ struct pair_impact {
 
 const double glass_rayleigh = integrate::rayleigh_time_step(1.5e-3, 70e9, 0.22, 2500);
 
-} // namespace
+}  // namespace
 
 TEST_CASE("time step: exactly max_time_step_fraction passes, and above it the refusal names the times in "
           "engineering notation",
@@ -56,7 +57,7 @@ TEST_CASE("time step: exactly max_time_step_fraction passes, and above it the re
     const std::string m = e.what();
     INFO(m);
     CHECK(m.find(" ns is 0.6 of the Rayleigh step 1.525 µs of particle") != std::string::npos);
-    CHECK(m.find("time_step 914.") != std::string::npos); // 0.6 x 1.5246 µs
+    CHECK(m.find("time_step 914.") != std::string::npos);  // 0.6 x 1.5246 µs
     CHECK(m.find("radius 1.5 mm") != std::string::npos);
     CHECK(m.find("above max_time_step_fraction = 0.5") != std::string::npos);
   }
@@ -80,7 +81,7 @@ TEST_CASE("time step: above 0.3 of the Rayleigh step a warning says how far off 
   const double mass = 2500 * 4 * std::numbers::pi / 3 * std::pow(1.5e-3, 3);
   const double error =
       integrate::restitution_error(mass / 2, 0.75e-3, c.effective_youngs, 0.7, 0.45 * glass_rayleigh);
-  CHECK(error > 0.005); // about 1.5 % at 0.45 of the Rayleigh step for e = 0.7 (docs/contact-model.md)
+  CHECK(error > 0.005);  // about 1.5 % at 0.45 of the Rayleigh step for e = 0.7 (docs/contact-model.md)
   CHECK(w.find("'glass'-'glass' (input restitution 0.7) at 0.1-1 m/s rebounds up to " +
                significant(100 * error, 2) + " % off") != std::string::npos);
   // Preparing again does not repeat it.

@@ -11,14 +11,14 @@
 #include <random>
 #include <set>
 
-
 using namespace granulartriax;
 
 namespace {
 
 using id_pair = std::pair<particle_id, particle_id>;
 
-storage::particle_store random_store(std::size_t n, double rmin, double rmax, double box, std::uint64_t seed) {
+storage::particle_store random_store(std::size_t n, double rmin, double rmax, double box,
+                                     std::uint64_t seed) {
   material::material_table t;
   t.add({"m", 1e9, 0.3, 1000});
   storage::particle_store s;
@@ -81,7 +81,7 @@ std::set<id_pair> oracle_pairs(const storage::particle_store& s, double skin) {
   return out;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("verlet list equals brute force on polydisperse sets (size ratio 10)", "[oracle][neighbour]") {
   const double skin = 0.1e-3;
@@ -103,7 +103,8 @@ TEST_CASE("verlet list equals brute force on polydisperse sets (size ratio 10)",
   }
 }
 
-TEST_CASE("verlet list: degenerate packings (all in one plane, one line, coincident sizes)", "[oracle][neighbour]") {
+TEST_CASE("verlet list: degenerate packings (all in one plane, one line, coincident sizes)",
+          "[oracle][neighbour]") {
   material::material_table t;
   t.add({"m", 1e9, 0.3, 1000});
   storage::particle_store s;
@@ -121,7 +122,9 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
   neighbour::verlet_list list(skin, 3);
   list.build(s);
   // History of the pair (a, b), oriented from a to b: (a - b) * (1, 2, 3).
-  auto expected = [](particle_id a, particle_id b) -> vec3 { return vec3(1, 2, 3) * static_cast<double>(a - b); };
+  auto expected = [](particle_id a, particle_id b) -> vec3 {
+    return vec3(1, 2, 3) * static_cast<double>(a - b);
+  };
   auto fill = [&] {
     for (std::size_t i = 0; i + 1 < list.offsets.size(); ++i)
       for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
@@ -134,7 +137,10 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
     for (std::size_t i = 0; i + 1 < list.offsets.size(); ++i)
       for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
         const vec3 h(list.history[3 * k], list.history[3 * k + 1], list.history[3 * k + 2]);
-        if (h.isZero()) { ++fresh; continue; }
+        if (h.isZero()) {
+          ++fresh;
+          continue;
+        }
         ++carried;
         const vec3 want = expected(s.id[i], s.id[list.neighbours[k]]);
         const bool same = h == want;

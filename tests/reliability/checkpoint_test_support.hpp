@@ -3,13 +3,15 @@
 // interrupted runs, file comparisons.
 #pragma once
 
+#include <granulartriax/confinement/confinement.hpp>
 #include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/material/presets.hpp>
 #include <granulartriax/simulation/simulation.hpp>
-#include <granulartriax/confinement/confinement.hpp>
 #include <granulartriax/triaxial/triaxial_protocol.hpp>
 
 #include <catch2/catch.hpp>
+
+#include <unistd.h>
 
 #include <cstring>
 #include <filesystem>
@@ -17,7 +19,6 @@
 #include <map>
 #include <random>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 namespace granulartriax::checkpoint_test {
@@ -30,7 +31,8 @@ inline std::string read_file(const fs::path& p) {
 }
 
 inline fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("granulartriax_ckpt_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("granulartriax_ckpt_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -45,7 +47,10 @@ template <class Sim>
 void build_pile(Sim& sim, bool add_particles) {
   const auto plate = materials().loading_plate;
   sim.add_plane({.name = "floor", .point = vec3(0, 0, 0), .normal = vec3::UnitZ(), .material = plate});
-  sim.add_plane({.name = "lid", .point = vec3(0, 0, 0.05), .normal = -vec3::UnitZ(), .velocity = vec3(0, 0, -0.2),
+  sim.add_plane({.name = "lid",
+                 .point = vec3(0, 0, 0.05),
+                 .normal = -vec3::UnitZ(),
+                 .velocity = vec3(0, 0, -0.2),
                  .material = plate});
   sim.add_cylinder({.name = "mould", .radius = 0.012, .material = plate});
   if (!add_particles) return;
@@ -127,7 +132,6 @@ inline std::map<std::string, std::string> written_files(const fs::path& dir) {
   return out;
 }
 
-
 /// The uninterrupted run in `dir`: its files, its final state, and the first step of the
 /// membrane, confine (after consolidation), shear and done stages.
 /// The warnings of a summary but the time step's: the protocol's default, 0.4 of the Rayleigh
@@ -190,7 +194,8 @@ std::string run_with_stops(const triaxial::triaxial_params& p, const std::vector
     try {
       t.run();
     } catch (const interrupted_error& e) {
-      REQUIRE_THAT(e.what(), Catch::Contains("stopped on request at step " + std::to_string(t.sim().step_count())));
+      REQUIRE_THAT(e.what(),
+                   Catch::Contains("stopped on request at step " + std::to_string(t.sim().step_count())));
       ++next_stop;
       ++resumes;
       REQUIRE(io::list_checkpoints(t.checkpoint_directory()).size() <= 2);
@@ -216,4 +221,4 @@ inline void require_same_files(const reference_run& ref, const fs::path& dir) {
   }
 }
 
-} // namespace granulartriax::checkpoint_test
+}  // namespace granulartriax::checkpoint_test

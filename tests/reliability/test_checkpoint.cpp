@@ -9,6 +9,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -16,8 +19,6 @@
 #include <map>
 #include <random>
 #include <sstream>
-#include <sys/resource.h>
-#include <unistd.h>
 
 using namespace granulartriax;
 namespace fs = std::filesystem;
@@ -97,7 +98,8 @@ TEST_CASE("checkpoint files: flipped bytes, cut files and other versions are det
   write(good.substr(0, good.size() - 100));
   REQUIRE_THROWS_WITH(io::read_checkpoint_file(list[0].string()), Catch::Contains("cut short"));
   write(good.substr(0, 20));
-  REQUIRE_THROWS_WITH(io::read_checkpoint_file(list[0].string()), Catch::Contains("not a granulartriax checkpoint"));
+  REQUIRE_THROWS_WITH(io::read_checkpoint_file(list[0].string()),
+                      Catch::Contains("not a granulartriax checkpoint"));
   std::string other_version = good;
   other_version[8] = 9;
   write(other_version);
@@ -117,7 +119,8 @@ TEST_CASE("checkpoint files: flipped bytes, cut files and other versions are det
   fs::remove_all(d);
 }
 
-TEST_CASE("checkpoint files: a full disk leaves the last good checkpoint and no temporary file", "[checkpoint]") {
+TEST_CASE("checkpoint files: a full disk leaves the last good checkpoint and no temporary file",
+          "[checkpoint]") {
   const fs::path d = fresh_dir("full");
   const std::string small(1000, 'a'), large(200000, 'b');
   io::write_checkpoint_file(io::checkpoint_path(d.string(), 1), small);
@@ -136,7 +139,8 @@ TEST_CASE("checkpoint files: a full disk leaves the last good checkpoint and no 
   }
   REQUIRE(::setrlimit(RLIMIT_FSIZE, &old) == 0);
   std::signal(SIGXFSZ, previous);
-  REQUIRE_THAT(message, Catch::Contains("writing the checkpoint failed") && Catch::Contains("checkpoint_000000000002.gtxc"));
+  REQUIRE_THAT(message, Catch::Contains("writing the checkpoint failed") &&
+                            Catch::Contains("checkpoint_000000000002.gtxc"));
   REQUIRE(!fs::exists(io::checkpoint_path(d.string(), 2)));
   REQUIRE(!fs::exists(io::checkpoint_path(d.string(), 2) + ".tmp"));
   REQUIRE(io::read_checkpoint_file(io::checkpoint_path(d.string(), 1)) == small);
@@ -148,9 +152,9 @@ TEST_CASE("checkpoint files: a full disk leaves the last good checkpoint and no 
   fs::remove_all(d);
 }
 
-
-TEST_CASE("triaxial test: interrupted in every stage and resumed, it writes the files of the uninterrupted run",
-          "[checkpoint][triaxial]") {
+TEST_CASE(
+    "triaxial test: interrupted in every stage and resumed, it writes the files of the uninterrupted run",
+    "[checkpoint][triaxial]") {
   const fs::path ref_dir = fresh_dir("reference");
   const reference_run ref = run_reference(tiny_test(ref_dir));
   REQUIRE(ref.files.count("record.csv") == 1);
@@ -160,16 +164,19 @@ TEST_CASE("triaxial test: interrupted in every stage and resumed, it writes the 
   // Stops: in the pour, in the platen's settle (just after the pour ends, judged from the
   // reference), in the confinement ramp, at its end, in the shear; each resumed from disk.
   const auto& at = ref.stage_steps;
-  const std::vector<std::size_t> stops = {at[0] / 3, at[0] - 50, at[0] + (at[1] - at[0]) / 2, at[1] - 30, (at[1] + at[2]) / 2};
+  const std::vector<std::size_t> stops = {at[0] / 3, at[0] - 50, at[0] + (at[1] - at[0]) / 2, at[1] - 30,
+                                          (at[1] + at[2]) / 2};
   const fs::path dir = fresh_dir("resumed");
-  const bool same_final_state = run_with_stops(tiny_test(dir), stops) == ref.final_state;  // (not printed: binary)
+  const bool same_final_state =
+      run_with_stops(tiny_test(dir), stops) == ref.final_state;  // (not printed: binary)
   REQUIRE(same_final_state);
   require_same_files(ref, dir);
   fs::remove_all(ref_dir);
   fs::remove_all(dir);
 }
 
-TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoints; a failed resume leaves the test unusable",
+TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoints; a failed resume leaves "
+          "the test unusable",
           "[checkpoint][triaxial]") {
   const fs::path dir = fresh_dir("earlier");
   {
@@ -194,7 +201,8 @@ TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoint
   fs::remove_all(dir);
 }
 
-TEST_CASE("triaxial test: resume refuses other parameters, naming the first that differs", "[checkpoint][triaxial]") {
+TEST_CASE("triaxial test: resume refuses other parameters, naming the first that differs",
+          "[checkpoint][triaxial]") {
   const fs::path dir = fresh_dir("params");
   auto p = tiny_test(dir);
   std::string payload;
@@ -211,15 +219,17 @@ TEST_CASE("triaxial test: resume refuses other parameters, naming the first that
   }
   p.pressure = 50e3;
   paper_protocol t(p);
-  REQUIRE_THROWS_WITH(t.resume(payload, "ck.gtxc"),
-                      Catch::Contains("ck.gtxc") && Catch::Contains("pressure = 100000") && Catch::Contains("pressure = 50000"));
+  REQUIRE_THROWS_WITH(t.resume(payload, "ck.gtxc"), Catch::Contains("ck.gtxc") &&
+                                                        Catch::Contains("pressure = 100000") &&
+                                                        Catch::Contains("pressure = 50000"));
   paper_protocol u(tiny_test(dir));
   u.consolidate();
   REQUIRE_THROWS_WITH(u.resume(payload, "ck.gtxc"), Catch::Contains("before any stage"));
   fs::remove_all(dir);
 }
 
-TEST_CASE("checkpoint payloads found by fuzzing are refused or run, never undefined behaviour", "[checkpoint][fuzz]") {
+TEST_CASE("checkpoint payloads found by fuzzing are refused or run, never undefined behaviour",
+          "[checkpoint][fuzz]") {
   // fuzz/corpus/checkpoint: the seeds (a small pile, one not prepared, a whole file) and what
   // fuzz_checkpoint found: a radius of 1e65 m (a cell index cast out of range), a particle count
   // of 2^64 - 1 (read as "no expected size"), positions 1e308 apart (an infinite grid extent).

@@ -28,14 +28,16 @@ simulation::simulation<> pair_of_beads(simulation::simulation_params p) {
   return sim;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("faults: a NaN in the state stops the run at that step, naming the particle", "[faults]") {
   auto sim = pair_of_beads({});
   sim.add_force_hook([](simulation::simulation<>& s) {
-    if (s.step_count() == 41) s.particles().force.y[1] = std::numeric_limits<real>::quiet_NaN();  // during step 42
+    if (s.step_count() == 41)
+      s.particles().force.y[1] = std::numeric_limits<real>::quiet_NaN();  // during step 42
   });
-  REQUIRE_THROWS_WITH(sim.run(100), Catch::Contains("at step 42 particle 8 has a non-finite position or velocity"));
+  REQUIRE_THROWS_WITH(sim.run(100),
+                      Catch::Contains("at step 42 particle 8 has a non-finite position or velocity"));
   REQUIRE(sim.step_count() == 42);
 }
 
@@ -52,7 +54,8 @@ TEST_CASE("faults: an overlap beyond max_overlap stops the run naming both parti
   } catch (const instability_error& e) {
     message = e.what();
   }
-  REQUIRE_THAT(message, Catch::Contains("particle 7 and particle 8 overlap by") && Catch::Contains("above max_overlap = 0.2"));
+  REQUIRE_THAT(message, Catch::Contains("particle 7 and particle 8 overlap by") &&
+                            Catch::Contains("above max_overlap = 0.2"));
   // Contact begins when the gap of 8 mm closes at 80 m/s, at step 50; the overlap grows by
   // up to 160 µm a step and passes 200 µm within a few steps.
   REQUIRE(sim.step_count() > 50);
@@ -76,7 +79,8 @@ TEST_CASE("faults: a velocity beyond max_speed stops the run: the velocities exp
   p.gravity = vec3(0, 0, -1000);  // 1000 m/s^2: 5 m/s after 5 ms = 2,500 steps
   p.max_speed = 5.001;
   auto sim = pair_of_beads(p);
-  REQUIRE_THROWS_WITH(sim.run(100000), Catch::Contains("particle 7 moves at 5.002") && Catch::Contains("above max_speed = 5.001"));
+  REQUIRE_THROWS_WITH(sim.run(100000), Catch::Contains("particle 7 moves at 5.002") &&
+                                           Catch::Contains("above max_speed = 5.001"));
   REQUIRE(sim.step_count() == 2501);  // the first step whose speed exceeds 5.001 m/s (v = g n dt)
 }
 
@@ -84,9 +88,11 @@ TEST_CASE("faults: bad limits are refused when the simulation is made", "[faults
   simulation::simulation_params p;
   p.time_step = 1e-6;
   p.max_speed = 0;
-  REQUIRE_THROWS_WITH(simulation::simulation<>(mats().table, p), Catch::Contains("max_speed must be positive"));
+  REQUIRE_THROWS_WITH(simulation::simulation<>(mats().table, p),
+                      Catch::Contains("max_speed must be positive"));
   p.max_speed = 1;
   p.domain_min = vec3(0, 0, 0);
   p.domain_max = vec3(1, 1, 0);
-  REQUIRE_THROWS_WITH(simulation::simulation<>(mats().table, p), Catch::Contains("domain_min must lie below domain_max"));
+  REQUIRE_THROWS_WITH(simulation::simulation<>(mats().table, p),
+                      Catch::Contains("domain_min must lie below domain_max"));
 }

@@ -22,7 +22,7 @@ inline void* counted_malloc(std::size_t n, std::size_t alignment) {
                 : std::aligned_alloc(alignment, (n + alignment - 1) / alignment * alignment);
   return p;
 }
-} // namespace granulartriax::test
+}  // namespace granulartriax::test
 
 // ThreadSanitizer's runtime defines operator new and delete itself (no replacement links):
 // there the counter stays at zero, and the allocation tests are left out of the tsan preset.
@@ -48,8 +48,12 @@ void* operator new(std::size_t n, std::align_val_t a) {
   throw std::bad_alloc();
 }
 void* operator new[](std::size_t n, std::align_val_t a) { return ::operator new(n, a); }
-void* operator new(std::size_t n, const std::nothrow_t&) noexcept { return granulartriax::test::counted_malloc(n, 0); }
-void* operator new[](std::size_t n, const std::nothrow_t&) noexcept { return granulartriax::test::counted_malloc(n, 0); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  return granulartriax::test::counted_malloc(n, 0);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  return granulartriax::test::counted_malloc(n, 0);
+}
 void* operator new(std::size_t n, std::align_val_t a, const std::nothrow_t&) noexcept {
   return granulartriax::test::counted_malloc(n, static_cast<std::size_t>(a));
 }

@@ -15,4 +15,4 @@ inline constexpr bool bitwise = false;
 inline constexpr bool bitwise = true;
 #endif
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

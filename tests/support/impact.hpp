@@ -11,17 +11,17 @@ namespace granulartriax::test {
 
 /// Contact law without damping, for the Hertz impact tests.
 struct undamped_policies : simulation::default_policies {
-  using contact_law = contact::contact_model<contact::hertz, contact::no_damping,
-                                             contact::mindlin_no_slip, contact::constant_torque_rolling>;
+  using contact_law = contact::contact_model<contact::hertz, contact::no_damping, contact::mindlin_no_slip,
+                                             contact::constant_torque_rolling>;
 };
 
 struct impact_measurement {
-  double peak_force = 0;     ///< [N]
-  double peak_overlap = 0;   ///< [m]
-  double contact_time = 0;   ///< [s]
-  vec3 velocity_out = vec3::Zero();        ///< of sphere 0 after the impact [m/s]
-  vec3 angular_velocity_out = vec3::Zero();///< of sphere 0 after the impact [rad/s]
-  double relative_normal_out = 0;          ///< separation speed along the line of centres [m/s]
+  double peak_force = 0;                     ///< [N]
+  double peak_overlap = 0;                   ///< [m]
+  double contact_time = 0;                   ///< [s]
+  vec3 velocity_out = vec3::Zero();          ///< of sphere 0 after the impact [m/s]
+  vec3 angular_velocity_out = vec3::Zero();  ///< of sphere 0 after the impact [rad/s]
+  double relative_normal_out = 0;            ///< separation speed along the line of centres [m/s]
 };
 
 /// A material with E = 1e20 Pa, standing in for a rigid plane (E* = E/(1-nu^2) to 1e-9).
@@ -42,8 +42,10 @@ impact_measurement run_impact(Sim& sim, bool with_partner, double max_time) {
       if (!touched) t0 = sim.time() - sim.time_step();
       touched = true;
       double overlap = 0;
-      if (with_partner) overlap = p.radius[0] + p.radius[1] - (p.position(1) - p.position(0)).norm();
-      else overlap = p.radius[0] - sim.plane(0).distance(p.position(0));
+      if (with_partner)
+        overlap = p.radius[0] + p.radius[1] - (p.position(1) - p.position(0)).norm();
+      else
+        overlap = p.radius[0] - sim.plane(0).distance(p.position(0));
       m.peak_overlap = std::max(m.peak_overlap, overlap);
       m.peak_force = std::max(m.peak_force, p.force(0).norm());
     } else if (touched) {
@@ -63,4 +65,4 @@ impact_measurement run_impact(Sim& sim, bool with_partner, double max_time) {
   return m;
 }
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

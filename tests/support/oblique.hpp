@@ -3,42 +3,47 @@
 // gravity off, and its rebound normalised as Chung & Ooi (2011, test 4) normalise it.
 #pragma once
 
-#include <cmath>
 #include <granulartriax/granulartriax.hpp>
+
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
 namespace granulartriax::test {
 
 /// A simulation's policies with `Law` as the contact law.
-template <class Law> struct law_policies : simulation::default_policies { using contact_law = Law; };
+template <class Law>
+struct law_policies : simulation::default_policies {
+  using contact_law = Law;
+};
 
 struct oblique_case {
-  double incidence_deg = 45;   ///< angle of the relative velocity from the contact normal [deg]
-  double restitution = 0.7;    ///< e [-]
-  double friction = 0.5;       ///< mu_s [-]
-  double rolling = 0.01;       ///< mu_r [-]
-  double speed = 3.9;          ///< |relative velocity| [m/s]
-  double youngs = 70e9;        ///< the glass's Young's modulus, Table 1's unless a test stiffens it [Pa]
-  double step_fraction = 0.01; ///< dt over the bead's Rayleigh step [-]
-  double start_gap = 1e-7;     ///< surface gap at the start [m]
-  bool on_bead = false;        ///< an equal bead, the two approaching symmetrically, instead of the plane
+  double incidence_deg = 45;    ///< angle of the relative velocity from the contact normal [deg]
+  double restitution = 0.7;     ///< e [-]
+  double friction = 0.5;        ///< mu_s [-]
+  double rolling = 0.01;        ///< mu_r [-]
+  double speed = 3.9;           ///< |relative velocity| [m/s]
+  double youngs = 70e9;         ///< the glass's Young's modulus, Table 1's unless a test stiffens it [Pa]
+  double step_fraction = 0.01;  ///< dt over the bead's Rayleigh step [-]
+  double start_gap = 1e-7;      ///< surface gap at the start [m]
+  bool on_bead = false;         ///< an equal bead, the two approaching symmetrically, instead of the plane
 };
 
 struct oblique_rebound {
-  double theta1 = 0; ///< 2 v_t,in / (mu (1 + e) v_n,in) [-]
-  double theta2 = 0; ///< 2 v_cp,out / (mu (1 + e) v_n,in): the contact point's tangential rebound [-]
-  double omega = 0;  ///< the spin over its rigid-body gross-sliding value, times 5 (Chung & Ooi's Omega) [-]
-  double tangential_restitution = 0; ///< v_cp,out / v_cp,in, signed [-]
-  double rebound_angle_deg = 0;      ///< of the relative velocity of the centres from the normal [deg]
-  double normal_restitution = 0;     ///< -v_n,out / v_n,in [-]
-  double time_step = 0;              ///< [s]
+  double theta1 = 0;  ///< 2 v_t,in / (mu (1 + e) v_n,in) [-]
+  double theta2 = 0;  ///< 2 v_cp,out / (mu (1 + e) v_n,in): the contact point's tangential rebound [-]
+  double omega = 0;   ///< the spin over its rigid-body gross-sliding value, times 5 (Chung & Ooi's Omega) [-]
+  double tangential_restitution = 0;  ///< v_cp,out / v_cp,in, signed [-]
+  double rebound_angle_deg = 0;       ///< of the relative velocity of the centres from the normal [deg]
+  double normal_restitution = 0;      ///< -v_n,out / v_n,in [-]
+  double time_step = 0;               ///< [s]
 };
 
-inline constexpr double glass_radius = 1.5e-3; // [m], the paper's 3 mm beads
+inline constexpr double glass_radius = 1.5e-3;  // [m], the paper's 3 mm beads
 
 /// Runs one impact with the contact law `Law` (the default: the paper's) until the bodies part.
-template <class Law = contact::hertz_mindlin_rolling> oblique_rebound oblique_impact(const oblique_case& c) {
+template <class Law = contact::hertz_mindlin_rolling>
+oblique_rebound oblique_impact(const oblique_case& c) {
   const double radius = glass_radius;
   material::material_table table;
   const auto glass = table.add({"glass", c.youngs, 0.22, 2500});
@@ -86,9 +91,9 @@ template <class Law = contact::hertz_mindlin_rolling> oblique_rebound oblique_im
   if (s == steps) throw std::runtime_error("oblique_impact: the bodies did not part");
   // Relative velocity of the centres and of the contact points, normal +z from body 1 (or the plane) to 0.
   vec3 v = p.velocity(0);
-  double spin = p.angular_velocity(0).y(); // of body 0; the pair's spins are equal by symmetry
+  double spin = p.angular_velocity(0).y();  // of body 0; the pair's spins are equal by symmetry
   double spin_sum = spin;
-  double mass_ratio = 1; // m* / m
+  double mass_ratio = 1;  // m* / m
   if (c.on_bead) {
     v -= p.velocity(1);
     spin_sum += p.angular_velocity(1).y();
@@ -109,4 +114,4 @@ template <class Law = contact::hertz_mindlin_rolling> oblique_rebound oblique_im
   return r;
 }
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

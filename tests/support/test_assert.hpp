@@ -10,8 +10,7 @@ namespace granulartriax::test {
 struct assertion_failure : std::logic_error {
   using std::logic_error::logic_error;
 };
-} // namespace granulartriax::test
+}  // namespace granulartriax::test
 
-#define GRANULARTRIAX_ASSERT(cond, msg)                                                            \
-  ((cond) ? (void)0                                                                                \
-          : throw ::granulartriax::test::assertion_failure(std::string(#cond) + ": " + (msg)))
+#define GRANULARTRIAX_ASSERT(cond, msg)                                                                      \
+  ((cond) ? (void)0 : throw ::granulartriax::test::assertion_failure(std::string(#cond) + ": " + (msg)))

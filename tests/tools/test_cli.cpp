@@ -10,6 +10,9 @@
 
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -20,8 +23,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <utility>
 #include <vector>
 
@@ -98,19 +99,21 @@ void require_exact(const strain_rows& out, const mat3& f, std::size_t n, const s
   const real expected[6] = {e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(1, 2), e(2, 0)};
   real worst = 0;
   for (const auto& [id, v] : out.row) {
-    for (int k = 0; k < 6; ++k) worst = std::max(worst, std::abs(v[static_cast<std::size_t>(k)] - expected[k]));
+    for (int k = 0; k < 6; ++k)
+      worst = std::max(worst, std::abs(v[static_cast<std::size_t>(k)] - expected[k]));
     CHECK(v[6] >= 1);
   }
   CHECK(worst < 1e-12);
   std::size_t flagged = 0;
-  if (const auto at = stdout_text.find("particles without an estimate (no kept element)"); at != std::string::npos) {
+  if (const auto at = stdout_text.find("particles without an estimate (no kept element)");
+      at != std::string::npos) {
     const auto start = stdout_text.rfind("; ", at) + 2;
     flagged = std::stoul(stdout_text.substr(start, at - start));
   }
   CHECK(out.row.size() + flagged == n);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("granulartriax --help and bad command lines", "[tools]") {
   const auto help = run({"--help"});
@@ -122,9 +125,11 @@ TEST_CASE("granulartriax --help and bad command lines", "[tools]") {
   CHECK(pressure_help.out.find("--membrane-species") != std::string::npos);
   const auto nothing = run({});
   REQUIRE_STATUS(nothing, 2);
-  const auto unknown = run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--bogus"});
+  const auto unknown =
+      run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--bogus"});
   REQUIRE_STATUS(unknown, 2);
-  const auto few_bins = run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--theta-bins", "2"});
+  const auto few_bins =
+      run({"pressure", "--contacts", "c.csv", "--snapshot", "s.csv", "--output", "o", "--theta-bins", "2"});
   REQUIRE_STATUS(few_bins, 2);
   const auto version = run({"--version"});
   REQUIRE_STATUS(version, 0);
@@ -135,14 +140,15 @@ TEST_CASE("granulartriax --help and bad command lines", "[tools]") {
 TEST_CASE("granulartriax strain --help", "[tools][strain]") {
   const auto r = run({"strain", "--help"});
   REQUIRE_STATUS(r, 0);
-  for (const char* option : {"--reference", "--current", "--output", "--max-aspect-ratio", "--estimator", "--weighting",
-                             "--columns", "--format"})
+  for (const char* option : {"--reference", "--current", "--output", "--max-aspect-ratio", "--estimator",
+                             "--weighting", "--columns", "--format"})
     CHECK(r.out.find(option) != std::string::npos);
 }
 
-TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous deformation", "[tools][strain]") {
+TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous deformation",
+          "[tools][strain]") {
   mat3 f;
-  f << 1.02, 0.03, -0.01, 0.00, 0.97, 0.02, 0.05, -0.02, 0.92; // stretch, shear and compression
+  f << 1.02, 0.03, -0.01, 0.00, 0.97, 0.02, 0.05, -0.02, 0.92;  // stretch, shear and compression
   const auto c = homogeneous(f);
   const std::string ref = in_scratch("ref.csv"), cur = in_scratch("cur.csv");
   io::write_snapshot_csv(ref, c.reference);
@@ -161,9 +167,27 @@ TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous de
   SECTION("gradient average, volume-weighted, with a histogram and a slice") {
     const std::string out = in_scratch("strain-gradient.csv"), hist = in_scratch("hist.csv"),
                       slice = in_scratch("slice.csv");
-    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--estimator",
-                        "gradient-average", "--weighting", "volume", "--max-aspect-ratio", "4", "--histogram", hist,
-                        "--bins", "5", "--slice", slice, "--slice-grid", "11x13"});
+    const auto r = run({"strain",
+                        "--reference",
+                        ref,
+                        "--current",
+                        cur,
+                        "--output",
+                        out,
+                        "--estimator",
+                        "gradient-average",
+                        "--weighting",
+                        "volume",
+                        "--max-aspect-ratio",
+                        "4",
+                        "--histogram",
+                        hist,
+                        "--bins",
+                        "5",
+                        "--slice",
+                        slice,
+                        "--slice-grid",
+                        "11x13"});
     REQUIRE_STATUS(r, 0);
     CHECK(r.out.find("estimator: gradient_average") != std::string::npos);
     CHECK(r.out.find("aspect ratio R/3r <= 4") != std::string::npos);
@@ -178,7 +202,8 @@ TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous de
     std::size_t rows = 0;
     while (std::getline(ss, line)) {
       if (line.empty() || line[0] == '#' || line[0] == 'i') continue;
-      CHECK(std::stod(line.substr(line.rfind(',') + 1)) == Approx(test::expected_green(f)(2, 0)).margin(1e-12));
+      CHECK(std::stod(line.substr(line.rfind(',') + 1)) ==
+            Approx(test::expected_green(f)(2, 0)).margin(1e-12));
       ++rows;
     }
     CHECK(rows > 11 * 13 / 3);
@@ -221,7 +246,8 @@ TEST_CASE("granulartriax strain reads other column names and LIGGGHTS dumps", "[
     const auto wrong = run({"strain", "--reference", ref, "--current", cur, "--output", out});
     REQUIRE_STATUS(wrong, 1);
     CHECK(wrong.err.find(ref + ":1: column 'id'") != std::string::npos);
-    const auto bad_key = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--columns", "idx=ID"});
+    const auto bad_key =
+        run({"strain", "--reference", ref, "--current", cur, "--output", out, "--columns", "idx=ID"});
     REQUIRE_STATUS(bad_key, 2);
   }
   SECTION("--format liggghts: the first frame against the last of one dump") {
@@ -236,23 +262,26 @@ TEST_CASE("granulartriax strain reads other column names and LIGGGHTS dumps", "[
     a.box = middle.box = io::bounding_box(c.reference);
     b.box = io::bounding_box(c.current);
     io::write_liggghts_dump(dump, {a, middle, b});
-    const auto r = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format", "liggghts"});
+    const auto r =
+        run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format", "liggghts"});
     REQUIRE_STATUS(r, 0);
     require_exact(read_strain_output(out), f, c.reference.size(), r.out);
-    const auto zero = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format", "liggghts",
-                           "--current-timestep", "500"});
+    const auto zero = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format",
+                           "liggghts", "--current-timestep", "500"});
     REQUIRE_STATUS(zero, 0);
     require_exact(read_strain_output(out), mat3::Identity(), c.reference.size(), zero.out);
     const auto missing = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--format",
                               "liggghts", "--current-timestep", "7"});
     REQUIRE_STATUS(missing, 1);
     CHECK(missing.err.find("no frame of timestep 7") != std::string::npos);
-    const auto misuse = run({"strain", "--reference", dump, "--current", dump, "--output", out, "--current-timestep", "7"});
+    const auto misuse =
+        run({"strain", "--reference", dump, "--current", dump, "--output", out, "--current-timestep", "7"});
     REQUIRE_STATUS(misuse, 2);
   }
 }
 
-TEST_CASE("granulartriax strain on bad input: the file, line and column, and exit status 1", "[tools][strain]") {
+TEST_CASE("granulartriax strain on bad input: the file, line and column, and exit status 1",
+          "[tools][strain]") {
   const std::string good = data("tetrahedron.csv"), out = in_scratch("never.csv");
   SECTION("a value that is not a number") {
     const auto r = run({"strain", "--reference", data("bad_value.csv"), "--current", good, "--output", out});
@@ -261,12 +290,14 @@ TEST_CASE("granulartriax strain on bad input: the file, line and column, and exi
     CHECK(r.err.find("'0.o2' is not") != std::string::npos);
   }
   SECTION("a missing column") {
-    const auto r = run({"strain", "--reference", good, "--current", data("missing_radius.csv"), "--output", out});
+    const auto r =
+        run({"strain", "--reference", good, "--current", data("missing_radius.csv"), "--output", out});
     REQUIRE_STATUS(r, 1);
     CHECK(r.err.find("missing_radius.csv:1: column 'radius'") != std::string::npos);
   }
   SECTION("a file that does not exist") {
-    const auto r = run({"strain", "--reference", in_scratch("absent.csv"), "--current", good, "--output", out});
+    const auto r =
+        run({"strain", "--reference", in_scratch("absent.csv"), "--current", good, "--output", out});
     REQUIRE_STATUS(r, 1);
     CHECK(r.err.find("absent.csv: cannot open for reading") != std::string::npos);
   }
@@ -281,7 +312,7 @@ TEST_CASE("granulartriax strain on bad input: the file, line and column, and exi
   CHECK_FALSE(fs::exists(out));
 }
 
-#endif // GRANULARTRIAX_TOOL_HAS_STRAIN
+#endif  // GRANULARTRIAX_TOOL_HAS_STRAIN
 
 namespace {
 
@@ -329,9 +360,10 @@ real number_after(const std::string& text, const std::string& label) {
   return std::stod(text.substr(at + label.size()));
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances the forces", "[tools][pressure]") {
+TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances the forces",
+          "[tools][pressure]") {
   constexpr real pi = std::numbers::pi_v<real>;
   const real R = 0.035, H = 0.08, P = 100e3;
   const auto c = uniform_pressure(R, H, P, 48, 24, 0.003, -0.002);
@@ -346,9 +378,9 @@ TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances t
   dump.force.push_back(vec3{0, 0, 1});
   io::write_contact_csv(contacts, dump);
   const real applied = P * 2 * pi * R * H;
-  const auto r = run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", stem, "--theta-bins", "12",
-                      "--z-bins", "6", "--z-range", "0," + std::to_string(H), "--confinement-force",
-                      std::to_string(applied), "--target-pressure", "100000"});
+  const auto r = run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", stem,
+                      "--theta-bins", "12", "--z-bins", "6", "--z-range", "0," + std::to_string(H),
+                      "--confinement-force", std::to_string(applied), "--target-pressure", "100000"});
   REQUIRE_STATUS(r, 0);
   CHECK(r.out.find("membrane: species 1 (not given") != std::string::npos);
   CHECK(r.out.find("1 with a body not in the snapshot") != std::string::npos);
@@ -356,24 +388,27 @@ TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances t
   CHECK(number_after(r.out, "contacts on the membrane, outward: ") == Approx(applied).epsilon(1e-6));
   CHECK(std::abs(number_after(r.out, "residual (contacts - confinement - bonds): ")) < 1e-6 * applied);
   const std::string csv = read_text(stem + ".csv");
-  CHECK(csv.find("element,iz,jt,theta,z,radius,cx,cy,cz,sx,sy,sz,area,fx,fy,fz,contacts,pressure\n") != std::string::npos);
+  CHECK(csv.find("element,iz,jt,theta,z,radius,cx,cy,cz,sx,sy,sz,area,fx,fy,fz,contacts,pressure\n") !=
+        std::string::npos);
   CHECK(std::count(csv.begin(), csv.end(), '\n') == 3 + 1 + 12 * 5);
   const std::string vtu = read_text(stem + ".vtu");
   CHECK(vtu.find("NumberOfPoints=\"72\" NumberOfCells=\"60\"") != std::string::npos);
 
   const auto given = run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", stem,
                           "--membrane-species", "0", "--theta-bins", "12", "--z-bins", "6"});
-  REQUIRE_STATUS(given, 0); // the "membrane" is now the inner layer: it is pushed inwards
+  REQUIRE_STATUS(given, 0);  // the "membrane" is now the inner layer: it is pushed inwards
   CHECK(number_after(given.out, "average pressure: ") < 0);
 }
 
-TEST_CASE("granulartriax pressure on bad input: the file, line and column, and exit status 1", "[tools][pressure]") {
+TEST_CASE("granulartriax pressure on bad input: the file, line and column, and exit status 1",
+          "[tools][pressure]") {
   const std::string snap = data("tetrahedron.csv"), stem = in_scratch("never");
-  const auto dup = run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot", snap, "--output", stem});
+  const auto dup =
+      run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot", snap, "--output", stem});
   REQUIRE_STATUS(dup, 1);
   CHECK(dup.err.find("bad_contacts.csv:3: column 'id_j'") != std::string::npos);
-  const auto bad_snapshot = run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot", data("bad_value.csv"),
-                                 "--output", stem});
+  const auto bad_snapshot = run({"pressure", "--contacts", data("bad_contacts.csv"), "--snapshot",
+                                 data("bad_value.csv"), "--output", stem});
   REQUIRE_STATUS(bad_snapshot, 1);
   CHECK(bad_snapshot.err.find("bad_value.csv:5: column 'x'") != std::string::npos);
   const std::string good_contacts = in_scratch("one-contact.csv");
@@ -388,7 +423,6 @@ TEST_CASE("granulartriax pressure on bad input: the file, line and column, and e
 
 // ---- granulartriax run ----------------------------------------------------------------------
 
-
 TEST_CASE("run: a config file's unknown key, wrong type or impossible value names the file, line and key") {
   struct bad {
     std::string text, expect;
@@ -397,18 +431,23 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
       {"[confine]\npressure = 1e5\npresure = 2\n", ":3: unknown key 'confine.presure'"},
       {"[confine]\npressure = \"high\"\n", ":2: confine.pressure must be a number, got a string"},
       {"[shear]\n\nstroke = -0.01\n", ":3: shear.stroke must be positive"},
-      {"[confine]\nmodel = \"rubber\"\n", ":2: confine.model must be one of radial_body_force | follower_pressure | servo_cylinder"},
-      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n", ":5: unknown key 'specimen.layers.size'"},
+      {"[confine]\nmodel = \"rubber\"\n",
+       ":2: confine.model must be one of radial_body_force | follower_pressure | servo_cylinder"},
+      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.5\nsize = 2\n",
+       ":5: unknown key 'specimen.layers.size'"},
       {"[chamber]\nwater = 1\n", ":1: unknown section 'chamber'"},
       {"[shear\n", ":1:"},
       // Found by fuzz/fuzz_run_config.cpp: input that broke toml++ 3.3's parser (see detail::toml_precheck).
       {"[= ecimeshear.snapshss\n", ":1:2: a table header needs a key"},
       {"label = \"[=\"\n[[[1]]]\n", ":2:3: a table header needs a key"},
       {"[shear]\n  [ \n", ":2:5: a table header needs a key"},
-      {"[specimen]\nmould_radius = 9.\xc6\x9a-3\n", ":2:18: a non-ASCII character outside a string or a comment"},
-      {"label = \"\xc3\xa9t\xc3\xa9\" # \xc3\xa9\nthreads = 1 \xc3\xa9\n", ":2:13: a non-ASCII character outside"},
+      {"[specimen]\nmould_radius = 9.\xc6\x9a-3\n",
+       ":2:18: a non-ASCII character outside a string or a comment"},
+      {"label = \"\xc3\xa9t\xc3\xa9\" # \xc3\xa9\nthreads = 1 \xc3\xa9\n",
+       ":2:13: a non-ASCII character outside"},
       {"label = \"\"\"a \\\n  \xc3\xa9\"\"\"\n", ":2:3: a non-ASCII character after a line-ending backslash"},
-      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = 0.005\nshare = 0.7\n",
+      {"[specimen]\n[[specimen.layers]]\ndiameter = 0.003\nshare = 0.7\n[[specimen.layers]]\ndiameter = "
+       "0.005\nshare = 0.7\n",
        "shares add up to 1.4"},
       {"[checks]\nmax_overlap = 1.5\n", ":2: checks.max_overlap must lie in (0, 1), got 1.5"},
       {"[checks]\nmax_overlap = 0\n", ":2: checks.max_overlap must lie in (0, 1), got 0"},
@@ -429,8 +468,9 @@ TEST_CASE("run: a config file's unknown key, wrong type or impossible value name
 TEST_CASE("run: --help lists every config key with its default") {
   const result r = run({"run", "--help"});
   REQUIRE_STATUS(r, 0);
-  for (const char* key : {"confine.pressure", "100000", "shear.loading_rate", "8.333333333333333e-05", "membrane.normal_stiffness",
-                          "300", "specimen.mould_radius", "0.019", "[[specimen.layers]]"})
+  for (const char* key :
+       {"confine.pressure", "100000", "shear.loading_rate", "8.333333333333333e-05",
+        "membrane.normal_stiffness", "300", "specimen.mould_radius", "0.019", "[[specimen.layers]]"})
     CHECK(r.out.find(key) != std::string::npos);
 }
 
@@ -488,9 +528,9 @@ records = 20
   CHECK(record.find(",confine,") != std::string::npos);
 
   // The consolidated specimen is reused: no pour, the same grains.
-  const std::string again = write_config("again.toml", "[specimen]\nmould_radius = 0.005\nconsolidated = \"" + out +
-                                                           "/consolidated.csv\"\n" +
-                                                           read_text(file).substr(read_text(file).find("[material]")));
+  const std::string again = write_config(
+      "again.toml", "[specimen]\nmould_radius = 0.005\nconsolidated = \"" + out + "/consolidated.csv\"\n" +
+                        read_text(file).substr(read_text(file).find("[material]")));
   const result r2 = run({"run", again, "--output", in_scratch("tiny2")});
   REQUIRE_STATUS(r2, 0);
   const io::snapshot c1 = io::read_snapshot_csv(out + "/consolidated.csv");
@@ -521,9 +561,10 @@ bool can_draw() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/
 /// (species 100) whose contacts carry a uniform pressure of P0 at 0 mm and P1 at 1 mm.
 void write_test_folder(const fs::path& dir, const io::snapshot& grains, real gamma, real P0, real P1) {
   fs::create_directories(dir);
-  std::ofstream(dir / "record.csv") << "time,stage,step,stroke,axial_strain,top_force,deviatoric_load,applied_pressure,"
-                                       "volumetric_strain\n0.1,confine,10,0,0,10,0,100000,0\n0.2,shear,20,0.0005,0.01,"
-                                       "12,2,100000,0.001\n0.3,shear,30,0.001,0.02,13,3,100000,0.002\n";
+  std::ofstream(dir / "record.csv")
+      << "time,stage,step,stroke,axial_strain,top_force,deviatoric_load,applied_pressure,"
+         "volumetric_strain\n0.1,confine,10,0,0,10,0,100000,0\n0.2,shear,20,0.0005,0.01,"
+         "12,2,100000,0.001\n0.3,shear,30,0.001,0.02,13,3,100000,0.002\n";
   mat3 f = mat3::Identity();
   f(0, 2) = gamma;
   for (const auto& [stroke, P] : {std::pair{std::string("00.00"), P0}, std::pair{std::string("01.00"), P1}}) {
@@ -576,9 +617,10 @@ std::vector<real> table_row(const std::string& csv, const std::string& label) {
   return v;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with known answers", "[tools][report]") {
+TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with known answers",
+          "[tools][report]") {
   const fs::path root = in_scratch("report");
   write_test_folder(root / "mono3", mono_grains(0.0015, 11), 0.04, 100e3, 95e3);
   write_test_folder(root / "mono5", mono_grains(0.0025, 12), 0.06, 100e3, 100e3);
@@ -611,34 +653,38 @@ TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with
   CHECK(seg[2] == Approx(0.025).margin(1e-12));
   CHECK(seg[6] + seg[7] == 400);
   const std::string md = read_text((root / "table2.md").string());
-  CHECK(md.find("| Mono-sized (5 mm / 3 mm) | 0.0200 ± 0.0000 | 0.0300 ± 0.0000 | -0.0100 ± 0.0000 | 0.0260 ± 0.0005") !=
-        std::string::npos);
+  CHECK(md.find("| Mono-sized (5 mm / 3 mm) | 0.0200 ± 0.0000 | 0.0300 ± 0.0000 | -0.0100 ± 0.0000 | 0.0260 "
+                "± 0.0005") != std::string::npos);
   CHECK(fs::exists(root / "mono5" / "strain_zx_slice.csv"));
   CHECK(fs::exists(root / "mono5" / "report.log"));
   if (draw) {
-    for (const char* png : {"load_response.png", "confinement_pressure.png", "strain_histograms.png", "strain_slices.png"}) {
+    for (const char* png :
+         {"load_response.png", "confinement_pressure.png", "strain_histograms.png", "strain_slices.png"}) {
       INFO(png);
       CHECK(read_text((root / png).string()).rfind("\x89PNG\r\n\x1a\n", 0) == 0);
     }
   }
 
   // A single test folder, and bad input.
-  const auto one = run({"report", (root / "mono5").string(), "--no-figures", "--output", in_scratch("report-one")});
+  const auto one =
+      run({"report", (root / "mono5").string(), "--no-figures", "--output", in_scratch("report-one")});
   REQUIRE_STATUS(one, 0);
   CHECK(read_text(in_scratch("report-one") + "/table2.md").find("No row") != std::string::npos);
   const auto empty = run({"report", in_scratch("no-such-folder")});
   REQUIRE_STATUS(empty, 1);
   CHECK(empty.err.find("no-such-folder: not a folder") != std::string::npos);
-  std::ofstream((root / "mono5" / "membrane_contacts_stroke_01.00mm.csv").string()) << "id_i,id_j,cx\n1,2,x\n";
+  std::ofstream((root / "mono5" / "membrane_contacts_stroke_01.00mm.csv").string())
+      << "id_i,id_j,cx\n1,2,x\n";
   const auto bad = run({"report", root.string(), "--no-figures"});
   REQUIRE_STATUS(bad, 1);
   CHECK(bad.err.find("membrane_contacts_stroke_01.00mm.csv:1") != std::string::npos);
 }
 
-#endif // GRANULARTRIAX_TOOL_HAS_STRAIN
+#endif  // GRANULARTRIAX_TOOL_HAS_STRAIN
 
-TEST_CASE("granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) and contacts (pair/gran/local)",
-          "[tools][pressure]") {
+TEST_CASE(
+    "granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) and contacts (pair/gran/local)",
+    "[tools][pressure]") {
   const real R = 0.035, H = 0.08, P = 100e3;
   const auto c = uniform_pressure(R, H, P, 48, 24, 0, 0);
   io::dump_frame frame;
@@ -651,8 +697,8 @@ TEST_CASE("granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) 
   // `dump local`: positions (6), ids and periodic flag (3), force on the first atom (3), point (3).
   std::ostringstream d;
   d.precision(17);
-  d << "ITEM: TIMESTEP\n4000\nITEM: NUMBER OF ENTRIES\n" << c.contacts.size()
-    << "\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\nITEM: ENTRIES";
+  d << "ITEM: TIMESTEP\n4000\nITEM: NUMBER OF ENTRIES\n"
+    << c.contacts.size() << "\nITEM: BOX BOUNDS ff ff ff\n-1 1\n-1 1\n-1 1\nITEM: ENTRIES";
   for (int k = 1; k <= 15; ++k) d << " c_cpgl[" << k << "]";
   d << " \n";
   for (std::size_t k = 0; k < c.contacts.size(); ++k) {
@@ -662,21 +708,22 @@ TEST_CASE("granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) 
     d << " \n";
   }
   std::ofstream(contacts) << d.str();
-  const auto r = run({"pressure", "--contacts", contacts, "--contact-format", "liggghts", "--snapshot", particles,
-                      "--format", "liggghts", "--membrane-species", "1", "--output", in_scratch("lig-mesh"),
-                      "--theta-bins", "12", "--z-bins", "6", "--z-range", "0," + std::to_string(H)});
+  const auto r =
+      run({"pressure", "--contacts", contacts, "--contact-format", "liggghts", "--snapshot", particles,
+           "--format", "liggghts", "--membrane-species", "1", "--output", in_scratch("lig-mesh"),
+           "--theta-bins", "12", "--z-bins", "6", "--z-range", "0," + std::to_string(H)});
   REQUIRE_STATUS(r, 0);
   CHECK(r.out.find("contact columns: id c_cpgl[7] c_cpgl[8]") != std::string::npos);
   CHECK(number_after(r.out, "average pressure: ") == Approx(P).epsilon(0.01));
 
-  const auto wrong = run({"pressure", "--contacts", contacts, "--contact-format", "liggghts", "--contact-keywords",
-                          "id,force,contactPoint", "--snapshot", particles, "--format", "liggghts", "--output",
-                          in_scratch("lig-never")});
+  const auto wrong = run({"pressure", "--contacts", contacts, "--contact-format", "liggghts",
+                          "--contact-keywords", "id,force,contactPoint", "--snapshot", particles, "--format",
+                          "liggghts", "--output", in_scratch("lig-never")});
   REQUIRE_STATUS(wrong, 1);
   CHECK(wrong.err.find("lig-contacts.dump:9: column 'c_cpgl[15]'") != std::string::npos);
   CHECK(wrong.err.find("the keywords id,force,contactPoint give 9") != std::string::npos);
-  const auto csv_only = run({"pressure", "--contacts", contacts, "--contact-timestep", "4000", "--snapshot", particles,
-                             "--format", "liggghts", "--output", in_scratch("lig-never")});
+  const auto csv_only = run({"pressure", "--contacts", contacts, "--contact-timestep", "4000", "--snapshot",
+                             particles, "--format", "liggghts", "--output", in_scratch("lig-never")});
   REQUIRE_STATUS(csv_only, 2);
 
   // A contact CSV of another tool, its columns named (EDEM-like names with blanks).
@@ -692,16 +739,18 @@ TEST_CASE("granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) 
       o << '\n';
     }
   }
-  const auto named = run({"pressure", "--contacts", other, "--contact-columns",
-                          "id_i=Particle A,id_j=Particle B,cx=Position X,cy=Position Y,cz=Position Z,fx=Force X,fy=Force "
-                          "Y,fz=Force Z",
-                          "--snapshot", particles, "--format", "liggghts", "--membrane-species", "1", "--output",
-                          in_scratch("other-mesh"), "--theta-bins", "12", "--z-bins", "6", "--z-range",
-                          "0," + std::to_string(H)});
+  const auto named =
+      run({"pressure", "--contacts", other, "--contact-columns",
+           "id_i=Particle A,id_j=Particle B,cx=Position X,cy=Position Y,cz=Position Z,fx=Force X,fy=Force "
+           "Y,fz=Force Z",
+           "--snapshot", particles, "--format", "liggghts", "--membrane-species", "1", "--output",
+           in_scratch("other-mesh"), "--theta-bins", "12", "--z-bins", "6", "--z-range",
+           "0," + std::to_string(H)});
   REQUIRE_STATUS(named, 0);
-  CHECK(number_after(named.out, "average pressure: ") == Approx(number_after(r.out, "average pressure: ")).epsilon(1e-12));
-  const auto unnamed = run({"pressure", "--contacts", other, "--snapshot", particles, "--format", "liggghts", "--output",
-                            in_scratch("lig-never")});
+  CHECK(number_after(named.out, "average pressure: ") ==
+        Approx(number_after(r.out, "average pressure: ")).epsilon(1e-12));
+  const auto unnamed = run({"pressure", "--contacts", other, "--snapshot", particles, "--format", "liggghts",
+                            "--output", in_scratch("lig-never")});
   REQUIRE_STATUS(unnamed, 1);
   CHECK(unnamed.err.find("other-contacts.csv:1: column 'id_i'") != std::string::npos);
 }

@@ -7,9 +7,10 @@
 #include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>
+#include <toml++/toml.h>
+
 #include <filesystem>
 #include <string>
-#include <toml++/toml.h>
 #include <vector>
 
 using namespace granulartriax;
@@ -76,7 +77,7 @@ toml::table run_tiny(const std::string& config, const std::string& name) {
   return t;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("run: the example configs of the paper's five specimens are the presets written out") {
   for (const auto& name : tool::paper_specimens()) {
@@ -151,7 +152,7 @@ TEST_CASE("run: a checkpoint's note keeps the --set overrides, so a resumed run 
   CHECK(out.overrides == in.overrides);
   CHECK(out.config_text == in.config_text);
   const tool::run_config c = tool::config_of(out);
-  CHECK(c.test.pressure == 50e3); // the override after the file
+  CHECK(c.test.pressure == 50e3);  // the override after the file
   CHECK(c.test.snapshot_strokes == std::vector<real>{0, 0.001});
   CHECK(c.test.specimen.layers.size() == 2);
 }
@@ -175,7 +176,7 @@ TEST_CASE(
       "size `quick`.\n| a | b |\n<!-- results:end -->\nafter\n";
   CHECK(read_text((root / "README.md").string()) == expected);
   CHECK(read_text((root / "docs/figures/strain_slices.png").string()) == "\x89PNG strain_slices.png");
-  REQUIRE_STATUS(run_program("bash", args), 0); // again: the same README
+  REQUIRE_STATUS(run_program("bash", args), 0);  // again: the same README
   CHECK(read_text((root / "README.md").string()) == expected);
   std::ofstream(root / "README.md") << "no markers\n";
   const result r = run_program("bash", args);

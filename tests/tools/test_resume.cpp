@@ -6,12 +6,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <algorithm>
 #include <map>
 #include <random>
 #include <sstream>
@@ -114,7 +114,8 @@ std::size_t checkpoints_in(const fs::path& dir) {
 void wait_for_checkpoint(const process& p, const fs::path& dir, std::size_t more_than) {
   for (int k = 0; k < 6000 && checkpoints_in(dir) <= more_than; ++k) {
     int raw = 0;
-    if (::waitpid(p.pid, &raw, WNOHANG) == p.pid) FAIL("the run ended before writing a checkpoint: " << read_text(p.err));
+    if (::waitpid(p.pid, &raw, WNOHANG) == p.pid)
+      FAIL("the run ended before writing a checkpoint: " << read_text(p.err));
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
@@ -153,14 +154,15 @@ void require_same_as_reference(const fs::path& dir) {
   }
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("resume: killed with SIGKILL at random moments, the run resumes to the uninterrupted result") {
   (void)reference();
   const fs::path dir = scratch() / "killed";
   std::mt19937 rng(2026);
   std::uniform_int_distribution<int> extra_ms(0, 800);
-  std::vector<std::string> args = {"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "3000"};
+  std::vector<std::string> args = {"run",        config_file(),        "--output",
+                                   dir.string(), "--checkpoint-steps", "3000"};
   for (int kill = 0; kill < 4; ++kill) {
     const std::size_t before = checkpoints_in(dir);
     const process p = start(args, "killed" + std::to_string(kill));
@@ -181,7 +183,8 @@ TEST_CASE("resume: killed with SIGKILL at random moments, the run resumes to the
   require_same_as_reference(dir);
 }
 
-TEST_CASE("resume: SIGINT and SIGTERM write a checkpoint, say how to resume, and exit with 128 + the signal") {
+TEST_CASE(
+    "resume: SIGINT and SIGTERM write a checkpoint, say how to resume, and exit with 128 + the signal") {
   (void)reference();
   for (const int sig : {SIGINT, SIGTERM}) {
     CAPTURE(sig);
@@ -202,10 +205,12 @@ TEST_CASE("resume: SIGINT and SIGTERM write a checkpoint, say how to resume, and
   }
 }
 
-TEST_CASE("resume: a corrupt newest checkpoint is reported and the previous one is used; none good is refused") {
+TEST_CASE(
+    "resume: a corrupt newest checkpoint is reported and the previous one is used; none good is refused") {
   (void)reference();
   const fs::path dir = scratch() / "corrupt";
-  const process p = start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, "corrupt");
+  const process p =
+      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, "corrupt");
   wait_for_checkpoint(p, dir, 1);
   ::kill(p.pid, SIGINT);
   REQUIRE(finish(p) == 128 + SIGINT);
@@ -245,7 +250,8 @@ TEST_CASE("resume: a full disk stops the run with a clear error and keeps the la
   // membrane (~270 kB) do not; write() fails as on a full disk.
   const std::string cmd = "ulimit -f 200; '" + std::string(GRANULARTRIAX_TOOL) + "' run '" + config_file() +
                           "' --output '" + dir.string() + "' --checkpoint-steps 20000 >'" +
-                          (scratch() / "full.out").string() + "' 2>'" + (scratch() / "full.err").string() + "'";
+                          (scratch() / "full.out").string() + "' 2>'" + (scratch() / "full.err").string() +
+                          "'";
   const int raw = std::system(cmd.c_str());
   const std::string err = read_text(scratch() / "full.err");
   INFO(err);
@@ -259,12 +265,14 @@ TEST_CASE("resume: a full disk stops the run with a clear error and keeps the la
   require_same_as_reference(dir);
 }
 
-TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with the path; nothing to resume is refused") {
+TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with the path; nothing to resume is "
+          "refused") {
   const fs::path dir = scratch() / "blocked";
   fs::create_directories(dir);
   std::ofstream(dir / "checkpoints") << "a file where the folder should be";
   std::string err;
-  REQUIRE(run_to_end({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "2000"}, "blocked", &err) == 1);
+  REQUIRE(run_to_end({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "2000"},
+                     "blocked", &err) == 1);
   CHECK(err.find((dir / "checkpoints").string()) != std::string::npos);
   CHECK(err.find("cannot create the checkpoint folder") != std::string::npos);
   const fs::path empty = scratch() / "empty";

@@ -5,13 +5,14 @@
 #pragma once
 
 #include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 namespace granulartriax::test_tool {
@@ -52,7 +53,7 @@ inline std::string write_config(const std::string& name, const std::string& text
 
 /// What a run of a program gave.
 struct result {
-  int status = -1; ///< exit status, -1 when killed by a signal
+  int status = -1;  ///< exit status, -1 when killed by a signal
   std::string out, err;
 };
 
@@ -78,7 +79,7 @@ inline result run_program(const std::string& program, const std::vector<std::str
 /// Runs `granulartriax ARGS`.
 inline result run(const std::vector<std::string>& args) { return run_program(GRANULARTRIAX_TOOL, args); }
 
-} // namespace granulartriax::test_tool
+}  // namespace granulartriax::test_tool
 
 #define REQUIRE_STATUS(r, s)                                                                                 \
   do {                                                                                                       \

@@ -26,11 +26,11 @@ struct strain_request {
   std::vector<std::int32_t> exclude_species;
   std::optional<std::int64_t> reference_timestep, current_timestep;  ///< LIGGGHTS dump frames
   std::string component = "zx";
-  std::string histogram;                   ///< CSV path, empty: none
+  std::string histogram;  ///< CSV path, empty: none
   std::size_t histogram_bins = 40;
-  std::string histogram_of = "signed";     ///< or "magnitude"
-  std::string histogram_range;             ///< "LO,HI", empty: the values' range
-  std::string slice;                       ///< CSV path, empty: none
+  std::string histogram_of = "signed";  ///< or "magnitude"
+  std::string histogram_range;          ///< "LO,HI", empty: the values' range
+  std::string slice;                    ///< CSV path, empty: none
   std::string slice_grid = "101x101";
 };
 
@@ -51,7 +51,7 @@ struct pressure_request {
   particle_input input;
   contact_input contact_format;
   std::optional<std::int32_t> membrane_species;
-  std::optional<std::int64_t> timestep;       ///< frame of a LIGGGHTS particle dump
+  std::optional<std::int64_t> timestep;          ///< frame of a LIGGGHTS particle dump
   std::optional<std::int64_t> contact_timestep;  ///< frame of a LIGGGHTS contact dump
   std::size_t theta_bins = 24, z_bins = 12;
   std::string axis, z_range;  ///< "X,Y" and "ZMIN,ZMAX", empty: from the data
@@ -70,4 +70,4 @@ struct pressure_outcome {
 /// Runs the pressure reconstruction of `r`, writes its files, prints its report to `out`.
 pressure_outcome run_pressure(const pressure_request& r, std::ostream& out);
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -8,10 +8,11 @@
 
 #include <granulartriax/io/checkpoint_file.hpp>
 
+#include <signal.h>
+
 #include <atomic>
 #include <csignal>
 #include <filesystem>
-#include <signal.h>
 #include <sstream>
 #include <string>
 
@@ -27,12 +28,13 @@ inline void on_stop_signal(int sig) {
     std::raise(sig);
   }
 }
-} // namespace detail
+}  // namespace detail
 
 /// From now on SIGINT and SIGTERM set the stop flag instead of killing the process; SIGXFSZ is
 /// ignored so that a file-size limit shows as a write error, not a silent death.
 inline void install_stop_handlers() {
-  static_assert(std::atomic<int>::is_always_lock_free, "the stop flag must be lock-free to be set in a signal handler");
+  static_assert(std::atomic<int>::is_always_lock_free,
+                "the stop flag must be lock-free to be set in a signal handler");
   struct sigaction a {};
   a.sa_handler = detail::on_stop_signal;
   sigemptyset(&a.sa_mask);
@@ -52,7 +54,8 @@ inline void refuse_earlier_checkpoints(const std::string& output_dir) {
   const auto found = io::list_checkpoints(dir);
   if (!found.empty())
     throw error(dir + " holds checkpoints of an earlier run (" + found.front().filename().string() +
-                "): resume it with `granulartriax run --resume " + output_dir + "`, or remove that folder to start anew");
+                "): resume it with `granulartriax run --resume " + output_dir +
+                "`, or remove that folder to start anew");
 }
 
 /// The signal that asked to stop, 0 while none did.
@@ -61,19 +64,22 @@ inline void refuse_earlier_checkpoints(const std::string& output_dir) {
 /// What `run` needs to rebuild a run's config from its checkpoint.
 struct run_invocation {
   std::string specimen = "mono3", size = "paper";
-  std::string config_path;  ///< as given (for messages)
-  std::string config_text;  ///< the file's content at the start of the run
-  int threads = 0;          ///< as run (the paper command runs one thread per specimen)
+  std::string config_path;             ///< as given (for messages)
+  std::string config_text;             ///< the file's content at the start of the run
+  int threads = 0;                     ///< as run (the paper command runs one thread per specimen)
   std::vector<std::string> overrides;  ///< --set KEY=VALUE, applied after the config, in order
 };
 
 inline std::string encode(const run_invocation& r) {
   return "granulartriax run 1\nspecimen=" + r.specimen + "\nsize=" + r.size + "\nconfig=" + r.config_path +
-         "\nthreads=" + std::to_string(r.threads) + "\n" + [&r] {
+         "\nthreads=" + std::to_string(r.threads) + "\n" +
+         [&r] {
            std::string sets;
-           for (const auto& o : r.overrides) sets += "set=" + o + "\n";  // one line each: --set refuses newlines
+           for (const auto& o : r.overrides)
+             sets += "set=" + o + "\n";  // one line each: --set refuses newlines
            return sets;
-         }() + "---\n" + r.config_text;
+         }() +
+         "---\n" + r.config_text;
 }
 
 /// Throws error when `note` was not written by encode().
@@ -86,10 +92,14 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
   while (std::getline(in, line) && line != "---") {
     const auto eq = line.find('=');
     const std::string key = line.substr(0, eq), value = eq == std::string::npos ? "" : line.substr(eq + 1);
-    if (key == "specimen") r.specimen = value;
-    else if (key == "size") r.size = value;
-    else if (key == "config") r.config_path = value;
-    else if (key == "set") r.overrides.push_back(value);
+    if (key == "specimen")
+      r.specimen = value;
+    else if (key == "size")
+      r.size = value;
+    else if (key == "config")
+      r.config_path = value;
+    else if (key == "set")
+      r.overrides.push_back(value);
     else if (key == "threads") {
       try {
         r.threads = std::stoi(value);
@@ -113,4 +123,4 @@ inline run_config config_of(const run_invocation& r) {
   return c;
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

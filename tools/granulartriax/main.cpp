@@ -11,10 +11,12 @@
 
 int main(int argc, char** argv) {
   using namespace granulartriax;
-  CLI::App app{"granulartriax " + std::string(version_string) +
-               ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure, report). "
-               "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line, "
-               "128 + the signal when SIGINT or SIGTERM stopped a run (after writing a checkpoint to resume from)."};
+  CLI::App app{
+      "granulartriax " + std::string(version_string) +
+      ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure, "
+      "report). "
+      "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line, "
+      "128 + the signal when SIGINT or SIGTERM stopped a run (after writing a checkpoint to resume from)."};
   app.name("granulartriax");
   app.set_version_flag("--version", std::string(version_string));
   app.require_subcommand(1);
@@ -56,5 +58,5 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  return 2; // unreachable: require_subcommand(1)
+  return 2;  // unreachable: require_subcommand(1)
 }

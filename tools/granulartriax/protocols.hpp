@@ -4,12 +4,13 @@
 // and everything downstream is a template over it.
 #pragma once
 
-#include <cstddef>
 #include <granulartriax/confinement/follower_pressure.hpp>
 #include <granulartriax/confinement/radial_body_force.hpp>
 #include <granulartriax/confinement/servo_cylinder.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/triaxial/triaxial_protocol.hpp>
+
+#include <cstddef>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -18,7 +19,8 @@
 namespace granulartriax::tool {
 
 /// A confinement policy and the name configs give it.
-template <class Confinement> struct named_confinement {
+template <class Confinement>
+struct named_confinement {
   using type = Confinement;
   const char* name;
 };
@@ -35,7 +37,8 @@ inline std::vector<std::string> confinement_names() {
 }
 
 /// The protocol the tool runs with confinement `C` (the paper's membrane and bond law).
-template <class C> using protocol_with = triaxial::triaxial_protocol<C>;
+template <class C>
+using protocol_with = triaxial::triaxial_protocol<C>;
 
 /// Calls `f(std::type_identity<P>{})` with P the protocol of the confinement named `name` and
 /// returns what it returns (the same type for every protocol). Throws config_error naming
@@ -52,4 +55,4 @@ auto with_protocol(const std::string& name, F&& f)
   }
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

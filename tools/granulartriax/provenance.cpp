@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "provenance.hpp"
 
-#include "source_commit.hpp" // generated at build time (cmake/source_commit.cmake)
+#include "source_commit.hpp"  // generated at build time (cmake/source_commit.cmake)
+
+#include <granulartriax/core/version.hpp>
 
 #include <filesystem>
-#include <granulartriax/core/version.hpp>
 
 namespace granulartriax::tool {
 
@@ -56,4 +57,4 @@ void write_run_summary(const std::string& folder, const run_config& c, const run
   write_text_file((std::filesystem::path(folder) / run_summary_file).string(), t);
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -8,6 +8,7 @@
 #include "run_config.hpp"
 
 #include <granulartriax/triaxial/parameters.hpp>
+
 #include <string>
 
 namespace granulartriax::tool {
@@ -26,4 +27,4 @@ inline constexpr const char* run_summary_file = "run_summary.toml";
 void write_run_summary(const std::string& folder, const run_config& c, const run_invocation& invocation,
                        const triaxial::triaxial_summary& s, const triaxial::record_row& last);
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -8,6 +8,10 @@
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/io/detail/csv_table.hpp>
 
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -19,11 +23,8 @@
 #include <optional>
 #include <ostream>
 #include <regex>
-#include <spawn.h>
 #include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 extern char** environ;
@@ -94,9 +95,10 @@ std::vector<fs::path> test_folders(const fs::path& dir) {
     return rank(a) != rank(b) ? rank(a) < rank(b) : a.filename() < b.filename();
   });
   if (found.empty())
-    throw io_error(dir.string(), 0, "",
-                   "no record.csv in the folder or in its sub-folders: give a folder written by granulartriax run or "
-                   "granulartriax paper");
+    throw io_error(
+        dir.string(), 0, "",
+        "no record.csv in the folder or in its sub-folders: give a folder written by granulartriax run or "
+        "granulartriax paper");
   return found;
 }
 
@@ -126,8 +128,9 @@ std::map<real, balance_row> balance_of(const fs::path& folder) {
   const fs::path path = folder / "membrane_balance.csv";
   if (!fs::is_regular_file(path, ec)) return out;
   io::detail::csv_table t(path.string(), "stroke_mm,time,contact_outward,confinement_inward,bond_inward,...");
-  const std::size_t c[] = {t.require("stroke_mm"),   t.require("contact_outward"),     t.require("confinement_inward"),
-                           t.require("bond_inward"), t.require("self_contact_inward"), t.require("residual"),
+  const std::size_t c[] = {t.require("stroke_mm"),           t.require("contact_outward"),
+                           t.require("confinement_inward"),  t.require("bond_inward"),
+                           t.require("self_contact_inward"), t.require("residual"),
                            t.require("ring_contact_outward")};
   while (t.next())
     out[t.real_at(c[0])] = {t.real_at(c[1]), t.real_at(c[2]), t.real_at(c[3]),
@@ -181,7 +184,8 @@ std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
     if (!mono_large || s->mean_radius > mono_large->mean_radius) mono_large = s;
   }
   if (mono_small && mono_large && mono_small->mean_radius < mono_large->mean_radius)
-    rows.push_back({"mono", "Mono-sized (" + diameter_mm(*mono_large) + " / " + diameter_mm(*mono_small) + ")",
+    rows.push_back({"mono",
+                    "Mono-sized (" + diameter_mm(*mono_large) + " / " + diameter_mm(*mono_small) + ")",
                     mono_small, mono_large});
   for (const auto& t : tests) {
     if (!t.strain || t.strain->by_species.size() < 2) continue;
@@ -192,7 +196,8 @@ std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
       if (!large || s.mean_radius > large->mean_radius) large = &s;
     }
     if (small && large && small->mean_radius < large->mean_radius)
-      rows.push_back({t.name, t.name + " (" + diameter_mm(*large) + " / " + diameter_mm(*small) + ")", small, large});
+      rows.push_back(
+          {t.name, t.name + " (" + diameter_mm(*large) + " / " + diameter_mm(*small) + ")", small, large});
   }
   return rows;
 }
@@ -200,20 +205,22 @@ std::vector<table_row> table_rows(const std::vector<test_result>& tests) {
 /// Writes table2.md and table2.csv: the paper's Table 2 from the tests, signed means and means
 /// of magnitudes, with the paper's values beside the rows that match its specimens. Returns the
 /// section of the means of magnitudes, for results.md.
-std::string write_table_2(const std::vector<test_result>& tests, const std::string& component, const std::string& estimator,
-                   const fs::path& out_dir, std::ostream& out) {
+std::string write_table_2(const std::vector<test_result>& tests, const std::string& component,
+                          const std::string& estimator, const fs::path& out_dir, std::ostream& out) {
   const auto rows = table_rows(tests);
   const std::string E = "E_" + component;
   std::string md = "# Table 2: mean " + E + " of the small and the large grains\n\n";
   md += "Mean ± standard error (standard deviation / sqrt(n)) over the particles with a strain estimate; the "
-        "difference's error is the root sum of squares. `granulartriax report` on the tests' snapshots, from the "
+        "difference's error is the root sum of squares. `granulartriax report` on the tests' snapshots, from "
+        "the "
         "start of shearing to the last snapshot; strain estimator " +
         estimator +
         (estimator == "element-average" ? " (the mean of the element Green strains, the paper's)"
                                         : " (the Green strain of the mean deformation gradient)") +
         ".\n";
-  std::string csv = "assembly,statistic,small_mean,small_se,large_mean,large_se,difference,difference_se,small_particles,"
-                    "large_particles\n";
+  std::string csv =
+      "assembly,statistic,small_mean,small_se,large_mean,large_se,difference,difference_se,small_particles,"
+      "large_particles\n";
   std::size_t magnitudes_at = 0;
   for (const bool magnitude : {false, true}) {
     if (magnitude) magnitudes_at = md.size();
@@ -226,13 +233,15 @@ std::string write_table_2(const std::vector<test_result>& tests, const std::stri
       const auto& s = magnitude ? r.small->magnitudes : r.small->signed_values;
       const auto& l = magnitude ? r.large->magnitudes : r.large->signed_values;
       const auto d = analysis::difference(s, l);
-      md += "| " + r.label + " | " + mean_se(s.mean, s.standard_error) + " | " + mean_se(l.mean, l.standard_error) +
-            " | " + mean_se(d.value, d.standard_error) + " |";
+      md += "| " + r.label + " | " + mean_se(s.mean, s.standard_error) + " | " +
+            mean_se(l.mean, l.standard_error) + " | " + mean_se(d.value, d.standard_error) + " |";
       if (with_paper) {
         if (const auto p = paper_table_2.find(r.key); p != paper_table_2.end())
-          md += " " + mean_se(p->second.small, p->second.small_se) + " | " + mean_se(p->second.large, p->second.large_se) +
-                " | " + mean_se(p->second.diff, p->second.diff_se) + " |";
-        else md += " | | |";
+          md += " " + mean_se(p->second.small, p->second.small_se) + " | " +
+                mean_se(p->second.large, p->second.large_se) + " | " +
+                mean_se(p->second.diff, p->second.diff_se) + " |";
+        else
+          md += " | | |";
       }
       md += "\n";
       csv += r.label + (magnitude ? ",magnitude," : ",signed,");
@@ -244,21 +253,25 @@ std::string write_table_2(const std::vector<test_result>& tests, const std::stri
     }
   }
   const std::string magnitudes = md.substr(magnitudes_at);
-  md += "\n## Per test and species\n\n| test | species | mean diameter | particles | signed " + E + " | |" + E +
-        "| |\n|---|---|---|---|---|---|\n";
+  md += "\n## Per test and species\n\n| test | species | mean diameter | particles | signed " + E + " | |" +
+        E + "| |\n|---|---|---|---|---|---|\n";
   for (const auto& t : tests) {
     if (!t.strain) continue;
     for (const auto& s : t.strain->by_species)
       md += "| " + t.name + " | " + std::to_string(s.species) + " | " + diameter_mm(s) + " | " +
-            std::to_string(s.signed_values.count) + " | " + mean_se(s.signed_values.mean, s.signed_values.standard_error) +
-            " | " + mean_se(s.magnitudes.mean, s.magnitudes.standard_error) + " |\n";
+            std::to_string(s.signed_values.count) + " | " +
+            mean_se(s.signed_values.mean, s.signed_values.standard_error) + " | " +
+            mean_se(s.magnitudes.mean, s.magnitudes.standard_error) + " |\n";
   }
   if (rows.empty())
-    md += "\n(No row: Table 2 needs two mono-disperse tests of different grain sizes or a test with two sizes.)\n";
+    md += "\n(No row: Table 2 needs two mono-disperse tests of different grain sizes or a test with two "
+          "sizes.)\n";
   write_text_file((out_dir / "table2.md").string(), md);
   write_text_file((out_dir / "table2.csv").string(), csv);
-  out << "Table 2 (" << rows.size() << " rows) written to " << (out_dir / "table2.md").string() << " and table2.csv\n";
-  return "Table 2, mean |" + E + "| from the start of shearing to the last snapshot, mean ± standard error:\n" +
+  out << "Table 2 (" << rows.size() << " rows) written to " << (out_dir / "table2.md").string()
+      << " and table2.csv\n";
+  return "Table 2, mean |" + E +
+         "| from the start of shearing to the last snapshot, mean ± standard error:\n" +
          magnitudes.substr(magnitudes.find("\n\n| assembly") + 1);
 }
 
@@ -271,7 +284,8 @@ fs::path scripts_folder(const std::string& given) {
   };
   std::vector<fs::path> tried;
   if (!given.empty()) {
-    if (!has(given)) throw usage_error("--scripts " + given + ": no plot_triaxial.py and plot_strain.py there");
+    if (!has(given))
+      throw usage_error("--scripts " + given + ": no plot_triaxial.py and plot_strain.py there");
     return given;
   }
   if (const char* env = std::getenv("GRANULARTRIAX_SCRIPTS"); env && *env) tried.emplace_back(env);
@@ -285,8 +299,8 @@ fs::path scripts_folder(const std::string& given) {
     if (has(p)) return p;
   std::string list;
   for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
-  throw config_error("the figure scripts (plot_triaxial.py, plot_strain.py) are not found (looked in: " + list +
-                     "); give --scripts DIR, or --no-figures");
+  throw config_error("the figure scripts (plot_triaxial.py, plot_strain.py) are not found (looked in: " +
+                     list + "); give --scripts DIR, or --no-figures");
 }
 
 /// Runs `argv` (no shell), its output going to ours; returns its exit status (or 128 + signal).
@@ -303,19 +317,22 @@ int run_program(const std::vector<std::string>& argv) {
   return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 127;
 }
 
-void draw_figures(const report_options& o, const fs::path& data_dir, const fs::path& out_dir, std::ostream& out) {
+void draw_figures(const report_options& o, const fs::path& data_dir, const fs::path& out_dir,
+                  std::ostream& out) {
   const fs::path scripts = scripts_folder(o.scripts);
   const std::string python = o.python;
   if (run_program({python, "-c", "import matplotlib"}) != 0)
-    throw config_error(python + " cannot import matplotlib (Debian: apt-get install python3-matplotlib; or give --python "
-                                "PATH, or --no-figures). The analyses above are written; only the figures are missing");
+    throw config_error(
+        python + " cannot import matplotlib (Debian: apt-get install python3-matplotlib; or give --python "
+                 "PATH, or --no-figures). The analyses above are written; only the figures are missing");
   out.flush();
   for (const char* script : {"plot_triaxial.py", "plot_strain.py"}) {
-    const std::vector<std::string> argv{python,          (scripts / script).string(), data_dir.string(), "--out",
-                                        out_dir.string(), "--component",               o.component};
+    const std::vector<std::string> argv{
+        python,     (scripts / script).string(), data_dir.string(), "--out", out_dir.string(), "--component",
+        o.component};
     if (const int st = run_program(argv); st != 0)
-      throw config_error(python + " " + (scripts / script).string() + " failed with exit status " + std::to_string(st) +
-                         "; the analyses are written, the figures are not complete");
+      throw config_error(python + " " + (scripts / script).string() + " failed with exit status " +
+                         std::to_string(st) + "; the analyses are written, the figures are not complete");
   }
 }
 
@@ -333,16 +350,18 @@ void run_report(const report_options& o, std::ostream& out) {
     t.folder = folder;
     t.name = folder == dir ? fs::weakly_canonical(folder).filename().string() : folder.filename().string();
     t.snapshots = snapshots_of(folder);
-    t.target_pressure = o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
+    t.target_pressure =
+        o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
     const std::string log_path = (folder / "report.log").string();
     std::ofstream log(log_path, std::ios::trunc);
     if (!log) throw io_error(log_path, 0, "", "cannot open for writing");
-    out << t.name << ": " << t.snapshots.size() << " snapshots, confinement " << format("%.6g", t.target_pressure)
-        << " Pa (details in " << log_path << ")\n";
+    out << t.name << ": " << t.snapshots.size() << " snapshots, confinement "
+        << format("%.6g", t.target_pressure) << " Pa (details in " << log_path << ")\n";
 
     // Confinement validation (paper §3.4) at every snapshot with its membrane contacts.
     std::string evolution =
-        "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each snapshot "
+        "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each "
+        "snapshot "
         "(docs/pressure.md)\n"
         "stroke_mm,mean_pressure,area_weighted_pressure,smooth_cylinder_pressure,min_pressure,max_pressure,"
         "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts,"
@@ -368,16 +387,18 @@ void run_report(const report_options& o, std::ostream& out) {
       if (std::abs(dev) > std::abs(worst)) worst = dev;
       t.confinement.emplace_back(s.stroke_mm, dev);
       append_real(evolution, s.stroke_mm);
-      for (const real v : {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
-                           p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
+      for (const real v :
+           {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
+            p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
         evolution += ',';
         append_real(evolution, v);
       }
-      evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' + std::to_string(p.mesh.contacts_in_elements) + ',' +
-                   std::to_string(p.membrane_contacts);
+      evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' +
+                   std::to_string(p.mesh.contacts_in_elements) + ',' + std::to_string(p.membrane_contacts);
       const balance_row* b = balance_at(balance, s.stroke_mm);
-      for (const real v : {b ? b->contact_outward : 0, b ? b->confinement_inward : 0, b ? b->bond_inward : 0,
-                           b ? b->self_contact_inward : 0, b ? b->residual : 0, b ? b->ring_contact_outward : 0}) {
+      for (const real v :
+           {b ? b->contact_outward : 0, b ? b->confinement_inward : 0, b ? b->bond_inward : 0,
+            b ? b->self_contact_inward : 0, b ? b->residual : 0, b ? b->ring_contact_outward : 0}) {
         evolution += ',';
         if (b) append_real(evolution, v);
       }
@@ -385,17 +406,19 @@ void run_report(const report_options& o, std::ostream& out) {
       out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)", s.stroke_mm,
                     p.mesh.mean_pressure, dev);
       if (b)
-        out << format("\n      free membrane [N]: grains push out %.4g = confinement %.4g + bonds %.4g + own contacts "
-                      "%.4g (residual %+.2g); grains on the clamped rings %.4g",
-                      b->contact_outward, b->confinement_inward, b->bond_inward, b->self_contact_inward, b->residual,
-                      b->ring_contact_outward);
+        out << format(
+            "\n      free membrane [N]: grains push out %.4g = confinement %.4g + bonds %.4g + own contacts "
+            "%.4g (residual %+.2g); grains on the clamped rings %.4g",
+            b->contact_outward, b->confinement_inward, b->bond_inward, b->self_contact_inward, b->residual,
+            b->ring_contact_outward);
       out << "\n";
       ++done;
     }
     if (done > 0) {
       write_text_file((folder / "pressure_evolution.csv").string(), evolution);
-      out << format("  confinement validation: %zu snapshots, largest deviation %+.2f %% (the paper: within 5 %%)\n", done,
-                    worst);
+      out << format(
+          "  confinement validation: %zu snapshots, largest deviation %+.2f %% (the paper: within 5 %%)\n",
+          done, worst);
     } else {
       out << "  no membrane_contacts_stroke_*.csv: no confinement validation\n";
     }
@@ -414,8 +437,9 @@ void run_report(const report_options& o, std::ostream& out) {
       r.slice = (folder / ("strain_" + o.component + "_slice.csv")).string();
       log << "== granulartriax strain " << r.reference << " -> " << r.current << "\n";
       t.strain = run_strain(r, log);
-      out << format("  strain from %.2f to %.2f mm: %zu grains, %zu without an estimate; mean |E_%s|", t.snapshots.front().stroke_mm,
-                    t.snapshots.back().stroke_mm, t.strain->particles, t.strain->flagged, o.component.c_str());
+      out << format("  strain from %.2f to %.2f mm: %zu grains, %zu without an estimate; mean |E_%s|",
+                    t.snapshots.front().stroke_mm, t.snapshots.back().stroke_mm, t.strain->particles,
+                    t.strain->flagged, o.component.c_str());
       for (const auto& s : t.strain->by_species)
         out << format(" %s %.4f", diameter_mm(s).c_str(), s.magnitudes.mean);
       out << "\n";
@@ -434,7 +458,7 @@ void run_report(const report_options& o, std::ostream& out) {
   draw_figures(o, dir, out_dir, out);
 }
 
-} // namespace
+}  // namespace
 
 command add_report_command(CLI::App& parent) {
   auto o = std::make_shared<report_options>();
@@ -443,25 +467,32 @@ command add_report_command(CLI::App& parent) {
 #else
   o->python = "python3";
 #endif
-  CLI::App* app = parent.add_subcommand(
-      "report", "Analyses and figures of finished triaxial tests: confinement validation over the stroke, Green strain, "
-                "Table 2");
+  CLI::App* app = parent.add_subcommand("report", "Analyses and figures of finished triaxial tests: "
+                                                  "confinement validation over the stroke, Green strain, "
+                                                  "Table 2");
   app->footer(
       "FOLDER is a test folder written by `granulartriax run` (record.csv, particles_stroke_*.csv, "
-      "membrane_contacts_stroke_*.csv) or a folder of them (`granulartriax paper`). For every test: the membrane "
+      "membrane_contacts_stroke_*.csv) or a folder of them (`granulartriax paper`). For every test: the "
+      "membrane "
       "pressure reconstructed at every snapshot (pressure_stroke_*.csv/.vtu, pressure_evolution.csv), the "
-      "per-particle Green strain from the first to the last snapshot without the membrane (strain.csv, histogram "
-      "and slice of --component), the details in report.log. Then table2.md and table2.csv (the paper's Table 2, "
+      "per-particle Green strain from the first to the last snapshot without the membrane (strain.csv, "
+      "histogram "
+      "and slice of --component), the details in report.log. Then table2.md and table2.csv (the paper's "
+      "Table 2, "
       "signed and magnitudes, with the paper's values beside), and with python3 and matplotlib the figures "
-      "load_response.png, confinement_pressure.png, confinement.png, volumetric_strain.png, strain_histograms.png "
-      "and strain_slices.png in OUTPUT. Exit status 0 on success, 1 for a bad file, 2 for a bad command line.");
+      "load_response.png, confinement_pressure.png, confinement.png, volumetric_strain.png, "
+      "strain_histograms.png "
+      "and strain_slices.png in OUTPUT. Exit status 0 on success, 1 for a bad file, 2 for a bad command "
+      "line.");
   app->add_option("folder", o->folder, "Test folder, or a folder of test folders")->required();
   app->add_option("--output", o->output, "Where the table and figures go (default: FOLDER)");
-  app->add_option("--membrane-species", o->membrane_species, "Species of the membrane particles in the snapshots")
+  app->add_option("--membrane-species", o->membrane_species,
+                  "Species of the membrane particles in the snapshots")
       ->capture_default_str();
-  o->target_option = app->add_option("--target-pressure", o->target_pressure,
-                                     "Confinement pressure to compare with [Pa] (default: record.csv's applied_pressure "
-                                     "at the end)");
+  o->target_option =
+      app->add_option("--target-pressure", o->target_pressure,
+                      "Confinement pressure to compare with [Pa] (default: record.csv's applied_pressure "
+                      "at the end)");
   app->add_option("--theta-bins", o->theta_bins, "Pressure mesh: rectangles around the membrane")
       ->check(CLI::Range(3, 100000))
       ->capture_default_str();
@@ -471,16 +502,18 @@ command add_report_command(CLI::App& parent) {
   app->add_option("--max-aspect-ratio", o->max_aspect_ratio, "Strain: drop tetrahedra with R/(3r) above this")
       ->check(CLI::Range(1.0, 1e300))
       ->capture_default_str();
-  app->add_option("--estimator", o->estimator, "Strain estimator: element-average (the paper's) or gradient-average")
+  app->add_option("--estimator", o->estimator,
+                  "Strain estimator: element-average (the paper's) or gradient-average")
       ->check(CLI::IsMember({"element-average", "gradient-average"}))
       ->capture_default_str();
   app->add_option("--component", o->component, "Strain component of the histograms, slices and Table 2")
       ->check(CLI::IsMember({"xx", "yy", "zz", "xy", "yz", "zx"}))
       ->capture_default_str();
   app->add_option("--python", o->python, "Python 3 with matplotlib, for the figures")->capture_default_str();
-  app->add_option("--scripts", o->scripts,
-                  "Folder of plot_triaxial.py and plot_strain.py (default: $GRANULARTRIAX_SCRIPTS, the installed "
-                  "share/granulartriax/scripts, the source tree)");
+  app->add_option(
+      "--scripts", o->scripts,
+      "Folder of plot_triaxial.py and plot_strain.py (default: $GRANULARTRIAX_SCRIPTS, the installed "
+      "share/granulartriax/scripts, the source tree)");
   app->add_flag("--no-figures", o->no_figures, "Write the analyses and the table only");
   return {app, [o](std::ostream& out) {
             if (o->target_option->count() && !(o->target_pressure > 0))
@@ -489,4 +522,4 @@ command add_report_command(CLI::App& parent) {
           }};
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -4,11 +4,12 @@
 #include "provenance.hpp"
 #include "tool_support.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <map>
 #include <optional>
 #include <set>
-#include <toml++/toml.h>
 
 namespace granulartriax::tool {
 
@@ -68,7 +69,7 @@ std::string or_dash(const std::optional<real>& v, const char* fmt, real scale = 
   return v ? format(fmt, scale * *v) : std::string("–");
 }
 
-} // namespace
+}  // namespace
 
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
                             const std::filesystem::path& path, std::ostream& out) {
@@ -142,4 +143,4 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
   out << "results written to " << path.string() << "\n";
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -4,8 +4,9 @@
 // reader of the folder.
 #pragma once
 
-#include <filesystem>
 #include <granulartriax/core/types.hpp>
+
+#include <filesystem>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -16,7 +17,7 @@ namespace granulartriax::tool {
 /// One test as the report saw it.
 struct specimen_outcome {
   std::string name;
-  std::filesystem::path folder; ///< holds run_summary.toml when a current tool ran it
+  std::filesystem::path folder;  ///< holds run_summary.toml when a current tool ran it
   /// The confinement validation at each snapshot: (stroke [mm], deviation from the target [%]).
   std::vector<std::pair<real, real>> confinement;
 };
@@ -30,4 +31,4 @@ struct specimen_outcome {
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
                             const std::filesystem::path& path, std::ostream& out);
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

@@ -12,6 +12,8 @@
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/triaxial/checkpoint_fields.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -25,7 +27,6 @@
 #include <optional>
 #include <sstream>
 #include <thread>
-#include <unistd.h>
 
 namespace granulartriax::tool {
 namespace {
@@ -35,11 +36,16 @@ using clock_type = std::chrono::steady_clock;
 /// Share of a whole test's wall time each stage takes, roughly, for the time-left estimate.
 real overall_fraction(const triaxial::progress_info& i) {
   switch (i.at) {
-    case triaxial::stage::consolidate: return 0.10 * i.fraction;
-    case triaxial::stage::membrane: return 0.10;
-    case triaxial::stage::confine: return 0.10 + 0.25 * i.fraction;
-    case triaxial::stage::shear: return 0.35 + 0.65 * i.fraction;
-    case triaxial::stage::done: return 1;
+  case triaxial::stage::consolidate:
+    return 0.10 * i.fraction;
+  case triaxial::stage::membrane:
+    return 0.10;
+  case triaxial::stage::confine:
+    return 0.10 + 0.25 * i.fraction;
+  case triaxial::stage::shear:
+    return 0.35 + 0.65 * i.fraction;
+  case triaxial::stage::done:
+    return 1;
   }
   return 0;
 }
@@ -87,9 +93,9 @@ public:
       const int tenth = static_cast<int>(10 * j.fraction);
       if (tenth == j.printed && i.at != triaxial::stage::done) return;
       j.printed = tenth;
-      std::fprintf(stderr, "%s: %-11s %3.0f%%  stroke %.2f/%.2f mm  t = %.4f s  time left %s\n", j.label.c_str(),
-                   triaxial::stage_name(j.at), 100 * j.fraction, 1e3 * j.stroke, 1e3 * j.stroke_end, j.time,
-                   duration_text(j.left).c_str());
+      std::fprintf(stderr, "%s: %-11s %3.0f%%  stroke %.2f/%.2f mm  t = %.4f s  time left %s\n",
+                   j.label.c_str(), triaxial::stage_name(j.at), 100 * j.fraction, 1e3 * j.stroke,
+                   1e3 * j.stroke_end, j.time, duration_text(j.left).c_str());
     }
   }
 
@@ -128,12 +134,13 @@ private:
       line = format("%s [%s%s] %3.0f%% %-11s stroke %.2f/%.2f mm  t = %.3f s  left %s", j.label.c_str(),
                     std::string(static_cast<std::size_t>(filled), '#').c_str(),
                     std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * j.fraction,
-                    triaxial::stage_name(j.at), 1e3 * j.stroke, 1e3 * j.stroke_end, j.time, duration_text(j.left).c_str());
+                    triaxial::stage_name(j.at), 1e3 * j.stroke, 1e3 * j.stroke_end, j.time,
+                    duration_text(j.left).c_str());
     } else {
       for (const job_state& j : m_jobs) {
         if (!line.empty()) line += " | ";
-        line += j.started ? format("%s %s %.0f%% %s", j.label.c_str(), triaxial::stage_name(j.at), 100 * j.fraction,
-                                   duration_text(j.left).c_str())
+        line += j.started ? format("%s %s %.0f%% %s", j.label.c_str(), triaxial::stage_name(j.at),
+                                   100 * j.fraction, duration_text(j.left).c_str())
                           : j.label + " waiting";
       }
     }
@@ -164,8 +171,8 @@ struct job_result {
 
 /// How often checkpoints are written, and the invocation they record.
 struct checkpoint_plan {
-  double minutes = 30;     ///< wall time between checkpoints (0: not by time)
-  std::size_t steps = 0;   ///< steps between checkpoints (0: not by steps)
+  double minutes = 30;    ///< wall time between checkpoints (0: not by time)
+  std::size_t steps = 0;  ///< steps between checkpoints (0: not by steps)
   run_invocation invocation;
   const io::good_checkpoint* resume = nullptr;  ///< continue from this one
 };
@@ -188,37 +195,41 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
     checkpoints.stop_requested = [] { return stop_signal() != 0; };
     test.set_checkpoints(std::move(checkpoints));
     try {
-    if (plan.resume) {
-      for (const auto& why : plan.resume->rejected) display.message(r.label + ": skipped a bad checkpoint: " + why);
-      test.resume(plan.resume->payload, plan.resume->path);
-      // The bad ones are moved aside: kept for inspection, out of the way of the next checkpoints.
-      for (const auto& bad : plan.resume->rejected_paths) {
-        std::error_code ec;
-        std::filesystem::rename(bad, bad + ".rejected", ec);
-        if (!ec) display.message(r.label + ": renamed it " + bad + ".rejected");
+      if (plan.resume) {
+        for (const auto& why : plan.resume->rejected)
+          display.message(r.label + ": skipped a bad checkpoint: " + why);
+        test.resume(plan.resume->payload, plan.resume->path);
+        // The bad ones are moved aside: kept for inspection, out of the way of the next checkpoints.
+        for (const auto& bad : plan.resume->rejected_paths) {
+          std::error_code ec;
+          std::filesystem::rename(bad, bad + ".rejected", ec);
+          if (!ec) display.message(r.label + ": renamed it " + bad + ".rejected");
+        }
+        display.message(format("%s: resumed from %s at step %zu (t = %.4f s, stage %s)", r.label.c_str(),
+                               plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
+                               triaxial::stage_name(test.current_stage())));
       }
-      display.message(format("%s: resumed from %s at step %zu (t = %.4f s, stage %s)", r.label.c_str(),
-                             plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
-                             triaxial::stage_name(test.current_stage())));
-    }
-    if (test.current_stage() == triaxial::stage::consolidate) {
-      if (c.consolidated.empty() || test.resumed()) test.consolidate();
-      else test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
-      const auto& s = test.summary();
-      display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s", r.label.c_str(), s.grains,
-                             1e3 * s.initial_height, s.packing_fraction, s.time_step));
-    }
-    if (test.current_stage() == triaxial::stage::membrane) {
-      test.build_membrane();
-      display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(), test.summary().membrane_particles,
-                             test.summary().bonds));
-    }
-    if (test.current_stage() == triaxial::stage::confine) {
-      test.confine();
-      display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(), 1e-3 * c.test.pressure,
-                             test.sim().time()));
-    }
-    if (test.current_stage() == triaxial::stage::shear) test.shear();
+      if (test.current_stage() == triaxial::stage::consolidate) {
+        if (c.consolidated.empty() || test.resumed())
+          test.consolidate();
+        else
+          test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
+        const auto& s = test.summary();
+        display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s",
+                               r.label.c_str(), s.grains, 1e3 * s.initial_height, s.packing_fraction,
+                               s.time_step));
+      }
+      if (test.current_stage() == triaxial::stage::membrane) {
+        test.build_membrane();
+        display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(),
+                               test.summary().membrane_particles, test.summary().bonds));
+      }
+      if (test.current_stage() == triaxial::stage::confine) {
+        test.confine();
+        display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(),
+                               1e-3 * c.test.pressure, test.sim().time()));
+      }
+      if (test.current_stage() == triaxial::stage::shear) test.shear();
     } catch (...) {
       try {
         r.timings = test.stage_timings();
@@ -262,10 +273,14 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
 [[noreturn]] void throw_interrupted(const std::vector<job_result>& results) {
   std::string text = std::string("stopped by ") + (stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
   for (const auto& r : results) {
-    if (r.interrupted) text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir;
-    else if (r.not_started) text += "\n  " + r.label + ": not started; run it with: " + r.rerun;
-    else if (r.ok) text += "\n  " + r.label + ": finished";
-    else text += "\n  " + r.label + ": FAILED: " + r.error;
+    if (r.interrupted)
+      text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir;
+    else if (r.not_started)
+      text += "\n  " + r.label + ": not started; run it with: " + r.rerun;
+    else if (r.ok)
+      text += "\n  " + r.label + ": finished";
+    else
+      text += "\n  " + r.label + ": FAILED: " + r.error;
   }
   throw interrupted(text, 128 + (stop_signal() != 0 ? stop_signal() : SIGINT));
 }
@@ -281,12 +296,14 @@ std::string config_text(const std::string& path) {
 
 void print_result(std::ostream& out, const job_result& r) {
   const auto& s = r.summary;
-  out << format("%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f; peak deviatoric load "
-                "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; peak overlap %.3g of "
-                "the smaller radius; wall time %s\n",
-                r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
-                s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain, s.max_inertial_number,
-                s.peak_overlap_ratio, duration_text(r.wall_seconds).c_str());
+  out << format(
+      "%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f; peak deviatoric load "
+      "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; peak overlap %.3g "
+      "of "
+      "the smaller radius; wall time %s\n",
+      r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
+      s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain,
+      s.max_inertial_number, s.peak_overlap_ratio, duration_text(r.wall_seconds).c_str());
   out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
 }
 
@@ -298,8 +315,9 @@ struct run_options {
 };
 
 void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) {
-  app->add_option("--checkpoint-minutes", minutes,
-                  "Write a checkpoint (OUTPUT/checkpoints) every so many minutes of wall time; 0: not by time")
+  app->add_option(
+         "--checkpoint-minutes", minutes,
+         "Write a checkpoint (OUTPUT/checkpoints) every so many minutes of wall time; 0: not by time")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   app->add_option("--checkpoint-steps", steps, "Write a checkpoint every so many steps; 0: not by steps")
@@ -308,9 +326,10 @@ void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) 
 
 /// The --set option of run and paper.
 void add_set_option(CLI::App* app, std::vector<std::string>& overrides) {
-  app->add_option("--set", overrides,
-                  "KEY=VALUE: a config key (as `run --help` lists them) set after the config file, e.g. --set "
-                  "confine.pressure=50e3; may be repeated");
+  app->add_option(
+      "--set", overrides,
+      "KEY=VALUE: a config key (as `run --help` lists them) set after the config file, e.g. --set "
+      "confine.pressure=50e3; may be repeated");
 }
 
 struct paper_options {
@@ -322,22 +341,29 @@ struct paper_options {
   std::size_t checkpoint_steps = 0;
 };
 
-} // namespace
+}  // namespace
 
 command add_run_command(CLI::App& parent) {
   auto o = std::make_shared<run_options>();
-  CLI::App* app = parent.add_subcommand("run", "Run one triaxial test: consolidate, membrane, confine, shear");
-  app->add_option("config", o->config, "Config file (TOML); keys not given keep the preset's value")->check(CLI::ExistingFile);
-  app->add_option("--specimen", o->specimen, "Preset: mono3, mono5, seg4-3, seg4.5-3, seg5-3")->capture_default_str();
+  CLI::App* app =
+      parent.add_subcommand("run", "Run one triaxial test: consolidate, membrane, confine, shear");
+  app->add_option("config", o->config, "Config file (TOML); keys not given keep the preset's value")
+      ->check(CLI::ExistingFile);
+  app->add_option("--specimen", o->specimen, "Preset: mono3, mono5, seg4-3, seg4.5-3, seg5-3")
+      ->capture_default_str();
   app->add_option("--size", o->size, "Preset size: paper (its dimensions) or quick")->capture_default_str();
   app->add_option("--output", o->output, "Output folder (overrides the config's `output`)");
-  auto* resume = app->add_option("--resume", o->resume,
-                                 "Continue the run whose output folder this is from its newest good checkpoint "
-                                 "(the config is the one the checkpoint recorded)")
-                     ->check(CLI::ExistingDirectory);
+  auto* resume =
+      app->add_option("--resume", o->resume,
+                      "Continue the run whose output folder this is from its newest good checkpoint "
+                      "(the config is the one the checkpoint recorded)")
+          ->check(CLI::ExistingDirectory);
   add_set_option(app, o->overrides);
-  resume->excludes(app->get_option("config"))->excludes(app->get_option("--specimen"))
-      ->excludes(app->get_option("--size"))->excludes(app->get_option("--output"))->excludes(app->get_option("--set"));
+  resume->excludes(app->get_option("config"))
+      ->excludes(app->get_option("--specimen"))
+      ->excludes(app->get_option("--size"))
+      ->excludes(app->get_option("--output"))
+      ->excludes(app->get_option("--set"));
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   app->footer(config_help());
   return {app, [o](std::ostream& out) {
@@ -355,8 +381,8 @@ command add_run_command(CLI::App& parent) {
                 for (const auto& w : why) text += "\n  " + w;
                 throw error(text);
               }
-              plan.invocation = decode_invocation(triaxial::checkpoint_note(found->payload, found->path),
-                                                  found->path);
+              plan.invocation =
+                  decode_invocation(triaxial::checkpoint_note(found->payload, found->path), found->path);
               plan.resume = &*found;
               c = config_of(plan.invocation);
               c.test.output_dir = o->resume;
@@ -379,7 +405,8 @@ command add_run_command(CLI::App& parent) {
             progress_display display({c.test.label});
             const job_result r = run_test(c, display, 0, plan);
             display.finish();
-            if (!r.ok && !r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+            if (!r.ok && !r.timings.empty())
+              out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
             if (r.interrupted) throw_interrupted({r});
             if (!r.ok) throw error((o->config.empty() ? std::string() : o->config + ": ") + r.error);
             print_result(out, r);
@@ -389,10 +416,15 @@ command add_run_command(CLI::App& parent) {
 
 command add_paper_command(CLI::App& parent) {
   auto o = std::make_shared<paper_options>();
-  CLI::App* app = parent.add_subcommand("paper", "Run the paper's five specimens at 100 kPa (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
-  app->add_option("--size", o->size, "quick (minutes) or paper (the paper's dimensions and rate: days)")->capture_default_str();
-  app->add_option("--output", o->output, "Output folder; one sub-folder per specimen, and summary.csv")->capture_default_str();
-  app->add_option("--jobs", o->jobs, "Specimens run at once (one thread each)")->check(CLI::Range(1, 64))->capture_default_str();
+  CLI::App* app = parent.add_subcommand(
+      "paper", "Run the paper's five specimens at 100 kPa (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
+  app->add_option("--size", o->size, "quick (minutes) or paper (the paper's dimensions and rate: days)")
+      ->capture_default_str();
+  app->add_option("--output", o->output, "Output folder; one sub-folder per specimen, and summary.csv")
+      ->capture_default_str();
+  app->add_option("--jobs", o->jobs, "Specimens run at once (one thread each)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   add_set_option(app, o->overrides);
@@ -427,8 +459,8 @@ command add_paper_command(CLI::App& parent) {
                   if (stop_signal() != 0) {  // stopped before this specimen began
                     results[k].label = configs[k].test.label;
                     results[k].not_started = true;
-                    results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen + " --size " +
-                                       o->size + " --output " + o->output;
+                    results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen +
+                                       " --size " + o->size + " --output " + o->output;
                     for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
                     continue;
                   }
@@ -439,30 +471,38 @@ command add_paper_command(CLI::App& parent) {
             display.finish();
             if (stop_signal() != 0) {
               for (const auto& r : results)
-                if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+                if (!r.timings.empty())
+                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               throw_interrupted(results);
             }
-            std::string csv = "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
-                              "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_seconds,"
-                              "status\n";
+            std::string csv =
+                "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
+                "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
+                "seconds,"
+                "status\n";
             std::size_t failed = 0;
             for (const auto& r : results) {
-              if (r.ok) print_result(out, r);
+              if (r.ok)
+                print_result(out, r);
               else {
                 ++failed;
                 out << r.label << ": FAILED: " << r.error << "\n";
-                if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+                if (!r.timings.empty())
+                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               }
-              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(), r.summary.grains,
-                            r.summary.membrane_particles, r.summary.initial_height, r.summary.packing_fraction,
-                            r.summary.peak_deviatoric_load, r.last.deviatoric_stress, r.last.volumetric_strain,
-                            r.summary.max_inertial_number, r.summary.peak_overlap_ratio, r.wall_seconds, r.ok ? "ok" : "failed");
+              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
+                            r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
+                            r.summary.packing_fraction, r.summary.peak_deviatoric_load,
+                            r.last.deviatoric_stress, r.last.volumetric_strain, r.summary.max_inertial_number,
+                            r.summary.peak_overlap_ratio, r.wall_seconds, r.ok ? "ok" : "failed");
             }
             std::filesystem::create_directories(o->output);
             write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
             out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
-            if (failed) throw error(std::to_string(failed) + " of " + std::to_string(results.size()) + " specimens failed");
+            if (failed)
+              throw error(std::to_string(failed) + " of " + std::to_string(results.size()) +
+                          " specimens failed");
           }};
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

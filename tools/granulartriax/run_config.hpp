@@ -33,7 +33,7 @@ struct run_config {
 
 /// One key of the config file.
 struct config_key {
-  std::string name;   ///< "section.key"
+  std::string name;  ///< "section.key"
   std::string unit;
   std::string help;
   std::function<std::string(const run_config&)> show;
@@ -58,9 +58,12 @@ inline std::string toml_quoted(const std::string& s) {
   std::string out = "\"";
   for (const char ch : s) {
     const auto u = static_cast<unsigned char>(ch);
-    if (ch == '"' || ch == '\\') out += std::string("\\") + ch;
-    else if (u < 0x20 || u == 0x7f) out += format("\\u%04x", u);
-    else out += ch;
+    if (ch == '"' || ch == '\\')
+      out += std::string("\\") + ch;
+    else if (u < 0x20 || u == 0x7f)
+      out += format("\\u%04x", u);
+    else
+      out += ch;
   }
   return out + "\"";
 }
@@ -69,16 +72,26 @@ enum class check { any, positive, non_negative, fraction };
 
 inline const char* type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::table: return "a table";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::date: return "a date";
-    case toml::node_type::time: return "a time";
-    case toml::node_type::date_time: return "a date-time";
-    default: return "nothing";
+  case toml::node_type::table:
+    return "a table";
+  case toml::node_type::array:
+    return "an array";
+  case toml::node_type::string:
+    return "a string";
+  case toml::node_type::integer:
+    return "an integer";
+  case toml::node_type::floating_point:
+    return "a number";
+  case toml::node_type::boolean:
+    return "a boolean";
+  case toml::node_type::date:
+    return "a date";
+  case toml::node_type::time:
+    return "a time";
+  case toml::node_type::date_time:
+    return "a date-time";
+  default:
+    return "nothing";
   }
 }
 
@@ -95,7 +108,8 @@ inline std::string real_from(const toml::node& n, real& out, check c) {
 }
 
 template <class Get>
-config_key real_key(std::string name, std::string unit, std::string help, Get get, check c = check::positive) {
+config_key real_key(std::string name, std::string unit, std::string help, Get get,
+                    check c = check::positive) {
   return {std::move(name), std::move(unit), std::move(help),
           [get](const run_config& r) { return show_real(get(const_cast<run_config&>(r))); },
           [get, c](run_config& r, const toml::node& n) { return real_from(n, get(r), c); }};
@@ -137,7 +151,8 @@ config_key enum_key(std::string name, std::string help, std::function<E&(run_con
           }};
 }
 
-inline config_key string_key(std::string name, std::string help, std::function<std::string&(run_config&)> get) {
+inline config_key string_key(std::string name, std::string help,
+                             std::function<std::string&(run_config&)> get) {
   return {std::move(name), "", std::move(help),
           [get](const run_config& r) { return toml_quoted(get(const_cast<run_config&>(r))); },
           [get](run_config& r, const toml::node& n) -> std::string {
@@ -148,7 +163,7 @@ inline config_key string_key(std::string name, std::string help, std::function<s
           }};
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Every key of the config file, in the order --help lists them.
 inline const std::vector<config_key>& config_keys() {
@@ -156,28 +171,58 @@ inline const std::vector<config_key>& config_keys() {
   using triaxial::amount_basis;
   static const std::vector<config_key> keys = [] {
     std::vector<config_key> k;
-    k.push_back(string_key("label", "name of the specimen in messages and files", [](run_config& r) -> std::string& { return r.test.label; }));
-    k.push_back(string_key("output", "folder for the record, snapshots and consolidated.csv", [](run_config& r) -> std::string& { return r.test.output_dir; }));
-    k.push_back(count_key("threads", "OpenMP threads (0: automatic)", [](run_config& r) -> int& { return r.test.threads; }, 0));
-    k.push_back(enum_key<amount_basis>("specimen.basis", "what amount measures", [](run_config& r) -> amount_basis& { return r.test.specimen.basis; },
-                                       {{"height", amount_basis::height}, {"mass", amount_basis::mass}, {"count", amount_basis::count}}));
-    k.push_back(real_key("specimen.amount", "m | kg | -", "settled height, total mass or particle count", [](run_config& r) -> real& { return r.test.specimen.amount; }));
-    k.push_back(real_key("specimen.packing_fraction", "-", "assumed to turn a height into a count", [](run_config& r) -> real& { return r.test.specimen.packing_fraction; }));
-    k.push_back(real_key("specimen.mould_radius", "m", "inner radius of the mould (the specimen's radius)", [](run_config& r) -> real& { return r.test.specimen.mould_radius; }));
-    k.push_back(count_key("specimen.seed", "random seed of the insertion", [](run_config& r) -> std::uint64_t& { return r.test.specimen.seed; }, 0));
-    k.push_back(string_key("specimen.consolidated", "consolidated.csv of an earlier run to start from (skips the pour)", [](run_config& r) -> std::string& { return r.consolidated; }));
-    k.push_back(real_key("material.glass_youngs_scale", "-", "multiplies the glass's E = 70 GPa (softening)", [](run_config& r) -> real& { return r.test.youngs_scale; }));
-    k.push_back(real_key("time.time_step", "s", "0: time_step_fraction of the smallest Rayleigh step", [](run_config& r) -> real& { return r.test.time_step; }, check::non_negative));
-    k.push_back(real_key("time.time_step_fraction", "-", "of the smallest Rayleigh step", [](run_config& r) -> real& { return r.test.time_step_fraction; }));
-    k.push_back(real_key("time.gravity", "m/s^2", "along -z", [](run_config& r) -> real& { return r.test.gravity; }, check::non_negative));
-    k.push_back(real_key("consolidate.energy_ratio", "-", "settled: kinetic energy < ratio x sum(m) g d_mean", [](run_config& r) -> real& { return r.test.pour.energy_ratio; }));
-    k.push_back(real_key("consolidate.min_time", "s", "pour at least this long", [](run_config& r) -> real& { return r.test.pour.min_time; }, check::non_negative));
-    k.push_back(real_key("consolidate.max_time", "s", "error when not settled by then", [](run_config& r) -> real& { return r.test.pour.max_time; }));
-    k.push_back(real_key("membrane.particle_radius", "m", "r_m, at most a third of the smallest bead radius", [](run_config& r) -> real& { return r.test.membrane_particle_radius; }));
-    k.push_back(real_key("membrane.normal_stiffness", "N/m", "bond k_n", [](run_config& r) -> real& { return r.test.bond.normal_stiffness; }));
-    k.push_back(real_key("membrane.tangential_stiffness", "N/m", "bond k_t", [](run_config& r) -> real& { return r.test.bond.tangential_stiffness; }, check::non_negative));
-    k.push_back(real_key("membrane.normal_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.normal_damping; }, check::non_negative));
-    k.push_back(real_key("membrane.tangential_damping", "N s/m", "bond damping", [](run_config& r) -> real& { return r.test.bond.tangential_damping; }, check::non_negative));
+    k.push_back(string_key("label", "name of the specimen in messages and files",
+                           [](run_config& r) -> std::string& { return r.test.label; }));
+    k.push_back(string_key("output", "folder for the record, snapshots and consolidated.csv",
+                           [](run_config& r) -> std::string& { return r.test.output_dir; }));
+    k.push_back(count_key(
+        "threads", "OpenMP threads (0: automatic)", [](run_config& r) -> int& { return r.test.threads; }, 0));
+    k.push_back(enum_key<amount_basis>(
+        "specimen.basis", "what amount measures",
+        [](run_config& r) -> amount_basis& { return r.test.specimen.basis; },
+        {{"height", amount_basis::height}, {"mass", amount_basis::mass}, {"count", amount_basis::count}}));
+    k.push_back(real_key("specimen.amount", "m | kg | -", "settled height, total mass or particle count",
+                         [](run_config& r) -> real& { return r.test.specimen.amount; }));
+    k.push_back(real_key("specimen.packing_fraction", "-", "assumed to turn a height into a count",
+                         [](run_config& r) -> real& { return r.test.specimen.packing_fraction; }));
+    k.push_back(real_key("specimen.mould_radius", "m", "inner radius of the mould (the specimen's radius)",
+                         [](run_config& r) -> real& { return r.test.specimen.mould_radius; }));
+    k.push_back(count_key(
+        "specimen.seed", "random seed of the insertion",
+        [](run_config& r) -> std::uint64_t& { return r.test.specimen.seed; }, 0));
+    k.push_back(string_key("specimen.consolidated",
+                           "consolidated.csv of an earlier run to start from (skips the pour)",
+                           [](run_config& r) -> std::string& { return r.consolidated; }));
+    k.push_back(real_key("material.glass_youngs_scale", "-", "multiplies the glass's E = 70 GPa (softening)",
+                         [](run_config& r) -> real& { return r.test.youngs_scale; }));
+    k.push_back(real_key(
+        "time.time_step", "s", "0: time_step_fraction of the smallest Rayleigh step",
+        [](run_config& r) -> real& { return r.test.time_step; }, check::non_negative));
+    k.push_back(real_key("time.time_step_fraction", "-", "of the smallest Rayleigh step",
+                         [](run_config& r) -> real& { return r.test.time_step_fraction; }));
+    k.push_back(real_key(
+        "time.gravity", "m/s^2", "along -z", [](run_config& r) -> real& { return r.test.gravity; },
+        check::non_negative));
+    k.push_back(real_key("consolidate.energy_ratio", "-", "settled: kinetic energy < ratio x sum(m) g d_mean",
+                         [](run_config& r) -> real& { return r.test.pour.energy_ratio; }));
+    k.push_back(real_key(
+        "consolidate.min_time", "s", "pour at least this long",
+        [](run_config& r) -> real& { return r.test.pour.min_time; }, check::non_negative));
+    k.push_back(real_key("consolidate.max_time", "s", "error when not settled by then",
+                         [](run_config& r) -> real& { return r.test.pour.max_time; }));
+    k.push_back(real_key("membrane.particle_radius", "m", "r_m, at most a third of the smallest bead radius",
+                         [](run_config& r) -> real& { return r.test.membrane_particle_radius; }));
+    k.push_back(real_key("membrane.normal_stiffness", "N/m", "bond k_n",
+                         [](run_config& r) -> real& { return r.test.bond.normal_stiffness; }));
+    k.push_back(real_key(
+        "membrane.tangential_stiffness", "N/m", "bond k_t",
+        [](run_config& r) -> real& { return r.test.bond.tangential_stiffness; }, check::non_negative));
+    k.push_back(real_key(
+        "membrane.normal_damping", "N s/m", "bond damping",
+        [](run_config& r) -> real& { return r.test.bond.normal_damping; }, check::non_negative));
+    k.push_back(real_key(
+        "membrane.tangential_damping", "N s/m", "bond damping",
+        [](run_config& r) -> real& { return r.test.bond.tangential_damping; }, check::non_negative));
     k.push_back(enum_key<std::string>(
         "confine.model", "confinement policy", [](run_config& r) -> std::string& { return r.confinement; },
         [] {
@@ -185,22 +230,41 @@ inline const std::vector<config_key>& config_keys() {
           for (const auto& name : confinement_names()) choices.emplace_back(name, name);
           return choices;
         }()));
-    k.push_back(real_key("confine.pressure", "Pa", "confining pressure P", [](run_config& r) -> real& { return r.test.pressure; }));
-    k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time", [](run_config& r) -> real& { return r.test.ramp_time; }));
-    k.push_back(real_key("confine.hold_time", "s", "at least this long at full P before shearing", [](run_config& r) -> real& { return r.test.hold_time; }, check::non_negative));
-    k.push_back(real_key("confine.max_hold_time", "s", "error when not in equilibrium by then", [](run_config& r) -> real& { return r.test.max_hold_time; }));
-    k.push_back(real_key("confine.equilibrium_ratio", "-", "unbalanced-force ratio of equilibrium", [](run_config& r) -> real& { return r.test.equilibrium_ratio; }));
-    k.push_back(enum_key<triaxial::axial_control>("confine.axial", "top platen during the ramp", [](run_config& r) -> triaxial::axial_control& { return r.test.axial; },
-                                                  {{"isotropic", triaxial::axial_control::isotropic}, {"fixed", triaxial::axial_control::fixed}}));
-    k.push_back(real_key("confine.axial_tolerance", "-", "isotropic: |sigma_a - P| / P at the end", [](run_config& r) -> real& { return r.test.axial_tolerance; }));
-    k.push_back(real_key("confine.platen_max_speed", "m/s", "the axial servo's speed limit", [](run_config& r) -> real& { return r.test.platen_max_speed; }));
-    k.push_back(real_key("confine.platen_servo_band", "-", "servo at full speed at this error / (P A)", [](run_config& r) -> real& { return r.test.platen_servo_band; }));
-    k.push_back(real_key("confine.wall_servo_gain", "m/(s Pa)", "servo_cylinder: wall speed per pascal of error", [](run_config& r) -> real& { return r.test.wall_servo_gain; }));
-    k.push_back(real_key("confine.wall_max_speed", "m/s", "servo_cylinder: the wall's speed limit", [](run_config& r) -> real& { return r.test.wall_max_speed; }));
-    k.push_back(real_key("shear.loading_rate", "m/s", "top platen speed (paper: 5 mm/min)", [](run_config& r) -> real& { return r.test.loading_rate; }));
-    k.push_back(real_key("shear.rate_scale", "-", "multiplies loading_rate", [](run_config& r) -> real& { return r.test.rate_scale; }));
-    k.push_back(real_key("shear.stroke", "m", "total travel of the top platen", [](run_config& r) -> real& { return r.test.stroke; }));
-    k.push_back(count_key("shear.records", "record rows over confine and over shear, each", [](run_config& r) -> std::size_t& { return r.test.records_per_stage; }, 1));
+    k.push_back(real_key("confine.pressure", "Pa", "confining pressure P",
+                         [](run_config& r) -> real& { return r.test.pressure; }));
+    k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time",
+                         [](run_config& r) -> real& { return r.test.ramp_time; }));
+    k.push_back(real_key(
+        "confine.hold_time", "s", "at least this long at full P before shearing",
+        [](run_config& r) -> real& { return r.test.hold_time; }, check::non_negative));
+    k.push_back(real_key("confine.max_hold_time", "s", "error when not in equilibrium by then",
+                         [](run_config& r) -> real& { return r.test.max_hold_time; }));
+    k.push_back(real_key("confine.equilibrium_ratio", "-", "unbalanced-force ratio of equilibrium",
+                         [](run_config& r) -> real& { return r.test.equilibrium_ratio; }));
+    k.push_back(enum_key<triaxial::axial_control>(
+        "confine.axial", "top platen during the ramp",
+        [](run_config& r) -> triaxial::axial_control& { return r.test.axial; },
+        {{"isotropic", triaxial::axial_control::isotropic}, {"fixed", triaxial::axial_control::fixed}}));
+    k.push_back(real_key("confine.axial_tolerance", "-", "isotropic: |sigma_a - P| / P at the end",
+                         [](run_config& r) -> real& { return r.test.axial_tolerance; }));
+    k.push_back(real_key("confine.platen_max_speed", "m/s", "the axial servo's speed limit",
+                         [](run_config& r) -> real& { return r.test.platen_max_speed; }));
+    k.push_back(real_key("confine.platen_servo_band", "-", "servo at full speed at this error / (P A)",
+                         [](run_config& r) -> real& { return r.test.platen_servo_band; }));
+    k.push_back(real_key("confine.wall_servo_gain", "m/(s Pa)",
+                         "servo_cylinder: wall speed per pascal of error",
+                         [](run_config& r) -> real& { return r.test.wall_servo_gain; }));
+    k.push_back(real_key("confine.wall_max_speed", "m/s", "servo_cylinder: the wall's speed limit",
+                         [](run_config& r) -> real& { return r.test.wall_max_speed; }));
+    k.push_back(real_key("shear.loading_rate", "m/s", "top platen speed (paper: 5 mm/min)",
+                         [](run_config& r) -> real& { return r.test.loading_rate; }));
+    k.push_back(real_key("shear.rate_scale", "-", "multiplies loading_rate",
+                         [](run_config& r) -> real& { return r.test.rate_scale; }));
+    k.push_back(real_key("shear.stroke", "m", "total travel of the top platen",
+                         [](run_config& r) -> real& { return r.test.stroke; }));
+    k.push_back(count_key(
+        "shear.records", "record rows over confine and over shear, each",
+        [](run_config& r) -> std::size_t& { return r.test.records_per_stage; }, 1));
     k.push_back({"shear.snapshot_strokes", "m", "strokes with a particle snapshot, VTU and membrane contacts",
                  [](const run_config& r) {
                    std::string s = "[";
@@ -213,14 +277,16 @@ inline const std::vector<config_key>& config_keys() {
                    std::vector<real> v;
                    for (const auto& e : *a) {
                      real x = 0;
-                     if (std::string m = real_from(e, x, check::non_negative); !m.empty()) return "entries " + m;
+                     if (std::string m = real_from(e, x, check::non_negative); !m.empty())
+                       return "entries " + m;
                      v.push_back(x);
                    }
                    r.test.snapshot_strokes = v;
                    return "";
                  }});
-    k.push_back(real_key("checks.max_overlap", "-", "stop when two particles overlap by more than this x the smaller radius",
-                         [](run_config& r) -> real& { return r.test.max_overlap; }, check::fraction));
+    k.push_back(real_key(
+        "checks.max_overlap", "-", "stop when two particles overlap by more than this x the smaller radius",
+        [](run_config& r) -> real& { return r.test.max_overlap; }, check::fraction));
     return k;
   }();
   return keys;
@@ -239,12 +305,18 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
   run_config c;
   auto& t = c.test;
   using L = triaxial::specimen_layer;
-  if (specimen == "mono3") t.specimen.layers = {L{.diameter = 3e-3}};
-  else if (specimen == "mono5") t.specimen.layers = {L{.diameter = 5e-3}};
-  else if (specimen == "seg4-3") t.specimen.layers = {L{.diameter = 4e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
-  else if (specimen == "seg4.5-3") t.specimen.layers = {L{.diameter = 4.5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
-  else if (specimen == "seg5-3") t.specimen.layers = {L{.diameter = 5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
-  else throw usage_error("unknown specimen '" + specimen + "' (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
+  if (specimen == "mono3")
+    t.specimen.layers = {L{.diameter = 3e-3}};
+  else if (specimen == "mono5")
+    t.specimen.layers = {L{.diameter = 5e-3}};
+  else if (specimen == "seg4-3")
+    t.specimen.layers = {L{.diameter = 4e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else if (specimen == "seg4.5-3")
+    t.specimen.layers = {L{.diameter = 4.5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else if (specimen == "seg5-3")
+    t.specimen.layers = {L{.diameter = 5e-3, .share = 0.5}, L{.diameter = 3e-3, .share = 0.5}};
+  else
+    throw usage_error("unknown specimen '" + specimen + "' (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
   t.label = specimen;
   // Snapshots every tenth of the stroke: the confinement validation over the stroke (`report`).
   auto every_tenth = [&t] {
@@ -305,10 +377,16 @@ inline void read_layers(const std::string& file, const toml::node& n, run_config
     bool has_share = a->size() == 1, has_diameter = false;
     for (const auto& [key, value] : *e.as_table()) {
       const std::string k(key.str());
-      real* target = k == "diameter" ? &l.diameter : k == "diameter_max" ? &l.diameter_max : k == "share" ? &l.share : nullptr;
+      real* target = k == "diameter"       ? &l.diameter
+                     : k == "diameter_max" ? &l.diameter_max
+                     : k == "share"        ? &l.share
+                                           : nullptr;
       if (!target)
-        throw config_error(where(file, value) + ": unknown key 'specimen.layers." + k + "' (diameter, diameter_max, share)");
-      if (std::string m = real_from(value, *target, k == "diameter_max" ? check::non_negative : check::positive); !m.empty())
+        throw config_error(where(file, value) + ": unknown key 'specimen.layers." + k +
+                           "' (diameter, diameter_max, share)");
+      if (std::string m =
+              real_from(value, *target, k == "diameter_max" ? check::non_negative : check::positive);
+          !m.empty())
         throw config_error(where(file, value) + ": specimen.layers." + k + " " + m);
       has_share |= k == "share";
       has_diameter |= k == "diameter";
@@ -321,8 +399,8 @@ inline void read_layers(const std::string& file, const toml::node& n, run_config
   c.test.specimen.layers = layers;
 }
 
-inline void read_table(const std::string& file, const toml::table& t, const std::string& prefix, run_config& c,
-                       const std::map<std::string, const config_key*>& by_name) {
+inline void read_table(const std::string& file, const toml::table& t, const std::string& prefix,
+                       run_config& c, const std::map<std::string, const config_key*>& by_name) {
   for (const auto& [key, value] : t) {
     const std::string name = prefix + std::string(key.str());
     if (name == "specimen.layers") {
@@ -330,16 +408,19 @@ inline void read_table(const std::string& file, const toml::table& t, const std:
       continue;
     }
     if (const toml::table* sub = value.as_table()) {
-      if (prefix.empty() && (name == "specimen" || name == "material" || name == "time" || name == "consolidate" ||
-                             name == "membrane" || name == "confine" || name == "shear" || name == "checks")) {
+      if (prefix.empty() &&
+          (name == "specimen" || name == "material" || name == "time" || name == "consolidate" ||
+           name == "membrane" || name == "confine" || name == "shear" || name == "checks")) {
         read_table(file, *sub, name + ".", c, by_name);
         continue;
       }
       throw config_error(where(file, value) + ": unknown section '" + name + "'");
     }
     const auto it = by_name.find(name);
-    if (it == by_name.end()) throw config_error(where(file, value) + ": unknown key '" + name + "' (see granulartriax run --help)");
-    if (std::string m = it->second->set(c, value); !m.empty()) throw config_error(where(file, value) + ": " + name + " " + m);
+    if (it == by_name.end())
+      throw config_error(where(file, value) + ": unknown key '" + name + "' (see granulartriax run --help)");
+    if (std::string m = it->second->set(c, value); !m.empty())
+      throw config_error(where(file, value) + ": " + name + " " + m);
   }
 }
 
@@ -368,8 +449,8 @@ inline std::string toml_precheck(std::string_view text) {
     return std::to_string(line) + ":" + std::to_string(j - start + 1) + ": " + what;
   };
   auto is_key_start = [](char k) {
-    return (k >= 'A' && k <= 'Z') || (k >= 'a' && k <= 'z') || (k >= '0' && k <= '9') || k == '_' || k == '-' ||
-           k == '"' || k == '\'' || k == ']';
+    return (k >= 'A' && k <= 'Z') || (k >= 'a' && k <= 'z') || (k >= '0' && k <= '9') || k == '_' ||
+           k == '-' || k == '"' || k == '\'' || k == ']';
   };
   auto is_blank = [](char k) { return k == ' ' || k == '\t' || k == '\r'; };
   auto non_ascii = [](char k) { return static_cast<unsigned char>(k) >= 0x80; };
@@ -383,32 +464,37 @@ inline std::string toml_precheck(std::string_view text) {
       continue;
     }
     switch (state) {
-      case in::comment: continue;
-      case in::basic:
-        if (ch == '\\') ++i;
-        else if (ch == '"') state = in::none;
-        continue;
-      case in::literal:
-        if (ch == '\'') state = in::none;
-        continue;
-      case in::ml_basic:
-        if (ch == '\\') {  // a line-ending backslash: toml++ skips the whitespace that follows
-          std::size_t j = i + 1;
-          while (j < n && is_blank(text[j])) ++j;
-          if (j < n && text[j] == '\n') {
-            while (j < n && (is_blank(text[j]) || text[j] == '\n')) ++j;
-            if (j < n && non_ascii(text[j]))
-              return at(j, "a non-ASCII character after a line-ending backslash (toml++ 3.3 cannot read it there)");
-          }
-          ++i;
-        } else if (rest.starts_with("\"\"\"")) {
-          state = in::none, i += 2;
+    case in::comment:
+      continue;
+    case in::basic:
+      if (ch == '\\')
+        ++i;
+      else if (ch == '"')
+        state = in::none;
+      continue;
+    case in::literal:
+      if (ch == '\'') state = in::none;
+      continue;
+    case in::ml_basic:
+      if (ch == '\\') {  // a line-ending backslash: toml++ skips the whitespace that follows
+        std::size_t j = i + 1;
+        while (j < n && is_blank(text[j])) ++j;
+        if (j < n && text[j] == '\n') {
+          while (j < n && (is_blank(text[j]) || text[j] == '\n')) ++j;
+          if (j < n && non_ascii(text[j]))
+            return at(
+                j, "a non-ASCII character after a line-ending backslash (toml++ 3.3 cannot read it there)");
         }
-        continue;
-      case in::ml_literal:
-        if (rest.starts_with("\'\'\'")) state = in::none, i += 2;
-        continue;
-      case in::none: break;
+        ++i;
+      } else if (rest.starts_with("\"\"\"")) {
+        state = in::none, i += 2;
+      }
+      continue;
+    case in::ml_literal:
+      if (rest.starts_with("\'\'\'")) state = in::none, i += 2;
+      continue;
+    case in::none:
+      break;
     }
     if (is_blank(ch)) continue;
     if (non_ascii(ch)) return at(i, "a non-ASCII character outside a string or a comment");
@@ -418,22 +504,30 @@ inline std::string toml_precheck(std::string_view text) {
       std::size_t j = i + 1;
       if (j < n && text[j] == '[') ++j;
       while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
-      if (j < n && !is_key_start(text[j])) return at(j, "a table header needs a key: [section] or [[section.array]]");
+      if (j < n && !is_key_start(text[j]))
+        return at(j, "a table header needs a key: [section] or [[section.array]]");
       i = j - 1;  // the key, with its quotes, is read by the loop
       continue;
     }
-    if (rest.starts_with("\"\"\"")) state = in::ml_basic, i += 2;
-    else if (rest.starts_with("\'\'\'")) state = in::ml_literal, i += 2;
-    else if (ch == '"') state = in::basic;
-    else if (ch == '\'') state = in::literal;
-    else if (ch == '#') state = in::comment;
-    else if (ch == '[' || ch == '{') ++depth;
-    else if ((ch == ']' || ch == '}') && depth > 0) --depth;
+    if (rest.starts_with("\"\"\""))
+      state = in::ml_basic, i += 2;
+    else if (rest.starts_with("\'\'\'"))
+      state = in::ml_literal, i += 2;
+    else if (ch == '"')
+      state = in::basic;
+    else if (ch == '\'')
+      state = in::literal;
+    else if (ch == '#')
+      state = in::comment;
+    else if (ch == '[' || ch == '{')
+      ++depth;
+    else if ((ch == ']' || ch == '}') && depth > 0)
+      --depth;
   }
   return "";
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
 /// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
@@ -443,8 +537,8 @@ inline void apply_config(const std::string& text, const std::string& file, run_c
   try {
     t = toml::parse(text, file);
   } catch (const toml::parse_error& e) {
-    throw config_error(file + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
-                       ": " + std::string(e.description()));
+    throw config_error(file + ":" + std::to_string(e.source().begin.line) + ":" +
+                       std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
   std::map<std::string, const config_key*> by_name;
   for (const auto& k : config_keys()) by_name[k.name] = &k;
@@ -458,8 +552,10 @@ inline void apply_overrides(const std::vector<std::string>& overrides, run_confi
   for (const auto& o : overrides) {
     const std::string where = "--set " + o;
     const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0) throw config_error(where + ": expected KEY=VALUE, e.g. confine.pressure=50e3");
-    if (o.find_first_of("\r\n") != std::string::npos) throw config_error(where + ": a value on one line only");
+    if (eq == std::string::npos || eq == 0)
+      throw config_error(where + ": expected KEY=VALUE, e.g. confine.pressure=50e3");
+    if (o.find_first_of("\r\n") != std::string::npos)
+      throw config_error(where + ": a value on one line only");
     apply_config(o.substr(0, eq) + " = " + o.substr(eq + 1) + "\n", where, c);
   }
 }
@@ -474,4 +570,4 @@ inline void apply_config_file(const std::string& path, run_config& c) {
   apply_config(s.str(), path, c);
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

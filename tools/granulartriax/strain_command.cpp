@@ -5,8 +5,8 @@
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/analysis/species_histogram.hpp>
 #include <granulartriax/analysis/tensor_component.hpp>
-#include <granulartriax/strain/strain.hpp>
 #include <granulartriax/strain/slice.hpp>
+#include <granulartriax/strain/strain.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -60,29 +60,34 @@ std::string summary_line(const analysis::sample_summary& s) {
 }
 
 std::vector<analysis::species_summary> print_statistics(std::ostream& out, const io::snapshot& ref,
-                                                       const strain::particle_strain& e, analysis::tensor_component c) {
+                                                        const strain::particle_strain& e,
+                                                        analysis::tensor_component c) {
   const std::vector<real> v = analysis::component_values(e.green, c);
   const auto by = analysis::summarise_by_species(v, ref.species, ref.radius);
   const std::string name = "E_" + std::string(analysis::name(c));
-  out << "per-species statistics of " << name << " (mean +- standard error; particles without an estimate left out):\n";
+  out << "per-species statistics of " << name
+      << " (mean +- standard error; particles without an estimate left out):\n";
   for (const auto& s : by) {
-    out << format("  species %d: %zu particles (mean radius %.4g m), %zu with an estimate\n", s.species, s.particles,
-                  s.mean_radius, s.particles - s.missing);
+    out << format("  species %d: %zu particles (mean radius %.4g m), %zu with an estimate\n", s.species,
+                  s.particles, s.mean_radius, s.particles - s.missing);
     out << "    signed    " << name << ": " << summary_line(s.signed_values) << "\n";
     out << "    magnitude |" << name << "|: " << summary_line(s.magnitudes) << "\n";
   }
   if (const auto d = analysis::small_minus_large(by)) {
     out << format("small (species %d) minus large (species %d):\n", d->small_species, d->large_species);
-    out << format("    signed    %s: %.6g +- %.2g\n", name.c_str(), d->signed_values.value, d->signed_values.standard_error);
-    out << format("    magnitude |%s|: %.6g +- %.2g\n", name.c_str(), d->magnitudes.value, d->magnitudes.standard_error);
+    out << format("    signed    %s: %.6g +- %.2g\n", name.c_str(), d->signed_values.value,
+                  d->signed_values.standard_error);
+    out << format("    magnitude |%s|: %.6g +- %.2g\n", name.c_str(), d->magnitudes.value,
+                  d->magnitudes.standard_error);
   }
   return by;
 }
 
-void write_strain_csv(const strain_request& o, const strain::particle_strain& e, const std::string& estimator_name,
-                      std::size_t flagged) {
+void write_strain_csv(const strain_request& o, const strain::particle_strain& e,
+                      const std::string& estimator_name, std::size_t flagged) {
   std::string text;
-  text += "# granulartriax strain: Green strain E = 1/2 (F^T F - I) of " + o.current + " relative to " + o.reference + "\n";
+  text += "# granulartriax strain: Green strain E = 1/2 (F^T F - I) of " + o.current + " relative to " +
+          o.reference + "\n";
   text += "# estimator " + estimator_name + ", weighting " + o.weighting + ", max aspect ratio " +
           format("%.17g", o.max_aspect_ratio) + "\n";
   if (flagged > 0)
@@ -110,7 +115,7 @@ void write_histogram(const strain_request& o, const io::snapshot& ref, const str
   real lo = 0, hi = 0;
   if (!o.histogram_range.empty()) {
     std::vector<real> r;
-    parse_reals(o.histogram_range, 2, r); // checked by the validator
+    parse_reals(o.histogram_range, 2, r);  // checked by the validator
     lo = r[0];
     hi = r[1];
   } else {
@@ -129,8 +134,8 @@ void write_histogram(const strain_request& o, const io::snapshot& ref, const str
   std::string text = "# granulartriax strain: histogram of " + name +
                      " per species, fraction = count / (particles of the species with an estimate)\n";
   for (std::size_t s = 0; s < h.species.size(); ++s)
-    text += format("# species %d: %zu values, %zu below the range, %zu above, %zu without an estimate\n", h.species[s],
-                   h.values[s], h.below[s], h.above[s], h.missing[s]);
+    text += format("# species %d: %zu values, %zu below the range, %zu above, %zu without an estimate\n",
+                   h.species[s], h.values[s], h.below[s], h.above[s], h.missing[s]);
   text += "bin_lo,bin_hi";
   for (const auto s : h.species) text += format(",count_%d", s);
   for (const auto s : h.species) text += format(",fraction_%d", s);
@@ -147,8 +152,8 @@ void write_histogram(const strain_request& o, const io::snapshot& ref, const str
     text += '\n';
   }
   write_text_file(o.histogram, text);
-  out << "histogram of " << name << " (" << h.bins << " bins on [" << format("%.6g", lo) << ", " << format("%.6g", hi)
-      << "]) written to " << o.histogram << "\n";
+  out << "histogram of " << name << " (" << h.bins << " bins on [" << format("%.6g", lo) << ", "
+      << format("%.6g", hi) << "]) written to " << o.histogram << "\n";
 }
 
 void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, const strain::particle_strain& e,
@@ -158,11 +163,14 @@ void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, con
   const auto grid = strain::slice_through_axis(mesh, nx, nz);
   const auto s = strain::sample_slice(mesh, analysis::component_values(e.green, c), grid);
   const std::string name = "E_" + std::string(analysis::name(c));
-  std::string text = "# granulartriax strain: " + name + " interpolated (barycentric, reference tetrahedra) on the plane y = " +
-                     format("%.17g", grid.y) + " m\n";
-  text += format("# grid %zu x %zu points on x in [%.17g, %.17g], z in [%.17g, %.17g]; %zu points outside every kept "
-                 "element are not listed\n",
-                 grid.nx, grid.nz, grid.x_min, grid.x_max, grid.z_min, grid.z_max, grid.size() - s.num_inside());
+  std::string text =
+      "# granulartriax strain: " + name +
+      " interpolated (barycentric, reference tetrahedra) on the plane y = " + format("%.17g", grid.y) +
+      " m\n";
+  text += format(
+      "# grid %zu x %zu points on x in [%.17g, %.17g], z in [%.17g, %.17g]; %zu points outside every kept "
+      "element are not listed\n",
+      grid.nx, grid.nz, grid.x_min, grid.x_max, grid.z_min, grid.z_max, grid.size() - s.num_inside());
   text += "ix,iz,x,z," + name + "\n";
   for (std::size_t k = 0; k < grid.nz; ++k)
     for (std::size_t i = 0; i < grid.nx; ++i) {
@@ -181,16 +189,17 @@ void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, con
       << grid.size() << " grid points inside the mesh) written to " << o.slice << "\n";
 }
 
-} // namespace
+}  // namespace
 
 strain_outcome run_strain(const strain_request& o, std::ostream& out) {
   const auto component = *analysis::parse_tensor_component(o.component);
   const std::int64_t* ref_step = o.reference_timestep ? &*o.reference_timestep : nullptr;
   const std::int64_t* cur_step = o.current_timestep ? &*o.current_timestep : nullptr;
-  const io::snapshot ref = without_species(read_particles(o.reference, o.input, false, ref_step), o.exclude_species);
-  const io::snapshot cur = without_species(read_particles(o.current, o.input, true, cur_step), o.exclude_species);
-  if (!o.exclude_species.empty())
-    out << "left out the particles of species";
+  const io::snapshot ref =
+      without_species(read_particles(o.reference, o.input, false, ref_step), o.exclude_species);
+  const io::snapshot cur =
+      without_species(read_particles(o.current, o.input, true, cur_step), o.exclude_species);
+  if (!o.exclude_species.empty()) out << "left out the particles of species";
   for (const auto s : o.exclude_species) out << ' ' << s;
   if (!o.exclude_species.empty()) out << ": " << ref.size() << " particles remain in the reference\n";
 
@@ -206,7 +215,8 @@ strain_outcome run_strain(const strain_request& o, std::ostream& out) {
   } catch (const config_error& e) {
     throw config_error(o.current + " against " + o.reference + ": " + e.what());
   }
-  const auto weight = o.weighting == "volume" ? strain::element_weight::volume : strain::element_weight::unweighted;
+  const auto weight =
+      o.weighting == "volume" ? strain::element_weight::volume : strain::element_weight::unweighted;
   strain::particle_strain e;
   std::string estimator_name;
   if (o.estimator == "gradient-average") {
@@ -226,9 +236,11 @@ strain_outcome run_strain(const strain_request& o, std::ostream& out) {
                                             : " (mean of the element Green strains, the paper's)")
       << ", " << o.weighting << "\n";
   out << format("mesh: %zu particles, %zu Delaunay cells, %zu kept (aspect ratio R/3r <= %g), %zu dropped\n",
-                mesh->num_nodes(), mesh->num_cells(), mesh->num_elements(), o.max_aspect_ratio, mesh->num_dropped());
+                mesh->num_nodes(), mesh->num_cells(), mesh->num_elements(), o.max_aspect_ratio,
+                mesh->num_dropped());
   out << format("strain of %zu particles written to %s", e.size() - flagged, o.output.c_str());
-  if (flagged > 0) out << format("; %zu particles without an estimate (no kept element) are not listed", flagged);
+  if (flagged > 0)
+    out << format("; %zu particles without an estimate (no kept element) are not listed", flagged);
   out << "\n";
   const auto by_species = print_statistics(out, ref, e, component);
   if (!o.histogram.empty()) write_histogram(o, ref, e, component, out);
@@ -239,39 +251,49 @@ strain_outcome run_strain(const strain_request& o, std::ostream& out) {
 command add_strain_command(CLI::App& parent) {
   auto o = std::make_shared<strain_options>();
   CLI::App* app = parent.add_subcommand(
-      "strain", "Per-particle Green strain between two configurations (Delaunay mesh), with per-species statistics");
+      "strain",
+      "Per-particle Green strain between two configurations (Delaunay mesh), with per-species statistics");
   app->footer(
-      "Computes E = 1/2 (F^T F - I) of CURRENT relative to REFERENCE on the Delaunay mesh of the reference centres, "
+      "Computes E = 1/2 (F^T F - I) of CURRENT relative to REFERENCE on the Delaunay mesh of the reference "
+      "centres, "
       "particles matched by id (docs/strain.md). Writes one row per particle with an estimate, "
       "id,E_xx,E_yy,E_zz,E_xy,E_yz,E_zx,elements (elements = kept tetrahedra averaged); particles without an "
-      "estimate (no kept element) are left out, and their number is printed and written in a comment line. Prints "
-      "the estimator used and the per-species mean +- standard error of --component, signed and magnitude, and "
-      "small minus large (docs/statistics.md). Exit status 0 on success, 1 for a bad file, 2 for a bad command "
+      "estimate (no kept element) are left out, and their number is printed and written in a comment line. "
+      "Prints "
+      "the estimator used and the per-species mean +- standard error of --component, signed and magnitude, "
+      "and "
+      "small minus large (docs/statistics.md). Exit status 0 on success, 1 for a bad file, 2 for a bad "
+      "command "
       "line.");
-  app->add_option("--reference", o->r.reference, "Reference configuration (snapshot CSV or dump)")->required();
+  app->add_option("--reference", o->r.reference, "Reference configuration (snapshot CSV or dump)")
+      ->required();
   app->add_option("--current", o->r.current, "Current configuration")->required();
   app->add_option("--output", o->r.output, "Output CSV of the per-particle strain")->required();
-  app->add_option("--max-aspect-ratio", o->r.max_aspect_ratio,
-                  "Drop reference tetrahedra whose aspect ratio R/(3r) exceeds this (1 = regular; the paper used 5)")
+  app->add_option(
+         "--max-aspect-ratio", o->r.max_aspect_ratio,
+         "Drop reference tetrahedra whose aspect ratio R/(3r) exceeds this (1 = regular; the paper used 5)")
       ->check(CLI::Range(1.0, std::numeric_limits<double>::max()))
       ->capture_default_str();
-  app->add_option("--estimator", o->r.estimator,
-                  "element-average (mean of element Green strains, the paper's) or gradient-average (Green strain of "
-                  "the mean deformation gradient, less biased by non-affine motion)")
+  app->add_option(
+         "--estimator", o->r.estimator,
+         "element-average (mean of element Green strains, the paper's) or gradient-average (Green strain of "
+         "the mean deformation gradient, less biased by non-affine motion)")
       ->check(CLI::IsMember({"element-average", "gradient-average"}))
       ->capture_default_str();
-  app->add_option("--weighting", o->r.weighting, "Element weights in the per-particle average: unweighted or volume")
+  app->add_option("--weighting", o->r.weighting,
+                  "Element weights in the per-particle average: unweighted or volume")
       ->check(CLI::IsMember({"unweighted", "volume"}))
       ->capture_default_str();
   add_input_options(*app, o->r.input);
-  o->reference_timestep_option =
-      app->add_option("--reference-timestep", o->reference_timestep,
-                      "With --format liggghts: the frame of the reference dump to use (default: its first frame)");
-  o->current_timestep_option =
-      app->add_option("--current-timestep", o->current_timestep,
-                      "With --format liggghts: the frame of the current dump to use (default: its last frame)");
-  app->add_option("--exclude-species", o->r.exclude_species,
-                  "Leave the particles of these species out of the mesh (e.g. the membrane's), comma-separated")
+  o->reference_timestep_option = app->add_option(
+      "--reference-timestep", o->reference_timestep,
+      "With --format liggghts: the frame of the reference dump to use (default: its first frame)");
+  o->current_timestep_option = app->add_option(
+      "--current-timestep", o->current_timestep,
+      "With --format liggghts: the frame of the current dump to use (default: its last frame)");
+  app->add_option(
+         "--exclude-species", o->r.exclude_species,
+         "Leave the particles of these species out of the mesh (e.g. the membrane's), comma-separated")
       ->delimiter(',');
   app->add_option("--component", o->r.component, "Strain component of the statistics, histogram and slice")
       ->check(CLI::Validator(
@@ -280,16 +302,20 @@ command add_strain_command(CLI::App& parent) {
           },
           "xx|yy|zz|xy|yz|zx"))
       ->capture_default_str();
-  app->add_option("--histogram", o->r.histogram, "Also write a per-species histogram of the component to this CSV");
-  app->add_option("--bins", o->r.histogram_bins, "Histogram bins")->check(CLI::Range(1, 1000000))->capture_default_str();
+  app->add_option("--histogram", o->r.histogram,
+                  "Also write a per-species histogram of the component to this CSV");
+  app->add_option("--bins", o->r.histogram_bins, "Histogram bins")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
   app->add_option("--histogram-of", o->r.histogram_of, "Histogram of signed values or of magnitudes")
       ->check(CLI::IsMember({"signed", "magnitude"}))
       ->capture_default_str();
   app->add_option("--range", o->r.histogram_range, "Histogram range LO,HI (default: the range of the values)")
       ->check(reals_validator(2, "LO,HI"));
-  app->add_option("--slice", o->r.slice,
-                  "Also write the component on the y-normal plane through the axis (middle of the reference bounding "
-                  "box), interpolated in the reference tetrahedra, to this CSV");
+  app->add_option(
+      "--slice", o->r.slice,
+      "Also write the component on the y-normal plane through the axis (middle of the reference bounding "
+      "box), interpolated in the reference tetrahedra, to this CSV");
   app->add_option("--slice-grid", o->r.slice_grid, "Slice grid points NXxNZ")
       ->check(CLI::Validator(
           [](std::string& s) {
@@ -314,4 +340,4 @@ command add_strain_command(CLI::App& parent) {
           }};
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

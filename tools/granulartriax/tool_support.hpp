@@ -87,9 +87,11 @@ inline void append_real(std::string& out, real v) {
 /// Writes `content` to `path`, replacing the file. Throws io_error when it cannot.
 inline void write_text_file(const std::string& path, const std::string& content) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw io_error(path, 0, "", "cannot open for writing: it is a directory");
+  if (std::filesystem::is_directory(path, ec))
+    throw io_error(path, 0, "", "cannot open for writing: it is a directory");
   std::ofstream out(path, std::ios::out | std::ios::binary | std::ios::trunc);
-  if (!out.is_open()) throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
+  if (!out.is_open())
+    throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
   out.close();
   if (out.fail()) throw io_error(path, 0, "", "write failed (disk full?)");
@@ -148,8 +150,13 @@ inline std::string parse_columns(const std::string& s, io::column_mapping& m) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) return "'" + item + "' is not KEY=COLUMN";
     const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
-    std::string* field = key == "id" ? &m.id : key == "x" ? &m.x : key == "y" ? &m.y : key == "z" ? &m.z
-                       : key == "radius" ? &m.radius : key == "species" ? &m.species : nullptr;
+    std::string* field = key == "id"        ? &m.id
+                         : key == "x"       ? &m.x
+                         : key == "y"       ? &m.y
+                         : key == "z"       ? &m.z
+                         : key == "radius"  ? &m.radius
+                         : key == "species" ? &m.species
+                                            : nullptr;
     if (!field) return "unknown key '" + key + "' (known: id, x, y, z, radius, species)";
     if (value.empty() && key != "species") return "key '" + key + "' needs a column name";
     *field = value;
@@ -169,8 +176,8 @@ inline std::string parse_columns(const std::string& s, io::column_mapping& m) {
 
 /// How particle files are read.
 struct particle_input {
-  std::string format = "csv";   ///< "csv" (snapshot CSV, through `columns`) or "liggghts" (dump custom)
-  std::string columns;          ///< --columns text, empty for the defaults
+  std::string format = "csv";  ///< "csv" (snapshot CSV, through `columns`) or "liggghts" (dump custom)
+  std::string columns;         ///< --columns text, empty for the defaults
 };
 
 /// Reads the particles of `path`: a snapshot CSV, or one frame of a LIGGGHTS/LAMMPS dump, the
@@ -186,8 +193,9 @@ struct particle_input {
         if (f.timestep == *timestep) return std::move(f.particles);
       throw io_error(path, 0, "TIMESTEP",
                      "no frame of timestep " + std::to_string(*timestep) + " (the dump has " +
-                         std::to_string(frames.size()) + " frames, timesteps " + std::to_string(frames.front().timestep) +
-                         " to " + std::to_string(frames.back().timestep) + ")");
+                         std::to_string(frames.size()) + " frames, timesteps " +
+                         std::to_string(frames.front().timestep) + " to " +
+                         std::to_string(frames.back().timestep) + ")");
     }
     return std::move(last ? frames.back().particles : frames.front().particles);
   }
@@ -200,11 +208,13 @@ struct particle_input {
 
 /// Adds --format and --columns to `app`.
 inline void add_input_options(CLI::App& app, particle_input& in) {
-  app.add_option("--format", in.format, "Particle file format: csv (snapshot CSV) or liggghts (LIGGGHTS/LAMMPS dump custom)")
+  app.add_option("--format", in.format,
+                 "Particle file format: csv (snapshot CSV) or liggghts (LIGGGHTS/LAMMPS dump custom)")
       ->check(CLI::IsMember({"csv", "liggghts"}))
       ->capture_default_str();
   app.add_option("--columns", in.columns,
-                 "Column names of a CSV written by another tool, e.g. id=ID,x=pos_x,y=pos_y,z=pos_z,radius=r,species=type "
+                 "Column names of a CSV written by another tool, e.g. "
+                 "id=ID,x=pos_x,y=pos_y,z=pos_z,radius=r,species=type "
                  "(species= for none; keys not given keep their default names)")
       ->check(columns_validator());
 }
@@ -212,16 +222,18 @@ inline void add_input_options(CLI::App& app, particle_input& in) {
 /// How contact files are read.
 struct contact_input {
   std::string format = "csv";  ///< "csv" (contact CSV) or "liggghts" (dump local of compute pair/gran/local)
-  std::string keywords = "pos,id,force,contactPoint";  ///< the compute's keywords, with --contact-format liggghts
-  std::string compute;         ///< the compute's id; empty: from the dump's first column
-  std::string columns;         ///< id_i=NAME,...: columns by name (the others: defaults or keywords)
+  std::string keywords =
+      "pos,id,force,contactPoint";  ///< the compute's keywords, with --contact-format liggghts
+  std::string compute;              ///< the compute's id; empty: from the dump's first column
+  std::string columns;              ///< id_i=NAME,...: columns by name (the others: defaults or keywords)
 };
 
 /// Parses "id_i=c_1[7],cx=..." (keys id_i, id_j, cx, cy, cz, fx, fy, fz; keys not given keep
 /// what `c` holds) into `c`; an error message or empty on success.
 inline std::string parse_contact_columns(const std::string& s, io::contact_columns& c) {
   const char* keys[] = {"id_i", "id_j", "cx", "cy", "cz", "fx", "fy", "fz"};
-  std::string* fields[] = {&c.id_i, &c.id_j, &c.point[0], &c.point[1], &c.point[2], &c.force[0], &c.force[1], &c.force[2]};
+  std::string* fields[] = {&c.id_i,     &c.id_j,     &c.point[0], &c.point[1],
+                           &c.point[2], &c.force[0], &c.force[1], &c.force[2]};
   for (const auto& item : split_commas(s)) {
     const auto eq = item.find('=');
     if (eq == std::string::npos) return "'" + item + "' is not KEY=COLUMN";
@@ -242,7 +254,8 @@ inline std::string parse_contact_columns(const std::string& s, io::contact_colum
   io::contact_columns cols;
   auto apply_given = [&] {
     if (in.columns.empty()) return;
-    if (const auto e = parse_contact_columns(in.columns, cols); !e.empty()) throw usage_error("--contact-columns: " + e);
+    if (const auto e = parse_contact_columns(in.columns, cols); !e.empty())
+      throw usage_error("--contact-columns: " + e);
   };
   if (in.format != "liggghts") {
     apply_given();
@@ -261,7 +274,8 @@ inline std::string parse_contact_columns(const std::string& s, io::contact_colum
         throw io_error(path, c.line, "c_" + c.id + "[" + std::to_string(c.max_index) + "]",
                        "the dump has " + std::to_string(c.max_index) + " values of compute " + c.id +
                            " per contact, but the keywords " + in.keywords + " give " + std::to_string(w) +
-                           ": give the compute's keywords with --contact-keywords (or the columns with --contact-columns)");
+                           ": give the compute's keywords with --contact-keywords (or the columns with "
+                           "--contact-columns)");
     }
     try {
       cols = io::pair_gran_local_columns(compute, keywords);
@@ -269,36 +283,42 @@ inline std::string parse_contact_columns(const std::string& s, io::contact_colum
       throw usage_error(std::string("--contact-keywords: ") + e.what());
     }
   }
-  log << "contact columns: id " << cols.id_i << " " << cols.id_j << ", point " << cols.point[0] << " " << cols.point[1]
-      << " " << cols.point[2] << ", force on the first body " << cols.force[0] << " " << cols.force[1] << " "
-      << cols.force[2] << "\n";
+  log << "contact columns: id " << cols.id_i << " " << cols.id_j << ", point " << cols.point[0] << " "
+      << cols.point[1] << " " << cols.point[2] << ", force on the first body " << cols.force[0] << " "
+      << cols.force[1] << " " << cols.force[2] << "\n";
   auto frames = io::read_liggghts_contact_dump(path, cols);
   if (frames.empty()) throw io_error(path, 0, "", "the dump holds no frame");
   if (!timestep) return std::move(frames.back().contacts);
   for (auto& f : frames)
     if (f.timestep == *timestep) return std::move(f.contacts);
   throw io_error(path, 0, "TIMESTEP",
-                 "no frame of timestep " + std::to_string(*timestep) + " (the dump has " + std::to_string(frames.size()) +
-                     " frames, timesteps " + std::to_string(frames.front().timestep) + " to " +
+                 "no frame of timestep " + std::to_string(*timestep) + " (the dump has " +
+                     std::to_string(frames.size()) + " frames, timesteps " +
+                     std::to_string(frames.front().timestep) + " to " +
                      std::to_string(frames.back().timestep) + ")");
 }
 
 /// Adds --contact-format, --contact-keywords, --contact-compute and --contact-columns to `app`.
 inline void add_contact_input_options(CLI::App& app, contact_input& in) {
   app.add_option("--contact-format", in.format,
-                 "Contact file format: csv (contact CSV) or liggghts (dump local of LIGGGHTS' compute pair/gran/local)")
+                 "Contact file format: csv (contact CSV) or liggghts (dump local of LIGGGHTS' compute "
+                 "pair/gran/local)")
       ->check(CLI::IsMember({"csv", "liggghts"}))
       ->capture_default_str();
-  app.add_option("--contact-keywords", in.keywords,
-                 "With --contact-format liggghts: the keywords of the compute pair/gran/local command, any order "
-                 "(id, force and contactPoint needed)")
+  app.add_option(
+         "--contact-keywords", in.keywords,
+         "With --contact-format liggghts: the keywords of the compute pair/gran/local command, any order "
+         "(id, force and contactPoint needed)")
       ->capture_default_str();
   app.add_option("--contact-compute", in.compute,
-                 "With --contact-format liggghts: the compute's id (default: from the first column c_ID[1] of ITEM: ENTRIES)");
-  app.add_option("--contact-columns", in.columns,
-                 "Columns by name, id_i=..,id_j=..,cx=..,cy=..,cz=..,fx=..,fy=..,fz=.. (force on id_i): for a contact CSV "
-                 "of another tool (keys not given keep their default names), or instead of --contact-keywords for a "
-                 "dump local (all eight)")
+                 "With --contact-format liggghts: the compute's id (default: from the first column c_ID[1] "
+                 "of ITEM: ENTRIES)");
+  app.add_option(
+         "--contact-columns", in.columns,
+         "Columns by name, id_i=..,id_j=..,cx=..,cy=..,cz=..,fx=..,fy=..,fz=.. (force on id_i): for a "
+         "contact CSV "
+         "of another tool (keys not given keep their default names), or instead of --contact-keywords for a "
+         "dump local (all eight)")
       ->check(CLI::Validator(
           [](std::string& s) {
             io::contact_columns c;
@@ -307,4 +327,4 @@ inline void add_contact_input_options(CLI::App& app, contact_input& in) {
           "KEY=COLUMN,..."));
 }
 
-} // namespace granulartriax::tool
+}  // namespace granulartriax::tool

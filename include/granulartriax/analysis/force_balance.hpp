@@ -66,13 +66,14 @@ struct radial_force_balance {
 /// The balance of the membrane–specimen contacts (`points`, `forces` on the membrane, as for
 /// reconstruct_membrane_pressure) against the optional applied terms, each inward positive [N].
 /// Throws config_error as radial_outward_sum does, or when a given term is not finite.
-[[nodiscard]] inline radial_force_balance make_radial_force_balance(std::span<const vec3> points,
-                                                                    std::span<const vec3> forces,
-                                                                    const specimen_axis& axis,
-                                                                    std::optional<real> confinement_inward = {},
-                                                                    std::optional<real> bond_inward = {}) {
-  if ((confinement_inward && !std::isfinite(*confinement_inward)) || (bond_inward && !std::isfinite(*bond_inward)))
-    throw config_error("granulartriax::analysis::make_radial_force_balance: the confinement and bond terms must be finite");
+[[nodiscard]] inline radial_force_balance
+make_radial_force_balance(std::span<const vec3> points, std::span<const vec3> forces,
+                          const specimen_axis& axis, std::optional<real> confinement_inward = {},
+                          std::optional<real> bond_inward = {}) {
+  if ((confinement_inward && !std::isfinite(*confinement_inward)) ||
+      (bond_inward && !std::isfinite(*bond_inward)))
+    throw config_error(
+        "granulartriax::analysis::make_radial_force_balance: the confinement and bond terms must be finite");
   radial_force_balance b;
   b.contact_outward = radial_outward_sum(points, forces, axis);
   b.confinement_inward = confinement_inward;
@@ -80,4 +81,4 @@ struct radial_force_balance {
   return b;
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

@@ -20,14 +20,14 @@ namespace granulartriax::analysis {
 
 /// The contacts between a membrane particle and a specimen particle, one entry per contact.
 struct membrane_contacts {
-  std::vector<particle_id> membrane_id; ///< the membrane particle
-  std::vector<particle_id> specimen_id; ///< the specimen particle
-  std::vector<vec3> point;              ///< contact point [m]
-  std::vector<vec3> force;              ///< force on the membrane particle [N] (minus the force on the specimen)
+  std::vector<particle_id> membrane_id;  ///< the membrane particle
+  std::vector<particle_id> specimen_id;  ///< the specimen particle
+  std::vector<vec3> point;               ///< contact point [m]
+  std::vector<vec3> force;  ///< force on the membrane particle [N] (minus the force on the specimen)
 
-  std::size_t membrane_membrane = 0; ///< contacts left out: both bodies are membrane particles
-  std::size_t specimen_specimen = 0; ///< left out: neither body is a membrane particle
-  std::size_t unknown_body = 0;      ///< left out: a body is not in the snapshot (a wall, say)
+  std::size_t membrane_membrane = 0;  ///< contacts left out: both bodies are membrane particles
+  std::size_t specimen_specimen = 0;  ///< left out: neither body is a membrane particle
+  std::size_t unknown_body = 0;       ///< left out: a body is not in the snapshot (a wall, say)
 
   [[nodiscard]] std::size_t size() const noexcept { return point.size(); }
 };
@@ -55,7 +55,8 @@ struct membrane_contacts {
     is_membrane.emplace(particles.id[i], mem);
   }
   if (membrane_count == 0)
-    throw config_error(who + "the snapshot has no particle of membrane species " + std::to_string(membrane_species));
+    throw config_error(who + "the snapshot has no particle of membrane species " +
+                       std::to_string(membrane_species));
   membrane_contacts out;
   for (std::size_t k = 0; k < contacts.size(); ++k) {
     const auto i = is_membrane.find(contacts.id_i[k]), j = is_membrane.find(contacts.id_j[k]);
@@ -118,7 +119,8 @@ struct membrane_contacts {
   }
   if (by_species.size() < 2)
     throw config_error("granulartriax::analysis::outermost_species: the snapshot has " +
-                       std::to_string(by_species.size()) + " species; the membrane needs a species of its own");
+                       std::to_string(by_species.size()) +
+                       " species; the membrane needs a species of its own");
   std::int32_t best = by_species.begin()->first;
   real best_mean = -1;
   for (const auto& [s, v] : by_species)
@@ -129,4 +131,4 @@ struct membrane_contacts {
   return best;
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

@@ -22,12 +22,12 @@ namespace granulartriax::analysis {
 
 /// How the membrane is tiled. The tiling is a regular grid in (theta, z) about `axis`.
 struct membrane_pressure_options {
-  std::size_t theta_bins = 24; ///< N: rectangles around the membrane, >= 3
-  std::size_t z_bins = 12;     ///< M: rectangles along the axis, >= 2
-  specimen_axis axis{};        ///< the specimen axis [m]
-  real theta_origin = 0;       ///< azimuth of the lower theta edge of the first rectangle column [rad]
-  std::optional<real> z_min;   ///< lower end of the tiled height [m]; default: lowest contact point
-  std::optional<real> z_max;   ///< upper end [m]; default: highest contact point
+  std::size_t theta_bins = 24;  ///< N: rectangles around the membrane, >= 3
+  std::size_t z_bins = 12;      ///< M: rectangles along the axis, >= 2
+  specimen_axis axis{};         ///< the specimen axis [m]
+  real theta_origin = 0;        ///< azimuth of the lower theta edge of the first rectangle column [rad]
+  std::optional<real> z_min;    ///< lower end of the tiled height [m]; default: lowest contact point
+  std::optional<real> z_max;    ///< upper end [m]; default: highest contact point
 };
 
 /// The reconstructed membrane surface and its pressure (see docs/pressure.md for the one
@@ -39,42 +39,44 @@ struct membrane_pressure_options {
 /// (iz, jt), (iz, jt + 1), (iz + 1, jt + 1), (iz + 1, jt) (jt + 1 taken modulo N: the mesh is
 /// periodic in theta), counter-clockwise seen from outside, so the area vector points outwards.
 struct membrane_pressure {
-  std::size_t theta_bins = 0; ///< N
-  std::size_t z_bins = 0;     ///< M
-  specimen_axis axis{};       ///< [m]
-  real theta_origin = 0;      ///< [rad]
-  real z_min = 0, z_max = 0;  ///< the tiled height [m]
+  std::size_t theta_bins = 0;  ///< N
+  std::size_t z_bins = 0;      ///< M
+  specimen_axis axis{};        ///< [m]
+  real theta_origin = 0;       ///< [rad]
+  real z_min = 0, z_max = 0;   ///< the tiled height [m]
 
-  std::vector<vec3> node;                   ///< rectangle centre on the contact-point surface [m]
-  std::vector<real> node_radius;            ///< its distance from the axis [m]
-  std::vector<std::uint32_t> node_contacts; ///< contact points in the rectangle; 0: radius interpolated
+  std::vector<vec3> node;                    ///< rectangle centre on the contact-point surface [m]
+  std::vector<real> node_radius;             ///< its distance from the axis [m]
+  std::vector<std::uint32_t> node_contacts;  ///< contact points in the rectangle; 0: radius interpolated
 
-  std::vector<std::array<index_t, 4>> quad; ///< the four nodes of each element
-  std::vector<vec3> area_vector;            ///< S_e = 1/2 (c - a) x (d - b), outward [m^2]
-  std::vector<real> area;                   ///< A_e = |S_e| [m^2]
-  std::vector<vec3> force;                  ///< F_e: sum of the forces on the membrane of its contacts [N]
-  std::vector<std::uint32_t> contacts;      ///< number of contacts inside the element
-  std::vector<real> pressure;               ///< p_e = F_e . S_e / A_e^2 [Pa], > 0 when the membrane is pushed out
+  std::vector<std::array<index_t, 4>> quad;  ///< the four nodes of each element
+  std::vector<vec3> area_vector;             ///< S_e = 1/2 (c - a) x (d - b), outward [m^2]
+  std::vector<real> area;                    ///< A_e = |S_e| [m^2]
+  std::vector<vec3> force;                   ///< F_e: sum of the forces on the membrane of its contacts [N]
+  std::vector<std::uint32_t> contacts;       ///< number of contacts inside the element
+  std::vector<real> pressure;  ///< p_e = F_e . S_e / A_e^2 [Pa], > 0 when the membrane is pushed out
 
-  std::size_t contacts_total = 0;         ///< contacts given
-  std::size_t contacts_in_elements = 0;   ///< contacts that lie inside an element
-  std::size_t contacts_in_end_strips = 0; ///< in the tiled height but in the end half rows, outside the mesh
-  std::size_t contacts_out_of_range = 0;  ///< below z_min or above z_max
-  std::size_t empty_rectangles = 0;       ///< rectangles without a contact point (radius interpolated)
+  std::size_t contacts_total = 0;          ///< contacts given
+  std::size_t contacts_in_elements = 0;    ///< contacts that lie inside an element
+  std::size_t contacts_in_end_strips = 0;  ///< in the tiled height but in the end half rows, outside the mesh
+  std::size_t contacts_out_of_range = 0;   ///< below z_min or above z_max
+  std::size_t empty_rectangles = 0;        ///< rectangles without a contact point (radius interpolated)
 
-  real mean_pressure = 0;          ///< the paper's average: mean of p_e over the elements [Pa]
-  real area_weighted_pressure = 0; ///< sum_e F_e . S_e / A_e over sum_e A_e [Pa]
+  real mean_pressure = 0;           ///< the paper's average: mean of p_e over the elements [Pa]
+  real area_weighted_pressure = 0;  ///< sum_e F_e . S_e / A_e over sum_e A_e [Pa]
   /// For comparison only, not the definition: the outward radial force of the contacts inside
   /// the mesh over the lateral area 2 pi r_mean h of the smooth cylinder with the mean node
   /// radius and the mesh height h = (M - 1) dz [Pa].
   real smooth_cylinder_pressure = 0;
-  real mesh_area = 0;              ///< sum_e A_e [m^2]
-  real smooth_cylinder_area = 0;   ///< 2 pi r_mean h [m^2]
+  real mesh_area = 0;             ///< sum_e A_e [m^2]
+  real smooth_cylinder_area = 0;  ///< 2 pi r_mean h [m^2]
 
   [[nodiscard]] std::size_t num_nodes() const noexcept { return node.size(); }
   [[nodiscard]] std::size_t num_elements() const noexcept { return quad.size(); }
   /// Angular width of a rectangle, 2 pi / N [rad].
-  [[nodiscard]] real theta_width() const { return 2 * std::numbers::pi_v<real> / static_cast<real>(theta_bins); }
+  [[nodiscard]] real theta_width() const {
+    return 2 * std::numbers::pi_v<real> / static_cast<real>(theta_bins);
+  }
   /// Height of a rectangle, (z_max - z_min) / M [m].
   [[nodiscard]] real z_height() const { return (z_max - z_min) / static_cast<real>(z_bins); }
   /// Azimuth of the centre of rectangle column jt [rad].
@@ -82,13 +84,17 @@ struct membrane_pressure {
     return theta_origin + (static_cast<real>(jt) + real(0.5)) * theta_width();
   }
   /// Height of the centre of rectangle row iz [m].
-  [[nodiscard]] real node_z(std::size_t iz) const { return z_min + (static_cast<real>(iz) + real(0.5)) * z_height(); }
+  [[nodiscard]] real node_z(std::size_t iz) const {
+    return z_min + (static_cast<real>(iz) + real(0.5)) * z_height();
+  }
   /// Azimuth of the middle of element column jt, between node columns jt and jt + 1 [rad].
   [[nodiscard]] real element_theta(std::size_t jt) const {
     return theta_origin + static_cast<real>(jt + 1) * theta_width();
   }
   /// Height of the middle of element row iz, between node rows iz and iz + 1 [m].
-  [[nodiscard]] real element_z(std::size_t iz) const { return z_min + static_cast<real>(iz + 1) * z_height(); }
+  [[nodiscard]] real element_z(std::size_t iz) const {
+    return z_min + static_cast<real>(iz + 1) * z_height();
+  }
 };
 
 namespace detail {
@@ -108,7 +114,7 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
     row_full[iz] = true;
     for (std::size_t k = 0; k < filled.size(); ++k) {
       const std::size_t p = filled[k], q = filled[(k + 1) % filled.size()];
-      const std::size_t gap = (q + n - p) % n == 0 ? n : (q + n - p) % n; // columns from p to q
+      const std::size_t gap = (q + n - p) % n == 0 ? n : (q + n - p) % n;  // columns from p to q
       for (std::size_t s = 1; s < gap; ++s) {
         const real t = static_cast<real>(s) / static_cast<real>(gap);
         r[base + (p + s) % n] = (1 - t) * r[base + p] + t * r[base + q];
@@ -139,7 +145,7 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
   }
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Reconstructs the membrane and its pressure from the membrane–specimen contacts of one
 /// snapshot (paper §3.4): `points[k]` the contact point [m], `forces[k]` the force that the
@@ -158,18 +164,21 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
 ///
 /// Throws config_error when the sizes differ, a value is not finite, theta_bins < 3,
 /// z_bins < 2, the tiled height is empty or holds no contact point.
-[[nodiscard]] inline membrane_pressure reconstruct_membrane_pressure(std::span<const vec3> points,
-                                                                     std::span<const vec3> forces,
-                                                                     const membrane_pressure_options& options = {}) {
+[[nodiscard]] inline membrane_pressure
+reconstruct_membrane_pressure(std::span<const vec3> points, std::span<const vec3> forces,
+                              const membrane_pressure_options& options = {}) {
   const std::string who = "granulartriax::analysis::reconstruct_membrane_pressure: ";
   if (points.size() != forces.size())
     throw config_error(who + std::to_string(points.size()) + " contact points but " +
                        std::to_string(forces.size()) + " forces");
-  if (options.theta_bins < 3) throw config_error(who + "theta_bins must be at least 3, got " + std::to_string(options.theta_bins));
-  if (options.z_bins < 2) throw config_error(who + "z_bins must be at least 2, got " + std::to_string(options.z_bins));
+  if (options.theta_bins < 3)
+    throw config_error(who + "theta_bins must be at least 3, got " + std::to_string(options.theta_bins));
+  if (options.z_bins < 2)
+    throw config_error(who + "z_bins must be at least 2, got " + std::to_string(options.z_bins));
   if (options.theta_bins * options.z_bins > std::numeric_limits<index_t>::max())
     throw config_error(who + "too many rectangles for a 32-bit node index");
-  if (!std::isfinite(options.axis.x) || !std::isfinite(options.axis.y) || !std::isfinite(options.theta_origin))
+  if (!std::isfinite(options.axis.x) || !std::isfinite(options.axis.y) ||
+      !std::isfinite(options.theta_origin))
     throw config_error(who + "the axis and theta_origin must be finite");
   for (std::size_t k = 0; k < points.size(); ++k)
     if (!points[k].allFinite() || !forces[k].allFinite())
@@ -192,7 +201,8 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
     out.z_max = options.z_max.value_or(hi);
   }
   if (!(out.z_max > out.z_min) || !std::isfinite(out.z_min) || !std::isfinite(out.z_max))
-    throw config_error(who + "the tiled height [" + std::to_string(out.z_min) + ", " + std::to_string(out.z_max) +
+    throw config_error(who + "the tiled height [" + std::to_string(out.z_min) + ", " +
+                       std::to_string(out.z_max) +
                        "] m is empty (no contact points, or all at one height: give z_min and z_max)");
 
   constexpr real two_pi = 2 * std::numbers::pi_v<real>;
@@ -222,19 +232,22 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
   }
   out.contacts_out_of_range = points.size() - in_range;
   if (in_range == 0)
-    throw config_error(who + "no contact point lies in the tiled height [" + std::to_string(out.z_min) + ", " +
-                       std::to_string(out.z_max) + "] m");
+    throw config_error(who + "no contact point lies in the tiled height [" + std::to_string(out.z_min) +
+                       ", " + std::to_string(out.z_max) + "] m");
   out.node_radius.assign(n * m, 0);
   for (std::size_t k = 0; k < n * m; ++k) {
-    if (out.node_contacts[k] > 0) out.node_radius[k] = radius_sum[k] / out.node_contacts[k];
-    else ++out.empty_rectangles;
+    if (out.node_contacts[k] > 0)
+      out.node_radius[k] = radius_sum[k] / out.node_contacts[k];
+    else
+      ++out.empty_rectangles;
   }
   if (out.empty_rectangles > 0) detail::fill_empty_rectangles(out.node_radius, out.node_contacts, n, m);
   out.node.resize(n * m);
   for (std::size_t iz = 0; iz < m; ++iz)
     for (std::size_t jt = 0; jt < n; ++jt) {
       const real t = out.node_theta(jt), r = out.node_radius[iz * n + jt];
-      out.node[iz * n + jt] = vec3{options.axis.x + r * std::cos(t), options.axis.y + r * std::sin(t), out.node_z(iz)};
+      out.node[iz * n + jt] =
+          vec3{options.axis.x + r * std::cos(t), options.axis.y + r * std::sin(t), out.node_z(iz)};
     }
 
   // 3. Elements and their area vectors.
@@ -246,7 +259,8 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
     for (std::size_t jt = 0; jt < n; ++jt) {
       const std::size_t e = iz * n + jt, jn = (jt + 1) % n;
       const std::array<index_t, 4> q{static_cast<index_t>(iz * n + jt), static_cast<index_t>(iz * n + jn),
-                                     static_cast<index_t>((iz + 1) * n + jn), static_cast<index_t>((iz + 1) * n + jt)};
+                                     static_cast<index_t>((iz + 1) * n + jn),
+                                     static_cast<index_t>((iz + 1) * n + jt)};
       out.quad[e] = q;
       const vec3 s = 0.5 * (out.node[q[2]] - out.node[q[0]]).cross(out.node[q[3]] - out.node[q[1]]);
       out.area_vector[e] = s;
@@ -260,7 +274,7 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
   for (std::size_t k = 0; k < points.size(); ++k) {
     const vec3& p = points[k];
     if (p.z() < out.z_min || p.z() > out.z_max) continue;
-    const real u = (p.z() - out.z_min) / dz - real(0.5); // in node-row units
+    const real u = (p.z() - out.z_min) / dz - real(0.5);  // in node-row units
     if (u < 0 || u > static_cast<real>(m - 1)) {
       ++out.contacts_in_end_strips;
       continue;
@@ -296,4 +310,4 @@ inline void fill_empty_rectangles(std::vector<real>& r, const std::vector<std::u
   return out;
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

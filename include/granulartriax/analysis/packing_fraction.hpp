@@ -22,8 +22,7 @@ struct cylinder_region {
 /// Fraction of the region's volume inside some sphere, sampled on a regular lattice of points
 /// with spacing `resolution` [m] (the error falls as the lattice is refined; 1/20 of the smallest
 /// diameter gives about 3 significant digits). Throws config_error on an empty region.
-inline real packing_fraction(const storage::particle_store& s, const cylinder_region& r,
-                             real resolution) {
+inline real packing_fraction(const storage::particle_store& s, const cylinder_region& r, real resolution) {
   if (!(r.radius > 0 && r.z_max > r.z_min && resolution > 0))
     throw config_error("granulartriax::packing_fraction: empty region or non-positive resolution");
   real rmax = 0;
@@ -61,4 +60,4 @@ inline real packing_fraction(const storage::particle_store& s, const cylinder_re
   return static_cast<real>(inside) / static_cast<real>(total);
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

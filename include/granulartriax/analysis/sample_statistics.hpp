@@ -19,10 +19,11 @@ namespace granulartriax::analysis {
 
 /// Summary of a sample of values (NaN entries, the particles without an estimate, excluded).
 struct sample_summary {
-  std::size_t count = 0;                                          ///< values used
-  real mean = std::numeric_limits<real>::quiet_NaN();             ///< NaN when count = 0
-  real standard_deviation = std::numeric_limits<real>::quiet_NaN(); ///< sample s, with n - 1; NaN when count < 2
-  real standard_error = std::numeric_limits<real>::quiet_NaN();   ///< s / sqrt(n); NaN when count < 2
+  std::size_t count = 0;                               ///< values used
+  real mean = std::numeric_limits<real>::quiet_NaN();  ///< NaN when count = 0
+  real standard_deviation =
+      std::numeric_limits<real>::quiet_NaN();                    ///< sample s, with n - 1; NaN when count < 2
+  real standard_error = std::numeric_limits<real>::quiet_NaN();  ///< s / sqrt(n); NaN when count < 2
 };
 
 /// A difference of two means and its standard error sqrt(SE_a^2 + SE_b^2) (independent samples).
@@ -56,11 +57,10 @@ struct running_summary {
 };
 
 inline void check_value(real v, std::size_t k, const char* who) {
-  if (std::isinf(v))
-    throw config_error(std::string(who) + ": value " + std::to_string(k) + " is infinite");
+  if (std::isinf(v)) throw config_error(std::string(who) + ": value " + std::to_string(k) + " is infinite");
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Mean, sample standard deviation s (divisor n - 1) and standard error s / sqrt(n) of the
 /// non-NaN entries of `values`. Throws config_error on an infinite value.
@@ -82,11 +82,11 @@ inline void check_value(real v, std::size_t k, const char* who) {
 /// The statistics of one species.
 struct species_summary {
   std::int32_t species = 0;
-  std::size_t particles = 0;                                ///< particles of the species
-  std::size_t missing = 0;                                  ///< of them without a value (NaN)
-  real mean_radius = std::numeric_limits<real>::quiet_NaN(); ///< [m], NaN when no radii were given
-  sample_summary signed_values;                             ///< of v
-  sample_summary magnitudes;                                ///< of |v|
+  std::size_t particles = 0;                                  ///< particles of the species
+  std::size_t missing = 0;                                    ///< of them without a value (NaN)
+  real mean_radius = std::numeric_limits<real>::quiet_NaN();  ///< [m], NaN when no radii were given
+  sample_summary signed_values;                               ///< of v
+  sample_summary magnitudes;                                  ///< of |v|
 };
 
 /// Per species (in increasing species order), the summary of the signed values and of their
@@ -98,7 +98,8 @@ struct species_summary {
   const char* who = "granulartriax::analysis::summarise_by_species";
   if (species.size() != values.size() || (!radius.empty() && radius.size() != values.size()))
     throw config_error(std::string(who) + ": " + std::to_string(values.size()) + " values, " +
-                       std::to_string(species.size()) + " species, " + std::to_string(radius.size()) + " radii");
+                       std::to_string(species.size()) + " species, " + std::to_string(radius.size()) +
+                       " radii");
   struct acc {
     std::size_t particles = 0, missing = 0;
     real radius_sum = 0;
@@ -134,14 +135,15 @@ struct species_summary {
 /// Table 2 within one specimen: the species of smallest mean radius against the one of largest.
 struct size_contrast {
   std::int32_t small_species = 0, large_species = 0;
-  mean_difference signed_values; ///< mean small - mean large, of v
-  mean_difference magnitudes;    ///< of |v|
+  mean_difference signed_values;  ///< mean small - mean large, of v
+  mean_difference magnitudes;     ///< of |v|
 };
 
 /// The small-minus-large contrast of `summaries` (from summarise_by_species with radii): the
 /// species of smallest mean radius against the one of largest. Empty when fewer than two
 /// species have radii, or when the smallest and largest mean radii are equal.
-[[nodiscard]] inline std::optional<size_contrast> small_minus_large(const std::vector<species_summary>& summaries) {
+[[nodiscard]] inline std::optional<size_contrast>
+small_minus_large(const std::vector<species_summary>& summaries) {
   const species_summary *small = nullptr, *large = nullptr;
   for (const auto& s : summaries) {
     if (std::isnan(s.mean_radius)) continue;
@@ -153,4 +155,4 @@ struct size_contrast {
                        difference(small->magnitudes, large->magnitudes)};
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

@@ -22,19 +22,23 @@ namespace granulartriax::analysis {
 /// holding lo + b w <= v < lo + (b + 1) w with w = (hi - lo) / bins, the last bin closed at hi.
 /// Row s belongs to species[s] (increasing).
 struct species_histogram {
-  real lo = 0, hi = 0;   ///< range of the bins (units of the value)
-  std::size_t bins = 0;  ///< number of bins
-  std::vector<std::int32_t> species;             ///< the species, increasing
-  std::vector<std::size_t> values;               ///< per species: values with an estimate (not NaN), the normaliser
-  std::vector<std::size_t> missing;              ///< per species: NaN values, left out
-  std::vector<std::size_t> below, above;         ///< per species: values below lo, above hi (counted in `values`)
+  real lo = 0, hi = 0;                    ///< range of the bins (units of the value)
+  std::size_t bins = 0;                   ///< number of bins
+  std::vector<std::int32_t> species;      ///< the species, increasing
+  std::vector<std::size_t> values;        ///< per species: values with an estimate (not NaN), the normaliser
+  std::vector<std::size_t> missing;       ///< per species: NaN values, left out
+  std::vector<std::size_t> below, above;  ///< per species: values below lo, above hi (counted in `values`)
   std::vector<std::vector<std::size_t>> counts;  ///< counts[s][b]
 
   /// Bin width w.
   [[nodiscard]] real width() const { return (hi - lo) / static_cast<real>(bins); }
   [[nodiscard]] real bin_lo(std::size_t b) const { return lo + static_cast<real>(b) * width(); }
-  [[nodiscard]] real bin_hi(std::size_t b) const { return b + 1 == bins ? hi : lo + static_cast<real>(b + 1) * width(); }
-  [[nodiscard]] real bin_centre(std::size_t b) const { return lo + (static_cast<real>(b) + real(0.5)) * width(); }
+  [[nodiscard]] real bin_hi(std::size_t b) const {
+    return b + 1 == bins ? hi : lo + static_cast<real>(b + 1) * width();
+  }
+  [[nodiscard]] real bin_centre(std::size_t b) const {
+    return lo + (static_cast<real>(b) + real(0.5)) * width();
+  }
   /// Fraction of species row s in bin b: counts[s][b] / values[s] [-] (NaN for a species without
   /// values). Over all bins it sums to 1 - (below + above) / values.
   [[nodiscard]] real fraction(std::size_t s, std::size_t b) const {
@@ -68,10 +72,12 @@ struct species_histogram {
                                                             real hi, std::size_t bins) {
   const std::string who = "granulartriax::analysis::histogram_by_species: ";
   if (values.size() != species.size())
-    throw config_error(who + std::to_string(values.size()) + " values but " + std::to_string(species.size()) + " species");
+    throw config_error(who + std::to_string(values.size()) + " values but " + std::to_string(species.size()) +
+                       " species");
   if (bins == 0) throw config_error(who + "bins must be at least 1");
   if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi > lo))
-    throw config_error(who + "the range [" + std::to_string(lo) + ", " + std::to_string(hi) + "] is empty or not finite");
+    throw config_error(who + "the range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "] is empty or not finite");
   species_histogram h;
   h.lo = lo;
   h.hi = hi;
@@ -98,11 +104,14 @@ struct species_histogram {
     }
     if (std::isinf(v)) throw config_error(who + "value " + std::to_string(k) + " is infinite");
     ++h.values[r];
-    if (v < lo) ++h.below[r];
-    else if (v > hi) ++h.above[r];
-    else ++h.counts[r][std::min(bins - 1, static_cast<std::size_t>((v - lo) / w))];
+    if (v < lo)
+      ++h.below[r];
+    else if (v > hi)
+      ++h.above[r];
+    else
+      ++h.counts[r][std::min(bins - 1, static_cast<std::size_t>((v - lo) / w))];
   }
   return h;
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

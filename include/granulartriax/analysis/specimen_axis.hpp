@@ -14,8 +14,8 @@ namespace granulartriax::analysis {
 /// [rad] in [0, 2 pi) measured from +x towards +y, and z. e_r points horizontally away from
 /// the axis, so (e_r, e_theta, e_z) is right-handed.
 struct specimen_axis {
-  real x = 0; ///< [m]
-  real y = 0; ///< [m]
+  real x = 0;  ///< [m]
+  real y = 0;  ///< [m]
 
   /// Horizontal distance of `p` from the axis [m].
   [[nodiscard]] real radius(const vec3& p) const { return std::hypot(p.x() - x, p.y() - y); }
@@ -25,7 +25,7 @@ struct specimen_axis {
     constexpr real two_pi = 2 * std::numbers::pi_v<real>;
     real t = std::atan2(p.y() - y, p.x() - x);
     if (t < 0) t += two_pi;
-    return t >= two_pi ? 0 : t; // atan2 of -0 can round to 2 pi after the shift
+    return t >= two_pi ? 0 : t;  // atan2 of -0 can round to 2 pi after the shift
   }
 
   /// Outward horizontal unit vector e_r at `p` [-]; the zero vector for a point on the axis.
@@ -35,4 +35,4 @@ struct specimen_axis {
   }
 };
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

@@ -23,12 +23,18 @@ inline constexpr std::array<tensor_component, 6> all_tensor_components{
 /// "xx", "yy", "zz", "xy", "yz" or "zx".
 [[nodiscard]] constexpr std::string_view name(tensor_component c) noexcept {
   switch (c) {
-  case tensor_component::xx: return "xx";
-  case tensor_component::yy: return "yy";
-  case tensor_component::zz: return "zz";
-  case tensor_component::xy: return "xy";
-  case tensor_component::yz: return "yz";
-  case tensor_component::zx: return "zx";
+  case tensor_component::xx:
+    return "xx";
+  case tensor_component::yy:
+    return "yy";
+  case tensor_component::zz:
+    return "zz";
+  case tensor_component::xy:
+    return "xy";
+  case tensor_component::yz:
+    return "yz";
+  case tensor_component::zx:
+    return "zx";
   }
   return "?";
 }
@@ -36,12 +42,18 @@ inline constexpr std::array<tensor_component, 6> all_tensor_components{
 /// Row and column of the component in the tensor (the upper or lower one, as named).
 [[nodiscard]] constexpr std::array<int, 2> indices(tensor_component c) noexcept {
   switch (c) {
-  case tensor_component::xx: return {0, 0};
-  case tensor_component::yy: return {1, 1};
-  case tensor_component::zz: return {2, 2};
-  case tensor_component::xy: return {0, 1};
-  case tensor_component::yz: return {1, 2};
-  case tensor_component::zx: return {2, 0};
+  case tensor_component::xx:
+    return {0, 0};
+  case tensor_component::yy:
+    return {1, 1};
+  case tensor_component::zz:
+    return {2, 2};
+  case tensor_component::xy:
+    return {0, 1};
+  case tensor_component::yz:
+    return {1, 2};
+  case tensor_component::zx:
+    return {2, 0};
   }
   return {0, 0};
 }
@@ -49,8 +61,10 @@ inline constexpr std::array<tensor_component, 6> all_tensor_components{
 /// The component named `s`: one of xx, yy, zz, xy, yz, zx, or the same indices swapped (yx, zy,
 /// xz), optionally prefixed by "E_" or "E"; empty for anything else.
 [[nodiscard]] constexpr std::optional<tensor_component> parse_tensor_component(std::string_view s) noexcept {
-  if (s.starts_with("E_")) s.remove_prefix(2);
-  else if (s.starts_with("E")) s.remove_prefix(1);
+  if (s.starts_with("E_"))
+    s.remove_prefix(2);
+  else if (s.starts_with("E"))
+    s.remove_prefix(1);
   if (s.size() != 2) return std::nullopt;
   for (const auto c : all_tensor_components) {
     const std::string_view n = name(c);
@@ -73,4 +87,4 @@ inline constexpr std::array<tensor_component, 6> all_tensor_components{
   return out;
 }
 
-} // namespace granulartriax::analysis
+}  // namespace granulartriax::analysis

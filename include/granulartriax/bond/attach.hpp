@@ -26,12 +26,12 @@ namespace granulartriax::bond {
 /// \tparam Law a BondLaw
 template <class Sim, BondLaw Law>
 void attach(Sim& sim, bond_list& bonds, Law law) {
-  bond_forces<Law> kernel(std::move(law)); // validates the law
+  bond_forces<Law> kernel(std::move(law));  // validates the law
   bonds.check(sim.particles());
-  sim.add_force_hook([&bonds, kernel = std::move(kernel)](Sim& s) mutable {
-    kernel.apply(s.particles(), bonds, s.time_step(), s.threads());
-  }, "bonds");
+  sim.add_force_hook([&bonds, kernel = std::move(kernel)](
+                         Sim& s) mutable { kernel.apply(s.particles(), bonds, s.time_step(), s.threads()); },
+                     "bonds");
   sim.add_permute_hook([&bonds](const std::vector<index_t>& new_to_old) { bonds.remap(new_to_old); });
 }
 
-} // namespace granulartriax::bond
+}  // namespace granulartriax::bond

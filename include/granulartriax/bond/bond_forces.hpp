@@ -19,7 +19,6 @@
 #include <utility>
 #include <vector>
 
-
 namespace granulartriax::bond {
 
 /// Evaluates the bonds of a bond_list with the law `Law` and accumulates their forces and
@@ -86,38 +85,64 @@ private:
     real* spring = bonds.spring_data();
     real* force = bonds.force_data();
     real* torque = m_torque.data();
-    const real* px = s.position.x.data(); const real* py = s.position.y.data(); const real* pz = s.position.z.data();
-    const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
-    const real* wx = s.angular_velocity.x.data(); const real* wy = s.angular_velocity.y.data(); const real* wz = s.angular_velocity.z.data();
+    const real* px = s.position.x.data();
+    const real* py = s.position.y.data();
+    const real* pz = s.position.z.data();
+    const real* vx = s.velocity.x.data();
+    const real* vy = s.velocity.y.data();
+    const real* vz = s.velocity.z.data();
+    const real* wx = s.angular_velocity.x.data();
+    const real* wy = s.angular_velocity.y.data();
+    const real* wz = s.angular_velocity.z.data();
     const real* rad = s.radius.data();
     const Law& law = m_law;
     real* sums = m_sums.data();
     const index_t* sink = m_sink.data();
     const std::size_t np = m_offsets.size() - 1;
     // Bond b's force on i (on j: minus it) and torques on i and j, into the sums (and the slots).
-    const auto put = [&](std::size_t b, index_t i, index_t j, real f0, real f1, real f2, real ti0, real ti1, real ti2,
-                         real tj0, real tj1, real tj2) {
-      force[3 * b] = f0; force[3 * b + 1] = f1; force[3 * b + 2] = f2;
+    const auto put = [&](std::size_t b, index_t i, index_t j, real f0, real f1, real f2, real ti0, real ti1,
+                         real ti2, real tj0, real tj1, real tj2) {
+      force[3 * b] = f0;
+      force[3 * b + 1] = f1;
+      force[3 * b + 2] = f2;
       std::size_t row_i = i, row_j = j;
       if constexpr (!OneThread) {
         row_i = sink[2 * b];
         row_j = sink[2 * b + 1];
         if (row_i >= np || row_j >= np) {  // a particle summed in pass 2: rare, predicted
           real* tq = torque + 6 * b;
-          tq[0] = ti0; tq[1] = ti1; tq[2] = ti2;
-          tq[3] = tj0; tq[4] = tj1; tq[5] = tj2;
+          tq[0] = ti0;
+          tq[1] = ti1;
+          tq[2] = ti2;
+          tq[3] = tj0;
+          tq[4] = tj1;
+          tq[5] = tj2;
         }
       }
       real* si = sums + 6 * row_i;
       real* sj = sums + 6 * row_j;
-      si[0] += f0; si[1] += f1; si[2] += f2; si[3] += ti0; si[4] += ti1; si[5] += ti2;
-      sj[0] -= f0; sj[1] -= f1; sj[2] -= f2; sj[3] += tj0; sj[4] += tj1; sj[5] += tj2;
+      si[0] += f0;
+      si[1] += f1;
+      si[2] += f2;
+      si[3] += ti0;
+      si[4] += ti1;
+      si[5] += ti2;
+      sj[0] -= f0;
+      sj[1] -= f1;
+      sj[2] -= f2;
+      sj[3] += tj0;
+      sj[4] += tj1;
+      sj[5] += tj2;
     };
 
     const std::size_t* off = m_offsets.data();
     const std::uint64_t* entry = m_entries.data();
-    real* fx = s.force.x.data(); real* fy = s.force.y.data(); real* fz = s.force.z.data();
-    real* tx = s.torque.x.data(); real* ty = s.torque.y.data(); real* tz = s.torque.z.data();
+    real* fx = s.force.x.data();
+    real* fy = s.force.y.data();
+    real* fz = s.force.z.data();
+    real* tx = s.torque.x.data();
+    real* ty = s.torque.y.data();
+    real* tz = s.torque.z.data();
 #pragma omp parallel num_threads(t) if (t > 1)
     {
       const team_place place = this_team_place();
@@ -129,7 +154,8 @@ private:
       for (int range = thread; range < t; range += team) {
         const auto [first, last] = bond_range(nb, range, t);
         if constexpr (!OneThread)  // the range's spare row: cleared, kept finite (never read)
-          for (int c = 0; c < 6; ++c) sums[6 * (np + static_cast<std::size_t>(range)) + static_cast<std::size_t>(c)] = 0;
+          for (int c = 0; c < 6; ++c)
+            sums[6 * (np + static_cast<std::size_t>(range)) + static_cast<std::size_t>(c)] = 0;
         std::size_t scalar_from = first;
         if constexpr (LaneBondLaw<Law> && lane_width > 1) {
           namespace stdx = std::experimental;
@@ -143,7 +169,8 @@ private:
             const auto diff = [&](const real* field) { return at(field, I) - at(field, J); };
             const lane3 dx{diff(px), diff(py), diff(pz)};
             const lane d = stdx::sqrt(dot(dx, dx));
-            GRANULARTRIAX_ASSERT(stdx::all_of(d > lane(0)), "bond_forces: two bonded particles sit at the same position");
+            GRANULARTRIAX_ASSERT(stdx::all_of(d > lane(0)),
+                                 "bond_forces: two bonded particles sit at the same position");
             bond_geometry_lanes g;
             g.normal = {dx.x / d, dx.y / d, dx.z / d};
             g.length = d;
@@ -152,14 +179,17 @@ private:
             g.lever_i = d * ri / (ri + rj);
             g.lever_j = d - g.lever_i;
             const lane3 wi{at(wx, I), at(wy, I), at(wz, I)}, wj{at(wx, J), at(wy, J), at(wz, J)};
-            const lane3 v_rel = lane3{diff(vx), diff(vy), diff(vz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
+            const lane3 v_rel =
+                lane3{diff(vx), diff(vy), diff(vz)} - cross(g.lever_i * wi + g.lever_j * wj, g.normal);
             const real* sp = spring + 3 * b0;
             lane3 xi{lane([&](auto l) { return sp[3 * l]; }), lane([&](auto l) { return sp[3 * l + 1]; }),
                      lane([&](auto l) { return sp[3 * l + 2]; })};
             const bond_result_lanes r = law.evaluate_lanes(g, v_rel, dt, xi);
             for (std::size_t l = 0; l < lane_width; ++l) {
               const std::size_t b = b0 + l;
-              spring[3 * b] = xi.x[l]; spring[3 * b + 1] = xi.y[l]; spring[3 * b + 2] = xi.z[l];
+              spring[3 * b] = xi.x[l];
+              spring[3 * b + 1] = xi.y[l];
+              spring[3 * b + 2] = xi.z[l];
               put(b, I[l], J[l], r.force.x[l], r.force.y[l], r.force.z[l], r.torque_i.x[l], r.torque_i.y[l],
                   r.torque_i.z[l], r.torque_j.x[l], r.torque_j.y[l], r.torque_j.z[l]);
             }
@@ -177,10 +207,13 @@ private:
           g.lever_i = d * rad[i] / (rad[i] + rad[j]);
           g.lever_j = d - g.lever_i;
           const vec3 wi(wx[i], wy[i], wz[i]), wj(wx[j], wy[j], wz[j]);
-          const vec3 v_rel = vec3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) - (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
+          const vec3 v_rel = vec3(vx[i] - vx[j], vy[i] - vy[j], vz[i] - vz[j]) -
+                             (g.lever_i * wi + g.lever_j * wj).cross(g.normal);
           vec3 xi(spring[3 * b], spring[3 * b + 1], spring[3 * b + 2]);
           const bond_result r = law.evaluate(g, v_rel, dt, xi);
-          spring[3 * b] = xi.x(); spring[3 * b + 1] = xi.y(); spring[3 * b + 2] = xi.z();
+          spring[3 * b] = xi.x();
+          spring[3 * b + 1] = xi.y();
+          spring[3 * b + 2] = xi.z();
           put(b, i, j, r.force.x(), r.force.y(), r.force.z(), r.torque_i.x(), r.torque_i.y(), r.torque_i.z(),
               r.torque_j.x(), r.torque_j.y(), r.torque_j.z());
         }
@@ -193,8 +226,12 @@ private:
         for (std::size_t p = 0; p < np; ++p) {
           if (off[p] == off[p + 1]) continue;
           real* sp = sums + 6 * p;
-          fx[p] += sp[0]; fy[p] += sp[1]; fz[p] += sp[2];
-          tx[p] += sp[3]; ty[p] += sp[4]; tz[p] += sp[5];
+          fx[p] += sp[0];
+          fy[p] += sp[1];
+          fz[p] += sp[2];
+          tx[p] += sp[3];
+          ty[p] += sp[4];
+          tz[p] += sp[5];
           for (int c = 0; c < 6; ++c) sp[c] = 0;
         }
       } else {
@@ -205,8 +242,12 @@ private:
           if (off[p] == off[p + 1]) continue;
           if (!split_particle[p]) {
             real* sp = sums + 6 * p;
-            fx[p] += sp[0]; fy[p] += sp[1]; fz[p] += sp[2];
-            tx[p] += sp[3]; ty[p] += sp[4]; tz[p] += sp[5];
+            fx[p] += sp[0];
+            fy[p] += sp[1];
+            fz[p] += sp[2];
+            tx[p] += sp[3];
+            ty[p] += sp[4];
+            tz[p] += sp[5];
             for (int c = 0; c < 6; ++c) sp[c] = 0;
             continue;
           }
@@ -221,11 +262,15 @@ private:
               m[c] += tq[c];
             }
           }
-          fx[p] += f[0]; fy[p] += f[1]; fz[p] += f[2];
-          tx[p] += m[0]; ty[p] += m[1]; tz[p] += m[2];
+          fx[p] += f[0];
+          fy[p] += f[1];
+          fz[p] += f[2];
+          tx[p] += m[0];
+          ty[p] += m[1];
+          tz[p] += m[2];
         }
       }
-    } // omp parallel: one team for both passes
+    }  // omp parallel: one team for both passes
   }
 
   /// Builds the incidence of particles and bonds: entries (bond << 1 | side) grouped by
@@ -234,9 +279,10 @@ private:
     const std::size_t n = s.size(), nb = bonds.size();
     for (std::size_t b = 0; b < nb; ++b)
       if (bonds.i(b) >= n || bonds.j(b) >= n)
-        throw config_error("granulartriax::bond::bond_forces: bond " + std::to_string(b) + " between particles " +
-                           std::to_string(bonds.id_i(b)) + " and " + std::to_string(bonds.id_j(b)) +
-                           " refers to a slot beyond the store's " + std::to_string(n) + " particles");
+        throw config_error("granulartriax::bond::bond_forces: bond " + std::to_string(b) +
+                           " between particles " + std::to_string(bonds.id_i(b)) + " and " +
+                           std::to_string(bonds.id_j(b)) + " refers to a slot beyond the store's " +
+                           std::to_string(n) + " particles");
     m_offsets.assign(n + 1, 0);
     for (std::size_t b = 0; b < nb; ++b) {
       ++m_offsets[bonds.i(b) + 1];
@@ -260,7 +306,8 @@ private:
 
   /// Thread k's bonds on t threads: whole vectors of lane_width bonds, the rest to the last.
   [[nodiscard]] static std::pair<std::size_t, std::size_t> bond_range(std::size_t nb, int k, int t) {
-    const std::size_t blocks = nb / lane_width, tk = static_cast<std::size_t>(k), tt = static_cast<std::size_t>(t);
+    const std::size_t blocks = nb / lane_width, tk = static_cast<std::size_t>(k),
+                      tt = static_cast<std::size_t>(t);
     const std::size_t first = blocks * tk / tt * lane_width;
     const std::size_t last = k + 1 == t ? nb : blocks * (tk + 1) / tt * lane_width;
     return {first, last};
@@ -306,4 +353,4 @@ private:
   std::size_t m_particles = 0, m_bonds = 0;
 };
 
-} // namespace granulartriax::bond
+}  // namespace granulartriax::bond

@@ -61,12 +61,14 @@ public:
     if (i >= s.size() || j >= s.size())
       throw config_error(who + "bond (" + std::to_string(i) + ", " + std::to_string(j) +
                          ") refers to a slot beyond the store's " + std::to_string(s.size()) + " particles");
-    if (i == j) throw config_error(who + "particle " + std::to_string(s.id[i]) + " cannot be bonded to itself");
+    if (i == j)
+      throw config_error(who + "particle " + std::to_string(s.id[i]) + " cannot be bonded to itself");
     const real d = (s.position(i) - s.position(j)).norm();
     const real rest = rest_length ? *rest_length : d;
     if (!(rest > 0) || !std::isfinite(rest))
-      throw config_error(who + "rest_length of the bond between particles " + std::to_string(s.id[i]) + " and " +
-                         std::to_string(s.id[j]) + " must be positive, got " + std::to_string(rest) + " m");
+      throw config_error(who + "rest_length of the bond between particles " + std::to_string(s.id[i]) +
+                         " and " + std::to_string(s.id[j]) + " must be positive, got " +
+                         std::to_string(rest) + " m");
     if (contains(s.id[i], s.id[j]))
       throw config_error(who + "particles " + std::to_string(s.id[i]) + " and " + std::to_string(s.id[j]) +
                          " are already bonded");
@@ -82,8 +84,9 @@ public:
   /// formed. Throws config_error on a factor that is not positive or a range beyond the store.
   std::size_t form_within(const storage::particle_store& s, real factor, index_t first, index_t last) {
     if (first > last || last > s.size())
-      throw config_error("granulartriax::bond::bond_list: form_within range [" + std::to_string(first) + ", " +
-                         std::to_string(last) + ") lies outside the store's " + std::to_string(s.size()) + " particles");
+      throw config_error("granulartriax::bond::bond_list: form_within range [" + std::to_string(first) +
+                         ", " + std::to_string(last) + ") lies outside the store's " +
+                         std::to_string(s.size()) + " particles");
     std::vector<index_t> candidates;
     candidates.reserve(last - first);
     for (index_t k = first; k < last; ++k) candidates.push_back(k);
@@ -106,7 +109,8 @@ public:
     if (m_old_to_new.size() < n) m_old_to_new.resize(n);
     for (std::size_t k = 0; k < n; ++k) m_old_to_new[new_to_old[k]] = static_cast<index_t>(k);
     for (std::size_t b = 0; b < size(); ++b) {
-      GRANULARTRIAX_ASSERT(m_i[b] < n && m_j[b] < n, "bond_list::remap: a bond refers to a slot beyond the permutation");
+      GRANULARTRIAX_ASSERT(m_i[b] < n && m_j[b] < n,
+                           "bond_list::remap: a bond refers to a slot beyond the permutation");
       m_i[b] = m_old_to_new[m_i[b]];
       m_j[b] = m_old_to_new[m_j[b]];
     }
@@ -129,8 +133,9 @@ public:
   void check(const storage::particle_store& s) const {
     for (std::size_t b = 0; b < size(); ++b)
       if (m_i[b] >= s.size() || m_j[b] >= s.size() || s.id[m_i[b]] != m_id_i[b] || s.id[m_j[b]] != m_id_j[b])
-        throw config_error("granulartriax::bond::bond_list: bond " + std::to_string(b) + " between particles " +
-                           std::to_string(m_id_i[b]) + " and " + std::to_string(m_id_j[b]) +
+        throw config_error("granulartriax::bond::bond_list: bond " + std::to_string(b) +
+                           " between particles " + std::to_string(m_id_i[b]) + " and " +
+                           std::to_string(m_id_j[b]) +
                            " no longer points at them in the store (was the store re-sorted without remap()? "
                            "call rebind())");
   }
@@ -179,19 +184,21 @@ public:
   }
 
   /// Whether particles with ids a and b are bonded.
-  [[nodiscard]] bool contains(particle_id a, particle_id b) const {
-    return m_pairs.count(key(a, b)) > 0;
-  }
+  [[nodiscard]] bool contains(particle_id a, particle_id b) const { return m_pairs.count(key(a, b)) > 0; }
 
-  [[nodiscard]] index_t i(std::size_t b) const { return m_i[b]; }                ///< slot of the first particle
-  [[nodiscard]] index_t j(std::size_t b) const { return m_j[b]; }                ///< slot of the second particle
-  [[nodiscard]] particle_id id_i(std::size_t b) const { return m_id_i[b]; }      ///< id of the first particle
-  [[nodiscard]] particle_id id_j(std::size_t b) const { return m_id_j[b]; }      ///< id of the second particle
-  [[nodiscard]] real rest_length(std::size_t b) const { return m_rest[b]; }      ///< [m]
+  [[nodiscard]] index_t i(std::size_t b) const { return m_i[b]; }            ///< slot of the first particle
+  [[nodiscard]] index_t j(std::size_t b) const { return m_j[b]; }            ///< slot of the second particle
+  [[nodiscard]] particle_id id_i(std::size_t b) const { return m_id_i[b]; }  ///< id of the first particle
+  [[nodiscard]] particle_id id_j(std::size_t b) const { return m_id_j[b]; }  ///< id of the second particle
+  [[nodiscard]] real rest_length(std::size_t b) const { return m_rest[b]; }  ///< [m]
   /// Tangential spring xi [m].
-  [[nodiscard]] vec3 spring(std::size_t b) const { return {m_spring[3 * b], m_spring[3 * b + 1], m_spring[3 * b + 2]}; }
+  [[nodiscard]] vec3 spring(std::size_t b) const {
+    return {m_spring[3 * b], m_spring[3 * b + 1], m_spring[3 * b + 2]};
+  }
   /// Force on the first particle at the last evaluation [N] (zero before the first).
-  [[nodiscard]] vec3 force(std::size_t b) const { return {m_force[3 * b], m_force[3 * b + 1], m_force[3 * b + 2]}; }
+  [[nodiscard]] vec3 force(std::size_t b) const {
+    return {m_force[3 * b], m_force[3 * b + 1], m_force[3 * b + 2]};
+  }
 
   /// Incremented by every change of the pairs or their slots (the kernel caches by it).
   [[nodiscard]] std::uint64_t version() const noexcept { return m_version; }
@@ -212,7 +219,8 @@ private:
   struct pair_hash {
     std::size_t operator()(const pair_key& p) const noexcept {
       const std::uint64_t a = mix(p.a), b = mix(p.b);
-      return static_cast<std::size_t>(a * 0x9e3779b97f4a7c15ull ^ (b + 0x7f4a7c159e3779b9ull + (a << 6) + (a >> 2)));
+      return static_cast<std::size_t>(a * 0x9e3779b97f4a7c15ull ^
+                                      (b + 0x7f4a7c159e3779b9ull + (a << 6) + (a >> 2)));
     }
   };
   static pair_key key(particle_id a, particle_id b) noexcept { return {std::min(a, b), std::max(a, b)}; }
@@ -261,18 +269,23 @@ private:
     const vec3 extent = hi - lo;
     auto cells_along = [&](real e) { return static_cast<std::int64_t>(std::floor(e / cell)) + 1; };
     while (static_cast<double>(cells_along(extent.x())) * static_cast<double>(cells_along(extent.y())) *
-               static_cast<double>(cells_along(extent.z())) > 8.0 * static_cast<double>(c.size()) + 64.0)
+               static_cast<double>(cells_along(extent.z())) >
+           8.0 * static_cast<double>(c.size()) + 64.0)
       cell *= 2;
-    const std::int64_t nx = cells_along(extent.x()), ny = cells_along(extent.y()), nz = cells_along(extent.z());
+    const std::int64_t nx = cells_along(extent.x()), ny = cells_along(extent.y()),
+                       nz = cells_along(extent.z());
     auto coord = [&](index_t k, int axis) {
       return static_cast<std::int64_t>(std::floor((s.position(k)[axis] - lo[axis]) / cell));
     };
-    auto cell_of = [&](std::int64_t x, std::int64_t y, std::int64_t z) { return static_cast<std::size_t>((z * ny + y) * nx + x); };
+    auto cell_of = [&](std::int64_t x, std::int64_t y, std::int64_t z) {
+      return static_cast<std::size_t>((z * ny + y) * nx + x);
+    };
     const std::size_t ncell = static_cast<std::size_t>(nx * ny * nz);
     std::vector<std::size_t> start(ncell + 1, 0), order(c.size());
     std::vector<std::size_t> home(c.size());
     for (std::size_t a = 0; a < c.size(); ++a) {
-      home[a] = cell_of(std::min(coord(c[a], 0), nx - 1), std::min(coord(c[a], 1), ny - 1), std::min(coord(c[a], 2), nz - 1));
+      home[a] = cell_of(std::min(coord(c[a], 0), nx - 1), std::min(coord(c[a], 1), ny - 1),
+                        std::min(coord(c[a], 2), nz - 1));
       ++start[home[a] + 1];
     }
     for (std::size_t k = 1; k <= ncell; ++k) start[k] += start[k - 1];
@@ -337,4 +350,4 @@ private:
   return out;
 }
 
-} // namespace granulartriax::bond
+}  // namespace granulartriax::bond

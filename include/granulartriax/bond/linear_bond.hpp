@@ -21,8 +21,10 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
   if (length2 > 0) {
     vec3 projected = spring - spring.dot(n) * n;
     const real p2 = projected.squaredNorm();
-    if (p2 > spring_turn_floor * length2) projected *= std::sqrt(length2 / p2);
-    else projected = vec3::Zero();
+    if (p2 > spring_turn_floor * length2)
+      projected *= std::sqrt(length2 / p2);
+    else
+      projected = vec3::Zero();
     spring = projected;
   }
   spring += v_t * dt;
@@ -30,7 +32,8 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
 
 /// rotate_and_advance() on lane_width springs: both sides of its branches computed, and each
 /// lane keeping the one the scalar form takes.
-[[gnu::always_inline]] inline void rotate_and_advance_lanes(lane3& spring, const lane3& n, const lane3& v_t, real dt) {
+[[gnu::always_inline]] inline void rotate_and_advance_lanes(lane3& spring, const lane3& n, const lane3& v_t,
+                                                            real dt) {
   const lane zero(0);
   const lane length2 = dot(spring, spring);
   lane3 projected = spring - dot(spring, n) * n;
@@ -53,22 +56,26 @@ inline void rotate_and_advance(vec3& spring, const vec3& n, const vec3& v_t, rea
 /// particles that are pressed together also feel their Hertz-Mindlin contact.
 /// The defaults are the paper's calibrated values (300 N/m, 150 N/m) without damping.
 struct linear_bond {
-  real normal_stiffness = 300;     ///< k_n [N/m], > 0
-  real tangential_stiffness = 150; ///< k_t [N/m], >= 0 (0: central springs only)
-  real normal_damping = 0;         ///< eta_n [N s/m], >= 0
-  real tangential_damping = 0;     ///< eta_t [N s/m], >= 0
+  real normal_stiffness = 300;      ///< k_n [N/m], > 0
+  real tangential_stiffness = 150;  ///< k_t [N/m], >= 0 (0: central springs only)
+  real normal_damping = 0;          ///< eta_n [N s/m], >= 0
+  real tangential_damping = 0;      ///< eta_t [N s/m], >= 0
 
   /// Throws config_error naming the parameter when a stiffness or damping is out of range.
   void validate() const {
     const std::string who = "granulartriax::bond::linear_bond: ";
     if (!(normal_stiffness > 0) || !std::isfinite(normal_stiffness))
-      throw config_error(who + "normal_stiffness must be positive, got " + std::to_string(normal_stiffness) + " N/m");
+      throw config_error(who + "normal_stiffness must be positive, got " + std::to_string(normal_stiffness) +
+                         " N/m");
     if (!(tangential_stiffness >= 0) || !std::isfinite(tangential_stiffness))
-      throw config_error(who + "tangential_stiffness must be >= 0, got " + std::to_string(tangential_stiffness) + " N/m");
+      throw config_error(who + "tangential_stiffness must be >= 0, got " +
+                         std::to_string(tangential_stiffness) + " N/m");
     if (!(normal_damping >= 0) || !std::isfinite(normal_damping))
-      throw config_error(who + "normal_damping must be >= 0, got " + std::to_string(normal_damping) + " N s/m");
+      throw config_error(who + "normal_damping must be >= 0, got " + std::to_string(normal_damping) +
+                         " N s/m");
     if (!(tangential_damping >= 0) || !std::isfinite(tangential_damping))
-      throw config_error(who + "tangential_damping must be >= 0, got " + std::to_string(tangential_damping) + " N s/m");
+      throw config_error(who + "tangential_damping must be >= 0, got " + std::to_string(tangential_damping) +
+                         " N s/m");
   }
 
   /// f(name, value) for the four parameters, in the order above.
@@ -118,4 +125,4 @@ struct linear_bond {
 
 static_assert(LaneBondLaw<linear_bond> && DescribedBondLaw<linear_bond>);
 
-} // namespace granulartriax::bond
+}  // namespace granulartriax::bond

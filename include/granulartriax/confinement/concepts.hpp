@@ -66,23 +66,23 @@ struct any_simulation {};
 /// Models: radial_body_force (the paper's eq. 6-8), follower_pressure (P on the membrane's own
 /// triangulated surface), servo_cylinder (a rigid wall held at P).
 template <class C, class Sim>
-concept ConfinementPolicyFor =
-    requires(C c, const C cc, Sim& sim, const Sim& csim, const confinement_frame& f, binary_writer& w,
-             binary_reader& r, real tolerance) {
-      c.prepare(sim, f);
-      c.install(sim, f);
-      c.after_steps(sim);
-      { C::follows_every_step } -> std::convertible_to<bool>;
-      { cc.applied_pressure(csim) } -> std::convertible_to<real>;
-      { cc.holds_pressure(csim, tolerance) } -> std::convertible_to<bool>;
-      { cc.radial_inward_force(csim) } -> std::convertible_to<real>;
-      cc.save(w);
-      c.load(r);
-      { C::parameter_code } -> std::convertible_to<int>;
-    };
+concept ConfinementPolicyFor = requires(C c, const C cc, Sim& sim, const Sim& csim,
+                                        const confinement_frame& f, binary_writer& w, binary_reader& r,
+                                        real tolerance) {
+  c.prepare(sim, f);
+  c.install(sim, f);
+  c.after_steps(sim);
+  { C::follows_every_step } -> std::convertible_to<bool>;
+  { cc.applied_pressure(csim) } -> std::convertible_to<real>;
+  { cc.holds_pressure(csim, tolerance) } -> std::convertible_to<bool>;
+  { cc.radial_inward_force(csim) } -> std::convertible_to<real>;
+  cc.save(w);
+  c.load(r);
+  { C::parameter_code } -> std::convertible_to<int>;
+};
 
 /// ConfinementPolicyFor any simulation (see any_simulation).
 template <class C>
 concept ConfinementPolicy = ConfinementPolicyFor<C, any_simulation>;
 
-} // namespace granulartriax::confinement
+}  // namespace granulartriax::confinement

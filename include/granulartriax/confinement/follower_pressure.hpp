@@ -19,8 +19,8 @@ namespace granulartriax::confinement {
 
 /// Parameters of follower_pressure.
 struct follower_pressure_params {
-  real pressure = 100e3;    ///< P [Pa], > 0
-  linear_ramp ramp{0, 1};   ///< P grows linearly from 0
+  real pressure = 100e3;   ///< P [Pa], > 0
+  linear_ramp ramp{0, 1};  ///< P grows linearly from 0
   /// Multiplies the load of every triangle [-], in (0, 1]. The triangles join the particles'
   /// centres, at R_c from the axis; for the contact pressure on the specimen's surface (the
   /// membrane's inner side, R_c - r_m) to be P, pass (R_c - r_m) / R_c, as the triaxial test does.
@@ -71,7 +71,9 @@ public:
   void after_steps(Sim&) {}
   /// An imposed pressure: it holds P by construction.
   template <class Sim>
-  [[nodiscard]] bool holds_pressure(const Sim&, real) const { return true; }
+  [[nodiscard]] bool holds_pressure(const Sim&, real) const {
+    return true;
+  }
   /// Its triangles go into the checkpoint through triangles(): a 0 keeps the layout.
   void save(binary_writer& w) const { w.put<real>(0); }
   void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
@@ -86,9 +88,11 @@ public:
         if (v >= n)
           throw config_error("granulartriax::follower_pressure: triangle vertex " + std::to_string(v) +
                              " is not a particle (" + std::to_string(n) + " particles)");
-    sim.add_force_hook([this](Sim& x) {
-      apply(x.particles(), m_p.ramp(x.time()) * m_p.pressure * m_p.area_scale, m_triangles);
-    }, "confinement");
+    sim.add_force_hook(
+        [this](Sim& x) {
+          apply(x.particles(), m_p.ramp(x.time()) * m_p.pressure * m_p.area_scale, m_triangles);
+        },
+        "confinement");
     sim.add_permute_hook([this](const std::vector<index_t>& new_to_old) {
       m_old_to_new.resize(new_to_old.size());
       for (std::size_t k = 0; k < new_to_old.size(); ++k)
@@ -100,7 +104,9 @@ public:
 
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   template <class Sim>
-  [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
+  [[nodiscard]] real applied_pressure(const Sim& sim) const {
+    return m_p.ramp(sim.time()) * m_p.pressure;
+  }
 
   /// radial_inward_force() about the frame's axis (the origin before install(sim, frame)).
   template <class Sim>
@@ -129,7 +135,8 @@ public:
   [[nodiscard]] const std::vector<std::array<index_t, 3>>& triangles() const { return m_triangles; }
 
   /// Adds -p A n / 3 to the three vertices of every triangle.
-  static void apply(storage::particle_store& s, real p, const std::vector<std::array<index_t, 3>>& triangles) {
+  static void apply(storage::particle_store& s, real p,
+                    const std::vector<std::array<index_t, 3>>& triangles) {
     if (p == 0) return;
     for (const auto& t : triangles) {
       const vec3 f = triangle_vertex_force(s.position(t[0]), s.position(t[1]), s.position(t[2]), p);
@@ -156,4 +163,4 @@ private:
 
 static_assert(ConfinementPolicy<follower_pressure>);
 
-} // namespace granulartriax::confinement
+}  // namespace granulartriax::confinement

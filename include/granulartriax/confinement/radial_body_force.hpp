@@ -18,19 +18,19 @@ namespace granulartriax::confinement {
 
 /// Parameters of radial_body_force.
 struct radial_body_force_params {
-  real pressure = 100e3;            ///< P_c [Pa], > 0
-  real initial_radius = 0;          ///< r_s^init: radius of the membrane cylinder at the start [m]
-  real initial_height = 0;          ///< h_s^init: specimen (platen to platen) height at the start [m]
+  real pressure = 100e3;    ///< P_c [Pa], > 0
+  real initial_radius = 0;  ///< r_s^init: radius of the membrane cylinder at the start [m]
+  real initial_height = 0;  ///< h_s^init: specimen (platen to platen) height at the start [m]
   /// Radius of the surface the pressure acts on, the specimen's (the membrane's inner surface,
   /// initial_radius - r_m) [m]; 0: initial_radius. F_c = P 2 pi loaded_radius h0, so that the
   /// contact pressure on an undeformed specimen is P; eq. 8's ratio r_t / r0 keeps using the
   /// centres (initial_radius). With the paper's literal r0 = centre radius, the pressure on the
   /// specimen's surface is P (R + r_m) / R: 2.6 % high for its 38 mm specimen.
   real loaded_radius = 0;
-  linear_ramp ramp{0, 1};           ///< the force grows linearly over ramp.duration [s] (1 s in the paper)
-  real axis_x = 0, axis_y = 0;      ///< the specimen axis [m]
-  std::size_t top_platen = 1;       ///< index of the top platen among the simulation's planes
-  std::size_t bottom_platen = 0;    ///< index of the bottom platen
+  linear_ramp ramp{0, 1};         ///< the force grows linearly over ramp.duration [s] (1 s in the paper)
+  real axis_x = 0, axis_y = 0;    ///< the specimen axis [m]
+  std::size_t top_platen = 1;     ///< index of the top platen among the simulation's planes
+  std::size_t bottom_platen = 0;  ///< index of the bottom platen
 };
 
 /// F_c = P 2 pi r0 h0 (eq. 6) shared among the N_p membrane particles, F_init = F_c / N_p
@@ -79,7 +79,9 @@ public:
   void after_steps(Sim&) {}
   /// An imposed force: it holds P by construction.
   template <class Sim>
-  [[nodiscard]] bool holds_pressure(const Sim&, real) const { return true; }
+  [[nodiscard]] bool holds_pressure(const Sim&, real) const {
+    return true;
+  }
   /// No state of its own beyond what install() recomputes: a 0 keeps the checkpoint's layout.
   void save(binary_writer& w) const { w.put<real>(0); }
   void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
@@ -94,9 +96,11 @@ public:
       free += is_loaded(s.groups[i]) ? 1 : 0;
     }
     if (free == 0)
-      throw config_error("granulartriax::radial_body_force: the simulation has no free membrane particle to load");
+      throw config_error(
+          "granulartriax::radial_body_force: the simulation has no free membrane particle to load");
     if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
-      throw config_error("granulartriax::radial_body_force: top_platen/bottom_platen name planes the simulation does not have");
+      throw config_error("granulartriax::radial_body_force: top_platen/bottom_platen name planes the "
+                         "simulation does not have");
     m_state.loaded = n;
     m_state.initial_force = total_force() / static_cast<real>(n);
     // The hook reads this object: it must stay where it is while the simulation runs.
@@ -115,7 +119,9 @@ public:
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   /// The nominal pressure applied now, ramp(t) P [Pa].
   template <class Sim>
-  [[nodiscard]] real applied_pressure(const Sim& sim) const { return m_p.ramp(sim.time()) * m_p.pressure; }
+  [[nodiscard]] real applied_pressure(const Sim& sim) const {
+    return m_p.ramp(sim.time()) * m_p.pressure;
+  }
 
   /// The sum of the inward radial components of the forces it applies now [N], eq. 8 summed over
   /// the loaded (free) membrane particles: the confinement term of the membrane's force balance.
@@ -127,7 +133,8 @@ public:
     const auto& s = sim.particles();
     real sum = 0;
     for (std::size_t i = 0; i < s.size(); ++i)
-      if (is_loaded(s.groups[i])) sum += scale * std::hypot(s.position.x[i] - m_p.axis_x, s.position.y[i] - m_p.axis_y);
+      if (is_loaded(s.groups[i]))
+        sum += scale * std::hypot(s.position.x[i] - m_p.axis_x, s.position.y[i] - m_p.axis_y);
     return sum;
   }
 
@@ -178,4 +185,4 @@ private:
 
 static_assert(ConfinementPolicy<radial_body_force>);
 
-} // namespace granulartriax::confinement
+}  // namespace granulartriax::confinement

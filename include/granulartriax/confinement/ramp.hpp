@@ -28,4 +28,4 @@ struct linear_ramp {
   }
 };
 
-} // namespace granulartriax::confinement
+}  // namespace granulartriax::confinement

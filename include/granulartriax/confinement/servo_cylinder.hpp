@@ -19,12 +19,12 @@ namespace granulartriax::confinement {
 
 /// Parameters of servo_cylinder.
 struct servo_cylinder_params {
-  real pressure = 100e3;        ///< target P [Pa], > 0, reached through the ramp
-  real gain = 1e-6;             ///< G [m/(s Pa)]: wall speed per pascal of pressure error, > 0
-  real max_speed = 0.01;        ///< |dR/dt| never exceeds this [m/s], > 0
-  linear_ramp ramp{0, 1};       ///< the target grows linearly from 0 to P
-  std::size_t cylinder = 0;     ///< index of the controlled wall among the simulation's cylinders
-  std::size_t top_platen = 1;   ///< the loaded height is the platen separation
+  real pressure = 100e3;       ///< target P [Pa], > 0, reached through the ramp
+  real gain = 1e-6;            ///< G [m/(s Pa)]: wall speed per pascal of pressure error, > 0
+  real max_speed = 0.01;       ///< |dR/dt| never exceeds this [m/s], > 0
+  linear_ramp ramp{0, 1};      ///< the target grows linearly from 0 to P
+  std::size_t cylinder = 0;    ///< index of the controlled wall among the simulation's cylinders
+  std::size_t top_platen = 1;  ///< the loaded height is the platen separation
   std::size_t bottom_platen = 0;
   /// The surface the pressure is meant for lies this far inside the wall [m], >= 0: pushing a
   /// membrane of particles of radius r_m onto a specimen, 2 r_m, so that the wall's force is
@@ -55,8 +55,11 @@ public:
   /// (after_steps()).
   template <class Sim>
   void prepare(Sim& sim, const confinement_frame& f) {
-    sim.add_cylinder({.name = "servo_wall", .centre_x = f.axis_x, .centre_y = f.axis_y,
-                      .radius = f.membrane_radius + f.particle_radius, .material = f.wall_material});
+    sim.add_cylinder({.name = "servo_wall",
+                      .centre_x = f.axis_x,
+                      .centre_y = f.axis_y,
+                      .radius = f.membrane_radius + f.particle_radius,
+                      .material = f.wall_material});
     span_free_rings(sim, f);
   }
   /// Controls the simulation's last cylinder (the wall prepare() added) with the frame's gain and
@@ -99,7 +102,8 @@ public:
       throw config_error("granulartriax::servo_cylinder: cylinder " + std::to_string(m_p.cylinder) +
                          " does not exist (" + std::to_string(sim.cylinders()) + " cylinders)");
     if (sim.planes() <= std::max(m_p.top_platen, m_p.bottom_platen))
-      throw config_error("granulartriax::servo_cylinder: top_platen/bottom_platen name planes the simulation does not have");
+      throw config_error(
+          "granulartriax::servo_cylinder: top_platen/bottom_platen name planes the simulation does not have");
     // The hook reads and writes this object: it must stay where it is while the simulation runs.
     sim.add_force_hook([this](Sim& x) { m_measured = control(x, m_p); }, "confinement");
   }
@@ -107,13 +111,17 @@ public:
   [[nodiscard]] real target_pressure() const { return m_p.pressure; }
   /// The pressure the wall measured in the last step [Pa].
   template <class Sim>
-  [[nodiscard]] real applied_pressure(const Sim&) const { return m_measured; }
+  [[nodiscard]] real applied_pressure(const Sim&) const {
+    return m_measured;
+  }
   [[nodiscard]] real measured_pressure() const { return m_measured; }
 
   /// The wall's radial load on the particles it touches now (its normal contact forces) [N]: the
   /// confinement term of the membrane's force balance.
   template <class Sim>
-  [[nodiscard]] real radial_inward_force(const Sim& sim) const { return sim.cylinder_load(m_p.cylinder).normal_force; }
+  [[nodiscard]] real radial_inward_force(const Sim& sim) const {
+    return sim.cylinder_load(m_p.cylinder).normal_force;
+  }
   /// The pressure on a wall of radius R [m] over height h [m] from a total normal force [N].
   static real pressure_on(real normal_force, real radius, real height) {
     return normal_force / (2 * std::numbers::pi_v<real> * radius * height);
@@ -165,4 +173,4 @@ private:
 
 static_assert(ConfinementPolicy<servo_cylinder>);
 
-} // namespace granulartriax::confinement
+}  // namespace granulartriax::confinement

@@ -22,8 +22,8 @@ namespace detail {
 template <std::size_t HistorySize, std::size_t Rows, std::size_t Capacity>
 struct batch_rows {
   /// Writes contact m's constants and history.
-  static void put(real (&in)[Rows][Capacity], std::size_t first, std::size_t m, const material::pair_constants& c,
-                  const real* history) {
+  static void put(real (&in)[Rows][Capacity], std::size_t first, std::size_t m,
+                  const material::pair_constants& c, const real* history) {
     in[first][m] = c.effective_youngs;
     in[first + 1][m] = c.effective_shear;
     in[first + 2][m] = c.beta;
@@ -44,9 +44,9 @@ struct batch_rows {
   /// Runs `law` on the vector of contacts m .. m + lane_width with geometry `g` and relative
   /// velocity `v_rel`, and stores their updated history back.
   template <LaneContactLaw Law>
-  [[gnu::always_inline]] static result_lanes run_law(const Law& law, real (&in)[Rows][Capacity], std::size_t first,
-                                                     std::size_t m, const geometry_lanes& g, const lane3& v_rel,
-                                                     real dt) {
+  [[gnu::always_inline]] static result_lanes run_law(const Law& law, real (&in)[Rows][Capacity],
+                                                     std::size_t first, std::size_t m,
+                                                     const geometry_lanes& g, const lane3& v_rel, real dt) {
     const auto ld = [&](std::size_t f) { return load_lanes(&in[f][m]); };
     const constants_lanes c{ld(first), ld(first + 1), ld(first + 2), ld(first + 3), ld(first + 4)};
     return run_law(law, in, c, first + 5, m, g, v_rel, dt);
@@ -54,9 +54,9 @@ struct batch_rows {
 
   /// run_law() with the constants `c` given, and the history in rows `history` onwards.
   template <LaneContactLaw Law>
-  [[gnu::always_inline]] static result_lanes run_law(const Law& law, real (&in)[Rows][Capacity],
-                                                     const constants_lanes& c, std::size_t history, std::size_t m,
-                                                     const geometry_lanes& g, const lane3& v_rel, real dt) {
+  [[gnu::always_inline]] static result_lanes
+  run_law(const Law& law, real (&in)[Rows][Capacity], const constants_lanes& c, std::size_t history,
+          std::size_t m, const geometry_lanes& g, const lane3& v_rel, real dt) {
     lane h[HistorySize == 0 ? 1 : HistorySize];
     for (std::size_t q = 0; q < HistorySize; ++q) h[q] = load_lanes(&in[history + q][m]);
     const result_lanes r = law.evaluate_lanes(c, g, v_rel, dt, h);
@@ -65,7 +65,7 @@ struct batch_rows {
   }
 };
 
-} // namespace detail
+}  // namespace detail
 
 /// Up to `Capacity` touching pairs i-j: what the law needs of each (gathered by put_distance()
 /// and put_particles()) and what it gives (evaluate()). Lives on the kernel's stack: 19 kB at
@@ -81,11 +81,47 @@ struct alignas(64) contact_batch {
   /// Rows of `in`: d2 = |x_i - x_j|^2 [m^2], sum = r_i + r_j [m], dx = x_i - x_j [m], radii [m],
   /// 1/m_i + 1/m_j [1/kg], dv = v_i - v_j [m/s], spins [rad/s], the pair's constants, the history.
   enum input : std::size_t {
-    d2, sum, dx, dy, dz, radius_i, radius_j, inv_mass_sum, dvx, dvy, dvz, wix, wiy, wiz, wjx, wjy, wjz,
-    youngs, shear, beta, mu_s, mu_r, history, inputs = history + HistorySize
+    d2,
+    sum,
+    dx,
+    dy,
+    dz,
+    radius_i,
+    radius_j,
+    inv_mass_sum,
+    dvx,
+    dvy,
+    dvz,
+    wix,
+    wiy,
+    wiz,
+    wjx,
+    wjy,
+    wjz,
+    youngs,
+    shear,
+    beta,
+    mu_s,
+    mu_r,
+    history,
+    inputs = history + HistorySize
   };
   /// Rows of `out`: force on i [N], torques [N m], rolling-torque magnitudes [N m], overlap [m].
-  enum output : std::size_t { fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, rolling_i, rolling_j, overlap, outputs };
+  enum output : std::size_t {
+    fx,
+    fy,
+    fz,
+    tix,
+    tiy,
+    tiz,
+    tjx,
+    tjy,
+    tjz,
+    rolling_i,
+    rolling_j,
+    overlap,
+    outputs
+  };
 
   real in[inputs][Capacity];
   using rows = detail::batch_rows<HistorySize, inputs, Capacity>;
@@ -167,8 +203,9 @@ struct alignas(64) contact_batch {
       const lane ri = ld(radius_i), rj = ld(radius_j);
       const lane3 wi{ld(wix), ld(wiy), ld(wiz)}, wj{ld(wjx), ld(wjy), ld(wjz)};
       lane3 v_rel;
-      const geometry_lanes g = pair_geometry(lane3{ld(dx), ld(dy), ld(dz)}, ld(d2), ld(sum), ri, rj,
-                                             ld(inv_mass_sum), lane3{ld(dvx), ld(dvy), ld(dvz)}, wi, wj, v_rel);
+      const geometry_lanes g =
+          pair_geometry(lane3{ld(dx), ld(dy), ld(dz)}, ld(d2), ld(sum), ri, rj, ld(inv_mass_sum),
+                        lane3{ld(dvx), ld(dvy), ld(dvz)}, wi, wj, v_rel);
       const result_lanes r = uniform ? rows::run_law(law, in, one_pair, history, m, g, v_rel, dt)
                                      : rows::run_law(law, in, youngs, m, g, v_rel, dt);
       const auto st = [&](const lane& v, std::size_t f) { store_lanes(v, &out[f][m]); };
@@ -192,7 +229,22 @@ struct alignas(64) wall_batch {
 
   /// Rows of `in`: contact_geometry (lever_j = 0), v_rel [m/s], the constants, the history.
   enum input : std::size_t {
-    nx, ny, nz, overlap, radius, mass, lever_i, vx, vy, vz, youngs, shear, beta, mu_s, mu_r, history,
+    nx,
+    ny,
+    nz,
+    overlap,
+    radius,
+    mass,
+    lever_i,
+    vx,
+    vy,
+    vz,
+    youngs,
+    shear,
+    beta,
+    mu_s,
+    mu_r,
+    history,
     inputs = history + HistorySize
   };
   /// Rows of `out`: force on the particle [N], torque [N m], rolling-torque magnitude [N m].
@@ -208,8 +260,8 @@ struct alignas(64) wall_batch {
   [[nodiscard]] bool full() const { return size == Capacity; }
 
   /// Appends the contact of particle i; `history` points to its HistorySize reals for this wall.
-  void add(const contact_geometry& g, const vec3& v_rel, const material::pair_constants& c, const real* history_i,
-           index_t i) {
+  void add(const contact_geometry& g, const vec3& v_rel, const material::pair_constants& c,
+           const real* history_i, index_t i) {
     const std::size_t m = size++;
     in[nx][m] = g.normal.x();
     in[ny][m] = g.normal.y();
@@ -248,4 +300,4 @@ struct alignas(64) wall_batch {
   }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

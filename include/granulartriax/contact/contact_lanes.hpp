@@ -43,4 +43,4 @@ struct result_lanes {
   lane rolling_j;  ///< [N m]
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -23,7 +23,7 @@ concept has_lane_forms = requires(const Normal n, const Damping d, const Tangent
   { t.evaluate_lanes(c, g, ns, v, dt, d, h) } -> std::same_as<lane3>;
   r.evaluate_lanes(c, g, ns, res);
 };
-} // namespace detail
+}  // namespace detail
 
 /// Contact law = normal + damping + tangential + rolling, each a value type chosen at compile
 /// time (the roles of LAMMPS's granular sub-models). Evaluation order, fixed: geometry (given),
@@ -32,9 +32,8 @@ concept has_lane_forms = requires(const Normal n, const Damping d, const Tangent
 /// \tparam Damping a DampingModel (restitution_damping, no_damping)
 /// \tparam Tangential a TangentialModel (mindlin<SlipRule, NormalForceMeasure>, no_tangential)
 /// \tparam Rolling a RollingModel (constant_torque<NormalForceMeasure, Lever>, no_rolling)
-template <NormalModel Normal, DampingModel Damping, class Tangential,
-          RollingModel Rolling = no_rolling>
-  requires TangentialModel<Tangential, Damping>
+template <NormalModel Normal, DampingModel Damping, class Tangential, RollingModel Rolling = no_rolling>
+requires TangentialModel<Tangential, Damping>
 struct contact_model {
   [[no_unique_address]] Normal normal{};
   [[no_unique_address]] Damping damping{};
@@ -42,10 +41,9 @@ struct contact_model {
   [[no_unique_address]] Rolling rolling{};
 
   /// Reals of per-contact history: the sum over the sub-models, laid out in this order.
-  static constexpr std::size_t history_size = Normal::history_size + Damping::history_size +
-                                              Tangential::history_size + Rolling::history_size;
-  static_assert(Normal::history_size == 0 && Damping::history_size == 0 &&
-                    Rolling::history_size == 0,
+  static constexpr std::size_t history_size =
+      Normal::history_size + Damping::history_size + Tangential::history_size + Rolling::history_size;
+  static_assert(Normal::history_size == 0 && Damping::history_size == 0 && Rolling::history_size == 0,
                 "contact_model: only the tangential sub-model may keep history in this version");
 
   /// Evaluates one contact. `v_rel` is the velocity of i relative to j at the contact point
@@ -72,10 +70,9 @@ struct contact_model {
   /// evaluate() on lane_width contacts at once, the same operations in each lane; `history`
   /// holds `history_size` lanes. Offered when every sub-model has a lane form (all of the
   /// library's do); pair_forces() then takes the contacts lane_width at a time.
-  [[nodiscard, gnu::always_inline]] result_lanes evaluate_lanes(const constants_lanes& c, const geometry_lanes& g,
-                                                                const lane3& v_rel, real dt, lane* history) const
-    requires detail::has_lane_forms<Normal, Damping, Tangential, Rolling>
-  {
+  [[nodiscard, gnu::always_inline]] result_lanes
+  evaluate_lanes(const constants_lanes& c, const geometry_lanes& g, const lane3& v_rel, real dt,
+                 lane* history) const requires detail::has_lane_forms<Normal, Damping, Tangential, Rolling> {
     normal_lanes ns = normal.evaluate_lanes(c, g);
     const lane v_n = dot(v_rel, g.normal);
     ns.total_force = ns.elastic_force - damping.coefficient_lanes(c, ns.stiffness, g.mass) * v_n;
@@ -110,4 +107,4 @@ static_assert(RollingModel<constant_torque_rolling> && RollingModel<constant_tor
               RollingModel<constant_torque<total_normal_force>> && RollingModel<no_rolling>);
 static_assert(LaneContactLaw<hertz_mindlin_rolling> && LaneContactLaw<liggghts_hertz_history_cdt>);
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

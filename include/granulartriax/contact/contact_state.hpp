@@ -9,12 +9,12 @@ namespace granulartriax::contact {
 /// Geometry and inertia of one contact, set before the sub-models run.
 /// The normal points from body j to body i; the contact point lies at x_i - lever_i n.
 struct contact_geometry {
-  vec3 normal;          ///< unit normal, from j to i [-]
-  real overlap = 0;     ///< delta_n = r_i + r_j - |x_i - x_j| > 0 [m]
-  real radius = 0;      ///< R* = r_i r_j / (r_i + r_j), r_i for a wall [m]
-  real mass = 0;        ///< m* = m_i m_j / (m_i + m_j), m_i for a wall [kg]
-  real lever_i = 0;     ///< distance from the centre of i to the contact point [m]
-  real lever_j = 0;     ///< distance from the centre of j to the contact point (0 for a wall) [m]
+  vec3 normal;       ///< unit normal, from j to i [-]
+  real overlap = 0;  ///< delta_n = r_i + r_j - |x_i - x_j| > 0 [m]
+  real radius = 0;   ///< R* = r_i r_j / (r_i + r_j), r_i for a wall [m]
+  real mass = 0;     ///< m* = m_i m_j / (m_i + m_j), m_i for a wall [kg]
+  real lever_i = 0;  ///< distance from the centre of i to the contact point [m]
+  real lever_j = 0;  ///< distance from the centre of j to the contact point (0 for a wall) [m]
 };
 
 /// Normal part of a contact, produced by the normal and damping models.
@@ -35,4 +35,4 @@ struct contact_result {
   real rolling_j = 0;            ///< |tau_roll| on j [N m]
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -5,9 +5,10 @@
 
 #include <granulartriax/core/types.hpp>
 
+#include <experimental/simd>
+
 #include <concepts>
 #include <cstddef>
-#include <experimental/simd>
 
 namespace granulartriax::contact {
 
@@ -17,7 +18,7 @@ struct alignas(64) kernel_load {
   vec3 force = vec3::Zero();
   vec3 torque = vec3::Zero();
   real rolling = 0;
-  real unused = 0; ///< stays +0: the pair kernel adds to the line as eight reals at once
+  real unused = 0;  ///< stays +0: the pair kernel adds to the line as eight reals at once
 
   /// The line as eight reals: force, torque, rolling, unused (all of them reals, at the offsets
   /// the static_assert below checks).
@@ -56,8 +57,8 @@ using load_line = std::experimental::fixed_size_simd<real, 8>;
 
 /// What a kernel saw, for diagnostics and fault detection.
 struct kernel_stats {
-  std::size_t contacts = 0;     ///< touching pairs (or particle-wall contacts)
-  real worst_overlap_ratio = 0; ///< max over contacts of delta / min(r_i, r_j) [-]
+  std::size_t contacts = 0;      ///< touching pairs (or particle-wall contacts)
+  real worst_overlap_ratio = 0;  ///< max over contacts of delta / min(r_i, r_j) [-]
   index_t worst_i = 0, worst_j = 0;
 
   /// Records a contact of overlap `overlap` [m] between i and j (j = -1 for a wall) whose smaller
@@ -81,4 +82,4 @@ struct kernel_stats {
   }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -17,11 +17,11 @@ namespace granulartriax::contact {
 /// One particle as the contact kernels see it: what `p[j]` gives them, whether `p` is an array of
 /// these (the unit tests) or store_particles (the simulation).
 struct alignas(32) kernel_particle {
-  vec3 position;         ///< [m]
-  real radius;           ///< [m]
-  vec3 velocity;         ///< [m/s]
-  real inv_mass;         ///< 1/m [1/kg]
-  vec3 angular_velocity; ///< [rad/s]
+  vec3 position;          ///< [m]
+  real radius;            ///< [m]
+  vec3 velocity;          ///< [m/s]
+  real inv_mass;          ///< 1/m [1/kg]
+  vec3 angular_velocity;  ///< [rad/s]
   material::material_id material;
 };
 static_assert(sizeof(kernel_particle) == 96 && offsetof(kernel_particle, radius) == 3 * sizeof(real) &&
@@ -54,7 +54,7 @@ struct packing_window {
 struct store_particles {
   const real *x, *y, *z, *r, *vx, *vy, *vz, *im, *wx, *wy, *wz;
   const material::material_id* mat;
-  std::size_t count; ///< particles in the store
+  std::size_t count;  ///< particles in the store
   /// Optional (xyzr nullptr: none): the ring the pair kernel packs into for its vector distance
   /// test and gather, which read a particle with one or two loads instead of twelve.
   packing_window window;
@@ -139,7 +139,8 @@ struct packed_particles {
 
 /// packed_particles of an array of kernel_particle (whose 96 bytes begin x, y, z, r, v, 1/m,
 /// omega), of store_particles with a packing window (its ring), else none.
-template <class P> packed_particles packed_of(const P& p) {
+template <class P>
+packed_particles packed_of(const P& p) {
   if constexpr (std::is_pointer_v<P> &&
                 std::same_as<std::remove_cv_t<std::remove_pointer_t<P>>, kernel_particle>) {
     constexpr std::size_t stride = sizeof(kernel_particle) / sizeof(real);
@@ -160,4 +161,4 @@ concept KernelParticles = requires(const P& p, std::size_t j) {
   requires std::same_as<std::remove_cvref_t<decltype(p[j])>, kernel_particle>;
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -2,10 +2,11 @@
 // Which normal force a Coulomb limit or a rolling torque is proportional to.
 #pragma once
 
-#include <concepts>
 #include <granulartriax/contact/contact_lanes.hpp>
 #include <granulartriax/contact/contact_state.hpp>
 #include <granulartriax/core/values.hpp>
+
+#include <concepts>
 
 namespace granulartriax::contact {
 
@@ -14,7 +15,8 @@ namespace granulartriax::contact {
 /// of a contact in gross sliding is exactly mu_s times the normal impulse, since the damping
 /// force's impulse, the integral of eta(delta) d delta over a closed loop in delta, vanishes.
 struct elastic_normal_force {
-  template <class NormalState> [[nodiscard, gnu::always_inline]] static auto of(const NormalState& ns) {
+  template <class NormalState>
+  [[nodiscard, gnu::always_inline]] static auto of(const NormalState& ns) {
     return ns.elastic_force;
   }
 };
@@ -23,7 +25,8 @@ struct elastic_normal_force {
 /// `tangential history` caps the tangential force with. Near the end of an impact the damping
 /// makes the sum briefly tensile, and its magnitude then still counts.
 struct total_normal_force {
-  template <class NormalState> [[nodiscard, gnu::always_inline]] static auto of(const NormalState& ns) {
+  template <class NormalState>
+  [[nodiscard, gnu::always_inline]] static auto of(const NormalState& ns) {
     return magnitude(ns.total_force);
   }
 };
@@ -38,4 +41,4 @@ concept NormalForceMeasure = requires(const normal_state& s, const normal_lanes&
 
 static_assert(NormalForceMeasure<elastic_normal_force> && NormalForceMeasure<total_normal_force>);
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -38,13 +38,13 @@ namespace granulartriax::contact {
 /// call.
 template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces(const P& p, List& list, const material::material_table& materials,
-                 const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
-                 kernel_stats& stats, Final&& on_final = {}) {
+void pair_forces(const P& p, List& list, const material::material_table& materials, const Law& law, real dt,
+                 std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
+                 Final&& on_final = {}) {
   if constexpr (LaneContactLaw<Law>)
     pair_forces_lanes(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
   else
     pair_forces_scalar(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
 }
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

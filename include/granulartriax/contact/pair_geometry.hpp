@@ -17,16 +17,23 @@ namespace granulartriax::contact {
 
 namespace detail {
 /// The geometry of one contact (contact_geometry) or of lane_width of them (geometry_lanes).
-template <class S> struct geometry_of;
-template <> struct geometry_of<real> { using type = contact_geometry; };
-template <> struct geometry_of<lane> { using type = geometry_lanes; };
+template <class S>
+struct geometry_of;
+template <>
+struct geometry_of<real> {
+  using type = contact_geometry;
+};
+template <>
+struct geometry_of<lane> {
+  using type = geometry_lanes;
+};
 
 /// a x b: Eigen's cross product of 3-vectors, or lanes.hpp's, component for component the same.
 [[nodiscard, gnu::always_inline]] inline vec3 cross_of(const vec3& a, const vec3& b) { return a.cross(b); }
 [[nodiscard, gnu::always_inline]] inline lane3 cross_of(const lane3& a, const lane3& b) {
   return cross(a, b);
 }
-} // namespace detail
+}  // namespace detail
 
 /// The pair kernels' distance test: whether a and b touch, with dx = x_a - x_b [m],
 /// d2 = |dx|^2 [m^2] and sum = r_a + r_b [m] for the contact that follows.
@@ -35,7 +42,7 @@ template <> struct geometry_of<lane> { using type = geometry_lanes; };
   dx = a.position - b.position;
   d2 = dx.squaredNorm();
   sum = a.radius + b.radius;
-  return !(d2 >= sum * sum); // a NaN distance goes on to the law, and to the fault check
+  return !(d2 >= sum * sum);  // a NaN distance goes on to the law, and to the fault check
 }
 
 /// The geometry of the touching pair i-j (normal from j to i, overlap, R*, m*, levers) and sets
@@ -59,8 +66,8 @@ requires(std::same_as<V, vec3>&& std::same_as<S, real>) || (std::same_as<V, lane
   typename detail::geometry_of<S>::type g;
   g.normal = dx * (sum * inv_mass_sum * inv);
   g.overlap = sum - d;
-  g.radius = radius_i * radius_j * (d * inv_mass_sum * inv); // R* = r_i r_j / (r_i + r_j)
-  g.mass = d * sum * inv;                                    // m* = 1 / (1/m_i + 1/m_j)
+  g.radius = radius_i * radius_j * (d * inv_mass_sum * inv);  // R* = r_i r_j / (r_i + r_j)
+  g.mass = d * sum * inv;                                     // m* = 1 / (1/m_i + 1/m_j)
   g.lever_i = radius_i - S(0.5) * g.overlap;
   g.lever_j = radius_j - S(0.5) * g.overlap;
   const V spin_at_contact = g.lever_i * omega_i + g.lever_j * omega_j;
@@ -86,4 +93,4 @@ requires(std::same_as<V, vec3>&& std::same_as<S, real>) || (std::same_as<V, lane
   return position_i - g.lever_i * g.normal;
 }
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

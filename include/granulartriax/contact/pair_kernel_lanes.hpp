@@ -17,12 +17,13 @@
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/neighbour/concepts.hpp>
 
+#include <experimental/simd>
+
 #include <algorithm>
 #include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
-#include <experimental/simd>
 #include <type_traits>
 
 namespace granulartriax::contact {
@@ -51,9 +52,9 @@ inline constexpr bool packed_kernels = std::same_as<detail::simd_tag, detail::av
 /// has all of this call's contributions in `out`.
 template <LaneContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces_lanes(const P& p, List& list, const material::material_table& materials,
-                       const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
-                       kernel_stats& stats, Final&& on_final = {}) {
+void pair_forces_lanes(const P& p, List& list, const material::material_table& materials, const Law& law,
+                       real dt, std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
+                       Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   using batch_t = contact_batch<hs>;
   const material::pair_constants* table = materials.constants_data();
@@ -230,4 +231,4 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
   stats = st;
 }
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

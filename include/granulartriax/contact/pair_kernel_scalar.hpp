@@ -26,8 +26,8 @@ namespace granulartriax::contact {
 /// windows: the row may run into the next chunk).
 template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces_scalar(const P& p, List& list, const material::material_table& materials,
-                        const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
+void pair_forces_scalar(const P& p, List& list, const material::material_table& materials, const Law& law,
+                        real dt, std::size_t row_begin, std::size_t row_end, const L& out,
                         kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   const material::pair_constants* table = materials.constants_data();
@@ -35,7 +35,7 @@ void pair_forces_scalar(const P& p, List& list, const material::material_table& 
   const index_t* nb = list.neighbours.data();
   const index_t* off = list.offsets.data();
   real* hist = list.history.data();
-  kernel_stats st = stats; // a local copy stays in registers
+  kernel_stats st = stats;  // a local copy stays in registers
   constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
   constexpr std::size_t chunk = List::window_chunk;
   std::size_t told_chunk = ~std::size_t(0);
@@ -83,4 +83,4 @@ void pair_forces_scalar(const P& p, List& list, const material::material_table& 
   stats = st;
 }
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

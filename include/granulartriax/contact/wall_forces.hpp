@@ -186,4 +186,4 @@ void cylinder_forces(const P& p, const geometry::cylinder_wall& w, const materia
               });
 }
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -9,10 +9,10 @@
 #else
 #include <cstdio>
 #include <cstdlib>
-#define GRANULARTRIAX_ASSERT(cond, msg)                                                            \
-  ((cond) ? (void)0                                                                                \
-          : (std::fprintf(stderr, "%s:%d: granulartriax assertion '%s' failed: %s\n", __FILE__,    \
-                          __LINE__, #cond, msg),                                                   \
+#define GRANULARTRIAX_ASSERT(cond, msg)                                                                      \
+  ((cond) ? (void)0                                                                                          \
+          : (std::fprintf(stderr, "%s:%d: granulartriax assertion '%s' failed: %s\n", __FILE__, __LINE__,    \
+                          #cond, msg),                                                                       \
              std::abort()))
 #endif
 #endif

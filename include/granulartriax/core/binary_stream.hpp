@@ -18,7 +18,8 @@ namespace granulartriax {
 
 // Values are stored in the machine's byte order; a checkpoint is for resuming on the same kind
 // of machine (docs/checkpoints.md), and the file header refuses any other order.
-static_assert(std::endian::native == std::endian::little, "granulartriax checkpoints assume a little-endian machine");
+static_assert(std::endian::native == std::endian::little,
+              "granulartriax checkpoints assume a little-endian machine");
 
 /// Appends values to a byte string. Every value is raw bytes of a trivially copyable type;
 /// strings and arrays carry their length first (u64).
@@ -37,7 +38,8 @@ public:
   template <class Container>
   void put_array(const Container& c) {
     using T = typename Container::value_type;
-    static_assert(std::is_trivially_copyable_v<T>, "binary_writer::put_array: elements must be trivially copyable");
+    static_assert(std::is_trivially_copyable_v<T>,
+                  "binary_writer::put_array: elements must be trivially copyable");
     put<std::uint64_t>(c.size());
     if (!c.empty()) m_bytes.append(reinterpret_cast<const char*>(c.data()), c.size() * sizeof(T));
   }
@@ -91,7 +93,8 @@ public:
     using T = typename Container::value_type;
     const auto n = get<std::uint64_t>(field);
     if (expected != npos && n != expected)
-      fail(field, "holds " + std::to_string(n) + " values where " + std::to_string(expected) + " were expected");
+      fail(field,
+           "holds " + std::to_string(n) + " values where " + std::to_string(expected) + " were expected");
     if (n > (m_bytes.size() - m_pos) / sizeof(T))
       fail(field, "claims " + std::to_string(n) + " values, more than the checkpoint holds");
     out.resize(static_cast<std::size_t>(n));
@@ -112,7 +115,8 @@ public:
 
   /// Throws io_error "SOURCE: field 'FIELD': WHAT (offset N)".
   [[noreturn]] void fail(const std::string& field, const std::string& what) const {
-    throw io_error(m_source, 0, "", "field '" + field + "': " + what + " (offset " + std::to_string(m_pos) + ")");
+    throw io_error(m_source, 0, "",
+                   "field '" + field + "': " + what + " (offset " + std::to_string(m_pos) + ")");
   }
   [[nodiscard]] const std::string& source() const noexcept { return m_source; }
 
@@ -128,4 +132,4 @@ private:
   std::size_t m_pos = 0;
 };
 
-} // namespace granulartriax
+}  // namespace granulartriax

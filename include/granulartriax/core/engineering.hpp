@@ -43,4 +43,4 @@ inline std::string engineering(double value, std::string_view unit, int digits =
   return out.append(unit);
 }
 
-} // namespace granulartriax
+}  // namespace granulartriax

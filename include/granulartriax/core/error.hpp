@@ -69,4 +69,4 @@ private:
   std::string m_column;
 };
 
-} // namespace granulartriax
+}  // namespace granulartriax

@@ -5,8 +5,9 @@
 
 #include <granulartriax/core/types.hpp>
 
-#include <cstddef>
 #include <experimental/simd>
+
+#include <cstddef>
 #include <type_traits>
 
 namespace granulartriax {
@@ -74,8 +75,8 @@ struct lane3 {
 /// z)[i] and q_i = (x0, y0, z0)[i], or q_i = 0 when x0 is null: lane_width at a time, then one at
 /// a time, each square summed x, y, z as the scalar code sums it. For the largest speed of a
 /// range of particles, or its largest move since some positions.
-[[nodiscard]] inline real largest_norm2(const real* x, const real* y, const real* z, const real* x0, const real* y0,
-                                        const real* z0, std::size_t begin, std::size_t end) {
+[[nodiscard]] inline real largest_norm2(const real* x, const real* y, const real* z, const real* x0,
+                                        const real* y0, const real* z0, std::size_t begin, std::size_t end) {
   namespace stdx = std::experimental;
   const auto sweep = [&](auto from) {
     const auto ld = [](const real* p, std::size_t i) { return lane(p + i, stdx::element_aligned); };
@@ -109,4 +110,4 @@ struct lane3 {
   return x0 ? sweep(std::true_type{}) : sweep(std::false_type{});
 }
 
-} // namespace granulartriax
+}  // namespace granulartriax

@@ -14,4 +14,4 @@ namespace granulartriax {
 /// law's spring and the bonds' alike).
 inline constexpr real spring_turn_floor = 1e-24;
 
-} // namespace granulartriax
+}  // namespace granulartriax

@@ -22,4 +22,4 @@ struct team_place {
 #endif
 }
 
-} // namespace granulartriax
+}  // namespace granulartriax

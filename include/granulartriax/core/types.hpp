@@ -3,7 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <Eigen/Geometry> // cross products
+#include <Eigen/Geometry>  // cross products
 
 #include <cstdint>
 
@@ -20,4 +20,4 @@ using index_t = std::uint32_t;
 /// Stable user id of a particle (never changes, survives re-sorting and restarts).
 using particle_id = std::int64_t;
 
-} // namespace granulartriax
+}  // namespace granulartriax

@@ -3,9 +3,10 @@
 // template on its value type (real and vec3, or lane and lane3) is its own scalar and lane form.
 #pragma once
 
-#include <cmath>
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
+
+#include <cmath>
 
 namespace granulartriax {
 
@@ -36,4 +37,4 @@ namespace granulartriax {
 [[nodiscard, gnu::always_inline]] inline real magnitude(real x) { return x < 0 ? -x : x; }
 [[nodiscard, gnu::always_inline]] inline lane magnitude(const lane& x) { return select(x < 0, -x, x); }
 
-} // namespace granulartriax
+}  // namespace granulartriax

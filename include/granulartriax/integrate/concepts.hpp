@@ -17,7 +17,8 @@ namespace granulartriax::integrate {
 /// cache.
 /// Models: velocity_verlet.
 template <class T>
-concept Integrator = requires(const T t, storage::particle_store& s, real h, std::size_t begin, std::size_t end) {
+concept Integrator = requires(const T t, storage::particle_store& s, real h, std::size_t begin,
+                              std::size_t end) {
   t.kick(s, h, begin, end);
   t.drift(s, h, begin, end);
 };
@@ -34,9 +35,9 @@ struct load_columns {
 /// that nobody reads before the next step overwrites them.
 /// Models: velocity_verlet.
 template <class T>
-concept ColumnKickIntegrator =
-    Integrator<T> && requires(const T t, storage::particle_store& s, real h, std::size_t i, const load_columns& c) {
-      t.kick(s, h, i, i, c);
-    };
+concept ColumnKickIntegrator = Integrator<T> &&
+    requires(const T t, storage::particle_store& s, real h, std::size_t i, const load_columns& c) {
+  t.kick(s, h, i, i, c);
+};
 
-} // namespace granulartriax::integrate
+}  // namespace granulartriax::integrate

@@ -36,8 +36,8 @@ inline real hertz_contact_time(real mass, real radius, real effective_youngs, re
 /// For the warning that a time step is too coarse for the restitution to hold.
 /// \param mass m* [kg] \param radius R* [m] \param effective_youngs E* [Pa]
 /// \param beta ln e / sqrt(ln^2 e + pi^2) [-] \param speed approach speed [m/s] \param dt [s]
-inline real integrated_restitution(real mass, real radius, real effective_youngs, real beta, real speed, real dt,
-                                   real start_phase) {
+inline real integrated_restitution(real mass, real radius, real effective_youngs, real beta, real speed,
+                                   real dt, real start_phase) {
   const auto acceleration = [&](real overlap, real rate) {  // of the overlap, rate = d overlap / dt
     if (overlap <= 0) return real(0);
     const real stiffness = contact::hertz_stiffness(effective_youngs, radius, overlap);
@@ -51,8 +51,10 @@ inline real integrated_restitution(real mass, real radius, real effective_youngs
     overlap += half * dt;
     a = acceleration(overlap, half);
     rate = half + a * dt / 2;
-    if (overlap > 0) touched = true;
-    else if (touched) return -rate / speed;
+    if (overlap > 0)
+      touched = true;
+    else if (touched)
+      return -rate / speed;
   }
   return std::numeric_limits<real>::quiet_NaN();
 }
@@ -72,4 +74,4 @@ inline real restitution_error(real mass, real radius, real effective_youngs, rea
   return worst;
 }
 
-} // namespace granulartriax::integrate
+}  // namespace granulartriax::integrate

@@ -24,18 +24,28 @@ struct velocity_verlet {
   /// blocks from several threads, a chunk at a time, with the same arithmetic per particle.
   void kick(storage::particle_store& s, real h, std::size_t begin, std::size_t end) const {
     kick(s, h, begin, end,
-         {s.force.x.data() + begin, s.force.y.data() + begin, s.force.z.data() + begin, s.torque.x.data() + begin,
-          s.torque.y.data() + begin, s.torque.z.data() + begin, s.rolling_torque.data() + begin});
+         {s.force.x.data() + begin, s.force.y.data() + begin, s.force.z.data() + begin,
+          s.torque.x.data() + begin, s.torque.y.data() + begin, s.torque.z.data() + begin,
+          s.rolling_torque.data() + begin});
   }
 
   /// The same half kick from loads kept apart from the store: element k of `loads` belongs to
   /// particle begin + k (integrate::load_columns).
-  void kick(storage::particle_store& s, real h, std::size_t begin, std::size_t end, const load_columns& loads) const {
-    real* vx = s.velocity.x.data(); real* vy = s.velocity.y.data(); real* vz = s.velocity.z.data();
-    real* wx = s.angular_velocity.x.data(); real* wy = s.angular_velocity.y.data(); real* wz = s.angular_velocity.z.data();
+  void kick(storage::particle_store& s, real h, std::size_t begin, std::size_t end,
+            const load_columns& loads) const {
+    real* vx = s.velocity.x.data();
+    real* vy = s.velocity.y.data();
+    real* vz = s.velocity.z.data();
+    real* wx = s.angular_velocity.x.data();
+    real* wy = s.angular_velocity.y.data();
+    real* wz = s.angular_velocity.z.data();
     // Particle i's loads are element i - begin of the columns.
-    const real* fx = loads.fx; const real* fy = loads.fy; const real* fz = loads.fz;
-    const real* tx = loads.tx; const real* ty = loads.ty; const real* tz = loads.tz;
+    const real* fx = loads.fx;
+    const real* fy = loads.fy;
+    const real* fz = loads.fz;
+    const real* tx = loads.tx;
+    const real* ty = loads.ty;
+    const real* tz = loads.tz;
     const real* roll = loads.rolling;
     const real* im = s.inv_mass.data();
     const real* ii = s.inv_inertia.data();
@@ -60,14 +70,16 @@ struct velocity_verlet {
         // Translation.
         const lane k = hl * ld(im + i);
         const lane3 v_old{ld(vx + i), ld(vy + i), ld(vz + i)};
-        lane3 v{v_old.x + k * ld(fx + (i - begin)), v_old.y + k * ld(fy + (i - begin)), v_old.z + k * ld(fz + (i - begin))};
+        lane3 v{v_old.x + k * ld(fx + (i - begin)), v_old.y + k * ld(fy + (i - begin)),
+                v_old.z + k * ld(fz + (i - begin))};
         assign_where(fixed, v, v_old);
         st(v, vx + i, vy + i, vz + i);
         // Rotation; rolling friction, |tau| along -omega_hat, reduces |omega| by h |tau| / I,
         // never below 0 (the square root and division run on every lane).
         const lane inv_i = ld(ii + i), r = ld(roll + (i - begin));
         const lane3 w_old{ld(wx + i), ld(wy + i), ld(wz + i)};
-        const lane3 a{w_old.x + hl * ld(tx + (i - begin)) * inv_i, w_old.y + hl * ld(ty + (i - begin)) * inv_i,
+        const lane3 a{w_old.x + hl * ld(tx + (i - begin)) * inv_i,
+                      w_old.y + hl * ld(ty + (i - begin)) * inv_i,
                       w_old.z + hl * ld(tz + (i - begin)) * inv_i};
         const lane w = stdx::sqrt(a.x * a.x + a.y * a.y + a.z * a.z);
         // select(0 < x, x, 0) is the tail's std::max<real>(0, x), NaN included (an infinite
@@ -90,7 +102,8 @@ struct velocity_verlet {
       const real az = wz[i] + h * tz[i - begin] * ii[i];
       // Rolling friction, |tau| along -omega_hat: reduces |omega| by h |tau| / I, never below 0.
       const real w = std::sqrt(ax * ax + ay * ay + az * az);
-      const real scale = roll[i - begin] > 0 && w > 0 ? std::max<real>(0, w - h * roll[i - begin] * ii[i]) / w : real(1);
+      const real scale =
+          roll[i - begin] > 0 && w > 0 ? std::max<real>(0, w - h * roll[i - begin] * ii[i]) / w : real(1);
       wx[i] = ax * scale;
       wy[i] = ay * scale;
       wz[i] = az * scale;
@@ -99,16 +112,23 @@ struct velocity_verlet {
 
   /// Drift of particles [begin, end): x += dt v (fixed ones with their prescribed velocity).
   void drift(storage::particle_store& s, real dt, std::size_t begin, std::size_t end) const {
-    real* x = s.position.x.data(); real* y = s.position.y.data(); real* z = s.position.z.data();
-    const real* vx = s.velocity.x.data(); const real* vy = s.velocity.y.data(); const real* vz = s.velocity.z.data();
+    real* x = s.position.x.data();
+    real* y = s.position.y.data();
+    real* z = s.position.z.data();
+    const real* vx = s.velocity.x.data();
+    const real* vy = s.velocity.y.data();
+    const real* vz = s.velocity.z.data();
     std::size_t i = begin;
     if constexpr (lane_width > 1) {
       namespace stdx = std::experimental;
       const lane dtl(dt);
       for (; i + lane_width <= end; i += lane_width) {
-        (lane(x + i, stdx::element_aligned) + dtl * lane(vx + i, stdx::element_aligned)).copy_to(x + i, stdx::element_aligned);
-        (lane(y + i, stdx::element_aligned) + dtl * lane(vy + i, stdx::element_aligned)).copy_to(y + i, stdx::element_aligned);
-        (lane(z + i, stdx::element_aligned) + dtl * lane(vz + i, stdx::element_aligned)).copy_to(z + i, stdx::element_aligned);
+        (lane(x + i, stdx::element_aligned) + dtl * lane(vx + i, stdx::element_aligned))
+            .copy_to(x + i, stdx::element_aligned);
+        (lane(y + i, stdx::element_aligned) + dtl * lane(vy + i, stdx::element_aligned))
+            .copy_to(y + i, stdx::element_aligned);
+        (lane(z + i, stdx::element_aligned) + dtl * lane(vz + i, stdx::element_aligned))
+            .copy_to(z + i, stdx::element_aligned);
       }
     }
     for (; i < end; ++i) {
@@ -123,4 +143,4 @@ struct velocity_verlet {
   void drift(storage::particle_store& s, real dt) const { drift(s, dt, 0, s.size()); }
 };
 
-} // namespace granulartriax::integrate
+}  // namespace granulartriax::integrate

@@ -61,7 +61,7 @@ inline void write_all(int fd, const char* data, std::size_t n, const std::string
     n -= static_cast<std::size_t>(w);
   }
 }
-} // namespace detail
+}  // namespace detail
 
 /// Writes `payload` to `path` atomically: to `path`.tmp, flushed to the disk (fsync), renamed
 /// over `path`, the folder flushed too. On any failure (disk full, unwritable folder) throws
@@ -123,11 +123,13 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
   std::memcpy(&sum, bytes.data() + 24, 8);
   if (bom != 0x01020304u) throw io_error(path, 0, "", "written on a machine of the other byte order");
   if (version != checkpoint_version)
-    throw io_error(path, 0, "", "checkpoint version " + std::to_string(version) + ", this build reads version " +
-                                           std::to_string(checkpoint_version));
+    throw io_error(path, 0, "",
+                   "checkpoint version " + std::to_string(version) + ", this build reads version " +
+                       std::to_string(checkpoint_version));
   if (size != bytes.size() - checkpoint_header_size)
-    throw io_error(path, 0, "", "the header announces " + std::to_string(size) + " bytes of payload, the file holds " +
-                                        std::to_string(bytes.size() - checkpoint_header_size) + " (cut short?)");
+    throw io_error(path, 0, "",
+                   "the header announces " + std::to_string(size) + " bytes of payload, the file holds " +
+                       std::to_string(bytes.size() - checkpoint_header_size) + " (cut short?)");
   std::string payload = bytes.substr(checkpoint_header_size);
   if (checksum64(payload) != sum) throw io_error(path, 0, "", "checksum mismatch: the checkpoint is corrupt");
   return payload;
@@ -170,14 +172,14 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
 struct good_checkpoint {
   std::string path;
   std::string payload;
-  std::vector<std::string> rejected;  ///< one message per newer file that failed its checks
+  std::vector<std::string> rejected;        ///< one message per newer file that failed its checks
   std::vector<std::string> rejected_paths;  ///< those files
 };
 
 /// Finds the newest good checkpoint in `dir`; std::nullopt when there is none (`rejected` of
 /// the returned value, or `why_none`, says why the others were refused).
-[[nodiscard]] inline std::optional<good_checkpoint> newest_good_checkpoint(const std::string& dir,
-                                                                           std::vector<std::string>* why_none = nullptr) {
+[[nodiscard]] inline std::optional<good_checkpoint>
+newest_good_checkpoint(const std::string& dir, std::vector<std::string>* why_none = nullptr) {
   good_checkpoint g;
   for (const auto& p : list_checkpoints(dir)) {
     try {
@@ -193,4 +195,4 @@ struct good_checkpoint {
   return std::nullopt;
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

@@ -30,12 +30,12 @@ namespace granulartriax::io {
 /// Ids are particle ids; a writer that dumps wall contacts gives walls ids of its own choosing
 /// (negative ones, say) and documents them.
 struct contact_dump {
-  std::vector<particle_id> id_i;             ///< first body
-  std::vector<particle_id> id_j;             ///< second body, != id_i
-  std::vector<vec3> point;                   ///< contact point [m]
-  std::vector<vec3> force;                   ///< force on body i [N]
-  std::vector<std::string> extra_names;      ///< other columns, passed through
-  std::vector<std::vector<real>> extra;      ///< extra[c][row], finite values
+  std::vector<particle_id> id_i;         ///< first body
+  std::vector<particle_id> id_j;         ///< second body, != id_i
+  std::vector<vec3> point;               ///< contact point [m]
+  std::vector<vec3> force;               ///< force on body i [N]
+  std::vector<std::string> extra_names;  ///< other columns, passed through
+  std::vector<std::vector<real>> extra;  ///< extra[c][row], finite values
 
   /// Number of contacts (rows).
   [[nodiscard]] std::size_t size() const { return id_i.size(); }
@@ -72,7 +72,8 @@ inline void validate_contacts(const contact_dump& d, const std::string& who) {
   auto fail = [&](const std::string& what) { throw config_error(who + ": " + what); };
   if (d.id_j.size() != n || d.point.size() != n || d.force.size() != n)
     fail("inconsistent contact dump: " + std::to_string(n) + " id_i, " + std::to_string(d.id_j.size()) +
-         " id_j, " + std::to_string(d.point.size()) + " points, " + std::to_string(d.force.size()) + " forces");
+         " id_j, " + std::to_string(d.point.size()) + " points, " + std::to_string(d.force.size()) +
+         " forces");
   if (d.extra_names.size() != d.extra.size())
     fail("inconsistent contact dump: " + std::to_string(d.extra_names.size()) + " extra names but " +
          std::to_string(d.extra.size()) + " extra columns");
@@ -98,11 +99,12 @@ inline void validate_contacts(const contact_dump& d, const std::string& who) {
     if (!d.point[k].allFinite()) fail("column 'cx/cy/cz': " + row + ": non-finite contact point");
     if (!d.force[k].allFinite()) fail("column 'fx/fy/fz': " + row + ": non-finite force");
     for (std::size_t c = 0; c < d.extra.size(); ++c)
-      if (!std::isfinite(d.extra[c][k])) fail("column '" + d.extra_names[c] + "': " + row + ": non-finite value");
+      if (!std::isfinite(d.extra[c][k]))
+        fail("column '" + d.extra_names[c] + "': " + row + ": non-finite value");
   }
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Reads a contact dump CSV: header row with id_i,id_j,cx,cy,cz,fx,fy,fz required (any order),
 /// other columns passed through into `extra`; '#' comment lines and blank lines are skipped.
@@ -111,7 +113,8 @@ inline void validate_contacts(const contact_dump& d, const std::string& who) {
 /// the wrong number of fields, a value that is not a number or not finite (ids must be integers),
 /// a body in contact with itself, a pair of bodies that appears twice (in either order).
 /// `columns` names the eight required columns when they are not the default ones.
-[[nodiscard]] inline contact_dump read_contact_csv(const std::string& path, const contact_columns& columns = {}) {
+[[nodiscard]] inline contact_dump read_contact_csv(const std::string& path,
+                                                   const contact_columns& columns = {}) {
   const std::string required[] = {columns.id_i,     columns.id_j,     columns.point[0], columns.point[1],
                                   columns.point[2], columns.force[0], columns.force[1], columns.force[2]};
   std::string expected;
@@ -149,7 +152,8 @@ inline void validate_contacts(const contact_dump& d, const std::string& who) {
 /// significant digits (read back bit for bit). Throws config_error, before touching the file,
 /// when `d` is inconsistent or holds what the reader rejects; io_error when the file cannot be
 /// written.
-inline void write_contact_csv(const std::string& path, const contact_dump& d, const std::string& comment = "") {
+inline void write_contact_csv(const std::string& path, const contact_dump& d,
+                              const std::string& comment = "") {
   detail::validate_contacts(d, "granulartriax::io::write_contact_csv: " + path);
   std::string out;
   out.reserve(64 + d.size() * (8 * 25 + d.extra.size() * 25));
@@ -175,4 +179,4 @@ inline void write_contact_csv(const std::string& path, const contact_dump& d, co
   detail::write_file(path, out);
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

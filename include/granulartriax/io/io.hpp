@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Umbrella of the io module: snapshot and contact CSV, VTU for ParaView, LIGGGHTS/LAMMPS dumps (particles, and contacts of
-// compute pair/gran/local).
+// Umbrella of the io module: snapshot and contact CSV, VTU for ParaView, LIGGGHTS/LAMMPS dumps (particles,
+// and contacts of compute pair/gran/local).
 #pragma once
 
 // IWYU pragma: begin_exports

@@ -29,9 +29,17 @@ namespace granulartriax::io {
 /// it writes them whatever the order on the command line (checked against LIGGGHTS 3.8: see
 /// tests/unit/io/test_liggghts_contact_dump.cpp). `history` and `heatFlux` are left out: their
 /// width depends on the pair style; give the columns by name (contact_columns) then.
-inline constexpr std::array<std::pair<std::string_view, std::size_t>, 10> pair_gran_local_layout{{
-    {"pos", 6}, {"vel", 6}, {"id", 3}, {"force", 3}, {"force_normal", 3}, {"force_tangential", 3},
-    {"torque", 3}, {"contactArea", 1}, {"delta", 1}, {"contactPoint", 3}}};
+inline constexpr std::array<std::pair<std::string_view, std::size_t>, 10> pair_gran_local_layout{
+    {{"pos", 6},
+     {"vel", 6},
+     {"id", 3},
+     {"force", 3},
+     {"force_normal", 3},
+     {"force_tangential", 3},
+     {"torque", 3},
+     {"contactArea", 1},
+     {"delta", 1},
+     {"contactPoint", 3}}};
 
 /// The columns of `c_<compute>[k]` for a `compute <compute> all pair/gran/local <keywords>`
 /// (keywords in any order; `id`, `force` and `contactPoint` needed). Throws config_error naming
@@ -45,9 +53,12 @@ inline constexpr std::array<std::pair<std::string_view, std::size_t>, 10> pair_g
     for (const auto& [name, width] : pair_gran_local_layout) known = known || name == k;
     if (!known) {
       std::string list;
-      for (const auto& [name, width] : pair_gran_local_layout) list += (list.empty() ? "" : ", ") + std::string(name);
+      for (const auto& [name, width] : pair_gran_local_layout)
+        list += (list.empty() ? "" : ", ") + std::string(name);
       throw config_error(who + "keyword '" + k + "' is not one of " + list +
-                         (k == "history" || k == "heatFlux" ? " (its width depends on the pair style: name the columns)" : ""));
+                         (k == "history" || k == "heatFlux"
+                              ? " (its width depends on the pair style: name the columns)"
+                              : ""));
     }
     if (!given.emplace(k, 0).second) throw config_error(who + "keyword '" + k + "' is given twice");
   }
@@ -59,11 +70,14 @@ inline constexpr std::array<std::pair<std::string_view, std::size_t>, 10> pair_g
     }
   for (const char* need : {"id", "force", "contactPoint"})
     if (!given.contains(need))
-      throw config_error(who + "keyword '" + need + "' is needed (the contact ids, the force and the contact point)");
+      throw config_error(who + "keyword '" + need +
+                         "' is needed (the contact ids, the force and the contact point)");
   auto col = [&](const char* key, std::size_t k) {
     return "c_" + compute + "[" + std::to_string(given.at(key) + k) + "]";
   };
-  return {col("id", 0), col("id", 1), {col("contactPoint", 0), col("contactPoint", 1), col("contactPoint", 2)},
+  return {col("id", 0),
+          col("id", 1),
+          {col("contactPoint", 0), col("contactPoint", 1), col("contactPoint", 2)},
           {col("force", 0), col("force", 1), col("force", 2)}};
 }
 
@@ -102,7 +116,8 @@ struct local_compute {
     }
     return c;
   }
-  throw io_error(path, in.line_number(), "ENTRIES", "no 'ITEM: ENTRIES' line: not a LIGGGHTS/LAMMPS dump local");
+  throw io_error(path, in.line_number(), "ENTRIES",
+                 "no 'ITEM: ENTRIES' line: not a LIGGGHTS/LAMMPS dump local");
 }
 
 /// The number of values that `compute pair/gran/local <keywords>` writes per contact (keywords
@@ -150,7 +165,8 @@ struct contact_frame {
     return t.starts_with("ITEM:") ? detail::trim(t.substr(5)) : std::string_view{};
   };
   auto value_line = [&](const std::string& item) {
-    if (!next()) throw io_error(path, in.line_number(), item, "file ends where a value of ITEM: " + item + " is due");
+    if (!next())
+      throw io_error(path, in.line_number(), item, "file ends where a value of ITEM: " + item + " is due");
     detail::split_blanks(line, tokens);
     if (!item_of(line).empty()) throw fail(item, "an ITEM line where a value of ITEM: " + item + " is due");
   };
@@ -162,7 +178,8 @@ struct contact_frame {
     if (st != detail::parse_status::ok) throw fail(column, detail::describe(st, field, "an integer"));
     // The range first: converting a double beyond int64 (1e300, say) is undefined behaviour.
     if (std::abs(r) > 9.007199254740992e15)
-      throw fail(column, "'" + std::string(field) + "' is out of range for an integer written as a real (|v| <= 2^53)");
+      throw fail(column, "'" + std::string(field) +
+                             "' is out of range for an integer written as a real (|v| <= 2^53)");
     if (r != static_cast<real>(static_cast<std::int64_t>(r)))
       throw fail(column, "'" + std::string(field) + "' is not an integer");
     return static_cast<std::int64_t>(r);
@@ -185,15 +202,19 @@ struct contact_frame {
       item = item_of(line);
     }
     if (item != "TIMESTEP")
-      throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" + std::string(detail::trim(line)) + "'");
+      throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" +
+                         std::string(detail::trim(line)) + "'");
     value_line("TIMESTEP");
-    if (tokens.size() != 1) throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");
+    if (tokens.size() != 1)
+      throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");
     frame.timestep = as_integer(tokens[0], "TIMESTEP");
     if (!next() || item_of(line) != "NUMBER OF ENTRIES")
-      throw fail("", "expected 'ITEM: NUMBER OF ENTRIES' (a dump local; particle dumps are read with --format liggghts)");
+      throw fail("", "expected 'ITEM: NUMBER OF ENTRIES' (a dump local; particle dumps are read with "
+                     "--format liggghts)");
     value_line("NUMBER OF ENTRIES");
     if (tokens.size() != 1)
-      throw fail("NUMBER OF ENTRIES", "expected one integer, got " + std::to_string(tokens.size()) + " values");
+      throw fail("NUMBER OF ENTRIES",
+                 "expected one integer, got " + std::to_string(tokens.size()) + " values");
     const std::int64_t count = as_integer(tokens[0], "NUMBER OF ENTRIES");
     if (count < 0) throw fail("NUMBER OF ENTRIES", "negative number of entries " + std::to_string(count));
     if (!next() || !item_of(line).starts_with("BOX BOUNDS")) throw fail("", "expected 'ITEM: BOX BOUNDS'");
@@ -203,7 +224,8 @@ struct contact_frame {
         throw fail("BOX BOUNDS", "expected 2 or 3 values, got " + std::to_string(tokens.size()));
       for (const auto t : tokens) (void)as_real(t, "BOX BOUNDS");
     }
-    if (!next() || !item_of(line).starts_with("ENTRIES")) throw fail("", "expected 'ITEM: ENTRIES <columns>'");
+    if (!next() || !item_of(line).starts_with("ENTRIES"))
+      throw fail("", "expected 'ITEM: ENTRIES <columns>'");
     const std::size_t header_line = in.line_number();
     std::vector<std::string> names;
     detail::split_blanks(item_of(line).substr(7), tokens);
@@ -211,7 +233,8 @@ struct contact_frame {
     const std::size_t nc = names.size();
     std::unordered_map<std::string, std::size_t> index;
     for (std::size_t c = 0; c < nc; ++c)
-      if (!index.emplace(names[c], c).second) throw fail(names[c], "column name appears twice in ITEM: ENTRIES");
+      if (!index.emplace(names[c], c).second)
+        throw fail(names[c], "column name appears twice in ITEM: ENTRIES");
     auto require = [&](const std::string& name, const char* field) {
       const auto it = index.find(name);
       if (it == index.end()) {
@@ -234,7 +257,8 @@ struct contact_frame {
     contact_dump& d = frame.contacts;
     std::vector<std::size_t> extra;
     for (std::size_t c = 0; c < nc; ++c)
-      if (c != ci && c != cj && c != cp[0] && c != cp[1] && c != cp[2] && c != cf[0] && c != cf[1] && c != cf[2]) {
+      if (c != ci && c != cj && c != cp[0] && c != cp[1] && c != cp[2] && c != cf[0] && c != cf[1] &&
+          c != cf[2]) {
         extra.push_back(c);
         d.extra_names.push_back(names[c]);
       }
@@ -251,14 +275,15 @@ struct contact_frame {
                            " entries of timestep " + std::to_string(frame.timestep));
       detail::split_blanks(line, tokens);
       if (tokens.size() != nc)
-        throw fail(tokens.size() < nc ? names[tokens.size()] : "",
-                   std::to_string(tokens.size()) + " values but ITEM: ENTRIES has " + std::to_string(nc) + " columns");
+        throw fail(tokens.size() < nc ? names[tokens.size()] : "", std::to_string(tokens.size()) +
+                                                                       " values but ITEM: ENTRIES has " +
+                                                                       std::to_string(nc) + " columns");
       const particle_id i = as_integer(tokens[ci], names[ci]), j = as_integer(tokens[cj], names[cj]);
       if (i == j) throw fail(names[cj], "body " + std::to_string(i) + " in contact with itself");
       if (const auto [it, inserted] = line_of.emplace(detail::ordered(i, j), in.line_number()); !inserted)
         throw fail(names[cj], "contact between " + std::to_string(i) + " and " + std::to_string(j) +
-                                  " appears twice in timestep " + std::to_string(frame.timestep) + " (first on line " +
-                                  std::to_string(it->second) + ")");
+                                  " appears twice in timestep " + std::to_string(frame.timestep) +
+                                  " (first on line " + std::to_string(it->second) + ")");
       d.id_i.push_back(i);
       d.id_j.push_back(j);
       vec3 p, f;
@@ -268,7 +293,8 @@ struct contact_frame {
       }
       d.point.push_back(p);
       d.force.push_back(f);
-      for (std::size_t e = 0; e < extra.size(); ++e) d.extra[e].push_back(as_real(tokens[extra[e]], names[extra[e]]));
+      for (std::size_t e = 0; e < extra.size(); ++e)
+        d.extra[e].push_back(as_real(tokens[extra[e]], names[extra[e]]));
     }
     have_line = next();
     if (have_line && item_of(line).empty())
@@ -279,4 +305,4 @@ struct contact_frame {
   return frames;
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

@@ -27,11 +27,11 @@ namespace granulartriax::io {
 
 /// The simulation box of a dump frame, as LAMMPS writes it.
 struct dump_box {
-  std::array<real, 3> lo{0, 0, 0};  ///< xlo, ylo, zlo [m] (the bounding-box values when triclinic)
-  std::array<real, 3> hi{0, 0, 0};  ///< xhi, yhi, zhi [m]
-  bool triclinic = false;           ///< true when tilt factors were given
-  std::array<real, 3> tilt{0, 0, 0}; ///< xy, xz, yz [m] when triclinic
-  std::string boundary = "pp pp pp"; ///< the boundary flags after BOX BOUNDS, e.g. "pp pp ff"
+  std::array<real, 3> lo{0, 0, 0};    ///< xlo, ylo, zlo [m] (the bounding-box values when triclinic)
+  std::array<real, 3> hi{0, 0, 0};    ///< xhi, yhi, zhi [m]
+  bool triclinic = false;             ///< true when tilt factors were given
+  std::array<real, 3> tilt{0, 0, 0};  ///< xy, xz, yz [m] when triclinic
+  std::string boundary = "pp pp pp";  ///< the boundary flags after BOX BOUNDS, e.g. "pp pp ff"
 };
 
 /// One frame (one timestep) of a dump.
@@ -79,7 +79,8 @@ struct dump_frame {
     return io_error(path, in.line_number(), column, what);
   };
   auto expect_line = [&](const std::string& item) {
-    if (!next()) throw io_error(path, in.line_number(), item, "file ends where a value of ITEM: " + item + " is due");
+    if (!next())
+      throw io_error(path, in.line_number(), item, "file ends where a value of ITEM: " + item + " is due");
     detail::split_blanks(line, tokens);
   };
   auto as_integer = [&](std::string_view field, const std::string& column) {
@@ -104,16 +105,18 @@ struct dump_frame {
   while (have_line) {
     dump_frame frame;
     std::string_view item = item_of(line);
-    while (item == "UNITS" || item == "TIME") { // optional, written by dump_modify units/time yes
+    while (item == "UNITS" || item == "TIME") {  // optional, written by dump_modify units/time yes
       const std::string name(item);
       expect_line(name);
       if (!next()) throw fail("", "file ends before ITEM: TIMESTEP");
       item = item_of(line);
     }
     if (item != "TIMESTEP")
-      throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" + std::string(detail::trim(line)) + "'");
+      throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" +
+                         std::string(detail::trim(line)) + "'");
     expect_line("TIMESTEP");
-    if (tokens.size() != 1) throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");
+    if (tokens.size() != 1)
+      throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");
     frame.timestep = as_integer(tokens[0], "TIMESTEP");
 
     if (!next() || item_of(line) != "NUMBER OF ATOMS") throw fail("", "expected 'ITEM: NUMBER OF ATOMS'");
@@ -128,14 +131,16 @@ struct dump_frame {
       detail::split_blanks(item_of(line).substr(10), tokens);
       frame.box.triclinic = tokens.size() >= 3 && tokens[0] == "xy" && tokens[1] == "xz" && tokens[2] == "yz";
       std::string flags;
-      for (std::size_t t = frame.box.triclinic ? 3 : 0; t < tokens.size(); ++t) flags += (flags.empty() ? "" : " ") + std::string(tokens[t]);
+      for (std::size_t t = frame.box.triclinic ? 3 : 0; t < tokens.size(); ++t)
+        flags += (flags.empty() ? "" : " ") + std::string(tokens[t]);
       if (!flags.empty()) frame.box.boundary = flags;
       const char* axis_names[] = {"BOX BOUNDS x", "BOX BOUNDS y", "BOX BOUNDS z"};
       for (int a = 0; a < 3; ++a) {
         expect_line("BOX BOUNDS");
         const std::size_t want = frame.box.triclinic ? 3 : 2;
         if (tokens.size() != want)
-          throw fail(axis_names[a], "expected " + std::to_string(want) + " values, got " + std::to_string(tokens.size()));
+          throw fail(axis_names[a],
+                     "expected " + std::to_string(want) + " values, got " + std::to_string(tokens.size()));
         frame.box.lo[a] = as_real(tokens[0], axis_names[a]);
         frame.box.hi[a] = as_real(tokens[1], axis_names[a]);
         if (frame.box.triclinic) frame.box.tilt[a] = as_real(tokens[2], axis_names[a]);
@@ -169,15 +174,17 @@ struct dump_frame {
         scaled[a] = c_x[a] != nc;
         if (!scaled[a])
           throw io_error(path, header_line, plain_names[a],
-                         "required column missing from ITEM: ATOMS (give " + std::string(plain_names[a]) + ", " +
-                             plain_names[a] + "u or " + scaled_names[a] + ")");
+                         "required column missing from ITEM: ATOMS (give " + std::string(plain_names[a]) +
+                             ", " + plain_names[a] + "u or " + scaled_names[a] + ")");
         if (frame.box.triclinic)
-          throw io_error(path, header_line, columns[c_x[a]], "scaled coordinates in a triclinic box are not supported");
+          throw io_error(path, header_line, columns[c_x[a]],
+                         "scaled coordinates in a triclinic box are not supported");
       }
     if (c_id == nc) throw io_error(path, header_line, "id", "required column missing from ITEM: ATOMS");
     const std::size_t c_size = c_r != nc ? c_r : c_d;
     if (c_size == nc)
-      throw io_error(path, header_line, "radius", "required column missing from ITEM: ATOMS (give radius or diameter)");
+      throw io_error(path, header_line, "radius",
+                     "required column missing from ITEM: ATOMS (give radius or diameter)");
     std::vector<std::size_t> extra_cols;
     snapshot& s = frame.particles;
     for (std::size_t c = 0; c < nc; ++c)
@@ -209,25 +216,30 @@ struct dump_frame {
       if (tokens.size() != nc) {
         if (tokens.size() < nc)
           throw fail(columns[tokens.size()], std::to_string(tokens.size()) + " values but ITEM: ATOMS has " +
-                                                 std::to_string(nc) + " columns: this and later columns are missing");
-        throw fail("", std::to_string(tokens.size()) + " values but ITEM: ATOMS has " + std::to_string(nc) + " columns");
+                                                 std::to_string(nc) +
+                                                 " columns: this and later columns are missing");
+        throw fail("", std::to_string(tokens.size()) + " values but ITEM: ATOMS has " + std::to_string(nc) +
+                           " columns");
       }
       const particle_id id = as_integer(tokens[c_id], "id");
       if (const auto [it, inserted] = line_of_id.emplace(id, in.line_number()); !inserted)
-        throw fail("id", "duplicate id " + std::to_string(id) + " in timestep " + std::to_string(frame.timestep) +
-                             " (first on line " + std::to_string(it->second) + ")");
+        throw fail("id", "duplicate id " + std::to_string(id) + " in timestep " +
+                             std::to_string(frame.timestep) + " (first on line " +
+                             std::to_string(it->second) + ")");
       vec3 x;
       for (int a = 0; a < 3; ++a) {
         x[a] = as_real(tokens[c_x[a]], columns[c_x[a]]);
         if (scaled[a]) {
           x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
           if (!std::isfinite(x[a]))  // finite scaled value, finite box, but not a finite position
-            throw fail(columns[c_x[a]], "'" + std::string(tokens[c_x[a]]) + "' scaled by the box gives a position that is not finite");
+            throw fail(columns[c_x[a]], "'" + std::string(tokens[c_x[a]]) +
+                                            "' scaled by the box gives a position that is not finite");
         }
       }
       real r = as_real(tokens[c_size], columns[c_size]);
       if (c_size == c_d) r /= 2;
-      if (!(r > 0)) throw fail(columns[c_size], "must be positive, got '" + std::string(tokens[c_size]) + "'");
+      if (!(r > 0))
+        throw fail(columns[c_size], "must be positive, got '" + std::string(tokens[c_size]) + "'");
       std::int32_t species = 0;
       if (c_type != nc) {
         const std::int64_t t = as_integer(tokens[c_type], "type");
@@ -321,8 +333,9 @@ inline void append_liggghts_frame(std::string& out, const dump_frame& frame, con
 /// file cannot be written.
 inline void write_liggghts_dump(const std::string& path, const std::vector<dump_frame>& frames) {
   std::string out;
-  for (const auto& f : frames) append_liggghts_frame(out, f, "granulartriax::io::write_liggghts_dump: " + path);
+  for (const auto& f : frames)
+    append_liggghts_frame(out, f, "granulartriax::io::write_liggghts_dump: " + path);
   detail::write_file(path, out);
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

@@ -36,12 +36,14 @@ inline void validate_vtu_arrays(std::span<const vtu_array> arrays, std::size_t c
   std::unordered_set<std::string> names;
   for (const auto& a : arrays) {
     if (a.name.empty()) throw config_error(who + ": a " + kind + " data array has no name");
-    if (!names.insert(a.name).second) throw config_error(who + ": " + kind + " data array '" + a.name + "' appears twice");
-    if (a.components == 0) throw config_error(who + ": " + kind + " data array '" + a.name + "' has 0 components");
+    if (!names.insert(a.name).second)
+      throw config_error(who + ": " + kind + " data array '" + a.name + "' appears twice");
+    if (a.components == 0)
+      throw config_error(who + ": " + kind + " data array '" + a.name + "' has 0 components");
     if (a.values.size() != a.components * count)
-      throw config_error(who + ": " + kind + " data array '" + a.name + "' has " + std::to_string(a.values.size()) +
-                         " values for " + std::to_string(count) + " " + kind + "s of " + std::to_string(a.components) +
-                         " components");
+      throw config_error(who + ": " + kind + " data array '" + a.name + "' has " +
+                         std::to_string(a.values.size()) + " values for " + std::to_string(count) + " " +
+                         kind + "s of " + std::to_string(a.components) + " components");
     for (std::size_t k = 0; k < a.values.size(); ++k)
       if (!std::isfinite(a.values[k]))
         throw config_error(who + ": " + kind + " data array '" + a.name + "': value " + std::to_string(k) +
@@ -63,7 +65,7 @@ inline void append_vtu_arrays(std::string& out, std::span<const vtu_array> array
   }
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Writes a quadrilateral mesh as a VTK XML UnstructuredGrid (ASCII, format version 0.1):
 /// `points` [m], one VTK_QUAD cell per entry of `quads` (four indices into points, in order
@@ -82,8 +84,8 @@ inline void write_quad_mesh_vtu(const std::string& path, std::span<const vec3> p
   for (std::size_t c = 0; c < quads.size(); ++c)
     for (const index_t v : quads[c])
       if (v >= points.size())
-        throw config_error(who + ": quad " + std::to_string(c) + " refers to point " + std::to_string(v) + " of " +
-                           std::to_string(points.size()));
+        throw config_error(who + ": quad " + std::to_string(c) + " refers to point " + std::to_string(v) +
+                           " of " + std::to_string(points.size()));
   detail::validate_vtu_arrays(cell_data, quads.size(), "cell", who);
   detail::validate_vtu_arrays(point_data, points.size(), "point", who);
 
@@ -93,7 +95,8 @@ inline void write_quad_mesh_vtu(const std::string& path, std::span<const vec3> p
   out += "<?xml version=\"1.0\"?>\n";
   out += "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
   out += "  <UnstructuredGrid>\n";
-  out += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" + std::to_string(nc) + "\">\n";
+  out += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" + std::to_string(nc) +
+         "\">\n";
   out += "      <PointData>\n";
   detail::append_vtu_arrays(out, point_data, np);
   out += "      </PointData>\n";
@@ -122,7 +125,7 @@ inline void write_quad_mesh_vtu(const std::string& path, std::span<const vec3> p
   detail::append_data_array(out, "Int64", "offsets", 1, nc, 16,
                             [](std::string& o, std::size_t i) { detail::append_integer(o, 4 * (i + 1)); });
   detail::append_data_array(out, "UInt8", "types", 1, nc, 32,
-                            [](std::string& o, std::size_t) { o += '9'; }); // VTK_QUAD
+                            [](std::string& o, std::size_t) { o += '9'; });  // VTK_QUAD
   out += "      </Cells>\n";
   out += "    </Piece>\n";
   out += "  </UnstructuredGrid>\n";
@@ -130,4 +133,4 @@ inline void write_quad_mesh_vtu(const std::string& path, std::span<const vec3> p
   detail::write_file(path, out);
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

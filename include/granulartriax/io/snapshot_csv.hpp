@@ -24,8 +24,8 @@
 #include <string>
 #include <string_view>
 #include <system_error>
-#include <utility>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 namespace granulartriax::io {
@@ -33,12 +33,12 @@ namespace granulartriax::io {
 /// One row per particle, SI units. All vectors have size() entries; extra[c] has size() entries
 /// for every c, and extra_names[c] names it.
 struct snapshot {
-  std::vector<particle_id> id;                    ///< stable user id, unique within a snapshot
-  std::vector<vec3> position;                     ///< centre [m]
-  std::vector<real> radius;                       ///< [m], positive
-  std::vector<std::int32_t> species;              ///< user label; 0 when the file has no species column
-  std::vector<std::string> extra_names;           ///< other columns, passed through
-  std::vector<std::vector<real>> extra;           ///< extra[c][row], finite values
+  std::vector<particle_id> id;           ///< stable user id, unique within a snapshot
+  std::vector<vec3> position;            ///< centre [m]
+  std::vector<real> radius;              ///< [m], positive
+  std::vector<std::int32_t> species;     ///< user label; 0 when the file has no species column
+  std::vector<std::string> extra_names;  ///< other columns, passed through
+  std::vector<std::vector<real>> extra;  ///< extra[c][row], finite values
 
   /// Number of particles (rows).
   [[nodiscard]] std::size_t size() const { return id.size(); }
@@ -72,7 +72,8 @@ first_repeated(const std::vector<particle_id>& ids) {
   if (span < 2 * static_cast<std::uint64_t>(n) + 1024 && n < none) {
     std::vector<std::uint32_t> row_of(static_cast<std::size_t>(span) + 1, none);
     for (std::size_t i = 0; i < n; ++i) {
-      auto& first = row_of[static_cast<std::size_t>(static_cast<std::uint64_t>(ids[i]) - static_cast<std::uint64_t>(*lo))];
+      auto& first = row_of[static_cast<std::size_t>(static_cast<std::uint64_t>(ids[i]) -
+                                                    static_cast<std::uint64_t>(*lo))];
       if (first != none) return std::pair{std::size_t{first}, i};
       first = static_cast<std::uint32_t>(i);
     }
@@ -80,14 +81,13 @@ first_repeated(const std::vector<particle_id>& ids) {
   }
   std::vector<std::size_t> rows(n);
   std::iota(rows.begin(), rows.end(), std::size_t{0});
-  std::sort(rows.begin(), rows.end(), [&](std::size_t a, std::size_t b) {
-    return ids[a] != ids[b] ? ids[a] < ids[b] : a < b;
-  });
+  std::sort(rows.begin(), rows.end(),
+            [&](std::size_t a, std::size_t b) { return ids[a] != ids[b] ? ids[a] < ids[b] : a < b; });
   std::optional<std::pair<std::size_t, std::size_t>> best;
   for (std::size_t k = 1; k < n; ++k)
     if (ids[rows[k]] == ids[rows[k - 1]] && (k < 2 || ids[rows[k - 2]] != ids[rows[k]]) &&
         (!best || rows[k] < best->second))
-      best = std::pair{rows[k - 1], rows[k]}; // the group's first row and its second one
+      best = std::pair{rows[k - 1], rows[k]};  // the group's first row and its second one
   return best;
 }
 
@@ -99,9 +99,9 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
   const std::size_t n = s.size();
   auto fail = [&](const std::string& what) { throw config_error(who + ": " + what); };
   if (s.position.size() != n || s.radius.size() != n || s.species.size() != n)
-    fail("inconsistent snapshot: " + std::to_string(n) + " ids, " +
-         std::to_string(s.position.size()) + " positions, " + std::to_string(s.radius.size()) +
-         " radii, " + std::to_string(s.species.size()) + " species");
+    fail("inconsistent snapshot: " + std::to_string(n) + " ids, " + std::to_string(s.position.size()) +
+         " positions, " + std::to_string(s.radius.size()) + " radii, " + std::to_string(s.species.size()) +
+         " species");
   if (s.extra_names.size() != s.extra.size())
     fail("inconsistent snapshot: " + std::to_string(s.extra_names.size()) + " extra names but " +
          std::to_string(s.extra.size()) + " extra columns");
@@ -111,11 +111,10 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
     if (!is_plain_column_name(name))
       fail("extra column name '" + name +
            "' is empty, starts with '#', has surrounding blanks or contains ',', '\"' or a line break");
-    if (!names.insert(name).second)
-      fail("extra column name '" + name + "' repeats another column");
+    if (!names.insert(name).second) fail("extra column name '" + name + "' repeats another column");
     if (s.extra[c].size() != n)
-      fail("extra column '" + name + "' has " + std::to_string(s.extra[c].size()) +
-           " values for " + std::to_string(n) + " particles");
+      fail("extra column '" + name + "' has " + std::to_string(s.extra[c].size()) + " values for " +
+           std::to_string(n) + " particles");
   }
   std::unordered_set<particle_id> ids;
   ids.reserve(n);
@@ -132,7 +131,7 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
   }
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Reads a particle snapshot CSV. The first line that is neither blank nor a comment ('#' as the
 /// first non-blank character) is the header; each later such line is one particle. Columns
@@ -144,19 +143,18 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
 /// a row with the wrong number of fields, a value that is not a number or not finite (ids and
 /// species must be integers), a duplicate id, a radius that is not positive.
 /// Throws config_error when `columns` names the same column for two fields.
-[[nodiscard]] inline snapshot read_snapshot_csv(const std::string& path,
-                                                const column_mapping& columns = {}) {
+[[nodiscard]] inline snapshot read_snapshot_csv(const std::string& path, const column_mapping& columns = {}) {
   {
-    const std::string* roles[] = {&columns.id, &columns.x, &columns.y, &columns.z, &columns.radius,
-                                  &columns.species};
+    const std::string* roles[] = {&columns.id, &columns.x,      &columns.y,
+                                  &columns.z,  &columns.radius, &columns.species};
     for (std::size_t a = 0; a < std::size(roles); ++a) {
       if (a < 5 && roles[a]->empty())
         throw config_error("granulartriax::io::read_snapshot_csv: the column mapping leaves a "
                            "required field (id, x, y, z or radius) without a column name");
       for (std::size_t b = 0; b < a; ++b)
         if (!roles[a]->empty() && *roles[a] == *roles[b])
-          throw config_error("granulartriax::io::read_snapshot_csv: the column mapping uses '" +
-                             *roles[a] + "' for two fields");
+          throw config_error("granulartriax::io::read_snapshot_csv: the column mapping uses '" + *roles[a] +
+                             "' for two fields");
     }
   }
 
@@ -180,7 +178,7 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
   // Duplicate ids are found after the rows are read (a hash map of the ids cost more than the
   // rest of the reading at 10^6 rows), or, when a later row is at fault, before that error is
   // thrown, so that the first error in file order is the one reported, as a streaming check would.
-  std::vector<std::size_t> line_of_row; // 1-based line of each row read
+  std::vector<std::size_t> line_of_row;  // 1-based line of each row read
   const auto throw_first_duplicate = [&] {
     if (const auto dup = detail::first_repeated(s.id))
       throw io_error(table.path(), line_of_row[dup->second], table.header()[c_id],
@@ -208,15 +206,16 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
       const real r = table.real_at(c_r);
       if (!(r > 0))
         throw table.error(c_r, "radius must be positive, got '" + std::string(table.field(c_r)) + "'");
-      const auto species = c_species == n_cols ? std::int32_t{0}
-                                               : table.integer_at<std::int32_t>(c_species, "a 32-bit integer species");
+      const auto species = c_species == n_cols
+                               ? std::int32_t{0}
+                               : table.integer_at<std::int32_t>(c_species, "a 32-bit integer species");
       s.position.push_back(x);
       s.radius.push_back(r);
       s.species.push_back(species);
       for (std::size_t e = 0; e < extra_cols.size(); ++e) s.extra[e].push_back(table.real_at(extra_cols[e]));
     }
   } catch (const io_error&) {
-    throw_first_duplicate(); // an earlier duplicate id comes first
+    throw_first_duplicate();  // an earlier duplicate id comes first
     throw;
   }
   throw_first_duplicate();
@@ -228,8 +227,7 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
 /// with 17 significant digits ("%.17g"), so read_snapshot_csv gives back the same bits.
 /// Throws config_error, before touching the file, when `s` is inconsistent or holds what the
 /// reader would reject (see detail::validate_snapshot); io_error when the file cannot be written.
-inline void write_snapshot_csv(const std::string& path, const snapshot& s,
-                               const std::string& comment = "") {
+inline void write_snapshot_csv(const std::string& path, const snapshot& s, const std::string& comment = "") {
   detail::validate_snapshot(s, "granulartriax::io::write_snapshot_csv: " + path);
   std::string out;
   out.reserve(64 + s.size() * (6 * 25 + s.extra.size() * 25));
@@ -274,4 +272,4 @@ inline void write_snapshot_csv(const std::string& path, const snapshot& s,
   return s;
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

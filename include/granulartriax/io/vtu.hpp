@@ -25,12 +25,23 @@ namespace detail {
   out.reserve(s.size());
   for (const char c : s) {
     switch (c) {
-    case '&': out += "&amp;"; break;
-    case '<': out += "&lt;"; break;
-    case '>': out += "&gt;"; break;
-    case '"': out += "&quot;"; break;
-    case '\'': out += "&apos;"; break;
-    default: out += c;
+    case '&':
+      out += "&amp;";
+      break;
+    case '<':
+      out += "&lt;";
+      break;
+    case '>':
+      out += "&gt;";
+      break;
+    case '"':
+      out += "&quot;";
+      break;
+    case '\'':
+      out += "&apos;";
+      break;
+    default:
+      out += c;
     }
   }
   return out;
@@ -38,8 +49,8 @@ namespace detail {
 
 /// Appends `<DataArray ...>` with `n` values given by `value(i)` and `per_line` per line.
 template <class Append>
-void append_data_array(std::string& out, std::string_view type, std::string_view name,
-                       int components, std::size_t n, std::size_t per_line, Append&& value) {
+void append_data_array(std::string& out, std::string_view type, std::string_view name, int components,
+                       std::size_t n, std::size_t per_line, Append&& value) {
   out += "        <DataArray type=\"";
   out += type;
   out += '"';
@@ -58,7 +69,7 @@ void append_data_array(std::string& out, std::string_view type, std::string_view
   out += "        </DataArray>\n";
 }
 
-} // namespace detail
+}  // namespace detail
 
 /// Writes the particles of `s` as a VTK XML UnstructuredGrid (ASCII, format version 0.1): one
 /// VTK_VERTEX cell per particle at its centre [m], and point data `id` (Int64), `radius` (Float64,
@@ -82,9 +93,8 @@ inline void write_particles_vtu(const std::string& path, const snapshot& s) {
                             [&](std::string& o, std::size_t i) { detail::append_integer(o, s.id[i]); });
   detail::append_data_array(out, "Float64", "radius", 1, n, 6,
                             [&](std::string& o, std::size_t i) { detail::append_real(o, s.radius[i]); });
-  detail::append_data_array(out, "Int32", "species", 1, n, 16, [&](std::string& o, std::size_t i) {
-    detail::append_integer(o, s.species[i]);
-  });
+  detail::append_data_array(out, "Int32", "species", 1, n, 16,
+                            [&](std::string& o, std::size_t i) { detail::append_integer(o, s.species[i]); });
   for (std::size_t c = 0; c < s.extra.size(); ++c)
     detail::append_data_array(out, "Float64", s.extra_names[c], 1, n, 6,
                               [&](std::string& o, std::size_t i) { detail::append_real(o, s.extra[c][i]); });
@@ -104,7 +114,7 @@ inline void write_particles_vtu(const std::string& path, const snapshot& s) {
   detail::append_data_array(out, "Int64", "offsets", 1, n, 16,
                             [](std::string& o, std::size_t i) { detail::append_integer(o, i + 1); });
   detail::append_data_array(out, "UInt8", "types", 1, n, 32,
-                            [](std::string& o, std::size_t) { o += '1'; }); // VTK_VERTEX
+                            [](std::string& o, std::size_t) { o += '1'; });  // VTK_VERTEX
   out += "      </Cells>\n";
   out += "    </Piece>\n";
   out += "  </UnstructuredGrid>\n";
@@ -112,4 +122,4 @@ inline void write_particles_vtu(const std::string& path, const snapshot& s) {
   detail::write_file(path, out);
 }
 
-} // namespace granulartriax::io
+}  // namespace granulartriax::io

@@ -19,10 +19,10 @@ using material_id = std::uint16_t;
 
 /// Bulk elastic properties of one material.
 struct material {
-  std::string name;           ///< label used in messages and outputs
-  real youngs_modulus = 0;    ///< E [Pa]
-  real poisson_ratio = 0;     ///< nu [-], in (-1, 0.5)
-  real density = 0;           ///< rho [kg/m^3]
+  std::string name;         ///< label used in messages and outputs
+  real youngs_modulus = 0;  ///< E [Pa]
+  real poisson_ratio = 0;   ///< nu [-], in (-1, 0.5)
+  real density = 0;         ///< rho [kg/m^3]
 
   /// Shear modulus G = E / (2 (1 + nu)) [Pa].
   [[nodiscard]] real shear_modulus() const { return youngs_modulus / (2 * (1 + poisson_ratio)); }
@@ -59,7 +59,8 @@ public:
   material_id add(material m) {
     const std::string who = "granulartriax::material_table: material '" + m.name + "': ";
     if (!(m.youngs_modulus > 0) || !std::isfinite(m.youngs_modulus))
-      throw config_error(who + "Young's modulus must be positive, got " + std::to_string(m.youngs_modulus) + " Pa");
+      throw config_error(who + "Young's modulus must be positive, got " + std::to_string(m.youngs_modulus) +
+                         " Pa");
     if (!(m.poisson_ratio > -1 && m.poisson_ratio < 0.5))
       throw config_error(who + "Poisson ratio must lie in (-1, 0.5), got " + std::to_string(m.poisson_ratio));
     if (!(m.density > 0) || !std::isfinite(m.density))
@@ -84,10 +85,11 @@ public:
   void set_pair(material_id a, material_id b, pair_properties p) {
     check_id(a);
     check_id(b);
-    const std::string who = "granulartriax::material_table: pair '" + m_materials[a].name + "'-'" +
-                            m_materials[b].name + "': ";
+    const std::string who =
+        "granulartriax::material_table: pair '" + m_materials[a].name + "'-'" + m_materials[b].name + "': ";
     if (!(p.restitution > 0 && p.restitution <= 1))
-      throw config_error(who + "coefficient of restitution must lie in (0, 1], got " + std::to_string(p.restitution));
+      throw config_error(who + "coefficient of restitution must lie in (0, 1], got " +
+                         std::to_string(p.restitution));
     if (!(p.static_friction >= 0) || !std::isfinite(p.static_friction))
       throw config_error(who + "static friction must be >= 0, got " + std::to_string(p.static_friction));
     if (!(p.rolling_friction >= 0) || !std::isfinite(p.rolling_friction))
@@ -99,7 +101,10 @@ public:
   }
 
   [[nodiscard]] std::size_t size() const noexcept { return m_materials.size(); }
-  [[nodiscard]] const material& operator[](material_id a) const { check_id(a); return m_materials[a]; }
+  [[nodiscard]] const material& operator[](material_id a) const {
+    check_id(a);
+    return m_materials[a];
+  }
   [[nodiscard]] const pair_properties& pair(material_id a, material_id b) const {
     return m_props[a * size() + b];
   }
@@ -137,8 +142,8 @@ private:
         pair_constants& c = m_constants[a * n + b];
         c.effective_youngs = 1 / ((1 - i.poisson_ratio * i.poisson_ratio) / i.youngs_modulus +
                                   (1 - j.poisson_ratio * j.poisson_ratio) / j.youngs_modulus);
-        c.effective_shear = 1 / ((2 - i.poisson_ratio) / i.shear_modulus() +
-                                 (2 - j.poisson_ratio) / j.shear_modulus());
+        c.effective_shear =
+            1 / ((2 - i.poisson_ratio) / i.shear_modulus() + (2 - j.poisson_ratio) / j.shear_modulus());
         c.beta = restitution_beta(p.restitution);
         c.static_friction = p.static_friction;
         c.rolling_friction = p.rolling_friction;
@@ -152,4 +157,4 @@ private:
   std::vector<pair_constants> m_constants;
 };
 
-} // namespace granulartriax::material
+}  // namespace granulartriax::material

@@ -46,4 +46,4 @@ inline paper_materials paper_table_1(real glass_youngs_scale = 1) {
   return p;
 }
 
-} // namespace granulartriax::material
+}  // namespace granulartriax::material

@@ -16,10 +16,10 @@ namespace granulartriax::membrane {
 
 /// What build() added.
 struct build_result {
-  index_t first = 0;          ///< slot of the first membrane particle (until the next re-sort)
-  index_t last = 0;           ///< one past the last slot
-  std::size_t first_bond = 0; ///< index of the first new bond in the bond list
-  std::size_t bonds = 0;      ///< bonds formed
+  index_t first = 0;           ///< slot of the first membrane particle (until the next re-sort)
+  index_t last = 0;            ///< one past the last slot
+  std::size_t first_bond = 0;  ///< index of the first new bond in the bond list
+  std::size_t bonds = 0;       ///< bonds formed
   [[nodiscard]] std::size_t particles() const noexcept { return last - first; }
 };
 
@@ -42,9 +42,10 @@ build_result build(Sim& sim, const B& builder, bond::bond_list& bonds) {
   const real factor = builder.bond_formation_factor();
   const std::size_t formed = probe.form_within(scratch, factor, 0, static_cast<index_t>(scratch.size()));
   if (formed != builder.expected_bonds())
-    throw config_error("granulartriax::membrane::build: bond_formation_factor " + std::to_string(factor) + " bonds " +
-                       std::to_string(formed) + " pairs, but the lattice has " + std::to_string(builder.expected_bonds()) +
-                       " first-neighbour pairs (a factor too small misses neighbours, too large bonds second neighbours)");
+    throw config_error(
+        "granulartriax::membrane::build: bond_formation_factor " + std::to_string(factor) + " bonds " +
+        std::to_string(formed) + " pairs, but the lattice has " + std::to_string(builder.expected_bonds()) +
+        " first-neighbour pairs (a factor too small misses neighbours, too large bonds second neighbours)");
   build_result r;
   r.first = static_cast<index_t>(sim.particles().size());
   for (const auto& p : ps) sim.add_particle(p);
@@ -56,4 +57,4 @@ build_result build(Sim& sim, const B& builder, bond::bond_list& bonds) {
   return r;
 }
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

@@ -38,12 +38,12 @@ concept MembraneBuilder = requires(const B b, const storage::particle_store& s) 
 /// Where the triaxial protocol asks for its membrane: a cylinder about a vertical axis, from the
 /// bottom ring's centres to the top ring's. SI units.
 struct membrane_cylinder {
-  real radius = 0;              ///< of the cylinder through the particle centres [m]
-  real z_bottom = 0, z_top = 0; ///< centre heights of the bottom and top rings [m]
-  real particle_radius = 0;     ///< r_m [m]
-  real centre_x = 0, centre_y = 0; ///< the axis [m]
+  real radius = 0;                  ///< of the cylinder through the particle centres [m]
+  real z_bottom = 0, z_top = 0;     ///< centre heights of the bottom and top rings [m]
+  real particle_radius = 0;         ///< r_m [m]
+  real centre_x = 0, centre_y = 0;  ///< the axis [m]
   material::material_id material = 0;
-  std::int32_t species = 0;     ///< label written to snapshots
+  std::int32_t species = 0;  ///< label written to snapshots
 };
 
 /// CylinderMembraneBuilder: a MembraneBuilder the triaxial protocol lays around its specimen.
@@ -58,11 +58,11 @@ struct membrane_cylinder {
 ///    membrane keeps half of it from the clamped end rings).
 /// Models: hexagonal_membrane.
 template <class B>
-concept CylinderMembraneBuilder =
-    MembraneBuilder<B> && requires(const B b, const membrane_cylinder& c, index_t first) {
-      { B::around(c) } -> std::same_as<B>;
-      { b.triangles(first) } -> std::same_as<std::vector<std::array<index_t, 3>>>;
-      { b.ring_pitch() } -> std::convertible_to<real>;
-    };
+concept CylinderMembraneBuilder = MembraneBuilder<B> &&
+    requires(const B b, const membrane_cylinder& c, index_t first) {
+  { B::around(c) } -> std::same_as<B>;
+  { b.triangles(first) } -> std::same_as<std::vector<std::array<index_t, 3>>>;
+  { b.ring_pitch() } -> std::convertible_to<real>;
+};
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

@@ -19,12 +19,12 @@ namespace granulartriax::membrane {
 
 /// A flat strip of membrane particles in the plane z = origin.z. SI units.
 struct hexagonal_strip_params {
-  real length = 8e-3;            ///< L: gauge length along x, between the grips [m]
-  real width = 4e-3;             ///< W: width along y [m]
-  real particle_radius = 0.5e-3; ///< r_m [m]; the lattice spacing is 2 r_m
-  vec3 origin = vec3::Zero();    ///< centre of the first particle of the first row [m]
+  real length = 8e-3;             ///< L: gauge length along x, between the grips [m]
+  real width = 4e-3;              ///< W: width along y [m]
+  real particle_radius = 0.5e-3;  ///< r_m [m]; the lattice spacing is 2 r_m
+  vec3 origin = vec3::Zero();     ///< centre of the first particle of the first row [m]
   material::material_id material = 0;
-  real bond_formation_factor = 1.5; ///< bonds within factor (r_i + r_j), as the cylinder
+  real bond_formation_factor = 1.5;  ///< bonds within factor (r_i + r_j), as the cylinder
   /// Flags of the first particle of every row (the fixed grip): fixed, and tagged like the
   /// bottom ring of a cylindrical membrane, as both are clamped edges.
   std::uint32_t left_grip_groups = storage::group_fixed | storage::group_bottom_ring;
@@ -35,14 +35,14 @@ struct hexagonal_strip_params {
 
 /// The strip's lattice in numbers.
 struct strip_layout {
-  std::size_t rows = 0;        ///< rows along x, round(W / row_pitch)
-  std::size_t per_row = 0;     ///< particles per row, round(L / spacing) + 1
-  std::size_t particles = 0;   ///< rows x per_row
-  std::size_t bonds = 0;       ///< first-neighbour pairs: rows (per_row - 1) + (rows - 1)(2 per_row - 1)
-  real spacing = 0;            ///< a = 2 r_m, centre distance along a row [m]
-  real row_pitch = 0;          ///< sqrt(3)/2 a, distance between rows [m]
-  real width = 0;              ///< rows x row_pitch, the width of continuum the rows stand for [m]
-  real gauge_length = 0;       ///< (per_row - 1) a, distance between the two grips of every row [m]
+  std::size_t rows = 0;       ///< rows along x, round(W / row_pitch)
+  std::size_t per_row = 0;    ///< particles per row, round(L / spacing) + 1
+  std::size_t particles = 0;  ///< rows x per_row
+  std::size_t bonds = 0;      ///< first-neighbour pairs: rows (per_row - 1) + (rows - 1)(2 per_row - 1)
+  real spacing = 0;           ///< a = 2 r_m, centre distance along a row [m]
+  real row_pitch = 0;         ///< sqrt(3)/2 a, distance between rows [m]
+  real width = 0;             ///< rows x row_pitch, the width of continuum the rows stand for [m]
+  real gauge_length = 0;      ///< (per_row - 1) a, distance between the two grips of every row [m]
 };
 
 /// Lays out a strip of the membrane lattice with bonds along its length: rows parallel to x
@@ -60,23 +60,26 @@ public:
   explicit hexagonal_strip(hexagonal_strip_params p) : m_p(p) {
     const std::string who = "granulartriax::membrane::hexagonal_strip: ";
     if (!(p.particle_radius > 0) || !std::isfinite(p.particle_radius))
-      throw config_error(who + "particle_radius must be positive, got " + std::to_string(p.particle_radius) + " m");
+      throw config_error(who + "particle_radius must be positive, got " + std::to_string(p.particle_radius) +
+                         " m");
     const real a = 2 * p.particle_radius, h = std::sqrt(real(3)) / 2 * a;
     if (!(p.length >= a / 2) || !std::isfinite(p.length))
-      throw config_error(who + "length must be at least half a lattice spacing (" + std::to_string(a / 2) + " m), got " +
-                         std::to_string(p.length) + " m");
+      throw config_error(who + "length must be at least half a lattice spacing (" + std::to_string(a / 2) +
+                         " m), got " + std::to_string(p.length) + " m");
     if (!(p.width >= h / 2) || !std::isfinite(p.width))
-      throw config_error(who + "width must be at least half a row pitch (" + std::to_string(h / 2) + " m), got " +
-                         std::to_string(p.width) + " m");
+      throw config_error(who + "width must be at least half a row pitch (" + std::to_string(h / 2) +
+                         " m), got " + std::to_string(p.width) + " m");
     if (!p.origin.allFinite()) throw config_error(who + "origin must be finite");
     if (!(p.bond_formation_factor > 0) || !std::isfinite(p.bond_formation_factor))
-      throw config_error(who + "bond_formation_factor must be positive, got " + std::to_string(p.bond_formation_factor));
+      throw config_error(who + "bond_formation_factor must be positive, got " +
+                         std::to_string(p.bond_formation_factor));
     m_layout.spacing = a;
     m_layout.row_pitch = h;
     m_layout.rows = static_cast<std::size_t>(std::round(p.width / h));
     m_layout.per_row = static_cast<std::size_t>(std::round(p.length / a)) + 1;
     m_layout.particles = m_layout.rows * m_layout.per_row;
-    m_layout.bonds = m_layout.rows * (m_layout.per_row - 1) + (m_layout.rows - 1) * (2 * m_layout.per_row - 1);
+    m_layout.bonds =
+        m_layout.rows * (m_layout.per_row - 1) + (m_layout.rows - 1) * (2 * m_layout.per_row - 1);
     m_layout.width = static_cast<real>(m_layout.rows) * h;
     m_layout.gauge_length = static_cast<real>(m_layout.per_row - 1) * a;
   }
@@ -116,4 +119,4 @@ private:
 
 static_assert(MembraneBuilder<hexagonal_strip>);
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

@@ -15,10 +15,10 @@ namespace granulartriax::membrane {
 /// In-plane elastic constants of a membrane, per unit thickness times thickness: forces per
 /// unit length (a sheet of Young's modulus E and thickness t has youngs_thickness = E t).
 struct lattice_moduli {
-  real youngs_thickness = 0; ///< E t [N/m]
-  real poisson_ratio = 0;    ///< nu [-] (in-plane)
-  real shear_thickness = 0;  ///< mu t = G t [N/m]
-  real lame_thickness = 0;   ///< lambda t [N/m] (two-dimensional Lame constant)
+  real youngs_thickness = 0;  ///< E t [N/m]
+  real poisson_ratio = 0;     ///< nu [-] (in-plane)
+  real shear_thickness = 0;   ///< mu t = G t [N/m]
+  real lame_thickness = 0;    ///< lambda t [N/m] (two-dimensional Lame constant)
 };
 
 /// Constants of the triangular lattice of equal bonds (each particle bonded to its six
@@ -55,4 +55,4 @@ struct lattice_moduli {
   return m.youngs_thickness * width / length;
 }
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

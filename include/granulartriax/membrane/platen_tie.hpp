@@ -42,10 +42,12 @@ template <class Sim>
 void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_plane, bool apply_now = true) {
   const std::string who = "granulartriax::membrane::tie_rings_to_platens: ";
   if (bottom_plane >= sim.planes() || top_plane >= sim.planes())
-    throw config_error(who + "plane index " + std::to_string(bottom_plane >= sim.planes() ? bottom_plane : top_plane) +
+    throw config_error(who + "plane index " +
+                       std::to_string(bottom_plane >= sim.planes() ? bottom_plane : top_plane) +
                        " is out of range: the simulation has " + std::to_string(sim.planes()) + " planes");
   const storage::particle_store& s = sim.particles();
-  for (const std::uint32_t ring : {std::uint32_t(storage::group_bottom_ring), std::uint32_t(storage::group_top_ring)}) {
+  for (const std::uint32_t ring :
+       {std::uint32_t(storage::group_bottom_ring), std::uint32_t(storage::group_top_ring)}) {
     std::size_t count = 0;
     for (std::size_t k = 0; k < s.size(); ++k) {
       if (!(s.groups[k] & ring)) continue;
@@ -54,8 +56,9 @@ void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_pl
         throw config_error(who + "ring particle " + std::to_string(s.id[k]) + " is not flagged group_fixed");
     }
     if (count == 0)
-      throw config_error(who + std::string(ring == storage::group_bottom_ring ? "no particle carries group_bottom_ring"
-                                                                               : "no particle carries group_top_ring"));
+      throw config_error(who + std::string(ring == storage::group_bottom_ring
+                                               ? "no particle carries group_bottom_ring"
+                                               : "no particle carries group_top_ring"));
   }
   auto tie = [bottom_plane, top_plane](Sim& sm) {
     set_group_velocity(sm.particles(), storage::group_bottom_ring, sm.plane(bottom_plane).velocity);
@@ -65,4 +68,4 @@ void tie_rings_to_platens(Sim& sim, std::size_t bottom_plane, std::size_t top_pl
   sim.add_force_hook(tie, "ties");
 }
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

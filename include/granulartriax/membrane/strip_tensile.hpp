@@ -42,9 +42,9 @@ struct strip_tensile_params {
   /// spin), so it damps oscillations and vanishes both in a uniform quasi-static pull and at rest:
   /// it does not enter the measured force.
   real damping_ratio = 1;
-  real time_step_fraction = 0.5;   ///< time step over the membrane particles' Rayleigh step [-]
-  std::size_t curve_points = 20;   ///< points of the force-extension curve during the pull
-  int threads = 1;                 ///< OpenMP threads of the simulation
+  real time_step_fraction = 0.5;  ///< time step over the membrane particles' Rayleigh step [-]
+  std::size_t curve_points = 20;  ///< points of the force-extension curve during the pull
+  int threads = 1;                ///< OpenMP threads of the simulation
 };
 
 /// What the tensile test measured, beside what the lattice theory predicts.
@@ -78,11 +78,15 @@ template <class Policies = simulation::default_policies>
 strip_tensile_result strip_tensile(const material::material_table& materials, const strip_tensile_params& p) {
   const std::string who = "granulartriax::membrane::strip_tensile: ";
   if (!(p.strain > 0) || !std::isfinite(p.strain)) throw config_error(who + "strain must be positive");
-  if (!(p.loading_periods > 0) || !std::isfinite(p.loading_periods)) throw config_error(who + "loading_periods must be positive");
-  if (!(p.hold_periods >= 0) || !std::isfinite(p.hold_periods)) throw config_error(who + "hold_periods must be >= 0");
-  if (!(p.damping_ratio >= 0) || !std::isfinite(p.damping_ratio)) throw config_error(who + "damping_ratio must be >= 0");
+  if (!(p.loading_periods > 0) || !std::isfinite(p.loading_periods))
+    throw config_error(who + "loading_periods must be positive");
+  if (!(p.hold_periods >= 0) || !std::isfinite(p.hold_periods))
+    throw config_error(who + "hold_periods must be >= 0");
+  if (!(p.damping_ratio >= 0) || !std::isfinite(p.damping_ratio))
+    throw config_error(who + "damping_ratio must be >= 0");
   if (!(p.time_step_fraction > 0)) throw config_error(who + "time_step_fraction must be positive");
-  if (p.strip.material >= materials.size()) throw config_error(who + "strip.material is not in the material table");
+  if (p.strip.material >= materials.size())
+    throw config_error(who + "strip.material is not in the material table");
   p.law.validate();
 
   const hexagonal_strip strip(p.strip);
@@ -94,7 +98,8 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
 
   const auto& mat = materials[p.strip.material];
   const real r = p.strip.particle_radius, a = out.layout.spacing;
-  out.time_step = p.time_step_fraction * integrate::rayleigh_time_step(r, mat.youngs_modulus, mat.poisson_ratio, mat.density);
+  out.time_step = p.time_step_fraction *
+                  integrate::rayleigh_time_step(r, mat.youngs_modulus, mat.poisson_ratio, mat.density);
   const real mass = mat.density * 4 / 3 * std::numbers::pi_v<real> * r * r * r;
   const real areal_density = mass / (a * out.layout.row_pitch);
   const real wave_speed = std::sqrt(out.moduli.youngs_thickness / areal_density);
@@ -103,19 +108,22 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
   out.first_period = 2 * std::numbers::pi_v<real> / omega1;
   const real drag = 2 * p.damping_ratio * omega1;
 
-  simulation::simulation<Policies> sim(materials, {.time_step = out.time_step, .gravity = vec3::Zero(),
-                                                   .max_time_step_fraction = std::max<real>(0.5, p.time_step_fraction),
-                                                   .threads = p.threads});
+  simulation::simulation<Policies> sim(materials,
+                                       {.time_step = out.time_step,
+                                        .gravity = vec3::Zero(),
+                                        .max_time_step_fraction = std::max<real>(0.5, p.time_step_fraction),
+                                        .threads = p.threads});
   bond::bond_list bonds;
   out.bonds = build(sim, strip, bonds).bonds;
   bond::attach(sim, bonds, p.law);
 
-  const std::size_t load_steps =
-      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(p.loading_periods * out.first_period / out.time_step)));
-  const std::size_t hold_steps = static_cast<std::size_t>(std::ceil(p.hold_periods * out.first_period / out.time_step));
+  const std::size_t load_steps = std::max<std::size_t>(
+      1, static_cast<std::size_t>(std::ceil(p.loading_periods * out.first_period / out.time_step)));
+  const std::size_t hold_steps =
+      static_cast<std::size_t>(std::ceil(p.hold_periods * out.first_period / out.time_step));
   const real target = p.strain * length;
   const real speed = target / (static_cast<real>(load_steps) * out.time_step);
-  const real x0 = p.strip.origin.x() + a / 4; // mean x of the zig-zag left grip
+  const real x0 = p.strip.origin.x() + a / 4;  // mean x of the zig-zag left grip
   real grip_speed = speed;
   sim.add_force_hook([&grip_speed, drag, x0, length](simulation::simulation<Policies>& s) {
     storage::particle_store& st = s.particles();
@@ -132,8 +140,8 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
     const storage::particle_store& st = sim.particles();
     real f = 0, g = 0;
     for (std::size_t k = 0; k < st.size(); ++k) {
-      if (st.groups[k] & storage::group_top_ring) f -= st.force.x[k];   // what the grip must pull
-      if (st.groups[k] & storage::group_bottom_ring) g += st.force.x[k]; // what the fixed grip holds back
+      if (st.groups[k] & storage::group_top_ring) f -= st.force.x[k];     // what the grip must pull
+      if (st.groups[k] & storage::group_bottom_ring) g += st.force.x[k];  // what the fixed grip holds back
     }
     return std::pair<real, real>(f, g);
   };
@@ -142,7 +150,10 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
     real x = 0;
     std::size_t n = 0;
     for (std::size_t k = 0; k < st.size(); ++k)
-      if (st.groups[k] & storage::group_top_ring) { x += st.position.x[k]; ++n; }
+      if (st.groups[k] & storage::group_top_ring) {
+        x += st.position.x[k];
+        ++n;
+      }
     return x / static_cast<real>(n);
   };
   const real x_right0 = extension();
@@ -170,8 +181,10 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
   const std::size_t n = out.curve_force.size(), start = n / 2;
   real sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t k = start; k < n; ++k) {
-    sx += out.curve_extension[k]; sy += out.curve_force[k];
-    sxx += out.curve_extension[k] * out.curve_extension[k]; sxy += out.curve_extension[k] * out.curve_force[k];
+    sx += out.curve_extension[k];
+    sy += out.curve_force[k];
+    sxx += out.curve_extension[k] * out.curve_extension[k];
+    sxy += out.curve_extension[k] * out.curve_force[k];
   }
   const real m = static_cast<real>(n - start);
   const real den = m * sxx - sx * sx;
@@ -179,4 +192,4 @@ strip_tensile_result strip_tensile(const material::material_table& materials, co
   return out;
 }
 
-} // namespace granulartriax::membrane
+}  // namespace granulartriax::membrane

@@ -22,4 +22,4 @@ inline std::vector<std::pair<index_t, index_t>> brute_force_pairs(const storage:
   return out;
 }
 
-} // namespace granulartriax::neighbour
+}  // namespace granulartriax::neighbour

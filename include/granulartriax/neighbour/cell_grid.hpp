@@ -64,7 +64,7 @@ public:
     for (int k = 0; k < m_levels_used; ++k) {
       cell_level& l = m_levels[k];
       real h = 2 * l.max_radius + skin;
-      if (l.max_radius == 0) h = extent.maxCoeff() + skin; // empty level: one cell
+      if (l.max_radius == 0) h = extent.maxCoeff() + skin;  // empty level: one cell
       // A particle that flew far away must not make the grid huge: at most ~8 cells per particle.
       const real min_h = std::cbrt(extent.prod() / (8.0 * static_cast<real>(n) + 1));
       h = std::max(h, min_h);
@@ -85,7 +85,8 @@ public:
     for (std::size_t i = 0; i < n; ++i) {
       const cell_level& l = m_levels[m_level_of[i]];
       m_cell_of[i] = static_cast<index_t>(linear_cell(l, s.position(i)));
-      m_coarse_layer_of[i] = static_cast<index_t>(clamped_cell((s.position.z[i] - m_lo[2]) / coarse.cell_size, 0, coarse.dims[2] - 1));
+      m_coarse_layer_of[i] = static_cast<index_t>(
+          clamped_cell((s.position.z[i] - m_lo[2]) / coarse.cell_size, 0, coarse.dims[2] - 1));
     }
     for (std::size_t i = 0; i < n; ++i) ++m_levels[m_level_of[i]].cell_start[m_cell_of[i] + 1];
     for (int k = 0; k < m_levels_used; ++k) {
@@ -155,8 +156,7 @@ private:
 
   [[nodiscard]] std::int64_t linear_cell(const cell_level& l, const vec3& x) const {
     std::array<std::int64_t, 3> c{};
-    for (int a = 0; a < 3; ++a)
-      c[a] = clamped_cell((x[a] - m_lo[a]) / l.cell_size, 0, l.dims[a] - 1);
+    for (int a = 0; a < 3; ++a) c[a] = clamped_cell((x[a] - m_lo[a]) / l.cell_size, 0, l.dims[a] - 1);
     return (c[2] * l.dims[1] + c[1]) * l.dims[0] + c[0];
   }
 
@@ -168,4 +168,4 @@ private:
   std::vector<index_t> m_fill;
 };
 
-} // namespace granulartriax::neighbour
+}  // namespace granulartriax::neighbour

@@ -2,12 +2,13 @@
 // The NeighbourList role as a C++20 concept: what the simulation and its kernels read of a list.
 #pragma once
 
-#include <concepts>
-#include <cstddef>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/cell_grid.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <concepts>
+#include <cstddef>
 #include <vector>
 
 namespace granulartriax::neighbour {

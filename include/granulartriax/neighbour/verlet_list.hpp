@@ -46,7 +46,9 @@ public:
   [[nodiscard]] const cell_grid& grid() const noexcept { return m_grid; }
 
   /// Whether the list was last built for a store of this size: moved_beyond_half_skin() needs it.
-  [[nodiscard]] bool built_for(const storage::particle_store& s) const noexcept { return m_x0.size() == s.size(); }
+  [[nodiscard]] bool built_for(const storage::particle_store& s) const noexcept {
+    return m_x0.size() == s.size();
+  }
 
   /// How many of particles [begin, end) moved more than skin/2 since the last build (built_for()
   /// must hold). An integer count, which the compiler vectorises (a floating-point max is not
@@ -70,9 +72,10 @@ public:
 
   /// The largest squared distance [m^2] any of particles [begin, end) moved since the last build
   /// (built_for() must hold), 0 for none: the squares moved_beyond_half_skin() compares.
-  [[nodiscard]] real largest_move2(const storage::particle_store& s, std::size_t begin, std::size_t end) const {
-    return largest_norm2(s.position.x.data(), s.position.y.data(), s.position.z.data(), m_x0.data(), m_y0.data(),
-                         m_z0.data(), begin, end);
+  [[nodiscard]] real largest_move2(const storage::particle_store& s, std::size_t begin,
+                                   std::size_t end) const {
+    return largest_norm2(s.position.x.data(), s.position.y.data(), s.position.z.data(), m_x0.data(),
+                         m_y0.data(), m_z0.data(), begin, end);
   }
 
   /// The largest |coordinate| [m] of the positions at the last build (0 before one).
@@ -154,9 +157,10 @@ public:
     r.expect_tag("NBRS");
     const real skin = r.get<real>("neighbour skin");
     const auto h = static_cast<std::size_t>(r.get<std::uint64_t>("history size"));
-    if (h != m_history_size) r.fail("history size", "the checkpoint keeps " + std::to_string(h) +
-                                                       " history values per contact, this contact law " +
-                                                       std::to_string(m_history_size));
+    if (h != m_history_size)
+      r.fail("history size", "the checkpoint keeps " + std::to_string(h) +
+                                 " history values per contact, this contact law " +
+                                 std::to_string(m_history_size));
     if (!(skin > 0) || !std::isfinite(skin)) r.fail("neighbour skin", "not a positive finite length");
     const auto rebuilds = static_cast<std::size_t>(r.get<std::uint64_t>("rebuilds"));
     const std::size_t n = s.size();
@@ -170,8 +174,9 @@ public:
     if (l.offsets.front() != 0 || l.offsets.back() != l.neighbours.size())
       r.fail("neighbour offsets", "rows do not cover the neighbours");
     for (std::size_t i = 0; i < n; ++i)
-      if (l.offsets[i] > l.offsets[i + 1]) r.fail("neighbour offsets", "row " + std::to_string(i) + " ends before it begins");
-    // Rows as build() makes them: sorted, without the particle itself (update_touched relies on it).
+      if (l.offsets[i] > l.offsets[i + 1])
+        r.fail("neighbour offsets", "row " + std::to_string(i) + " ends before it begins");
+    // Rows as build() makes them: sorted, without the particle itself (thread_plan::update() relies on it).
     for (std::size_t i = 0; i < n; ++i)
       for (index_t k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {
         const index_t j = l.neighbours[k];
@@ -270,4 +275,4 @@ private:
 
 static_assert(NeighbourList<verlet_list>);
 
-} // namespace granulartriax::neighbour
+}  // namespace granulartriax::neighbour

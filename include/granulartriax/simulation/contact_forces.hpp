@@ -16,12 +16,12 @@ namespace granulartriax::simulation {
 
 /// One pair contact as seen now.
 struct contact_view {
-  index_t i = 0, j = 0;       ///< store slots of the two particles
-  vec3 point;                 ///< contact point, at lever_i from i along -normal [m]
-  vec3 normal;                ///< unit normal from j to i [-]
-  real overlap = 0;           ///< [m]
-  vec3 force;                 ///< force on i [N] (j receives minus it)
-  real normal_force = 0;      ///< force . normal [N]
+  index_t i = 0, j = 0;   ///< store slots of the two particles
+  vec3 point;             ///< contact point, at lever_i from i along -normal [m]
+  vec3 normal;            ///< unit normal from j to i [-]
+  real overlap = 0;       ///< [m]
+  vec3 force;             ///< force on i [N] (j receives minus it)
+  real normal_force = 0;  ///< force . normal [N]
 };
 
 /// Calls visit(const contact_view&) for every touching pair of the neighbour list of `sim`
@@ -65,4 +65,4 @@ void for_each_contact(const Sim& sim, Visit&& visit) {
   }
 }
 
-} // namespace granulartriax::simulation
+}  // namespace granulartriax::simulation

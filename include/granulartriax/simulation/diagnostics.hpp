@@ -32,4 +32,4 @@ inline real hertz_energy(real effective_youngs, real radius, real overlap) {
   return 8.0 / 15.0 * effective_youngs * std::sqrt(radius) * overlap * overlap * std::sqrt(overlap);
 }
 
-} // namespace granulartriax::simulation
+}  // namespace granulartriax::simulation

@@ -4,15 +4,16 @@
 // particle then moved skin/2 since the neighbour list was built.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <cstddef>
 #include <granulartriax/core/threads.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/concepts.hpp>
 #include <granulartriax/simulation/fault_check.hpp>
 #include <granulartriax/simulation/thread_plan.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <span>
 #include <utility>
 

@@ -3,16 +3,17 @@
 // particles beyond the domain or max_speed, and the messages that name the culprit.
 #pragma once
 
-#include <algorithm>
-#include <bit>
-#include <cmath>
-#include <cstddef>
-#include <cstdint>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/simulation/params.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 

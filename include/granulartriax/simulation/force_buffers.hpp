@@ -3,9 +3,6 @@
 // side buffers, force columns, statistics), sized once and grown only between steps.
 #pragma once
 
-#include <algorithm>
-#include <bit>
-#include <cstddef>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
@@ -14,6 +11,10 @@
 #include <granulartriax/simulation/fault_check.hpp>
 #include <granulartriax/simulation/step_profile.hpp>
 #include <granulartriax/storage/aligned_vector.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <cstddef>
 #include <vector>
 
 namespace granulartriax::simulation {

@@ -2,8 +2,9 @@
 // simulation_params: the settings of a simulation (time step, gravity, skin, fault limits).
 #pragma once
 
-#include <cstddef>
 #include <granulartriax/core/types.hpp>
+
+#include <cstddef>
 #include <limits>
 
 namespace granulartriax::simulation {

@@ -5,14 +5,6 @@
 // the drift ahead (drift_ahead), the fault check, the time-step check and the spatial re-sort.
 #pragma once
 
-#include <algorithm>
-#include <bit>
-#include <chrono>
-#include <cmath>
-#include <cstddef>
-#include <cstdint>
-#include <cstdio>
-#include <functional>
 #include <granulartriax/contact/concepts.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
 #include <granulartriax/core/assert.hpp>
@@ -37,6 +29,15 @@
 #include <granulartriax/simulation/time_step_check.hpp>
 #include <granulartriax/simulation/wall_set.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <functional>
 #include <limits>
 #include <span>
 #include <string>

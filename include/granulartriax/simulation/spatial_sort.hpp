@@ -3,10 +3,11 @@
 // memory (counting sorts by cell of the neighbour grid).
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/cell_grid.hpp>
+
+#include <array>
+#include <cstddef>
 #include <vector>
 
 namespace granulartriax::simulation {

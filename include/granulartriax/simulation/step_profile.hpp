@@ -28,7 +28,7 @@ struct step_profile {
   /// thread's kernels are done (on one thread only the two clock reads around the barrier that
   /// is not there); and then the same for its block's particles that other threads add to. A
   /// thread that waits long beside one that hardly waits has the lighter block: its rows hold
-  /// fewer contacts (the store's order decides; simulation::resort()).
+  /// fewer contacts (the store's order decides; spatial_sort).
   struct thread_time {
     double kernels = 0;
     double waiting = 0;
@@ -38,13 +38,13 @@ struct step_profile {
   std::size_t steps = 0;
   /// Steps whose half kick and drift the step before did, in its forces pass (simulation::run()).
   std::size_t drifted_ahead = 0;
-  double integrate = 0;   ///< both half kicks, the drift and moving the walls [s]
-  double neighbours = 0;  ///< the rebuild check, rebuilds and re-sorts of the neighbour list, and
-                          ///< the preparation after particles or walls were added [s]
-  double contacts = 0;    ///< gravity, particle-particle and particle-wall contacts [s]
-  double checks = 0;      ///< fault checks (overlap, finiteness, domain, speed) [s]
-  double observers = 0;   ///< observers (records, snapshots, user code) [s]
-  std::vector<hook_time> hooks;  ///< each force hook, in the order they were added [s]
+  double integrate = 0;              ///< both half kicks, the drift and moving the walls [s]
+  double neighbours = 0;             ///< the rebuild check, rebuilds and re-sorts of the neighbour list, and
+                                     ///< the preparation after particles or walls were added [s]
+  double contacts = 0;               ///< gravity, particle-particle and particle-wall contacts [s]
+  double checks = 0;                 ///< fault checks (overlap, finiteness, domain, speed) [s]
+  double observers = 0;              ///< observers (records, snapshots, user code) [s]
+  std::vector<hook_time> hooks;      ///< each force hook, in the order they were added [s]
   std::vector<thread_time> threads;  ///< each thread of the contacts phase, by thread number [s]
 
   [[nodiscard]] double hook_seconds() const {
@@ -70,7 +70,9 @@ struct step_profile {
     }
     return sum > 0 ? most * static_cast<double>(active_threads()) / sum : 0;
   }
-  [[nodiscard]] double total() const { return integrate + neighbours + contacts + checks + observers + hook_seconds(); }
+  [[nodiscard]] double total() const {
+    return integrate + neighbours + contacts + checks + observers + hook_seconds();
+  }
 
   /// This profile minus an earlier one of the same simulation (hooks added since count whole).
   [[nodiscard]] step_profile since(const step_profile& earlier) const {
@@ -82,7 +84,8 @@ struct step_profile {
     d.contacts -= earlier.contacts;
     d.checks -= earlier.checks;
     d.observers -= earlier.observers;
-    for (std::size_t k = 0; k < earlier.hooks.size() && k < d.hooks.size(); ++k) d.hooks[k].seconds -= earlier.hooks[k].seconds;
+    for (std::size_t k = 0; k < earlier.hooks.size() && k < d.hooks.size(); ++k)
+      d.hooks[k].seconds -= earlier.hooks[k].seconds;
     for (std::size_t t = 0; t < earlier.threads.size() && t < d.threads.size(); ++t) {
       d.threads[t].kernels -= earlier.threads[t].kernels;
       d.threads[t].waiting -= earlier.threads[t].waiting;
@@ -93,8 +96,9 @@ struct step_profile {
 };
 
 /// Seconds from a to b.
-inline double seconds_between(std::chrono::steady_clock::time_point a, std::chrono::steady_clock::time_point b) {
+inline double seconds_between(std::chrono::steady_clock::time_point a,
+                              std::chrono::steady_clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
 
-} // namespace granulartriax::simulation
+}  // namespace granulartriax::simulation

@@ -3,11 +3,12 @@
 // particles each thread's kernels write to.
 #pragma once
 
-#include <algorithm>
-#include <cstddef>
 #include <granulartriax/core/lanes.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/concepts.hpp>
+
+#include <algorithm>
+#include <cstddef>
 #include <utility>
 #include <vector>
 

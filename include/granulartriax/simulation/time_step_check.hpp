@@ -3,8 +3,6 @@
 // warned about where the restitution is off (docs/contact-model.md).
 #pragma once
 
-#include <algorithm>
-#include <cstddef>
 #include <granulartriax/core/engineering.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -12,6 +10,9 @@
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/simulation/params.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <algorithm>
+#include <cstddef>
 #include <limits>
 #include <string>
 #include <vector>

@@ -3,15 +3,16 @@
 // the particles near it and the per-thread loads the force pass sums.
 #pragma once
 
-#include <cmath>
-#include <cstddef>
-#include <cstdint>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/material/material.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <span>
 #include <string>

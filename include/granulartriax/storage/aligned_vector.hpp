@@ -22,15 +22,17 @@ struct aligned_allocator {
   template <class U>
   aligned_allocator(const aligned_allocator<U, Alignment>&) noexcept {}
   T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t{Alignment}));
+    return static_cast<T*>(::operator new (n * sizeof(T), std::align_val_t{Alignment}));
   }
-  void deallocate(T* p, std::size_t) noexcept { ::operator delete(p, std::align_val_t{Alignment}); }
+  void deallocate(T* p, std::size_t) noexcept { ::operator delete (p, std::align_val_t{Alignment}); }
   template <class U>
-  bool operator==(const aligned_allocator<U, Alignment>&) const noexcept { return true; }
+  bool operator==(const aligned_allocator<U, Alignment>&) const noexcept {
+    return true;
+  }
 };
 
 /// Contiguous, cache-line aligned array of T.
 template <class T>
 using aligned_vector = std::vector<T, aligned_allocator<T>>;
 
-} // namespace granulartriax::storage
+}  // namespace granulartriax::storage

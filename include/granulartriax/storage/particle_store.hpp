@@ -21,11 +21,11 @@ namespace granulartriax::storage {
 /// Bit flags classifying particles; a particle may carry several.
 enum group : std::uint32_t {
   group_none = 0,
-  group_glass = 1u << 0,     ///< a specimen grain
-  group_membrane = 1u << 1,  ///< a particle of the bonded membrane
-  group_fixed = 1u << 2,     ///< not integrated (its velocity is prescribed or zero)
-  group_bottom_ring = 1u << 3, ///< membrane ring clamped to the bottom platen
-  group_top_ring = 1u << 4,    ///< membrane ring clamped to the top platen
+  group_glass = 1u << 0,        ///< a specimen grain
+  group_membrane = 1u << 1,     ///< a particle of the bonded membrane
+  group_fixed = 1u << 2,        ///< not integrated (its velocity is prescribed or zero)
+  group_bottom_ring = 1u << 3,  ///< membrane ring clamped to the bottom platen
+  group_top_ring = 1u << 4,     ///< membrane ring clamped to the top platen
 };
 
 /// Three aligned arrays x, y, z holding one 3-vector field.
@@ -33,39 +33,64 @@ struct vec3_field {
   aligned_vector<real> x, y, z;
 
   [[nodiscard]] vec3 operator()(std::size_t i) const { return {x[i], y[i], z[i]}; }
-  void set(std::size_t i, const vec3& v) { x[i] = v.x(); y[i] = v.y(); z[i] = v.z(); }
-  void add(std::size_t i, const vec3& v) { x[i] += v.x(); y[i] += v.y(); z[i] += v.z(); }
-  void push_back(const vec3& v) { x.push_back(v.x()); y.push_back(v.y()); z.push_back(v.z()); }
-  void resize(std::size_t n) { x.resize(n); y.resize(n); z.resize(n); }
-  void reserve(std::size_t n) { x.reserve(n); y.reserve(n); z.reserve(n); }
-  void fill_zero() { std::fill(x.begin(), x.end(), 0.0); std::fill(y.begin(), y.end(), 0.0); std::fill(z.begin(), z.end(), 0.0); }
+  void set(std::size_t i, const vec3& v) {
+    x[i] = v.x();
+    y[i] = v.y();
+    z[i] = v.z();
+  }
+  void add(std::size_t i, const vec3& v) {
+    x[i] += v.x();
+    y[i] += v.y();
+    z[i] += v.z();
+  }
+  void push_back(const vec3& v) {
+    x.push_back(v.x());
+    y.push_back(v.y());
+    z.push_back(v.z());
+  }
+  void resize(std::size_t n) {
+    x.resize(n);
+    y.resize(n);
+    z.resize(n);
+  }
+  void reserve(std::size_t n) {
+    x.reserve(n);
+    y.reserve(n);
+    z.reserve(n);
+  }
+  void fill_zero() {
+    std::fill(x.begin(), x.end(), 0.0);
+    std::fill(y.begin(), y.end(), 0.0);
+    std::fill(z.begin(), z.end(), 0.0);
+  }
 };
 
 /// What a new particle is made of and where it starts.
 struct particle_init {
-  particle_id id = -1;            ///< stable user id; -1 means "next free id"
-  vec3 position = vec3::Zero();   ///< [m]
-  real radius = 0;                ///< [m]
+  particle_id id = -1;           ///< stable user id; -1 means "next free id"
+  vec3 position = vec3::Zero();  ///< [m]
+  real radius = 0;               ///< [m]
   material::material_id material = 0;
   std::uint32_t groups = group_none;
-  std::int32_t species = 0;       ///< user label written to snapshots (e.g. size class)
-  vec3 velocity = vec3::Zero();   ///< [m/s]
-  vec3 angular_velocity = vec3::Zero(); ///< [rad/s]
+  std::int32_t species = 0;              ///< user label written to snapshots (e.g. size class)
+  vec3 velocity = vec3::Zero();          ///< [m/s]
+  vec3 angular_velocity = vec3::Zero();  ///< [rad/s]
 };
 
 /// Structure-of-arrays store of spheres. Index i is the particle's current slot (it changes when
 /// the store is re-sorted); `id[i]` is its stable user id.
 class particle_store {
 public:
-  vec3_field position;          ///< [m]
-  vec3_field velocity;          ///< [m/s]
-  vec3_field angular_velocity;  ///< [rad/s]
-  vec3_field force;             ///< [N], accumulated during a step
-  vec3_field torque;            ///< [N m], accumulated during a step (rolling friction excluded)
-  aligned_vector<real> rolling_torque; ///< magnitude [N m] of the rolling-friction torque, which acts along -omega_hat (eq. 5)
-  aligned_vector<real> radius;       ///< [m]
-  aligned_vector<real> inv_mass;     ///< 1/m [1/kg]
-  aligned_vector<real> inv_inertia;  ///< 1/I [1/(kg m^2)], I = 2/5 m r^2 for a solid sphere
+  vec3_field position;                  ///< [m]
+  vec3_field velocity;                  ///< [m/s]
+  vec3_field angular_velocity;          ///< [rad/s]
+  vec3_field force;                     ///< [N], accumulated during a step
+  vec3_field torque;                    ///< [N m], accumulated during a step (rolling friction excluded)
+  aligned_vector<real> rolling_torque;  ///< magnitude [N m] of the rolling-friction torque, which acts along
+                                        ///< -omega_hat (eq. 5)
+  aligned_vector<real> radius;          ///< [m]
+  aligned_vector<real> inv_mass;        ///< 1/m [1/kg]
+  aligned_vector<real> inv_inertia;     ///< 1/I [1/(kg m^2)], I = 2/5 m r^2 for a solid sphere
   aligned_vector<material::material_id> material;
   aligned_vector<std::uint32_t> groups;
   aligned_vector<std::int32_t> species;
@@ -75,8 +100,14 @@ public:
 
   void reserve(std::size_t n) {
     for (vec3_field* f : vec3_fields()) f->reserve(n);
-    rolling_torque.reserve(n); radius.reserve(n); inv_mass.reserve(n); inv_inertia.reserve(n);
-    material.reserve(n); groups.reserve(n); species.reserve(n); id.reserve(n);
+    rolling_torque.reserve(n);
+    radius.reserve(n);
+    inv_mass.reserve(n);
+    inv_inertia.reserve(n);
+    material.reserve(n);
+    groups.reserve(n);
+    species.reserve(n);
+    id.reserve(n);
   }
 
   /// Adds a solid sphere of the given material's density. Throws config_error on a radius that
@@ -150,8 +181,14 @@ public:
       w.put_array(f->y);
       w.put_array(f->z);
     }
-    w.put_array(rolling_torque); w.put_array(radius); w.put_array(inv_mass); w.put_array(inv_inertia);
-    w.put_array(material); w.put_array(groups); w.put_array(species); w.put_array(id);
+    w.put_array(rolling_torque);
+    w.put_array(radius);
+    w.put_array(inv_mass);
+    w.put_array(inv_inertia);
+    w.put_array(material);
+    w.put_array(groups);
+    w.put_array(species);
+    w.put_array(id);
   }
 
   /// Replaces the store by what save() wrote. Throws io_error naming the field on a stream that
@@ -181,18 +218,22 @@ public:
     std::vector<particle_id> ids(s.id.begin(), s.id.end());
     std::sort(ids.begin(), ids.end());
     if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
-      r.fail("id", "particle id " + std::to_string(*std::adjacent_find(ids.begin(), ids.end())) + " appears twice");
+      r.fail("id",
+             "particle id " + std::to_string(*std::adjacent_find(ids.begin(), ids.end())) + " appears twice");
     for (std::size_t i = 0; i < n; ++i) {
       if (!s.position(i).allFinite() || !s.velocity(i).allFinite() || !s.angular_velocity(i).allFinite() ||
           !s.force(i).allFinite() || !s.torque(i).allFinite() || !std::isfinite(s.rolling_torque[i]))
-        r.fail("position", "particle " + std::to_string(s.id[i]) + " has a non-finite position, velocity or load");
-      if (!(s.radius[i] > 0) || !(s.inv_mass[i] > 0) || !(s.inv_inertia[i] > 0) || !std::isfinite(s.radius[i]) ||
-          !std::isfinite(s.inv_mass[i]) || !std::isfinite(s.inv_inertia[i]))
-        r.fail("radius", "particle " + std::to_string(s.id[i]) + " has a radius, mass or inertia that is not positive");
+        r.fail("position",
+               "particle " + std::to_string(s.id[i]) + " has a non-finite position, velocity or load");
+      if (!(s.radius[i] > 0) || !(s.inv_mass[i] > 0) || !(s.inv_inertia[i] > 0) ||
+          !std::isfinite(s.radius[i]) || !std::isfinite(s.inv_mass[i]) || !std::isfinite(s.inv_inertia[i]))
+        r.fail("radius",
+               "particle " + std::to_string(s.id[i]) + " has a radius, mass or inertia that is not positive");
       if (s.material[i] >= material_count)
-        r.fail("material", "particle " + std::to_string(s.id[i]) + " refers to material " + std::to_string(s.material[i]) +
-                               " of " + std::to_string(material_count));
-      if (s.id[i] >= s.m_next_id) r.fail("next id", "particle id " + std::to_string(s.id[i]) + " is not below the next free id");
+        r.fail("material", "particle " + std::to_string(s.id[i]) + " refers to material " +
+                               std::to_string(s.material[i]) + " of " + std::to_string(material_count));
+      if (s.id[i] >= s.m_next_id)
+        r.fail("next id", "particle id " + std::to_string(s.id[i]) + " is not below the next free id");
     }
     *this = std::move(s);
   }
@@ -210,4 +251,4 @@ private:
   particle_id m_next_id = 0;
 };
 
-} // namespace granulartriax::storage
+}  // namespace granulartriax::storage

@@ -28,14 +28,14 @@ namespace granulartriax::strain {
   const vec3 e1 = b - a, e2 = c - a, e3 = d - a;
   const real six_v = std::abs(e1.dot(e2.cross(e3)));
   if (!(six_v > 0)) return std::numeric_limits<real>::infinity();
-  const vec3 num = e1.squaredNorm() * e2.cross(e3) + e2.squaredNorm() * e3.cross(e1) +
-                   e3.squaredNorm() * e1.cross(e2);
+  const vec3 num =
+      e1.squaredNorm() * e2.cross(e3) + e2.squaredNorm() * e3.cross(e1) + e3.squaredNorm() * e1.cross(e2);
   // Twice the face areas: |e1 x e2|, |e2 x e3|, |e3 x e1|, |(c - b) x (d - b)|.
-  const real two_s = e1.cross(e2).norm() + e2.cross(e3).norm() + e3.cross(e1).norm() +
-                     (c - b).cross(d - b).norm();
+  const real two_s =
+      e1.cross(e2).norm() + e2.cross(e3).norm() + e3.cross(e1).norm() + (c - b).cross(d - b).norm();
   // V = six_v / 6, S = two_s / 2: |num| S / (108 V^2) = |num| two_s / (6 six_v^2).
   const real ratio = num.norm() * two_s / (6 * six_v * six_v);
   return std::isfinite(ratio) ? ratio : std::numeric_limits<real>::infinity();
 }
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

@@ -22,11 +22,10 @@ namespace granulartriax::strain {
 /// Throws config_error as delaunay_mesh and delaunay_mesh::match do.
 /// \tparam Estimator a StrainEstimator
 template <StrainEstimator Estimator = element_average>
-[[nodiscard]] particle_strain compute_strain(std::span<const particle_id> reference_ids,
-                                             std::span<const vec3> reference,
-                                             std::span<const particle_id> current_ids,
-                                             std::span<const vec3> current, const Estimator& est = {},
-                                             const mesh_options& options = {}) {
+[[nodiscard]] particle_strain
+compute_strain(std::span<const particle_id> reference_ids, std::span<const vec3> reference,
+               std::span<const particle_id> current_ids, std::span<const vec3> current,
+               const Estimator& est = {}, const mesh_options& options = {}) {
   const delaunay_mesh mesh(reference_ids, reference, options);
   const std::vector<vec3> x = mesh.match(current_ids, current);
   return est.estimate(mesh, x);
@@ -42,4 +41,4 @@ template <StrainEstimator Estimator = element_average>
                         est, options);
 }
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

@@ -30,4 +30,4 @@ concept StrainEstimator = requires(const T est, const delaunay_mesh& mesh, std::
   { T::name } -> std::convertible_to<std::string_view>;
 };
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

@@ -14,10 +14,10 @@
 #include <CGAL/Delaunay_triangulation_cell_base_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Spatial_sort_traits_adapter_3.h>
-#include <CGAL/spatial_sort.h>
-#include <boost/property_map/property_map.hpp>
 #include <CGAL/Triangulation_data_structure_3.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/spatial_sort.h>
+#include <boost/property_map/property_map.hpp>
 
 #include <algorithm>
 #include <array>
@@ -64,8 +64,8 @@ public:
       throw config_error(who + "max_aspect_ratio must be >= 1 (1 is the regular tetrahedron), got " +
                          std::to_string(options.max_aspect_ratio));
     if (ids.size() != reference.size())
-      throw config_error(who + std::to_string(ids.size()) + " ids but " +
-                         std::to_string(reference.size()) + " reference positions");
+      throw config_error(who + std::to_string(ids.size()) + " ids but " + std::to_string(reference.size()) +
+                         " reference positions");
     const std::size_t n = ids.size();
     if (n < 4)
       throw config_error(who + "a tetrahedral mesh needs at least 4 particles, got " + std::to_string(n));
@@ -120,7 +120,8 @@ public:
   /// Aspect ratio [-] of kept element e in the reference configuration.
   [[nodiscard]] real aspect_ratio(std::size_t e) const {
     const auto& nd = m_nodes[e];
-    return strain::aspect_ratio(m_reference[nd[0]], m_reference[nd[1]], m_reference[nd[2]], m_reference[nd[3]]);
+    return strain::aspect_ratio(m_reference[nd[0]], m_reference[nd[1]], m_reference[nd[2]],
+                                m_reference[nd[3]]);
   }
   /// Aspect ratios of the cells the filter dropped (for diagnostics), in no particular order.
   [[nodiscard]] std::span<const real> dropped_aspect_ratios() const noexcept { return m_dropped_aspect; }
@@ -131,7 +132,7 @@ public:
       const auto it = m_index_of.find(id);
       return it == m_index_of.end() ? num_nodes() : it->second;
     }
-    const std::uint64_t k = offset_of(id); // wraps to a large value below the first id
+    const std::uint64_t k = offset_of(id);  // wraps to a large value below the first id
     const index_t node = k < m_node_of_id.size() ? m_node_of_id[static_cast<std::size_t>(k)] : no_node;
     return node == no_node ? num_nodes() : node;
   }
@@ -155,8 +156,8 @@ public:
                                         std::span<const vec3> positions) const {
     const std::string who = "granulartriax::strain::delaunay_mesh::match: ";
     if (ids.size() != positions.size())
-      throw config_error(who + std::to_string(ids.size()) + " ids but " +
-                         std::to_string(positions.size()) + " positions");
+      throw config_error(who + std::to_string(ids.size()) + " ids but " + std::to_string(positions.size()) +
+                         " positions");
     const std::size_t n = num_nodes();
     std::vector<vec3> out(n, vec3::Constant(std::numeric_limits<real>::quiet_NaN()));
     std::vector<std::size_t> row_of(n, ids.size());
@@ -169,8 +170,8 @@ public:
       }
       if (row_of[k] != ids.size())
         throw config_error(who + "duplicate id " + std::to_string(ids[row]) +
-                           " in the current configuration (rows " + std::to_string(row_of[k]) +
-                           " and " + std::to_string(row) + ")");
+                           " in the current configuration (rows " + std::to_string(row_of[k]) + " and " +
+                           std::to_string(row) + ")");
       if (!positions[row].allFinite())
         throw config_error(who + "particle " + std::to_string(ids[row]) + " (row " + std::to_string(row) +
                            ") has a non-finite position");
@@ -230,10 +231,12 @@ private:
       for (const vec3& p : m_reference) points.emplace_back(p.x(), p.y(), p.z());
       std::vector<index_t> order(n);
       std::iota(order.begin(), order.end(), index_t{0});
-      using point_map = boost::iterator_property_map<const kernel::Point_3*, boost::typed_identity_property_map<index_t>,
-                                                     kernel::Point_3, const kernel::Point_3&>;
+      using point_map =
+          boost::iterator_property_map<const kernel::Point_3*, boost::typed_identity_property_map<index_t>,
+                                       kernel::Point_3, const kernel::Point_3&>;
       CGAL::spatial_sort<CGAL::Sequential_tag>(
-          order.begin(), order.end(), CGAL::Spatial_sort_traits_adapter_3<kernel, point_map>(point_map(points.data())));
+          order.begin(), order.end(),
+          CGAL::Spatial_sort_traits_adapter_3<kernel, point_map>(point_map(points.data())));
       triangulation::Vertex_handle hint;
       for (const index_t i : order) {
         hint = dt.insert(points[i], hint);
@@ -257,7 +260,9 @@ private:
     }
     if (dt.dimension() < 3)
       throw config_error(who + "all " + std::to_string(n) + " reference points are " +
-                         (dt.dimension() == 2 ? "coplanar" : dt.dimension() == 1 ? "collinear" : "coincident") +
+                         (dt.dimension() == 2   ? "coplanar"
+                          : dt.dimension() == 1 ? "collinear"
+                                                : "coincident") +
                          ": no tetrahedron can be formed");
 
     m_cells = dt.number_of_finite_cells();
@@ -282,12 +287,12 @@ private:
   mesh_options m_options;
   std::vector<particle_id> m_ids;
   std::vector<vec3> m_reference;
-  particle_id m_first_id = 0;             ///< smallest id, when m_node_of_id is used
-  std::vector<index_t> m_node_of_id;       ///< node of id m_first_id + k (dense ids), else empty
-  std::unordered_map<particle_id, index_t> m_index_of; ///< node of each id, when the ids are sparse
+  particle_id m_first_id = 0;                           ///< smallest id, when m_node_of_id is used
+  std::vector<index_t> m_node_of_id;                    ///< node of id m_first_id + k (dense ids), else empty
+  std::unordered_map<particle_id, index_t> m_index_of;  ///< node of each id, when the ids are sparse
   std::vector<std::array<index_t, 4>> m_nodes;
   std::vector<real> m_dropped_aspect;
   std::size_t m_cells = 0;
 };
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

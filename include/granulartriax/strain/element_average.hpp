@@ -39,4 +39,4 @@ struct element_average {
 
 static_assert(StrainEstimator<element_average>);
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

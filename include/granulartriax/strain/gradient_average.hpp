@@ -31,11 +31,11 @@ struct gradient_average {
   /// config_error when `current` does not have one position per node.
   [[nodiscard]] particle_strain estimate(const delaunay_mesh& mesh, std::span<const vec3> current) const {
     return detail::per_particle_average(
-        mesh, current, weight, "granulartriax::strain::gradient_average",
-        [](const mat3& f) { return f; }, [](const mat3& mean_f) { return green_strain(mean_f); });
+        mesh, current, weight, "granulartriax::strain::gradient_average", [](const mat3& f) { return f; },
+        [](const mat3& mean_f) { return green_strain(mean_f); });
   }
 };
 
 static_assert(StrainEstimator<gradient_average>);
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

@@ -12,17 +12,17 @@ namespace granulartriax::strain {
 
 /// Weight of an element in a per-particle average.
 enum class element_weight {
-  unweighted, ///< every element counts once (the paper's estimator)
-  volume,     ///< each element counts by its reference volume [m^3]
+  unweighted,  ///< every element counts once (the paper's estimator)
+  volume,      ///< each element counts by its reference volume [m^3]
 };
 
 /// The per-particle result of a strain estimator, in the node order of the mesh (the order of the
 /// reference configuration). A particle that belongs to no kept element has elements[i] == 0 and
 /// a green[i] full of NaN: it is flagged, never reported as zero strain.
 struct particle_strain {
-  std::vector<particle_id> id;            ///< the particle's id
-  std::vector<mat3> green;                ///< Green strain E [-], NaN when elements == 0
-  std::vector<std::uint32_t> elements;    ///< number of kept elements that have the particle as a node
+  std::vector<particle_id> id;          ///< the particle's id
+  std::vector<mat3> green;              ///< Green strain E [-], NaN when elements == 0
+  std::vector<std::uint32_t> elements;  ///< number of kept elements that have the particle as a node
 
   [[nodiscard]] std::size_t size() const { return id.size(); }
   /// True when particle i has an estimate (at least one element).
@@ -35,4 +35,4 @@ struct particle_strain {
   }
 };
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

@@ -26,10 +26,10 @@ namespace granulartriax::strain {
 /// reference configuration: x_i = x_min + i (x_max - x_min) / (nx - 1), i in [0, nx), and
 /// likewise z_k for k in [0, nz), both ends included.
 struct slice_grid {
-  real y = 0;                ///< position of the plane [m]
-  real x_min = 0, x_max = 0; ///< [m]
-  real z_min = 0, z_max = 0; ///< [m]
-  std::size_t nx = 101, nz = 101; ///< points along x and z, each >= 2
+  real y = 0;                      ///< position of the plane [m]
+  real x_min = 0, x_max = 0;       ///< [m]
+  real z_min = 0, z_max = 0;       ///< [m]
+  std::size_t nx = 101, nz = 101;  ///< points along x and z, each >= 2
 
   [[nodiscard]] real x(std::size_t i) const {
     return i + 1 == nx ? x_max : x_min + static_cast<real>(i) * (x_max - x_min) / static_cast<real>(nx - 1);
@@ -92,8 +92,8 @@ struct slice_samples {
     throw config_error(who + std::to_string(node_values.size()) + " values for a mesh of " +
                        std::to_string(mesh.num_nodes()) + " nodes");
   if (grid.nx < 2 || grid.nz < 2)
-    throw config_error(who + "the grid needs at least 2 points along x and z, got " + std::to_string(grid.nx) +
-                       " x " + std::to_string(grid.nz));
+    throw config_error(who + "the grid needs at least 2 points along x and z, got " +
+                       std::to_string(grid.nx) + " x " + std::to_string(grid.nz));
   if (!std::isfinite(grid.y) || !std::isfinite(grid.x_min) || !std::isfinite(grid.x_max) ||
       !std::isfinite(grid.z_min) || !std::isfinite(grid.z_max) || !(grid.x_max > grid.x_min) ||
       !(grid.z_max > grid.z_min))
@@ -112,7 +112,8 @@ struct slice_samples {
   // The grid indices of [lo, hi] along one axis, clamped to [0, n).
   auto index_range = [](real lo, real hi, real origin, real step, std::size_t n, std::size_t& first,
                         std::size_t& last) {
-    const real a = std::ceil((lo - origin) / step - tolerance), b = std::floor((hi - origin) / step + tolerance);
+    const real a = std::ceil((lo - origin) / step - tolerance),
+               b = std::floor((hi - origin) / step + tolerance);
     if (b < 0 || a > static_cast<real>(n - 1) || a > b) return false;
     first = static_cast<std::size_t>(std::max(real(0), a));
     last = static_cast<std::size_t>(std::min(static_cast<real>(n - 1), b));
@@ -151,4 +152,4 @@ struct slice_samples {
   return out;
 }
 
-} // namespace granulartriax::strain
+}  // namespace granulartriax::strain

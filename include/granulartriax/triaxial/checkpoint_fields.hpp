@@ -6,10 +6,6 @@
 // checkpoint_payload and resume() put them in order.
 #pragma once
 
-#include <algorithm>
-#include <array>
-#include <cstdint>
-#include <cstdio>
 #include <granulartriax/bond/bond_list.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
@@ -17,6 +13,11 @@
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
 #include <granulartriax/triaxial/settle.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstdio>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -46,7 +47,7 @@ struct protocol_progress {
   real peak_overlap = 0;           ///< largest overlap ratio since the last record row [-]
   triaxial_summary summary;
   std::vector<record_row> rows;
-  std::size_t balance_rows = 0;    ///< rows of membrane_balance.csv
+  std::size_t balance_rows = 0;  ///< rows of membrane_balance.csv
 };
 
 /// A byte that must be 0 or 1.
@@ -316,4 +317,4 @@ inline void compare_parameters(const std::string& saved, const std::string& now,
   }
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

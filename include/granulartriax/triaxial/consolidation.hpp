@@ -3,15 +3,16 @@
 // against the mould, the mould and the platens as walls, and the specimen's packing fraction.
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <cstddef>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -62,7 +63,8 @@ void add_mould_and_floor(Sim& sim, const specimen_params& sp, material::material
 }
 
 /// Adds the top platen (the simulation's second plane) on the highest grain.
-template <class Sim> void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id plate) {
+template <class Sim>
+void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id plate) {
   const auto& s = sim.particles();
   real top = sp.z_bottom;
   for (std::size_t i = 0; i < s.size(); ++i) top = std::max(top, s.position.z[i] + s.radius[i]);
@@ -87,4 +89,4 @@ template <class Sim> void lay_top_platen(Sim& sim, const specimen_params& sp, ma
   return volume / (std::numbers::pi_v<real> * R * R * height);
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

@@ -3,9 +3,6 @@
 // contacts with the grains and the radial force balance of its free particles (docs/pressure.md).
 #pragma once
 
-#include <algorithm>
-#include <cmath>
-#include <cstddef>
 #include <granulartriax/bond/bond_list.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -16,6 +13,10 @@
 #include <granulartriax/triaxial/checkpoint_fields.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
 #include <string>
 
 namespace granulartriax::triaxial {
@@ -120,7 +121,8 @@ void check_leaks(const Sim& sim, real axis_x, real axis_y, std::size_t bottom, s
 }
 
 /// The membrane-grain contacts now: id_i the membrane particle, force on it.
-template <class Sim> [[nodiscard]] io::contact_dump membrane_contacts(const Sim& sim) {
+template <class Sim>
+[[nodiscard]] io::contact_dump membrane_contacts(const Sim& sim) {
   io::contact_dump d;
   const auto& s = sim.particles();
   granulartriax::simulation::for_each_contact(sim, [&](const granulartriax::simulation::contact_view& c) {
@@ -143,7 +145,7 @@ template <class Sim>
                                                       real axis_x, real axis_y, real confinement_inward) {
   membrane_balance b;
   const auto& s = sim.particles();
-  auto outward = [&](std::size_t i, const vec3& f) { // radial component of f at particle i
+  auto outward = [&](std::size_t i, const vec3& f) {  // radial component of f at particle i
     const real dx = s.position.x[i] - axis_x, dy = s.position.y[i] - axis_y, rho = std::hypot(dx, dy);
     return rho > 0 ? (f.x() * dx + f.y() * dy) / rho : 0;
   };
@@ -156,7 +158,7 @@ template <class Sim>
   }
   granulartriax::simulation::for_each_contact(sim, [&](const granulartriax::simulation::contact_view& c) {
     const bool mi = s.groups[c.i] & storage::group_membrane, mj = s.groups[c.j] & storage::group_membrane;
-    if (mi && mj) { // the membrane touching itself; c.force acts on i
+    if (mi && mj) {  // the membrane touching itself; c.force acts on i
       if (is_free(c.i)) b.self_contact_inward -= outward(c.i, c.force);
       if (is_free(c.j)) b.self_contact_inward += outward(c.j, c.force);
       return;
@@ -169,7 +171,7 @@ template <class Sim>
   const index_t* bi = bonds.first_data();
   const index_t* bj = bonds.second_data();
   for (std::size_t k = 0; k < bonds.size(); ++k) {
-    const vec3 f = bonds.force(k); // on i; j feels -f
+    const vec3 f = bonds.force(k);  // on i; j feels -f
     if (is_free(bi[k])) b.bond_inward -= outward(bi[k], f);
     if (is_free(bj[k])) b.bond_inward += outward(bj[k], f);
   }
@@ -177,4 +179,4 @@ template <class Sim>
   return b;
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

@@ -4,12 +4,6 @@
 // the files around it (the checkpoint folder's rotation, membrane_balance.csv cut back on resume).
 #pragma once
 
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <cstddef>
-#include <cstdint>
-#include <filesystem>
 #include <granulartriax/bond/bond_list.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
@@ -17,6 +11,13 @@
 #include <granulartriax/io/checkpoint_file.hpp>
 #include <granulartriax/triaxial/checkpoint_fields.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -27,11 +28,11 @@ inline constexpr std::uint32_t triaxial_layout = 2;
 
 /// What a payload holds besides what read_protocol_payload() restores in place.
 struct restored_payload {
-  int threads = 0; ///< the thread count of the run that wrote it (0: not yet prepared)
+  int threads = 0;  ///< the thread count of the run that wrote it (0: not yet prepared)
   protocol_progress progress;
-  std::uint64_t balance_bytes = 0;               ///< size of membrane_balance.csv at the checkpoint
-  bool recorder_open = false;                    ///< record.csv was open
-  std::vector<std::array<index_t, 3>> triangles; ///< membrane triangles, as slots of the restored store
+  std::uint64_t balance_bytes = 0;                ///< size of membrane_balance.csv at the checkpoint
+  bool recorder_open = false;                     ///< record.csv was open
+  std::vector<std::array<index_t, 3>> triangles;  ///< membrane triangles, as slots of the restored store
 };
 
 /// The payload: header (tag, layout, note, parameter text, threads), progress, the files' state,
@@ -150,4 +151,4 @@ inline void restore_balance_file(const std::string& path, std::size_t rows, std:
   std::filesystem::resize_file(path, bytes);
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

@@ -3,8 +3,6 @@
 // simulation's own parameters (the time step from the Rayleigh steps, the domain, the limits).
 #pragma once
 
-#include <algorithm>
-#include <cmath>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/integrate/time_step.hpp>
@@ -12,6 +10,9 @@
 #include <granulartriax/simulation/simulation.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
+
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -99,4 +100,4 @@ simulation_params_of(const basic_triaxial_params<Bond>& p, const material::paper
   return out;
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

@@ -3,11 +3,12 @@
 // that stops (fault, signal) keeps every row it recorded.
 #pragma once
 
+#include <granulartriax/core/error.hpp>
+#include <granulartriax/core/types.hpp>
+
 #include <cstddef>
 #include <cstdio>
 #include <fstream>
-#include <granulartriax/core/error.hpp>
-#include <granulartriax/core/types.hpp>
 #include <string>
 #include <type_traits>
 
@@ -35,27 +36,27 @@ enum class stage { consolidate, membrane, confine, shear, done };
 /// One row of the record. SI units; strains and loads with the signs of soil mechanics:
 /// compression positive.
 struct record_row {
-  real time = 0; ///< simulated time [s]
+  real time = 0;  ///< simulated time [s]
   stage at = stage::confine;
   std::size_t step = 0;
-  real stroke = 0;       ///< downward travel of the top platen since shearing began [m]
-  real axial_strain = 0; ///< stroke / (platen separation at the start of shearing) [-]
-  real top_force = 0;    ///< force of the specimen on the top platen, upwards [N]
-  real bottom_force = 0; ///< force of the specimen on the bottom platen, downwards [N]
+  real stroke = 0;        ///< downward travel of the top platen since shearing began [m]
+  real axial_strain = 0;  ///< stroke / (platen separation at the start of shearing) [-]
+  real top_force = 0;     ///< force of the specimen on the top platen, upwards [N]
+  real bottom_force = 0;  ///< force of the specimen on the bottom platen, downwards [N]
   real deviatoric_load =
-      0; ///< top_force - applied_pressure A [N] (A = pi r0^2, the specimen's cross-section)
-  real deviatoric_stress = 0; ///< q = deviatoric_load / A [Pa]
-  real applied_pressure = 0;  ///< the confinement applied now (ramped) [Pa]
-  real membrane_radius = 0;   ///< mean distance of the free membrane particles' centres from the axis [m]
+      0;  ///< top_force - applied_pressure A [N] (A = pi r0^2, the specimen's cross-section)
+  real deviatoric_stress = 0;  ///< q = deviatoric_load / A [Pa]
+  real applied_pressure = 0;   ///< the confinement applied now (ramped) [Pa]
+  real membrane_radius = 0;    ///< mean distance of the free membrane particles' centres from the axis [m]
   /// 1 - V/V0 with V = pi (membrane_radius - r_m)^2 h [-]; V0: at the start of shearing in the
   /// shear stage, the membrane as built in the confine stage
   real volumetric_strain = 0;
-  real kinetic_energy = 0;         ///< of every free particle [J]
-  real inertial_number = 0;        ///< I = (v/h) d_mean sqrt(rho / P) [-], 0 before shearing
-  std::size_t contacts = 0;        ///< grain-grain contacts
-  real coordination_number = 0;    ///< 2 contacts / grains [-]
-  real unbalanced_force_ratio = 0; ///< mean |net force| / mean |contact force| over the grains [-]
-  real height = 0;                 ///< platen separation h [m]
+  real kinetic_energy = 0;          ///< of every free particle [J]
+  real inertial_number = 0;         ///< I = (v/h) d_mean sqrt(rho / P) [-], 0 before shearing
+  std::size_t contacts = 0;         ///< grain-grain contacts
+  real coordination_number = 0;     ///< 2 contacts / grains [-]
+  real unbalanced_force_ratio = 0;  ///< mean |net force| / mean |contact force| over the grains [-]
+  real height = 0;                  ///< platen separation h [m]
   /// The largest overlap of any contact (pairs and walls) over the smaller radius, in the steps
   /// since the previous row [-]: the margin to the simulation's max_overlap, where the run stops
   real peak_overlap_ratio = 0;
@@ -65,7 +66,8 @@ struct record_row {
 /// it is written with (0: not a real): `f(name, field, digits)` for each. The one list that the
 /// recorder's header and rows and the checkpoint's (write_record_rows, checkpoint_fields.hpp) follow;
 /// `Row` is record_row or const record_row.
-template <class Row, class F> void for_each_record_field(Row& r, F&& f) {
+template <class Row, class F>
+void for_each_record_field(Row& r, F&& f) {
   f("time", r.time, 9);
   f("stage", r.at, 0);
   f("step", r.step, 0);
@@ -143,4 +145,4 @@ private:
   std::size_t m_rows = 0;
 };
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

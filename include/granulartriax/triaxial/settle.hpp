@@ -16,15 +16,15 @@ namespace granulartriax::triaxial {
 /// mean particle (the energy of lifting it by one diameter), checked every `check_every` steps,
 /// after at least `min_time` [s].
 struct settle_criterion {
-  real energy_ratio = 1e-5;     ///< [-]
-  real min_time = 0.01;         ///< [s]
-  real max_time = 2.0;          ///< [s]; beyond it a convergence_error is thrown
+  real energy_ratio = 1e-5;  ///< [-]
+  real min_time = 0.01;      ///< [s]
+  real max_time = 2.0;       ///< [s]; beyond it a convergence_error is thrown
   std::size_t check_every = 200;
 };
 
 /// What settle() observed.
 struct settle_result {
-  real time = 0;            ///< simulated time spent settling [s]
+  real time = 0;  ///< simulated time spent settling [s]
   std::size_t steps = 0;
   real kinetic_energy = 0;  ///< at the end [J]
   real threshold = 0;       ///< the energy the criterion compared with [J]
@@ -32,8 +32,8 @@ struct settle_result {
 
 /// Where a settle began: a settle interrupted by a checkpoint continues from it.
 struct settle_start {
-  real time = 0;          ///< simulated time at the start [s]
-  std::size_t step = 0;   ///< step count at the start
+  real time = 0;         ///< simulated time at the start [s]
+  std::size_t step = 0;  ///< step count at the start
 };
 
 /// Runs `sim` until the criterion holds, counting time and checks from `from` (the state at
@@ -66,7 +66,8 @@ settle_result settle(Simulation& sim, const settle_criterion& c, settle_start fr
     }
     after_step();
   }
-  settle_result r{sim.time() - from.time, sim.step_count() - from.step, simulation::kinetic_energy(s), threshold};
+  settle_result r{sim.time() - from.time, sim.step_count() - from.step, simulation::kinetic_energy(s),
+                  threshold};
   if (!ok)
     throw convergence_error("granulartriax::settle: kinetic energy " + std::to_string(r.kinetic_energy) +
                             " J still above " + std::to_string(threshold) + " J after " +
@@ -80,4 +81,4 @@ settle_result settle(Simulation& sim, const settle_criterion& c = {}) {
   return settle(sim, c, settle_start{sim.time(), sim.step_count()}, [] {});
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

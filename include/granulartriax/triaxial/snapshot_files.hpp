@@ -3,9 +3,6 @@
 // and a row of membrane_balance.csv.
 #pragma once
 
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/io/contact_csv.hpp>
@@ -13,6 +10,10 @@
 #include <granulartriax/io/vtu.hpp>
 #include <granulartriax/triaxial/measurements.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -62,4 +63,4 @@ inline void append_balance_row(const std::string& path, bool first, const std::s
   if (!out) throw io_error(path, 0, "", "write failed (disk full?)");
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

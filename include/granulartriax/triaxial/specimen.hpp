@@ -45,10 +45,10 @@ struct specimen_params {
   real packing_fraction = 0.6;
   real mould_radius = 0.019;  ///< inner radius of the mould [m] (the paper's 38 mm specimens)
   real centre_x = 0, centre_y = 0;
-  real z_bottom = 0;          ///< the floor (bottom platen) [m]
-  real spacing = 1.08;        ///< insertion lattice spacing over the largest diameter [-]
-  real jitter = 0.035;        ///< random offset over the largest diameter [-]
-  real speed = 0.3;           ///< random initial speed scale [m/s] (breaks the lattice in the pour)
+  real z_bottom = 0;    ///< the floor (bottom platen) [m]
+  real spacing = 1.08;  ///< insertion lattice spacing over the largest diameter [-]
+  real jitter = 0.035;  ///< random offset over the largest diameter [-]
+  real speed = 0.3;     ///< random initial speed scale [m/s] (breaks the lattice in the pour)
   std::uint64_t seed = 1;
   material::material_id material = 0;
 };
@@ -69,7 +69,8 @@ inline real mean_sphere_volume(real a, real b) {
 
 /// Validates `p` and turns its amount into a particle count per layer. Throws config_error
 /// naming the parameter.
-inline std::vector<layer_plan> plan_specimen(const specimen_params& p, const material::material_table& materials) {
+inline std::vector<layer_plan> plan_specimen(const specimen_params& p,
+                                             const material::material_table& materials) {
   const std::string who = "granulartriax::triaxial::specimen: ";
   if (p.layers.empty()) throw config_error(who + "layers is empty: a specimen needs at least one layer");
   if (!(p.amount > 0) || !std::isfinite(p.amount))
@@ -77,7 +78,8 @@ inline std::vector<layer_plan> plan_specimen(const specimen_params& p, const mat
   if (!(p.mould_radius > 0) || !std::isfinite(p.mould_radius))
     throw config_error(who + "mould_radius must be positive, got " + std::to_string(p.mould_radius) + " m");
   if (!(p.packing_fraction > 0 && p.packing_fraction < 0.75))
-    throw config_error(who + "packing_fraction must lie in (0, 0.75), got " + std::to_string(p.packing_fraction));
+    throw config_error(who + "packing_fraction must lie in (0, 0.75), got " +
+                       std::to_string(p.packing_fraction));
   if (p.material >= materials.size())
     throw config_error(who + "material " + std::to_string(p.material) + " is not defined");
   real shares = 0;
@@ -109,9 +111,15 @@ inline std::vector<layer_plan> plan_specimen(const specimen_params& p, const mat
     lp.mean_volume = mean_sphere_volume(l.diameter, std::max(l.diameter, l.diameter_max));
     real n = 0;
     switch (p.basis) {
-      case amount_basis::count: n = l.share * p.amount; break;
-      case amount_basis::mass: n = l.share * p.amount / (density * lp.mean_volume); break;
-      case amount_basis::height: n = l.share * p.amount * area * p.packing_fraction / lp.mean_volume; break;
+    case amount_basis::count:
+      n = l.share * p.amount;
+      break;
+    case amount_basis::mass:
+      n = l.share * p.amount / (density * lp.mean_volume);
+      break;
+    case amount_basis::height:
+      n = l.share * p.amount * area * p.packing_fraction / lp.mean_volume;
+      break;
     }
     lp.count = static_cast<std::size_t>(std::llround(n));
     if (lp.count == 0)
@@ -132,20 +140,21 @@ inline std::vector<storage::particle_init> insert_specimen(const specimen_params
   std::vector<storage::particle_init> out;
   real z = p.z_bottom;
   for (std::size_t k = 0; k < plan.size(); ++k) {
-    const auto layer = fill_cylinder({.count = plan[k].count,
-                                      .radius = plan[k].radius_min,
-                                      .radius_max = plan[k].radius_max > plan[k].radius_min ? plan[k].radius_max : 0,
-                                      .cylinder_radius = p.mould_radius,
-                                      .centre_x = p.centre_x,
-                                      .centre_y = p.centre_y,
-                                      .z_bottom = z,
-                                      .spacing = p.spacing,
-                                      .jitter = p.jitter,
-                                      .speed = p.speed,
-                                      .seed = p.seed + 7919 * k,
-                                      .material = p.material,
-                                      .groups = storage::group_glass,
-                                      .species = static_cast<std::int32_t>(k)});
+    const auto layer =
+        fill_cylinder({.count = plan[k].count,
+                       .radius = plan[k].radius_min,
+                       .radius_max = plan[k].radius_max > plan[k].radius_min ? plan[k].radius_max : 0,
+                       .cylinder_radius = p.mould_radius,
+                       .centre_x = p.centre_x,
+                       .centre_y = p.centre_y,
+                       .z_bottom = z,
+                       .spacing = p.spacing,
+                       .jitter = p.jitter,
+                       .speed = p.speed,
+                       .seed = p.seed + 7919 * k,
+                       .material = p.material,
+                       .groups = storage::group_glass,
+                       .species = static_cast<std::int32_t>(k)});
     for (const auto& q : layer) {
       z = std::max(z, q.position.z() + plan[k].radius_max * (1 + 2 * p.jitter) + 1e-9);
       out.push_back(q);
@@ -154,4 +163,4 @@ inline std::vector<storage::particle_init> insert_specimen(const specimen_params
   return out;
 }
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

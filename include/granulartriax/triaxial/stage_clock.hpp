@@ -3,11 +3,12 @@
 // construction to its destruction (an exception included).
 #pragma once
 
-#include <chrono>
-#include <exception>
 #include <granulartriax/simulation/step_profile.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
+
+#include <chrono>
+#include <exception>
 #include <utility>
 #include <vector>
 
@@ -15,7 +16,8 @@ namespace granulartriax::triaxial {
 
 /// Appends the stage_timing of a stage to `out` when it goes out of scope; `completed` is false
 /// when an exception ends the stage.
-template <class Sim> class stage_clock {
+template <class Sim>
+class stage_clock {
 public:
   stage_clock(std::vector<stage_timing>& out, const Sim& sim, stage at)
       : m_out(out), m_sim(sim), m_at(at), m_start(std::chrono::steady_clock::now()), m_profile(sim.profile()),
@@ -31,7 +33,7 @@ public:
       st.steps = m_sim.profile().since(m_profile);
       st.completed = std::uncaught_exceptions() == m_exceptions;
       m_out.push_back(std::move(st));
-    } catch (...) { // timing is a report: never let it replace the error that ends a stage
+    } catch (...) {  // timing is a report: never let it replace the error that ends a stage
     }
   }
 
@@ -44,4 +46,4 @@ private:
   int m_exceptions;
 };
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

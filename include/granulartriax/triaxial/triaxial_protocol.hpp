@@ -3,11 +3,6 @@
 // over its confinement, membrane builder and bond law, with its recorder and snapshots.
 #pragma once
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <filesystem>
-#include <functional>
 #include <granulartriax/bond/attach.hpp>
 #include <granulartriax/bond/bond_list.hpp>
 #include <granulartriax/bond/concepts.hpp>
@@ -34,6 +29,12 @@
 #include <granulartriax/triaxial/snapshot_files.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
 #include <granulartriax/triaxial/stage_clock.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
 #include <limits>
 #include <numbers>
 #include <string>
@@ -161,7 +162,7 @@ public:
     try {
       resume_from(payload, source);
     } catch (...) {
-      m_unusable = true; // partly restored: no stage may run on it
+      m_unusable = true;  // partly restored: no stage may run on it
       throw;
     }
   }
@@ -197,7 +198,7 @@ public:
       throw config_error("granulartriax::triaxial: use_consolidated() after the consolidation began");
     for (const auto& q : consolidated_grains(s, m_p.specimen, m_paper.glass, source)) m_sim.add_particle(q);
     add_mould_and_floor();
-    m_s.phase = consolidation::pour; // (none: the file is the poured specimen)
+    m_s.phase = consolidation::pour;  // (none: the file is the poured specimen)
     finish_consolidation();
   }
 
@@ -360,7 +361,7 @@ public:
       snapshots_due(stroke);
       checkpoint_point();
     }
-    while (next < pending.size()) write_snapshot(pending[next++]); // those at the full stroke
+    while (next < pending.size()) write_snapshot(pending[next++]);  // those at the full stroke
     m_sim.plane(top_platen).velocity = vec3::Zero();
     m_s.at = stage::done;
     m_s.loop_started = false;
@@ -500,7 +501,7 @@ private:
       m_s.settle_from = {m_sim.time(), m_sim.step_count()};
     }
     settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
-    const real top = m_sim.plane(top_platen).point.z(); // the platen stays where it was laid
+    const real top = m_sim.plane(top_platen).point.z();  // the platen stays where it was laid
     m_s.summary.initial_height = top - m_p.specimen.z_bottom;
     const real R = m_p.specimen.mould_radius;
     m_s.summary.packing_fraction = packing_fraction_in(s, R, m_s.summary.initial_height);
@@ -638,7 +639,7 @@ private:
   /// loads them keeps its own copy right).
   std::vector<std::array<index_t, 3>> m_triangles;
   Confinement m_confinement;
-  bool m_installed = false; ///< m_confinement's hooks are in the simulation
+  bool m_installed = false;  ///< m_confinement's hooks are in the simulation
   recorder m_recorder;
   protocol_progress m_s;
   std::vector<stage_timing> m_timings;
@@ -646,7 +647,7 @@ private:
   std::chrono::steady_clock::time_point m_ckpt_last = std::chrono::steady_clock::now();
   std::size_t m_checkpoints_written = 0;
   bool m_resumed = false;
-  bool m_unusable = false; ///< a resume() failed half-way
+  bool m_unusable = false;  ///< a resume() failed half-way
 };
 
-} // namespace granulartriax::triaxial
+}  // namespace granulartriax::triaxial

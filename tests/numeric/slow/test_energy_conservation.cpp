@@ -27,15 +27,17 @@ double total_energy(const Sim& sim) {
       auto& plane = const_cast<Sim&>(sim).plane(w);
       const double overlap = s.radius[i] - plane.distance(s.position(i));
       if (overlap > 0)
-        e += simulation::hertz_energy(mt.constants(s.material[i], plane.material).effective_youngs, s.radius[i], overlap);
+        e += simulation::hertz_energy(mt.constants(s.material[i], plane.material).effective_youngs,
+                                      s.radius[i], overlap);
     }
   }
   return e;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("energy: an elastic frictionless gas keeps its total energy to 1e-6 over 1e5 steps", "[numeric][energy]") {
+TEST_CASE("energy: an elastic frictionless gas keeps its total energy to 1e-6 over 1e5 steps",
+          "[numeric][energy]") {
   material::material_table table;
   const auto glass = table.add({"glass", 70e9, 0.22, 2500});
   table.set_pair(glass, glass, {1.0, 0.0, 0.0});
@@ -48,7 +50,9 @@ TEST_CASE("energy: an elastic frictionless gas keeps its total energy to 1e-6 ov
     for (int iy = 0; iy < 10; ++iy)
       for (int iz = 0; iz < 10; ++iz) {
         const vec3 x = vec3(ix + 0.5, iy + 0.5, iz + 0.5) * (box / 10);
-        sim.add_particle({.position = x, .radius = radius * size(rng), .material = glass,
+        sim.add_particle({.position = x,
+                          .radius = radius * size(rng),
+                          .material = glass,
                           .velocity = vec3(u(rng), u(rng), u(rng)),
                           .angular_velocity = 100 * vec3(u(rng), u(rng), u(rng))});
       }
@@ -60,7 +64,8 @@ TEST_CASE("energy: an elastic frictionless gas keeps its total energy to 1e-6 ov
   sim.prepare();
   const double e0 = total_energy(sim);
   std::size_t contacts_seen = 0;
-  sim.add_observer(1, [&](const auto& x) { contacts_seen += x.pair_stats().contacts + x.wall_stats().contacts; });
+  sim.add_observer(
+      1, [&](const auto& x) { contacts_seen += x.pair_stats().contacts + x.wall_stats().contacts; });
   sim.run(100000);
   const double e1 = total_energy(sim);
   INFO("E0 = " << e0 << " J, E1 = " << e1 << " J, contact-steps " << contacts_seen);

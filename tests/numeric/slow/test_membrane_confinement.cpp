@@ -19,9 +19,12 @@ enum class policy { radial_body_force, servo_cylinder, follower_pressure };
 
 const char* name(policy p) {
   switch (p) {
-    case policy::radial_body_force: return "radial_body_force";
-    case policy::servo_cylinder: return "servo_cylinder";
-    case policy::follower_pressure: return "follower_pressure";
+  case policy::radial_body_force:
+    return "radial_body_force";
+  case policy::servo_cylinder:
+    return "servo_cylinder";
+  case policy::follower_pressure:
+    return "follower_pressure";
   }
   return "?";
 }
@@ -36,12 +39,19 @@ measured press_membrane_on_core(policy which, real pressure) {
   const real core = 0.01, rm = 0.5e-3, h = 0.02;
   auto paper = material::paper_table_1();
   simulation::simulation<> sim(paper.table, {.time_step = 2e-6, .gravity = vec3::Zero(), .threads = 1});
-  sim.add_plane({.name = "bottom", .point = vec3::Zero(), .normal = vec3::UnitZ(), .material = paper.loading_plate});
-  sim.add_plane({.name = "top", .point = vec3(0, 0, h), .normal = -vec3::UnitZ(), .material = paper.loading_plate});
-  sim.add_cylinder({.name = "core", .radius = core, .material = paper.loading_plate,
+  sim.add_plane(
+      {.name = "bottom", .point = vec3::Zero(), .normal = vec3::UnitZ(), .material = paper.loading_plate});
+  sim.add_plane(
+      {.name = "top", .point = vec3(0, 0, h), .normal = -vec3::UnitZ(), .material = paper.loading_plate});
+  sim.add_cylinder({.name = "core",
+                    .radius = core,
+                    .material = paper.loading_plate,
                     .side = geometry::cylinder_side::outside});
-  const membrane::hexagonal_membrane lattice({.radius = core + rm, .z_bottom = rm, .z_top = h - rm,
-                                              .particle_radius = rm, .material = paper.membrane});
+  const membrane::hexagonal_membrane lattice({.radius = core + rm,
+                                              .z_bottom = rm,
+                                              .z_top = h - rm,
+                                              .particle_radius = rm,
+                                              .material = paper.membrane});
   bond::bond_list bonds;
   const membrane::build_result b = membrane::build(sim, lattice, bonds);
   bond::attach(sim, bonds, bond::linear_bond{});
@@ -50,25 +60,37 @@ measured press_membrane_on_core(policy which, real pressure) {
   std::optional<confinement::servo_cylinder> servo;
   std::optional<confinement::follower_pressure> c;
   switch (which) {
-    case policy::radial_body_force:
-      a.emplace(confinement::radial_body_force_params{.pressure = pressure, .initial_radius = core + rm,
-                                                      .initial_height = h, .loaded_radius = core, .ramp = ramp});
-      a->install(sim);
-      break;
-    case policy::servo_cylinder:
-      // The wall covers the free rings only (the clamped end rings would take its load, not the
-      // core): from half a pitch above the bottom ring to half a pitch below the top one.
-      sim.add_cylinder({.name = "servo", .radius = core + 2 * rm, .z_min = rm + lattice.layout().pitch / 2,
-                        .z_max = h - rm - lattice.layout().pitch / 2, .material = paper.loading_plate});
-      servo.emplace(confinement::servo_cylinder_params{.pressure = pressure, .gain = 4e-8, .max_speed = 0.01,
-                                                        .ramp = ramp, .cylinder = 1, .surface_offset = 2 * rm});
-      servo->install(sim);
-      break;
-    case policy::follower_pressure:
-      c.emplace(confinement::follower_pressure_params{.pressure = pressure, .ramp = ramp, .area_scale = core / (core + rm)},
-                lattice.triangles(b.first));
-      c->install(sim);
-      break;
+  case policy::radial_body_force:
+    a.emplace(confinement::radial_body_force_params{.pressure = pressure,
+                                                    .initial_radius = core + rm,
+                                                    .initial_height = h,
+                                                    .loaded_radius = core,
+                                                    .ramp = ramp});
+    a->install(sim);
+    break;
+  case policy::servo_cylinder:
+    // The wall covers the free rings only (the clamped end rings would take its load, not the
+    // core): from half a pitch above the bottom ring to half a pitch below the top one.
+    sim.add_cylinder({.name = "servo",
+                      .radius = core + 2 * rm,
+                      .z_min = rm + lattice.layout().pitch / 2,
+                      .z_max = h - rm - lattice.layout().pitch / 2,
+                      .material = paper.loading_plate});
+    servo.emplace(confinement::servo_cylinder_params{.pressure = pressure,
+                                                     .gain = 4e-8,
+                                                     .max_speed = 0.01,
+                                                     .ramp = ramp,
+                                                     .cylinder = 1,
+                                                     .surface_offset = 2 * rm});
+    servo->install(sim);
+    break;
+  case policy::follower_pressure:
+    c.emplace(confinement::follower_pressure_params{.pressure = pressure,
+                                                    .ramp = ramp,
+                                                    .area_scale = core / (core + rm)},
+              lattice.triangles(b.first));
+    c->install(sim);
+    break;
   }
   sim.run(static_cast<std::size_t>(0.06 / sim.time_step()));
 
@@ -103,7 +125,7 @@ measured press_membrane_on_core(policy which, real pressure) {
   return m;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("each confinement policy presses a membrane onto a rigid core with the asked pressure") {
   for (const policy p : {policy::radial_body_force, policy::servo_cylinder, policy::follower_pressure})

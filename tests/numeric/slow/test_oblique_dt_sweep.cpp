@@ -6,8 +6,9 @@
 // run of the code at one dt.
 #include "oblique.hpp"
 
-#include <algorithm>
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 #include <cmath>
 
 using namespace granulartriax;
@@ -20,7 +21,8 @@ namespace {
 /// 5e-4 and that the error falls at least threefold from 0.01 to 1e-3 of the Rayleigh step
 /// (the variants converge more slowly where the damping exceeds the Coulomb limit at onset: the
 /// total cap's error falls as about dt^0.6 at 15 degrees).
-template <class Law> void check_converges(const oblique_case& base, bool first_order = true) {
+template <class Law>
+void check_converges(const oblique_case& base, bool first_order = true) {
   auto at = [&](double fraction) {
     oblique_case c = base;
     c.step_fraction = fraction;
@@ -65,7 +67,7 @@ template <class Law> void check_converges(const oblique_case& base, bool first_o
   }
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("oblique glass impact: the default slip rule converges in dt, plane and bead, e = 0.7 and 0.98",
           "[numeric][oblique][slow]") {

@@ -51,10 +51,11 @@ real hertz_plane_force(real radius, real overlap, real mass, real approach_speed
   const real s_n = 2 * e_star * root;
   const real ln_e = std::log(restitution);
   const real beta = ln_e / std::sqrt(ln_e * ln_e + std::numbers::pi * std::numbers::pi);
-  return 4.0 / 3.0 * e_star * root * overlap - 2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(s_n * mass) * approach_speed;
+  return 4.0 / 3.0 * e_star * root * overlap -
+         2 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(s_n * mass) * approach_speed;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears under P") {
   const triaxial::triaxial_params p = small_test();
@@ -107,9 +108,9 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
   {
     const triaxial::membrane_balance b = t.membrane_force_balance();
     INFO("grain contacts " << b.contact_outward << " N, confinement " << b.confinement_inward << " N, bonds "
-                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward << " N, rings "
-                           << b.ring_contact_outward << " N; " << b.free_particles << " free, " << b.ring_particles
-                           << " clamped");
+                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward
+                           << " N, rings " << b.ring_contact_outward << " N; " << b.free_particles
+                           << " free, " << b.ring_particles << " clamped");
     REQUIRE(b.free_particles > 0);
     CHECK(std::abs(b.residual()) < 0.01 * b.contact_outward);
     const auto& s = t.sim().particles();
@@ -121,7 +122,8 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
                    t.sim().plane(paper_protocol::bottom_platen).point.z();
     const real r0 = std::sqrt(t.area() / std::numbers::pi_v<real>), rs = r0 + p.membrane_particle_radius;
     const real n_p = static_cast<real>(b.free_particles + b.ring_particles);
-    CHECK(b.confinement_inward == Approx(p.pressure * 2 * std::numbers::pi_v<real> * r0 * h * rho / (rs * n_p)).epsilon(1e-9));
+    CHECK(b.confinement_inward ==
+          Approx(p.pressure * 2 * std::numbers::pi_v<real> * r0 * h * rho / (rs * n_p)).epsilon(1e-9));
   }
 
   // The recorded platen force is the sum of the Hertz forces of what touches the platen.
@@ -139,8 +141,8 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
       const real restitution = 0.5;  // glass-plate and membrane-plate pairs (Table 1)
       // Approach speed of the particle towards the platen (the platen moves too).
       const real v_n = s.velocity.z[i] - top.velocity.z();
-      sum += hertz_plane_force(s.radius[i], overlap, s.mass(i), v_n, mats.table[m], mats.table[mats.loading_plate],
-                               restitution);
+      sum += hertz_plane_force(s.radius[i], overlap, s.mass(i), v_n, mats.table[m],
+                               mats.table[mats.loading_plate], restitution);
     }
     INFO(touching << " particles touch the top platen");
     REQUIRE(touching > 5);
@@ -186,7 +188,8 @@ TEST_CASE("a small triaxial test confines to P, reaches equilibrium and shears u
 
   real outer = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
-    if (s.groups[i] & storage::group_membrane) outer = std::max(outer, std::hypot(s.position.x[i], s.position.y[i]));
+    if (s.groups[i] & storage::group_membrane)
+      outer = std::max(outer, std::hypot(s.position.x[i], s.position.y[i]));
   for (std::size_t i = 0; i < s.size(); ++i)
     if (s.groups[i] & storage::group_glass) REQUIRE(std::hypot(s.position.x[i], s.position.y[i]) < outer);
 }
@@ -280,7 +283,8 @@ TEST_CASE("the small triaxial test confines with the follower pressure and with 
     CHECK(r.unbalanced_force_ratio <= p.equilibrium_ratio);
     const triaxial::membrane_balance b = t.membrane_force_balance();
     INFO("grain contacts " << b.contact_outward << " N, confinement " << b.confinement_inward << " N, bonds "
-                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward << " N");
+                           << b.bond_inward << " N, membrane self-contacts " << b.self_contact_inward
+                           << " N");
     CHECK(b.confinement_inward > 0);
     CHECK(std::abs(b.residual()) < 0.01 * b.contact_outward);
   };

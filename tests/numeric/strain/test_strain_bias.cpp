@@ -31,7 +31,7 @@ std::array<vec3, 4> shape_gradients(const strain::delaunay_mesh& mesh, std::size
   const auto& n = mesh.nodes(e);
   mat3 dm;
   for (int k = 0; k < 3; ++k) dm.col(k) = ref[n[k + 1]] - ref[n[0]];
-  const mat3 g = dm.inverse(); // row k-1 is the gradient of node k's hat function
+  const mat3 g = dm.inverse();  // row k-1 is the gradient of node k's hat function
   std::array<vec3, 4> out;
   out[1] = g.row(0).transpose();
   out[2] = g.row(1).transpose();
@@ -41,7 +41,7 @@ std::array<vec3, 4> shape_gradients(const strain::delaunay_mesh& mesh, std::size
 }
 
 struct prediction {
-  std::vector<mat3> element_average; ///< expected bias per particle, divided by s^2
+  std::vector<mat3> element_average;  ///< expected bias per particle, divided by s^2
   std::vector<mat3> gradient_average;
 };
 
@@ -64,8 +64,10 @@ prediction predict(const strain::delaunay_mesh& mesh, const std::vector<vec3>& r
       for (int a = 0; a < 4; ++a) {
         auto& list = gsum[p];
         auto it = std::find_if(list.begin(), list.end(), [&](const auto& pr) { return pr.first == nd[a]; });
-        if (it == list.end()) list.emplace_back(nd[a], g[a]);
-        else it->second += g[a];
+        if (it == list.end())
+          list.emplace_back(nd[a], g[a]);
+        else
+          it->second += g[a];
       }
     }
   }
@@ -121,12 +123,13 @@ real mean_edge_length(const strain::delaunay_mesh& mesh, const std::vector<vec3>
   return sum / (6.0 * static_cast<real>(mesh.num_elements()));
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("non-affine noise biases the element average, much less the gradient average", "[numeric][strain]") {
+TEST_CASE("non-affine noise biases the element average, much less the gradient average",
+          "[numeric][strain]") {
   const real r = 1.5e-3;
   const auto p = test::random_packing(3000, r, 0.3, 77);
-  const strain::delaunay_mesh mesh(p.id, p.centre); // paper's filter, aspect ratio <= 5
+  const strain::delaunay_mesh mesh(p.id, p.centre);  // paper's filter, aspect ratio <= 5
   mat3 f = mat3::Identity();
   f.diagonal() << 1.01, 1.01, 0.97;
   f(0, 2) = 0.02;
@@ -134,7 +137,7 @@ TEST_CASE("non-affine noise biases the element average, much less the gradient a
   const std::vector<vec3> affine = test::deform(p.centre, f);
 
   const real ell = mean_edge_length(mesh, p.centre);
-  const real sigma = 0.05 * ell; // non-affine displacement, per component
+  const real sigma = 0.05 * ell;  // non-affine displacement, per component
   const prediction pred = predict(mesh, p.centre);
 
   // Antithetic pairs (+d, -d) cancel the zero-mean linear term exactly, leaving the quadratic
@@ -143,7 +146,7 @@ TEST_CASE("non-affine noise biases the element average, much less the gradient a
   std::mt19937_64 rng(2718);
   std::normal_distribution<real> g(0, sigma);
   std::vector<mat3> bias_ea(p.id.size(), mat3::Zero()), bias_ga(p.id.size(), mat3::Zero());
-  std::vector<mat3> plain_ea, plain_ga; // first realisation, +d only: what a user would see
+  std::vector<mat3> plain_ea, plain_ga;  // first realisation, +d only: what a user would see
   strain::particle_strain shape;
   for (int k = 0; k < realisations; ++k) {
     std::vector<vec3> plus = affine, minus = affine;

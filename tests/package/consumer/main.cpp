@@ -16,7 +16,7 @@ int main() {
   simulation::simulation<> sim(paper.table, {.time_step = 3e-7});
   sim.add_particle({.position = vec3(0, 0, 0.0025), .radius = 0.0015, .material = paper.glass});
   sim.add_plane({.name = "plate", .material = paper.glass});
-  sim.run(600000); // 0.18 s: falls 1 mm, bounces with e = 0.7 (about 0.1 s), comes to rest
+  sim.run(600000);  // 0.18 s: falls 1 mm, bounces with e = 0.7 (about 0.1 s), comes to rest
   const double z = sim.particles().position.z[0];
   std::printf("granulartriax %s: bead at z = %.6f m (radius 0.0015 m)\n", version_string, z);
   bool ok = std::abs(z - 0.0015) < 1e-5;
@@ -25,7 +25,8 @@ int main() {
   std::vector<particle_id> ids;
   std::vector<vec3> ref, cur;
   for (int i = 0; i < 64; ++i) {
-    const vec3 x(i % 4 + 0.1 * std::sin(i), (i / 4) % 4 + 0.1 * std::cos(3.0 * i), i / 16 + 0.1 * std::sin(7.0 * i));
+    const vec3 x(i % 4 + 0.1 * std::sin(i), (i / 4) % 4 + 0.1 * std::cos(3.0 * i),
+                 i / 16 + 0.1 * std::sin(7.0 * i));
     ids.push_back(i);
     ref.push_back(x);
     cur.push_back(vec3(x.x(), x.y(), 1.02 * x.z()));

@@ -29,7 +29,8 @@ TEST_CASE("triaxial protocol: resumed bitwise under the follower pressure and th
   check(std::type_identity<confinement::servo_cylinder>{});
 }
 
-TEST_CASE("triaxial protocol: checkpoints written between stages resume bitwise too", "[checkpoint][triaxial]") {
+TEST_CASE("triaxial protocol: checkpoints written between stages resume bitwise too",
+          "[checkpoint][triaxial]") {
   auto check = [&]<class Confinement>(std::type_identity<Confinement>) {
     using protocol = triaxial::triaxial_protocol<Confinement>;
     CAPTURE(Confinement::parameter_code);
@@ -81,4 +82,3 @@ TEST_CASE("triaxial protocol: checkpoints written between stages resume bitwise 
   check(std::type_identity<confinement::radial_body_force>{});
   check(std::type_identity<confinement::servo_cylinder>{});
 }
-

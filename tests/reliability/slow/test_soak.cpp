@@ -7,11 +7,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 using namespace granulartriax;
 namespace fs = std::filesystem;
@@ -26,9 +27,10 @@ std::size_t resident_bytes() {
   return resident * static_cast<std::size_t>(::sysconf(_SC_PAGESIZE));
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("soak: a confined specimen sheared for 150,000 steps, checkpoints included, keeps its memory", "[soak]") {
+TEST_CASE("soak: a confined specimen sheared for 150,000 steps, checkpoints included, keeps its memory",
+          "[soak]") {
   // The checkpoint tests' tiny specimen, sheared slowly: a long shear stage (about 175,000 steps).
   const fs::path dir = checkpoint_test::fresh_dir("soak");
   triaxial::triaxial_params p = checkpoint_test::tiny_test(dir);
@@ -62,8 +64,9 @@ TEST_CASE("soak: a confined specimen sheared for 150,000 steps, checkpoints incl
   });
   t.shear();
   const std::size_t steps = t.sim().step_count() - start;
-  INFO("shear steps " << steps << ", slices " << slices << ", resident after slice 2: " << first << " B, at the end: " << last
-                      << " B, checkpoints written " << t.checkpoints_written() - checkpoints_before);
+  INFO("shear steps " << steps << ", slices " << slices << ", resident after slice 2: " << first
+                      << " B, at the end: " << last << " B, checkpoints written "
+                      << t.checkpoints_written() - checkpoints_before);
   REQUIRE(steps > 150000);
   REQUIRE(t.sim().step_count() - step_first > 120000);
   REQUIRE(t.checkpoints_written() - checkpoints_before >= 12);

@@ -33,9 +33,10 @@ io::snapshot specimen_and_membrane() {
   return s;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("membrane contacts: the force on the membrane whichever body comes first", "[analysis][membrane_contacts]") {
+TEST_CASE("membrane contacts: the force on the membrane whichever body comes first",
+          "[analysis][membrane_contacts]") {
   const io::snapshot s = specimen_and_membrane();
   io::contact_dump d;
   auto add = [&](particle_id i, particle_id j, vec3 p, vec3 f) {
@@ -44,11 +45,11 @@ TEST_CASE("membrane contacts: the force on the membrane whichever body comes fir
     d.point.push_back(p);
     d.force.push_back(f);
   };
-  add(10, 20, {2.0, 1, 0}, {-3, 0, 0});  // on the specimen particle: pushed in by 3 N
-  add(21, 11, {1, 2.0, 0}, {0, 5, 0});   // on the membrane particle: pushed out by 5 N
-  add(20, 21, {1.7, 1.7, 0}, {1, 1, 0}); // membrane-membrane
-  add(10, 11, {1.5, 1.5, 0}, {1, 1, 0}); // specimen-specimen
-  add(12, -1, {0.1, 1, 0}, {0, 0, 1});   // a wall
+  add(10, 20, {2.0, 1, 0}, {-3, 0, 0});   // on the specimen particle: pushed in by 3 N
+  add(21, 11, {1, 2.0, 0}, {0, 5, 0});    // on the membrane particle: pushed out by 5 N
+  add(20, 21, {1.7, 1.7, 0}, {1, 1, 0});  // membrane-membrane
+  add(10, 11, {1.5, 1.5, 0}, {1, 1, 0});  // specimen-specimen
+  add(12, -1, {0.1, 1, 0}, {0, 0, 1});    // a wall
   const auto m = analysis::select_membrane_contacts(d, s, 2);
   REQUIRE(m.size() == 2);
   CHECK(m.membrane_id == std::vector<particle_id>{20, 21});
@@ -58,7 +59,8 @@ TEST_CASE("membrane contacts: the force on the membrane whichever body comes fir
   CHECK(m.membrane_membrane == 1);
   CHECK(m.specimen_specimen == 1);
   CHECK(m.unknown_body == 1);
-  CHECK_THROWS_WITH(analysis::select_membrane_contacts(d, s, 7), Catch::Contains("no particle of membrane species 7"));
+  CHECK_THROWS_WITH(analysis::select_membrane_contacts(d, s, 7),
+                    Catch::Contains("no particle of membrane species 7"));
 
   const analysis::specimen_axis axis = analysis::axis_of_species(s, 2);
   CHECK(axis.x == Approx(1));
@@ -88,7 +90,7 @@ TEST_CASE("force balance of a membrane under a uniform pressure", "[analysis][fo
       const real t = (a + 0.5) * 2 * pi / nt, z = (b + 0.5) * H / nz;
       const vec3 er{std::cos(t), std::sin(t), 0};
       point.push_back(R * er + vec3{0, 0, z});
-      force.push_back(P * R * (2 * pi / nt) * (H / nz) * er + vec3{0, 0, 0.3}); // axial part ignored
+      force.push_back(P * R * (2 * pi / nt) * (H / nz) * er + vec3{0, 0, 0.3});  // axial part ignored
     }
   const auto b = analysis::make_radial_force_balance(point, force, {}, P * 2 * pi * R * H);
   CHECK(b.contact_outward == Approx(P * 2 * pi * R * H).epsilon(1e-12));

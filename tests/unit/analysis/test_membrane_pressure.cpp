@@ -43,7 +43,7 @@ synthetic_contacts lattice(const membrane_pressure_options& o, real height, int 
   return c;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("uniform pressure on a cylinder is reconstructed within 1 %", "[analysis][membrane_pressure]") {
   const real R = 0.035, H = 0.08, P = 100e3;
@@ -52,15 +52,15 @@ TEST_CASE("uniform pressure on a cylinder is reconstructed within 1 %", "[analys
   o.z_bins = 12;
   o.z_min = 0;
   o.z_max = H;
-  const auto c = lattice(o, H, 4, 4, [&](real) { return R; }, [](real) { return 0.0; },
-                         [&](real, real) { return P; });
+  const auto c = lattice(
+      o, H, 4, 4, [&](real) { return R; }, [](real) { return 0.0; }, [&](real, real) { return P; });
   const auto m = reconstruct_membrane_pressure(c.point, c.force, o);
   REQUIRE(m.num_nodes() == 24 * 12);
   REQUIRE(m.num_elements() == 24 * 11);
   CHECK(m.empty_rectangles == 0);
   CHECK(m.contacts_total == c.point.size());
   CHECK(m.contacts_in_elements + m.contacts_in_end_strips == c.point.size());
-  CHECK(m.contacts_in_end_strips == 2 * 24 * 4 * 2); // two lattice rows at each end
+  CHECK(m.contacts_in_end_strips == 2 * 24 * 4 * 2);  // two lattice rows at each end
   CHECK(m.mean_pressure == Approx(P).epsilon(0.01));
   CHECK(m.area_weighted_pressure == Approx(P).epsilon(0.01));
   CHECK(m.smooth_cylinder_pressure == Approx(P).epsilon(0.01));
@@ -74,7 +74,8 @@ TEST_CASE("uniform pressure on a cylinder is reconstructed within 1 %", "[analys
   for (const real r : m.node_radius) CHECK(r == Approx(R).epsilon(1e-12));
 }
 
-TEST_CASE("uniform pressure through a bumpy contact surface and random contact points", "[analysis][membrane_pressure]") {
+TEST_CASE("uniform pressure through a bumpy contact surface and random contact points",
+          "[analysis][membrane_pressure]") {
   const real R = 0.035, H = 0.08, P = 100e3;
   membrane_pressure_options o;
   o.theta_bins = 24;
@@ -85,7 +86,8 @@ TEST_CASE("uniform pressure through a bumpy contact surface and random contact p
   std::mt19937_64 rng(17);
   SECTION("contact points scattered +-2 % about the radius") {
     std::uniform_real_distribution<real> u(-1, 1);
-    auto c = lattice(o, H, 4, 4, [&](real) { return R; }, [](real) { return 0.0; }, [&](real, real) { return P; });
+    auto c = lattice(
+        o, H, 4, 4, [&](real) { return R; }, [](real) { return 0.0; }, [&](real, real) { return P; });
     for (auto& p : c.point) {
       const vec3 d = p - vec3{o.axis.x, o.axis.y, p.z()};
       p = vec3{o.axis.x, o.axis.y, p.z()} + d * (1 + 0.02 * u(rng));
@@ -111,7 +113,8 @@ TEST_CASE("uniform pressure through a bumpy contact surface and random contact p
   }
 }
 
-TEST_CASE("a non-uniform pressure P0 (1 + 0.3 cos theta)(1 + 0.2 (z/H - 1/2)) element by element", "[analysis][membrane_pressure]") {
+TEST_CASE("a non-uniform pressure P0 (1 + 0.3 cos theta)(1 + 0.2 (z/H - 1/2)) element by element",
+          "[analysis][membrane_pressure]") {
   const real R = 0.03, H = 0.06, P0 = 80e3;
   membrane_pressure_options o;
   o.theta_bins = 24;
@@ -121,10 +124,11 @@ TEST_CASE("a non-uniform pressure P0 (1 + 0.3 cos theta)(1 + 0.2 (z/H - 1/2)) el
   o.z_min = 0;
   o.z_max = H;
   auto field = [&](real t, real z) { return P0 * (1 + 0.3 * std::cos(t)) * (1 + 0.2 * (z / H - 0.5)); };
-  const auto c = lattice(o, H, 6, 4, [&](real) { return R; }, [](real) { return 0.0; }, field);
+  const auto c = lattice(
+      o, H, 6, 4, [&](real) { return R; }, [](real) { return 0.0; }, field);
   const auto m = reconstruct_membrane_pressure(c.point, c.force, o);
   REQUIRE(m.num_elements() == 24 * 7);
-  const real h = pi / 24; // half the angular width of an element
+  const real h = pi / 24;  // half the angular width of an element
   for (std::size_t iz = 0; iz + 1 < 8; ++iz)
     for (std::size_t jt = 0; jt < 24; ++jt) {
       const std::size_t e = iz * 24 + jt;
@@ -159,7 +163,7 @@ TEST_CASE("a bulging membrane under a uniform normal pressure", "[analysis][memb
   CHECK(m.mean_pressure == Approx(P).epsilon(0.01));
   // The tilted elements have a larger area than their projection on a cylinder.
   const auto& s = m.area_vector[0];
-  CHECK(s.z() < 0); // lower half bulges outwards as z grows: the normal points down and out
+  CHECK(s.z() < 0);  // lower half bulges outwards as z grows: the normal points down and out
 }
 
 TEST_CASE("empty rectangles get an interpolated radius and are reported", "[analysis][membrane_pressure]") {
@@ -169,7 +173,8 @@ TEST_CASE("empty rectangles get an interpolated radius and are reported", "[anal
   o.z_bins = 6;
   o.z_min = 0;
   o.z_max = H;
-  const auto full = lattice(o, H, 2, 2, [&](real) { return R; }, [](real) { return 0.0; }, [&](real, real) { return P; });
+  const auto full = lattice(
+      o, H, 2, 2, [&](real) { return R; }, [](real) { return 0.0; }, [&](real, real) { return P; });
   // Drop the contacts of rectangle (iz = 2, jt = 5), and those of the whole row iz = 4.
   std::vector<vec3> point, force;
   const real dz = H / 6, dt = 2 * pi / 12;
@@ -187,8 +192,8 @@ TEST_CASE("empty rectangles get an interpolated radius and are reported", "[anal
   // An element without contacts transmits no force: its pressure is a true 0, not a gap.
   std::size_t zero = 0;
   for (std::size_t e = 0; e < m.num_elements(); ++e) zero += m.contacts[e] == 0 ? 1 : 0;
-  CHECK(zero == 0); // every element still holds the contacts of its other quarters
-  CHECK(m.pressure[2 * 12 + 5] == Approx(0.75 * P).epsilon(0.01)); // one quarter of its area lost
+  CHECK(zero == 0);  // every element still holds the contacts of its other quarters
+  CHECK(m.pressure[2 * 12 + 5] == Approx(0.75 * P).epsilon(0.01));  // one quarter of its area lost
 }
 
 TEST_CASE("empty-rectangle interpolation is linear in theta and in z", "[analysis][membrane_pressure]") {
@@ -213,14 +218,15 @@ TEST_CASE("empty-rectangle interpolation is linear in theta and in z", "[analysi
 }
 
 TEST_CASE("contacts outside the tiled height and the default height", "[analysis][membrane_pressure]") {
-  const std::vector<vec3> point{{0.01, 0, 0.0}, {0, 0.01, 0.01}, {-0.01, 0, 0.02}, {0, -0.01, 0.03}, {0.01, 0, 0.5}};
+  const std::vector<vec3> point{
+      {0.01, 0, 0.0}, {0, 0.01, 0.01}, {-0.01, 0, 0.02}, {0, -0.01, 0.03}, {0.01, 0, 0.5}};
   const std::vector<vec3> force{{1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}, {1, 0, 0}};
   membrane_pressure_options o;
   o.theta_bins = 4;
   o.z_bins = 2;
   o.z_max = 0.04;
   const auto m = reconstruct_membrane_pressure(point, force, o);
-  CHECK(m.z_min == 0.0); // the lowest contact
+  CHECK(m.z_min == 0.0);  // the lowest contact
   CHECK(m.contacts_out_of_range == 1);
   CHECK(m.contacts_in_elements + m.contacts_in_end_strips == 4);
 }
@@ -235,7 +241,8 @@ TEST_CASE("reconstruct_membrane_pressure rejects bad input", "[analysis][membran
   o.z_bins = 1;
   CHECK_THROWS_WITH(reconstruct_membrane_pressure(p, f, o), Catch::Contains("z_bins"));
   o.z_bins = 4;
-  CHECK_THROWS_WITH(reconstruct_membrane_pressure(std::vector<vec3>{}, std::vector<vec3>{}, o), Catch::Contains("empty"));
+  CHECK_THROWS_WITH(reconstruct_membrane_pressure(std::vector<vec3>{}, std::vector<vec3>{}, o),
+                    Catch::Contains("empty"));
   CHECK_THROWS_WITH(reconstruct_membrane_pressure(std::vector<vec3>{p[0]}, std::vector<vec3>{f[0]}, o),
                     Catch::Contains("empty"));
   o.z_min = 2;

@@ -35,7 +35,7 @@ std::string data_array(const std::string& xml, const std::string& name) {
   return out;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("write_quad_mesh_vtu writes quads, cell and point data", "[io][quad_mesh_vtu]") {
   const std::vector<vec3> pts{{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {2, 0, 0}, {2, 1, 0}};
@@ -63,7 +63,8 @@ TEST_CASE("write_quad_mesh_vtu refuses bad meshes without touching the file", "[
   temp_file f("refused.vtu");
   CHECK_THROWS_WITH(io::write_quad_mesh_vtu(f.path(), pts, bad), Catch::Contains("refers to point 4"));
   const std::vector<io::vtu_array> short_array{{"p", 1, {}}};
-  CHECK_THROWS_WITH(io::write_quad_mesh_vtu(f.path(), pts, ok, short_array), Catch::Contains("has 0 values for 1 cells"));
+  CHECK_THROWS_WITH(io::write_quad_mesh_vtu(f.path(), pts, ok, short_array),
+                    Catch::Contains("has 0 values for 1 cells"));
   const std::vector<io::vtu_array> twice{{"p", 1, {1}}, {"p", 1, {2}}};
   CHECK_THROWS_WITH(io::write_quad_mesh_vtu(f.path(), pts, ok, twice), Catch::Contains("appears twice"));
   const std::vector<io::vtu_array> nan_value{{"p", 1, {std::nan("")}}};

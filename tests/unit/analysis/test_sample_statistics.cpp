@@ -29,10 +29,12 @@ TEST_CASE("summarise: mean, sample standard deviation, standard error", "[analys
   CHECK(one.mean == 7);
   CHECK(std::isnan(one.standard_error));
   CHECK(std::isnan(analysis::summarise(std::vector<real>{}).mean));
-  CHECK_THROWS_AS(analysis::summarise(std::vector<real>{1, std::numeric_limits<real>::infinity()}), config_error);
+  CHECK_THROWS_AS(analysis::summarise(std::vector<real>{1, std::numeric_limits<real>::infinity()}),
+                  config_error);
 }
 
-TEST_CASE("per species, signed values and magnitudes, small minus large (Table 2 form)", "[analysis][statistics]") {
+TEST_CASE("per species, signed values and magnitudes, small minus large (Table 2 form)",
+          "[analysis][statistics]") {
   // Species 3 (radius 1.5 mm): {1, -2, 3} and one particle without an estimate;
   // species 5 (radius 2.5 mm): {0.5, 1.5}.
   const std::vector<real> v{1, 0.5, -2, nan_value, 1.5, 3};

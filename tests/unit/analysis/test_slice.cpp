@@ -58,7 +58,8 @@ TEST_CASE("slice through a random packing reproduces a linear field exactly", "[
       }
   }
   SECTION("no filter: every grid point well inside the hull is found") {
-    const strain::delaunay_mesh mesh(p.id, p.centre, {.max_aspect_ratio = std::numeric_limits<real>::infinity()});
+    const strain::delaunay_mesh mesh(p.id, p.centre,
+                                     {.max_aspect_ratio = std::numeric_limits<real>::infinity()});
     const real lo = 0.15 * p.side, hi = 0.85 * p.side;
     const strain::slice_grid g{0.5 * p.side, lo, hi, lo, hi, 30, 30};
     const auto s = strain::sample_slice(mesh, v, g);
@@ -66,7 +67,8 @@ TEST_CASE("slice through a random packing reproduces a linear field exactly", "[
     real worst = 0;
     for (std::size_t k = 0; k < g.nz; ++k)
       for (std::size_t i = 0; i < g.nx; ++i)
-        worst = std::max(worst, std::abs(s.value[k * g.nx + i] - (0.25 + grad.dot(vec3{g.x(i), g.y, g.z(k)}))));
+        worst =
+            std::max(worst, std::abs(s.value[k * g.nx + i] - (0.25 + grad.dot(vec3{g.x(i), g.y, g.z(k)}))));
     CHECK(worst < 1e-13);
   }
 }

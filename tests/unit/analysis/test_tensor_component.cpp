@@ -18,7 +18,8 @@ TEST_CASE("tensor components by name", "[analysis][tensor_component]") {
   CHECK(analysis::component(t, tensor_component::xy) == 2);
   CHECK(analysis::component(t, tensor_component::yz) == 6);
   CHECK(analysis::component(t, tensor_component::zx) == 7);
-  for (const auto c : analysis::all_tensor_components) CHECK(analysis::parse_tensor_component(analysis::name(c)) == c);
+  for (const auto c : analysis::all_tensor_components)
+    CHECK(analysis::parse_tensor_component(analysis::name(c)) == c);
   CHECK(analysis::parse_tensor_component("E_zx") == tensor_component::zx);
   CHECK(analysis::parse_tensor_component("xz") == tensor_component::zx);
   CHECK(analysis::parse_tensor_component("Eyx") == tensor_component::xy);

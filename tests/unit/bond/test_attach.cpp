@@ -26,14 +26,17 @@ double membrane_mass() { return 1100 * 4.0 / 3.0 * std::numbers::pi * r_m * r_m 
 
 /// A triangular patch of nx x ny particles of radius 0.4 mm on a 1 mm lattice in the plane z = 0:
 /// neighbours 0.2 mm apart, so bonds (formation factor 1.5) act without contacts.
-std::vector<storage::particle_init> patch(int nx, int ny, material::material_id m, unsigned seed, double speed) {
+std::vector<storage::particle_init> patch(int nx, int ny, material::material_id m, unsigned seed,
+                                          double speed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0, 1);
   std::vector<storage::particle_init> out;
   for (int y = 0; y < ny; ++y)
     for (int x = 0; x < nx; ++x)
-      out.push_back({.position = vec3((x + 0.5 * (y % 2)) * 1e-3, y * std::sqrt(3.0) / 2 * 1e-3, 0), .radius = 0.4e-3,
-                     .material = m, .groups = storage::group_membrane,
+      out.push_back({.position = vec3((x + 0.5 * (y % 2)) * 1e-3, y * std::sqrt(3.0) / 2 * 1e-3, 0),
+                     .radius = 0.4e-3,
+                     .material = m,
+                     .groups = storage::group_membrane,
                      .velocity = speed * vec3(g(rng), g(rng), g(rng)),
                      .angular_velocity = speed / 4e-4 * vec3(g(rng), g(rng), g(rng))});
   return out;
@@ -52,7 +55,7 @@ momenta momenta_of(const storage::particle_store& s) {
   return p;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("attach: two bonded particles oscillate with omega = sqrt(k_n / mu)", "[bond][attach]") {
   auto p = material::paper_table_1();
@@ -154,10 +157,12 @@ TEST_CASE("attach: bonds conserve linear and angular momentum (spins included)",
   CHECK(most > 1e-6);
 }
 
-TEST_CASE("attach: bonds survive the simulation's re-sorts (same motion as without re-sorting)", "[bond][attach][permute]") {
+TEST_CASE("attach: bonds survive the simulation's re-sorts (same motion as without re-sorting)",
+          "[bond][attach][permute]") {
   auto p = material::paper_table_1();
   auto run = [&](std::size_t resort_interval) {
-    simulation::simulation<> sim(p.table, {.time_step = 1e-6, .gravity = vec3::Zero(), .resort_interval = resort_interval});
+    simulation::simulation<> sim(
+        p.table, {.time_step = 1e-6, .gravity = vec3::Zero(), .resort_interval = resort_interval});
     auto parts = patch(10, 8, p.membrane, 5, 0.02);
     // Inserted in a scrambled order, drifting at 1 m/s: rebuilds every few dozen steps.
     std::shuffle(parts.begin(), parts.end(), std::mt19937(2));
@@ -172,14 +177,16 @@ TEST_CASE("attach: bonds survive the simulation's re-sorts (same motion as witho
     sim.run(1500);
     const std::vector<particle_id> now(sim.particles().id.begin(), sim.particles().id.end());
     std::vector<vec3> by_id(sim.particles().size());
-    for (std::size_t k = 0; k < sim.particles().size(); ++k) by_id[sim.particles().id[k]] = sim.particles().position(k);
+    for (std::size_t k = 0; k < sim.particles().size(); ++k)
+      by_id[sim.particles().id[k]] = sim.particles().position(k);
     CHECK_NOTHROW(bonds.check(sim.particles()));
-    return std::make_tuple(by_id, order != now, sim.neighbours().rebuilds(), bond::list_bonds(sim.particles(), bonds));
+    return std::make_tuple(by_id, order != now, sim.neighbours().rebuilds(),
+                           bond::list_bonds(sim.particles(), bonds));
   };
   const auto [still, unsorted, rebuilds0, rows0] = run(0);
   const auto [moved, sorted, rebuilds1, rows1] = run(1);
   CHECK_FALSE(unsorted);
-  CHECK(sorted);           // the store really was re-sorted
+  CHECK(sorted);  // the store really was re-sorted
   CHECK(rebuilds1 >= 10);
   for (std::size_t k = 0; k < still.size(); ++k) CHECK((still[k] - moved[k]).norm() < 1e-15);
   REQUIRE(rows0.size() == rows1.size());
@@ -202,7 +209,8 @@ TEST_CASE("bond_forces: results are bitwise the same on one and on two threads",
   auto evaluate = [&](int threads) {
     storage::particle_store s = base;
     bond::bond_list b = bonds;
-    bond::bond_forces<bond::linear_bond> kernel(bond::linear_bond{.normal_damping = 1e-3, .tangential_damping = 1e-3});
+    bond::bond_forces<bond::linear_bond> kernel(
+        bond::linear_bond{.normal_damping = 1e-3, .tangential_damping = 1e-3});
     for (int step = 0; step < 3; ++step) {
       s.force.fill_zero();
       s.torque.fill_zero();
@@ -229,10 +237,13 @@ TEST_CASE("attach: an invalid law or a stale list is refused", "[bond][attach][e
   for (const auto& x : patch(4, 3, p.membrane, 1, 0)) sim.add_particle(x);
   bond::bond_list bonds;
   bonds.form_within(sim.particles(), 1.5, storage::group_membrane);
-  CHECK_THROWS_WITH(bond::attach(sim, bonds, bond::linear_bond{.normal_stiffness = -1}), Contains("normal_stiffness"));
-  CHECK_THROWS_WITH(bond::attach(sim, bonds, bond::linear_bond{.tangential_damping = -1}), Contains("tangential_damping"));
+  CHECK_THROWS_WITH(bond::attach(sim, bonds, bond::linear_bond{.normal_stiffness = -1}),
+                    Contains("normal_stiffness"));
+  CHECK_THROWS_WITH(bond::attach(sim, bonds, bond::linear_bond{.tangential_damping = -1}),
+                    Contains("tangential_damping"));
   std::vector<index_t> reversed(sim.particles().size());
-  for (std::size_t k = 0; k < reversed.size(); ++k) reversed[k] = static_cast<index_t>(reversed.size() - 1 - k);
+  for (std::size_t k = 0; k < reversed.size(); ++k)
+    reversed[k] = static_cast<index_t>(reversed.size() - 1 - k);
   std::vector<unsigned char> scratch;
   sim.particles().permute(reversed, scratch);  // behind the list's back
   CHECK_THROWS_WITH(bond::attach(sim, bonds, bond::linear_bond{}), Contains("rebind"));

@@ -92,7 +92,7 @@ bool same(real a, real b, real scale) {
   return bitwise ? std::memcmp(&a, &b, sizeof(real)) == 0 : std::abs(a - b) <= fused_tolerance * scale;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bond][lanes]") {
   std::mt19937_64 rng(5);
@@ -130,22 +130,26 @@ TEST_CASE("bond kernel: the lane form gives what one bond at a time gives", "[bo
       for (int c = 0; c < 3; ++c) {
         differ += !same(scalar.store.force(i)[c], lanes.store.force(i)[c], fmax);
         differ += !same(scalar.store.torque(i)[c], lanes.store.torque(i)[c], tmax);
-        worst_force = std::max(worst_force, std::abs(scalar.store.force(i)[c] - lanes.store.force(i)[c]) / fmax);
-        worst_torque = std::max(worst_torque, std::abs(scalar.store.torque(i)[c] - lanes.store.torque(i)[c]) / tmax);
+        worst_force =
+            std::max(worst_force, std::abs(scalar.store.force(i)[c] - lanes.store.force(i)[c]) / fmax);
+        worst_torque =
+            std::max(worst_torque, std::abs(scalar.store.torque(i)[c] - lanes.store.torque(i)[c]) / tmax);
       }
     for (std::size_t b = 0; b < start.bonds.size(); ++b)
       for (int c = 0; c < 3; ++c) {
         differ += !same(scalar.bonds.spring(b)[c], lanes.bonds.spring(b)[c], 1e-6);
-        worst_spring = std::max(worst_spring, std::abs(scalar.bonds.spring(b)[c] - lanes.bonds.spring(b)[c]) / 1e-6);
+        worst_spring =
+            std::max(worst_spring, std::abs(scalar.bonds.spring(b)[c] - lanes.bonds.spring(b)[c]) / 1e-6);
       }
-    INFO(threads << " threads, " << start.bonds.size() << " bonds: " << differ << " values differ; worst differences "
-                 << worst_force << " of the largest force, " << worst_torque << " of the largest torque, "
-                 << worst_spring << " of 1 um of spring");
+    INFO(threads << " threads, " << start.bonds.size() << " bonds: " << differ
+                 << " values differ; worst differences " << worst_force << " of the largest force, "
+                 << worst_torque << " of the largest torque, " << worst_spring << " of 1 um of spring");
     CHECK(differ == 0);
   }
 }
 
-TEST_CASE("bond kernel: one thread and two give the same bits, in any order of calls", "[bond][lanes][threads]") {
+TEST_CASE("bond kernel: one thread and two give the same bits, in any order of calls",
+          "[bond][lanes][threads]") {
   // One thread sums each particle's bonds as it goes. On several, thread k does the same over
   // the k-th range of bonds, and a particle with bonds in two ranges is summed in a second pass.
   // Every count must give every bit the same, calls on one kernel may switch between them (the
@@ -165,13 +169,17 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
   std::uniform_real_distribution<real> u(-1, 1);
   for (std::size_t i = 0; i < start.store.size(); ++i) {
     const bool negative_zero = i % 3 == 0 || i >= start.store.size() - 5;
-    start.store.force.set(i, negative_zero ? vec3(-0.0, -0.0, -0.0) : vec3(1e-3 * vec3(u(rng), u(rng), u(rng))));
-    start.store.torque.set(i, negative_zero ? vec3(-0.0, -0.0, -0.0) : vec3(1e-9 * vec3(u(rng), u(rng), u(rng))));
+    start.store.force.set(i,
+                          negative_zero ? vec3(-0.0, -0.0, -0.0) : vec3(1e-3 * vec3(u(rng), u(rng), u(rng))));
+    start.store.torque.set(i, negative_zero ? vec3(-0.0, -0.0, -0.0)
+                                            : vec3(1e-9 * vec3(u(rng), u(rng), u(rng))));
   }
   linear_bond law;
   law.normal_damping = 1e-3;
   law.tangential_damping = 5e-4;
-  const auto bits = [](const real* a, const real* b, std::size_t n) { return std::memcmp(a, b, n * sizeof(real)) == 0; };
+  const auto bits = [](const real* a, const real* b, std::size_t n) {
+    return std::memcmp(a, b, n * sizeof(real)) == 0;
+  };
   // Every force and torque of the store, every spring and every bond force of the list.
   const auto same_bits = [&](lattice& a, lattice& b) {  // (the lists' data() are not const)
     const std::size_t n = a.store.size(), nb = a.bonds.size();
@@ -193,8 +201,9 @@ TEST_CASE("bond kernel: one thread and two give the same bits, in any order of c
     return l;
   };
   lattice one = run({1, 1, 1});
-  for (const auto& pattern : {std::vector<int>{2, 2, 2}, std::vector<int>{2, 1, 2}, std::vector<int>{1, 2, 1},
-                              std::vector<int>{3, 3, 3}, std::vector<int>{3, 2, 3}, std::vector<int>{5, 1, 4}}) {
+  for (const auto& pattern :
+       {std::vector<int>{2, 2, 2}, std::vector<int>{2, 1, 2}, std::vector<int>{1, 2, 1},
+        std::vector<int>{3, 3, 3}, std::vector<int>{3, 2, 3}, std::vector<int>{5, 1, 4}}) {
     lattice other = run(pattern);
     INFO("threads per call: " << pattern[0] << ", " << pattern[1] << ", " << pattern[2]);
     same_bits(one, other);

@@ -23,19 +23,22 @@ storage::particle_store cloud(std::size_t n, unsigned seed, const material::mate
   std::uniform_real_distribution<double> u(0, 1);
   storage::particle_store s;
   for (std::size_t k = 0; k < n; ++k)
-    s.add({.id = static_cast<particle_id>(100 + k), .position = vec3(u(rng), u(rng), u(rng)) * 0.01,
-           .radius = 0.4e-3 + 0.2e-3 * u(rng), .groups = (k % 3 == 0) ? storage::group_membrane : storage::group_glass},
+    s.add({.id = static_cast<particle_id>(100 + k),
+           .position = vec3(u(rng), u(rng), u(rng)) * 0.01,
+           .radius = 0.4e-3 + 0.2e-3 * u(rng),
+           .groups = (k % 3 == 0) ? storage::group_membrane : storage::group_glass},
           t);
   return s;
 }
 
 std::set<std::pair<particle_id, particle_id>> id_pairs(const bond::bond_list& b) {
   std::set<std::pair<particle_id, particle_id>> out;
-  for (std::size_t k = 0; k < b.size(); ++k) out.emplace(std::min(b.id_i(k), b.id_j(k)), std::max(b.id_i(k), b.id_j(k)));
+  for (std::size_t k = 0; k < b.size(); ++k)
+    out.emplace(std::min(b.id_i(k), b.id_j(k)), std::max(b.id_i(k), b.id_j(k)));
   return out;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("bond_list: add takes the current distance as rest length and refuses bad bonds", "[bond][list]") {
   auto p = material::paper_table_1();
@@ -60,7 +63,8 @@ TEST_CASE("bond_list: add takes the current distance as rest length and refuses 
   CHECK(b.size() == 2);
 }
 
-TEST_CASE("bond_list: form_within bonds exactly the pairs within factor (r_i + r_j), as brute force does", "[bond][list][oracle]") {
+TEST_CASE("bond_list: form_within bonds exactly the pairs within factor (r_i + r_j), as brute force does",
+          "[bond][list][oracle]") {
   auto p = material::paper_table_1();
   for (unsigned seed : {1u, 2u, 3u}) {
     const auto s = cloud(600, seed, p.table);
@@ -70,7 +74,8 @@ TEST_CASE("bond_list: form_within bonds exactly the pairs within factor (r_i + r
       std::set<std::pair<particle_id, particle_id>> expected;
       for (std::size_t i = 0; i < s.size(); ++i)
         for (std::size_t j = i + 1; j < s.size(); ++j)
-          if ((s.position(i) - s.position(j)).norm() <= factor * (s.radius[i] + s.radius[j])) expected.emplace(s.id[i], s.id[j]);
+          if ((s.position(i) - s.position(j)).norm() <= factor * (s.radius[i] + s.radius[j]))
+            expected.emplace(s.id[i], s.id[j]);
       INFO("seed " << seed << ", factor " << factor);
       CHECK(formed == expected.size());
       CHECK(id_pairs(b) == expected);
@@ -127,7 +132,8 @@ TEST_CASE("bond_list: remap follows a re-sort of the store, pair by pair", "[bon
   }
 }
 
-TEST_CASE("bond_list: state and restore carry bonds by id into a rebuilt store (a restart)", "[bond][list][checkpoint]") {
+TEST_CASE("bond_list: state and restore carry bonds by id into a rebuilt store (a restart)",
+          "[bond][list][checkpoint]") {
   auto p = material::paper_table_1();
   const auto s = cloud(300, 9, p.table);
   bond::bond_list b;
@@ -174,7 +180,8 @@ TEST_CASE("bond_list: state and restore carry bonds by id into a rebuilt store (
 TEST_CASE("bond_list: bonds_per_particle and list_bonds", "[bond][list]") {
   auto p = material::paper_table_1();
   storage::particle_store s;
-  for (int k = 0; k < 4; ++k) s.add({.id = 10 + k, .position = vec3(1e-3 * k, 0, 0), .radius = 0.5e-3}, p.table);
+  for (int k = 0; k < 4; ++k)
+    s.add({.id = 10 + k, .position = vec3(1e-3 * k, 0, 0), .radius = 0.5e-3}, p.table);
   bond::bond_list b;
   CHECK(b.form_within(s, 1.5, 0, 4) == 3);  // a chain: second neighbours at 2 mm > 1.5 mm
   CHECK(b.bonds_per_particle(4) == std::vector<std::size_t>{1, 2, 2, 1});

@@ -16,12 +16,15 @@ using namespace granulartriax;
 
 TEST_CASE("attach: no allocation in a step with bonds, re-sorts included", "[bond][attach][allocation]") {
   auto p = material::paper_table_1();
-  simulation::simulation<> sim(p.table, {.time_step = 1e-6, .gravity = vec3::Zero(), .resort_interval = 1, .threads = 1});
+  simulation::simulation<> sim(
+      p.table, {.time_step = 1e-6, .gravity = vec3::Zero(), .resort_interval = 1, .threads = 1});
   // A drifting, vibrating patch of bonded particles: rebuilds and re-sorts every few dozen steps.
   for (int y = 0; y < 12; ++y)
     for (int x = 0; x < 12; ++x)
-      sim.add_particle({.position = vec3((x + 0.5 * (y % 2)) * 1e-3, y * std::sqrt(3.0) / 2 * 1e-3, 0), .radius = 0.4e-3,
-                        .material = p.membrane, .groups = storage::group_membrane,
+      sim.add_particle({.position = vec3((x + 0.5 * (y % 2)) * 1e-3, y * std::sqrt(3.0) / 2 * 1e-3, 0),
+                        .radius = 0.4e-3,
+                        .material = p.membrane,
+                        .groups = storage::group_membrane,
                         .velocity = vec3(1, 0.5, 0.01 * ((x * 7 + y * 3) % 5 - 2))});
   bond::bond_list bonds;
   bonds.form_within(sim.particles(), 1.5, storage::group_membrane);

@@ -19,7 +19,7 @@ bond_geometry along_x(real length, real rest) {
   g.lever_i = g.lever_j = 0.5 * length;
   return g;
 }
-} // namespace
+}  // namespace
 
 TEST_CASE("linear_bond: the defaults are the paper's stiffnesses and pass validation", "[bond][law]") {
   const linear_bond law;
@@ -28,7 +28,7 @@ TEST_CASE("linear_bond: the defaults are the paper's stiffnesses and pass valida
   CHECK(law.normal_damping == 0);
   CHECK(law.tangential_damping == 0);
   CHECK_NOTHROW(law.validate());
-  CHECK_NOTHROW(linear_bond{.tangential_stiffness = 0}.validate()); // central springs only
+  CHECK_NOTHROW(linear_bond{.tangential_stiffness = 0}.validate());  // central springs only
 }
 
 TEST_CASE("linear_bond: a parameter out of range is refused by name", "[bond][law][errors]") {
@@ -40,7 +40,8 @@ TEST_CASE("linear_bond: a parameter out of range is refused by name", "[bond][la
   CHECK_THROWS_AS(linear_bond{.normal_stiffness = INFINITY}.validate(), config_error);
 }
 
-TEST_CASE("linear_bond: the normal force is -k_n (d - d0) n: tension pulls i to j, compression pushes", "[bond][law]") {
+TEST_CASE("linear_bond: the normal force is -k_n (d - d0) n: tension pulls i to j, compression pushes",
+          "[bond][law]") {
   const linear_bond law{.normal_stiffness = 300, .tangential_stiffness = 150};
   vec3 spring = vec3::Zero();
   // i sits at +x of j; stretched by 10 um: i is pulled back along -x with 300 * 1e-5 = 3 mN.
@@ -82,7 +83,9 @@ TEST_CASE("linear_bond: the tangential spring integrates v_t dt and resists it w
 }
 
 TEST_CASE("linear_bond: forces and torques of a bond balance (no net force, no net moment)", "[bond][law]") {
-  const linear_bond law{.normal_stiffness = 300, .tangential_stiffness = 150, .normal_damping = 1e-3,
+  const linear_bond law{.normal_stiffness = 300,
+                        .tangential_stiffness = 150,
+                        .normal_damping = 1e-3,
                         .tangential_damping = 1e-3};
   const vec3 xi(0.3e-3, 0.8e-3, -0.2e-3), xj(-0.4e-3, 0.1e-3, 0.3e-3);
   const real ri = 0.5e-3, rj = 0.3e-3;

@@ -52,7 +52,7 @@ closed_surface capped_cylinder(int rings, int per_ring, double jitter, std::uint
   return c;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("follower_pressure: a closed deformed surface gets zero net force", "[confinement][follower]") {
   for (double jitter : {0.0, 0.05, 0.2}) {
@@ -70,7 +70,8 @@ TEST_CASE("follower_pressure: a closed deformed surface gets zero net force", "[
   }
 }
 
-TEST_CASE("follower_pressure: the lateral force equals P times the projected area and follows stretching", "[confinement][follower]") {
+TEST_CASE("follower_pressure: the lateral force equals P times the projected area and follows stretching",
+          "[confinement][follower]") {
   auto c = capped_cylinder(11, 200, 0.0, 1);
   const double p = 5e4;
   confinement::follower_pressure::apply(c.store, p, c.triangles);
@@ -95,16 +96,20 @@ TEST_CASE("follower_pressure: the lateral force equals P times the projected are
 
 TEST_CASE("follower_pressure: triangles follow a re-sort of the store", "[confinement][follower]") {
   auto paper = material::paper_table_1();
-  simulation::simulation<> sim(paper.table, {.time_step = 2e-7, .gravity = vec3::Zero(), .resort_interval = 1});
+  simulation::simulation<> sim(paper.table,
+                               {.time_step = 2e-7, .gravity = vec3::Zero(), .resort_interval = 1});
   auto c = capped_cylinder(4, 12, 0.0, 1);
   for (std::size_t i = 0; i < c.store.size(); ++i)
-    sim.add_particle({.position = c.store.position(i) * 0.01, .radius = 1e-4, .material = paper.membrane,
+    sim.add_particle({.position = c.store.position(i) * 0.01,
+                      .radius = 1e-4,
+                      .material = paper.membrane,
                       .velocity = vec3(0, 0, 500.0 * static_cast<double>(i % 3))});
   confinement::follower_pressure conf({.pressure = 1e4, .ramp = {-2, 1}}, c.triangles);
   conf.install(sim);
   sim.prepare();
   std::vector<vec3> by_id(sim.particles().size());
-  for (std::size_t i = 0; i < by_id.size(); ++i) by_id[static_cast<std::size_t>(sim.particles().id[i])] = sim.particles().force(i);
+  for (std::size_t i = 0; i < by_id.size(); ++i)
+    by_id[static_cast<std::size_t>(sim.particles().id[i])] = sim.particles().force(i);
   // Drive re-sorts: particles move, the list is rebuilt and the store re-sorted.
   const std::size_t before = sim.neighbours().rebuilds();
   sim.run(200);
@@ -112,14 +117,17 @@ TEST_CASE("follower_pressure: triangles follow a re-sort of the store", "[confin
   // Recompute by hand by id: the hook's triangles must still name the same particles.
   auto& s = sim.particles();
   std::vector<index_t> slot(s.size());
-  for (std::size_t i = 0; i < s.size(); ++i) slot[static_cast<std::size_t>(s.id[i])] = static_cast<index_t>(i);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    slot[static_cast<std::size_t>(s.id[i])] = static_cast<index_t>(i);
   std::vector<vec3> expected(s.size(), vec3::Zero());
   for (const auto& t : c.triangles) {
-    const vec3 f = confinement::triangle_vertex_force(s.position(slot[t[0]]), s.position(slot[t[1]]), s.position(slot[t[2]]), 1e4);
+    const vec3 f = confinement::triangle_vertex_force(s.position(slot[t[0]]), s.position(slot[t[1]]),
+                                                      s.position(slot[t[2]]), 1e4);
     for (index_t v : t) expected[v] += f;
   }
   double worst = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) worst = std::max(worst, (s.force(i) - expected[static_cast<std::size_t>(s.id[i])]).norm());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    worst = std::max(worst, (s.force(i) - expected[static_cast<std::size_t>(s.id[i])]).norm());
   double largest = 0;
   for (const auto& f : expected) largest = std::max(largest, f.norm());
   INFO("worst difference " << worst << " N of a largest force of " << largest << " N");

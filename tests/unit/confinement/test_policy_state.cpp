@@ -2,10 +2,12 @@
 // The confinement policies as the triaxial protocol meets them: each owns its state (a copy does
 // not alias it), its checkpoint state goes through save/load, and install(sim, frame) sets it up
 // from the specimen as the protocol asks (P on the specimen's surface).
-#include <catch2/catch.hpp>
-#include <cmath>
 #include <granulartriax/confinement/confinement.hpp>
 #include <granulartriax/granulartriax.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
 #include <numbers>
 
 using namespace granulartriax;
@@ -37,14 +39,14 @@ simulation::simulation<> ring(double radius, int n) {
   return sim;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("servo_cylinder: the measured pressure is its own state, through save and load", "[confinement]") {
   confinement::servo_cylinder a;
   binary_reader r(one_real(12.5e3), "test");
   a.load(r);
   CHECK(a.measured_pressure() == 12.5e3);
-  const confinement::servo_cylinder copy = a; // a value, not a handle on shared state
+  const confinement::servo_cylinder copy = a;  // a value, not a handle on shared state
   binary_reader r2(one_real(7e3), "test");
   a.load(r2);
   CHECK(copy.measured_pressure() == 12.5e3);

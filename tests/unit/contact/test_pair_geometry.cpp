@@ -29,7 +29,7 @@ kernel_particle particle(const vec3& x, real r, real m, const vec3& v, const vec
 
 bool same_bits(real a, real b) { return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b); }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("pair geometry: normal, overlap, R*, m*, levers and v_rel as defined", "[contact][geometry]") {
   const kernel_particle a = particle(vec3(0.1, 0.2, 0.3), 0.0015, 3.5e-5, vec3(1, -2, 0.5), vec3(10, 0, -30));
@@ -47,7 +47,7 @@ TEST_CASE("pair geometry: normal, overlap, R*, m*, levers and v_rel as defined",
   CHECK(g.overlap == Approx(2e-6).epsilon(1e-9));
   CHECK(g.radius == Approx(0.0015 * 0.001 / 0.0025).epsilon(1e-15));
   CHECK(g.mass == Approx(1 / (1 / 3.5e-5 + 1 / 1.1e-5)).epsilon(1e-15));
-  CHECK(g.lever_i == Approx(0.0015 - 1e-6).epsilon(1e-12)); // delta carries the positions' rounding
+  CHECK(g.lever_i == Approx(0.0015 - 1e-6).epsilon(1e-12));  // delta carries the positions' rounding
   CHECK(g.lever_j == Approx(0.001 - 1e-6).epsilon(1e-12));
   // v_i + omega_i x (-l_i n) - (v_j + omega_j x (l_j n)): the two surfaces at the contact point.
   const vec3 want = a.velocity + a.angular_velocity.cross(-g.lever_i * g.normal) - b.velocity -

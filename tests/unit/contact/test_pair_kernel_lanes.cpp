@@ -37,8 +37,8 @@ struct comparison {
       ++not_bitwise;
       if (scale > 0) worst = std::max(worst, std::abs(want - got) / scale);
     }
-    const bool same = bitwise ? std::memcmp(&want, &got, sizeof(real)) == 0
-                              : std::abs(want - got) <= 1e-9 * scale;
+    const bool same =
+        bitwise ? std::memcmp(&want, &got, sizeof(real)) == 0 : std::abs(want - got) <= 1e-9 * scale;
     if (!same) {
       if (differing++ < 5) UNSCOPED_INFO("want " << want << " got " << got);
     }
@@ -62,7 +62,9 @@ std::vector<kernel_particle> random_particles(std::size_t n, real box, const mat
     p[i].inv_mass = 1 / (density * 4.0 / 3.0 * M_PI * std::pow(p[i].radius, 3));
     p[i].velocity = vec3(u(rng), u(rng), u(rng)) * 0.05;
     p[i].angular_velocity = vec3(u(rng), u(rng), u(rng)) * 20;
-    p[i].material = material >= 0 ? static_cast<material::material_id>(material) : bead ? m.glass : m.membrane;
+    p[i].material = material >= 0 ? static_cast<material::material_id>(material)
+                    : bead        ? m.glass
+                                  : m.membrane;
   }
   return p;
 }
@@ -72,7 +74,8 @@ std::vector<kernel_particle> random_particles(std::size_t n, real box, const mat
 std::size_t two_chunk_span(const neighbour::verlet_list& list) {
   std::size_t span = 0;
   for (std::size_t c = 0; c < list.window_lo.size(); ++c)
-    span = std::max<std::size_t>(span, list.window_hi[std::min(c + 1, list.window_hi.size() - 1)] - list.window_lo[c]);
+    span = std::max<std::size_t>(span, list.window_hi[std::min(c + 1, list.window_hi.size() - 1)] -
+                                           list.window_lo[c]);
   return span;
 }
 
@@ -83,7 +86,8 @@ std::size_t two_chunk_span(const neighbour::verlet_list& list) {
 /// its line, which the ring reuses.
 template <class V, class W, class Law>
 void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::verlet_list& list,
-                     const material::material_table& table, const Law& law, std::size_t lines, std::size_t n) {
+                     const material::material_table& table, const Law& law, std::size_t lines,
+                     std::size_t n) {
   INFO("a load ring of " << lines << " lines for " << n << " particles");
   REQUIRE(lines < n);
   const real dt = 3e-7;
@@ -96,7 +100,8 @@ void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::v
   std::vector<kernel_load> lines_of_ring(lines);
   const load_ring ring{lines_of_ring.data(), lines - 1};
   std::size_t calls = 0;
-  for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, n / 3}, std::pair<std::size_t, std::size_t>{n / 3, n}}) {
+  for (const auto& [lo, hi] :
+       {std::pair<std::size_t, std::size_t>{0, n / 3}, std::pair<std::size_t, std::size_t>{n / 3, n}}) {
     std::vector<kernel_load> whole(n);
     kernel_stats st_w, st_r;
     pair_forces(whole_view, lw, table, law, dt, lo, hi, whole.data(), st_w);
@@ -141,8 +146,8 @@ neighbour::verlet_list random_list(const std::vector<kernel_particle>& p, real c
       const vec3 normal = dx.normalized();
       vec3 s(u(rng), u(rng), u(rng));
       const real kind = u01(rng);
-      const real length = kind < 0.3 ? 1e-5 : 1e-8;         // long springs slide
-      const real out_of_plane = kind > 0.9 ? 0.3 : 1e-7;     // a few turned a lot
+      const real length = kind < 0.3 ? 1e-5 : 1e-8;       // long springs slide
+      const real out_of_plane = kind > 0.9 ? 0.3 : 1e-7;  // a few turned a lot
       s = (s - s.dot(normal) * normal) * length + out_of_plane * length * normal;
       if (kind > 0.8 && kind < 0.85) s.setZero();
       for (int c = 0; c < 3; ++c) l.history.push_back(s[c]);
@@ -158,12 +163,13 @@ template <class Law>
 struct scalar_only {
   static constexpr std::size_t history_size = Law::history_size;
   Law law;
-  [[nodiscard]] contact_result evaluate(const material::pair_constants& c, const contact_geometry& g, const vec3& v,
-                                        real dt, real* h) const {
+  [[nodiscard]] contact_result evaluate(const material::pair_constants& c, const contact_geometry& g,
+                                        const vec3& v, real dt, real* h) const {
     return law.evaluate(c, g, v, dt, h);
   }
 };
-static_assert(ContactLaw<scalar_only<hertz_mindlin_rolling>> && !LaneContactLaw<scalar_only<hertz_mindlin_rolling>>);
+static_assert(ContactLaw<scalar_only<hertz_mindlin_rolling>> &&
+              !LaneContactLaw<scalar_only<hertz_mindlin_rolling>>);
 
 void check_load(comparison& cmp, const geometry::wall_load& want, const geometry::wall_load& got) {
   const real f = want.force.norm(), t = want.torque.norm();
@@ -173,7 +179,7 @@ void check_load(comparison& cmp, const geometry::wall_load& want, const geometry
   CHECK(want.contacts == got.contacts);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("lane law: evaluate_lanes equals evaluate in every lane", "[contact][lanes]") {
   const hertz_mindlin_rolling law;
@@ -217,14 +223,16 @@ TEST_CASE("lane law: evaluate_lanes equals evaluate in every lane", "[contact][l
                        gather(3, [&](auto l) { return c[l].static_friction; }),
                        gather(4, [&](auto l) { return c[l].rolling_friction; })};
     geometry_lanes gl;
-    gl.normal = {gather(5, [&](auto l) { return g[l].normal.x(); }), gather(6, [&](auto l) { return g[l].normal.y(); }),
+    gl.normal = {gather(5, [&](auto l) { return g[l].normal.x(); }),
+                 gather(6, [&](auto l) { return g[l].normal.y(); }),
                  gather(7, [&](auto l) { return g[l].normal.z(); })};
     gl.overlap = gather(8, [&](auto l) { return g[l].overlap; });
     gl.radius = gather(9, [&](auto l) { return g[l].radius; });
     gl.mass = gather(10, [&](auto l) { return g[l].mass; });
     gl.lever_i = gather(11, [&](auto l) { return g[l].lever_i; });
     gl.lever_j = gather(12, [&](auto l) { return g[l].lever_j; });
-    const lane3 vl{gather(13, [&](auto l) { return v_rel[l].x(); }), gather(14, [&](auto l) { return v_rel[l].y(); }),
+    const lane3 vl{gather(13, [&](auto l) { return v_rel[l].x(); }),
+                   gather(14, [&](auto l) { return v_rel[l].y(); }),
                    gather(15, [&](auto l) { return v_rel[l].z(); })};
     lane hl[3];
     for (int q = 0; q < 3; ++q) {
@@ -248,7 +256,8 @@ TEST_CASE("lane law: evaluate_lanes equals evaluate in every lane", "[contact][l
     }
   }
   INFO(cmp.differing << " of " << cmp.compared << " values differ; " << slid << " contacts slid");
-  INFO(cmp.not_bitwise << " of " << cmp.compared << " values not bit for bit, worst " << cmp.worst << " of the scale");
+  INFO(cmp.not_bitwise << " of " << cmp.compared << " values not bit for bit, worst " << cmp.worst
+                       << " of the scale");
   CHECK(cmp.differing == 0);
   CHECK(slid > 100);  // the cap's branch was taken, in vectors with and without sliding lanes
   CHECK(cmp.compared == 512 * lane_width * 14);
@@ -263,53 +272,55 @@ TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact]
   // one material for all (every batch's constants broadcast): glass, and the membrane's, whose
   // pair constants are not the table's first.
   for (const int material : {-1, int(paper.glass), int(paper.membrane)})
-  for (const std::size_t split : {n, std::size_t(n / 3)}) {  // one row range, or two as two threads split them
-    INFO("material " << material);
-    std::mt19937_64 rng_m(7);
-    const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng_m, material);
-    const neighbour::verlet_list list = random_list(p, 0.3e-3, rng_m);
-    neighbour::verlet_list ls = list, ll = list;
-    std::vector<kernel_load> out_s(n), out_l(n);
-    kernel_stats st_s, st_l, st_s2, st_l2;
-    pair_forces_scalar(p.data(), ls, paper.table, law, dt, 0, split, out_s.data(), st_s);
-    pair_forces_lanes(p.data(), ll, paper.table, law, dt, 0, split, out_l.data(), st_l);
-    pair_forces_scalar(p.data(), ls, paper.table, law, dt, split, n, out_s.data(), st_s2);
-    pair_forces_lanes(p.data(), ll, paper.table, law, dt, split, n, out_l.data(), st_l2);
-    st_s.merge(st_s2);
-    st_l.merge(st_l2);
+    for (const std::size_t split :
+         {n, std::size_t(n / 3)}) {  // one row range, or two as two threads split them
+      INFO("material " << material);
+      std::mt19937_64 rng_m(7);
+      const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng_m, material);
+      const neighbour::verlet_list list = random_list(p, 0.3e-3, rng_m);
+      neighbour::verlet_list ls = list, ll = list;
+      std::vector<kernel_load> out_s(n), out_l(n);
+      kernel_stats st_s, st_l, st_s2, st_l2;
+      pair_forces_scalar(p.data(), ls, paper.table, law, dt, 0, split, out_s.data(), st_s);
+      pair_forces_lanes(p.data(), ll, paper.table, law, dt, 0, split, out_l.data(), st_l);
+      pair_forces_scalar(p.data(), ls, paper.table, law, dt, split, n, out_s.data(), st_s2);
+      pair_forces_lanes(p.data(), ll, paper.table, law, dt, split, n, out_l.data(), st_l2);
+      st_s.merge(st_s2);
+      st_l.merge(st_l2);
 
-    INFO("rows split at " << split << "; " << st_s.contacts << " contacts of " << list.neighbours.size() << " entries");
-    REQUIRE(st_s.contacts > 3 * lane_width * 64);  // many batches, and rows that span two
-    REQUIRE(st_s.contacts < list.neighbours.size());  // and entries that do not touch
-    CHECK(st_l.contacts == st_s.contacts);
-    CHECK(st_l.worst_overlap_ratio == st_s.worst_overlap_ratio);
-    CHECK(st_l.worst_i == st_s.worst_i);
-    CHECK(st_l.worst_j == st_s.worst_j);
-    real fmax = 0, tmax = 0, rmax = 0, hmax = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      fmax = std::max(fmax, out_s[i].force.norm());
-      tmax = std::max(tmax, out_s[i].torque.norm());
-      rmax = std::max(rmax, out_s[i].rolling);
+      INFO("rows split at " << split << "; " << st_s.contacts << " contacts of " << list.neighbours.size()
+                            << " entries");
+      REQUIRE(st_s.contacts > 3 * lane_width * 64);     // many batches, and rows that span two
+      REQUIRE(st_s.contacts < list.neighbours.size());  // and entries that do not touch
+      CHECK(st_l.contacts == st_s.contacts);
+      CHECK(st_l.worst_overlap_ratio == st_s.worst_overlap_ratio);
+      CHECK(st_l.worst_i == st_s.worst_i);
+      CHECK(st_l.worst_j == st_s.worst_j);
+      real fmax = 0, tmax = 0, rmax = 0, hmax = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        fmax = std::max(fmax, out_s[i].force.norm());
+        tmax = std::max(tmax, out_s[i].torque.norm());
+        rmax = std::max(rmax, out_s[i].rolling);
+      }
+      for (const real h : ls.history) hmax = std::max(hmax, std::abs(h));
+      comparison cmp;
+      std::size_t unused_set = 0;  // the load line's eighth real, which the lanes add +0 to, stays +0
+      for (std::size_t i = 0; i < n; ++i) {
+        cmp.check(out_s[i].force, out_l[i].force, fmax);
+        cmp.check(out_s[i].torque, out_l[i].torque, tmax);
+        cmp.check(out_s[i].rolling, out_l[i].rolling, rmax);
+        unused_set += std::bit_cast<std::uint64_t>(out_l[i].unused) != 0;
+      }
+      CHECK(unused_set == 0);
+      std::size_t reset = 0;
+      for (std::size_t e = 0; e < ls.history.size(); ++e) {
+        cmp.check(ls.history[e], ll.history[e], hmax);
+        reset += ls.history[e] == 0 && list.history[e] != 0;
+      }
+      INFO(cmp.differing << " of " << cmp.compared << " values differ");
+      CHECK(cmp.differing == 0);
+      CHECK(reset > 0);  // entries that do not touch had their history cleared, on both sides
     }
-    for (const real h : ls.history) hmax = std::max(hmax, std::abs(h));
-    comparison cmp;
-    std::size_t unused_set = 0;  // the load line's eighth real, which the lanes add +0 to, stays +0
-    for (std::size_t i = 0; i < n; ++i) {
-      cmp.check(out_s[i].force, out_l[i].force, fmax);
-      cmp.check(out_s[i].torque, out_l[i].torque, tmax);
-      cmp.check(out_s[i].rolling, out_l[i].rolling, rmax);
-      unused_set += std::bit_cast<std::uint64_t>(out_l[i].unused) != 0;
-    }
-    CHECK(unused_set == 0);
-    std::size_t reset = 0;
-    for (std::size_t e = 0; e < ls.history.size(); ++e) {
-      cmp.check(ls.history[e], ll.history[e], hmax);
-      reset += ls.history[e] == 0 && list.history[e] != 0;
-    }
-    INFO(cmp.differing << " of " << cmp.compared << " values differ");
-    CHECK(cmp.differing == 0);
-    CHECK(reset > 0);  // entries that do not touch had their history cleared, on both sides
-  }
 }
 
 TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes]") {
@@ -324,9 +335,10 @@ TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes
   std::uniform_real_distribution<real> u01(0, 1);
   for (auto& q : p) {
     const real angle = 2 * M_PI * u01(rng);
-    const real rho = (u01(rng) < 0.35 ? 1.0 - 2e-4 * u01(rng) : u01(rng)) * (0.01 - q.radius) + q.radius * 0.02;
-    q.position = vec3(rho * std::cos(angle), rho * std::sin(angle), u01(rng) < 0.1 ? q.radius * (1 - 0.01 * u01(rng))
-                                                                                   : 0.002 + 0.05 * u01(rng));
+    const real rho =
+        (u01(rng) < 0.35 ? 1.0 - 2e-4 * u01(rng) : u01(rng)) * (0.01 - q.radius) + q.radius * 0.02;
+    q.position = vec3(rho * std::cos(angle), rho * std::sin(angle),
+                      u01(rng) < 0.1 ? q.radius * (1 - 0.01 * u01(rng)) : 0.002 + 0.05 * u01(rng));
   }
   geometry::plane_wall floor{};
   floor.material = paper.glass;
@@ -347,10 +359,14 @@ TEST_CASE("wall kernels: the lane path equals the scalar path", "[contact][lanes
   geometry::wall_load lp_s, lp_l, lc_s, lc_l;
   kernel_stats st_s, st_l;
   for (const auto& [lo, hi] : {std::pair<std::size_t, std::size_t>{0, split}, {split, n}}) {
-    plane_forces(p.data(), floor, paper.table, scalar_law, dt, hp_s.data(), slot_range{lo, hi}, out_s.data(), lp_s, st_s);
-    plane_forces(p.data(), floor, paper.table, law, dt, hp_l.data(), slot_range{lo, hi}, out_l.data(), lp_l, st_l);
-    cylinder_forces(p.data(), mould, paper.table, scalar_law, dt, hc_s.data(), slot_range{lo, hi}, out_s.data(), lc_s, st_s);
-    cylinder_forces(p.data(), mould, paper.table, law, dt, hc_l.data(), slot_range{lo, hi}, out_l.data(), lc_l, st_l);
+    plane_forces(p.data(), floor, paper.table, scalar_law, dt, hp_s.data(), slot_range{lo, hi}, out_s.data(),
+                 lp_s, st_s);
+    plane_forces(p.data(), floor, paper.table, law, dt, hp_l.data(), slot_range{lo, hi}, out_l.data(), lp_l,
+                 st_l);
+    cylinder_forces(p.data(), mould, paper.table, scalar_law, dt, hc_s.data(), slot_range{lo, hi},
+                    out_s.data(), lc_s, st_s);
+    cylinder_forces(p.data(), mould, paper.table, law, dt, hc_l.data(), slot_range{lo, hi}, out_l.data(),
+                    lc_l, st_l);
   }
   INFO(lp_s.contacts << " floor contacts, " << lc_s.contacts << " cylinder contacts");
   REQUIRE(lp_s.contacts > 2 * 64);
@@ -389,7 +405,7 @@ struct converts_to_particle {
 struct proxy_particles {
   converts_to_particle operator[](std::size_t) const { return {}; }
 };
-} // namespace
+}  // namespace
 static_assert(KernelParticles<const kernel_particle*> && KernelParticles<store_particles>);
 static_assert(!KernelParticles<proxy_particles>);
 
@@ -402,7 +418,9 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   const std::size_t n = 3000;
   std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng);
   // In z order, as a re-sort by cell would leave them (the packing window below needs it).
-  std::sort(p.begin(), p.end(), [](const kernel_particle& a, const kernel_particle& b) { return a.position.z() < b.position.z(); });
+  std::sort(p.begin(), p.end(), [](const kernel_particle& a, const kernel_particle& b) {
+    return a.position.z() < b.position.z();
+  });
   storage::particle_store s;
   for (const kernel_particle& q : p) {
     storage::particle_init init;
@@ -509,7 +527,8 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
     neighbour::verlet_list lp = list;
     std::vector<kernel_load> out_p(n);
     kernel_stats st_p;
-    CHECK_THROWS_AS(pair_forces(small, lp, paper.table, law, dt, 0, n, out_p.data(), st_p), test::assertion_failure);
+    CHECK_THROWS_AS(pair_forces(small, lp, paper.table, law, dt, 0, n, out_p.data(), st_p),
+                    test::assertion_failure);
   }
 
   // A wall's list (a vector of slots: the path that prefetches) and the scalar kernel.
@@ -575,13 +594,14 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
     std::vector<kernel_load> lines(std::bit_floor(list.window_span() - 1));
     neighbour::verlet_list lr = list;
     kernel_stats st_r;
-    CHECK_THROWS_AS(pair_forces(view, lr, paper.table, law, dt, 0, n, load_ring{lines.data(), lines.size() - 1}, st_r,
-                                [](std::size_t) {}),
+    CHECK_THROWS_AS(pair_forces(view, lr, paper.table, law, dt, 0, n,
+                                load_ring{lines.data(), lines.size() - 1}, st_r, [](std::size_t) {}),
                     test::assertion_failure);
   }
 }
 
-TEST_CASE("pair kernel: a load ring gets back whole a row whose contacts ended chunks before", "[contact][lanes]") {
+TEST_CASE("pair kernel: a load ring gets back whole a row whose contacts ended chunks before",
+          "[contact][lanes]") {
   // Beads on a line, each listed with the two before it; only neighbours touch, and none in a
   // stretch of 1,600 beads set wider apart. The last touching row before that stretch is still
   // open in the lane kernel (its sums are added when the next row with a contact comes) when the

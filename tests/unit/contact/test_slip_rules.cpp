@@ -3,9 +3,11 @@
 // Coulomb's law by hand, and on random states against what every rule promises: the spring only
 // ever shortens, never turns against the slip, and the spring force, the whole force or both
 // (as the rule says) stay within the Coulomb limit.
-#include <catch2/catch.hpp>
-#include <cmath>
 #include <granulartriax/contact/contact.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
 #include <random>
 
 using namespace granulartriax;
@@ -13,21 +15,22 @@ using namespace granulartriax::contact;
 
 namespace {
 
-template <class Rule> vec3 apply(vec3& spring, const vec3& vt, double k, double eta, double cap) {
+template <class Rule>
+vec3 apply(vec3& spring, const vec3& vt, double k, double eta, double cap) {
   return Rule::force(spring, vt, k, eta, cap);
 }
 
 // Lane l of `x` as a vec3.
 vec3 lane_at(const lane3& x, std::size_t l) { return {x.x[l], x.y[l], x.z[l]}; }
 
-} // namespace
+}  // namespace
 
 TEMPLATE_TEST_CASE("slip rules: below the Coulomb limit the force is -k xi - eta v and the spring stays",
                    "[contact][tangential]", elastic_cap, elastic_cap_damped_sticking,
                    total_cap_elastic_share) {
   vec3 spring(1e-8, 0, 0);
   const vec3 vt(1e-4, 0, 0);
-  const double k = 1e6, eta = 10, cap = 0.5; // |F| = 1e-2 + 1e-3 N, far below 0.5 N
+  const double k = 1e6, eta = 10, cap = 0.5;  // |F| = 1e-2 + 1e-3 N, far below 0.5 N
   const vec3 f = apply<TestType>(spring, vt, k, eta, cap);
   CHECK(f.x() == Approx(-1.1e-2));
   CHECK(spring.x() == 1e-8);
@@ -37,9 +40,9 @@ TEST_CASE("slip rules: a spring beyond the limit is capped with the force along 
           "[contact][tangential]") {
   const double k = 1e6, cap = 0.5;
   const vec3 vt(0.01, 0, 0);
-  const double eta = 10; // eta |v| = 0.1 N
+  const double eta = 10;  // eta |v| = 0.1 N
   SECTION("elastic_cap: spring force capped at 0.5 N, the sum bounded by 0.5 N") {
-    vec3 spring(2e-6, 0, 0); // k xi = 2 N
+    vec3 spring(2e-6, 0, 0);  // k xi = 2 N
     const vec3 f = apply<elastic_cap>(spring, vt, k, eta, cap);
     CHECK(spring.x() == Approx(cap / k));
     CHECK(f.x() == Approx(-cap));
@@ -51,7 +54,7 @@ TEST_CASE("slip rules: a spring beyond the limit is capped with the force along 
     CHECK(f.x() == Approx(-cap));
   }
   SECTION("total_cap_elastic_share: the sum scaled to 0.5 N and the spring by the same ratio") {
-    vec3 spring(2e-6, 0, 0); // trial force 2.1 N, ratio 0.5 / 2.1
+    vec3 spring(2e-6, 0, 0);  // trial force 2.1 N, ratio 0.5 / 2.1
     const vec3 f = apply<total_cap_elastic_share>(spring, vt, k, eta, cap);
     CHECK(f.x() == Approx(-cap));
     CHECK(spring.x() == Approx(2e-6 * cap / 2.1));

@@ -10,7 +10,8 @@
 using namespace granulartriax;
 using namespace granulartriax::contact;
 
-TEMPLATE_TEST_CASE("hertz: F = 4/3 E* sqrt(R) delta^1.5 and S = dF/d delta", "[contact][hertz]", float, double) {
+TEMPLATE_TEST_CASE("hertz: F = 4/3 E* sqrt(R) delta^1.5 and S = dF/d delta", "[contact][hertz]", float,
+                   double) {
   const TestType e = 3.678e10f, r = 7.5e-4f, d = 3.065e-6f;
   // verification.md: the paper's 3 mm pair at 1 m/s peaks at 3.065 um and 7.207 N.
   CHECK(hertz_force(e, r, d) == Approx(7.207).epsilon(1e-3));
@@ -22,11 +23,13 @@ TEMPLATE_TEST_CASE("hertz: F = 4/3 E* sqrt(R) delta^1.5 and S = dF/d delta", "[c
 TEST_CASE("restitution damping: coefficient is 2 sqrt(5/6) |beta| sqrt(S m)", "[contact][damping]") {
   const double beta = material::restitution_beta(0.5);
   CHECK(beta == Approx(std::log(0.5) / std::sqrt(std::log(0.5) * std::log(0.5) + M_PI * M_PI)));
-  CHECK(restitution_damping_coefficient(beta, 1e6, 1e-5) == Approx(2 * std::sqrt(5.0 / 6.0) * -beta * std::sqrt(10.0)));
+  CHECK(restitution_damping_coefficient(beta, 1e6, 1e-5) ==
+        Approx(2 * std::sqrt(5.0 / 6.0) * -beta * std::sqrt(10.0)));
   CHECK(material::restitution_beta(1.0) == 0.0);
 }
 
-TEST_CASE("mindlin: the spring turns into the new tangent plane and keeps its length", "[contact][tangential]") {
+TEST_CASE("mindlin: the spring turns into the new tangent plane and keeps its length",
+          "[contact][tangential]") {
   vec3 spring(1e-6, 0, 0);
   const vec3 n = vec3(1, 0, 1).normalized();  // the normal turned by 45 degrees
   rotate_and_advance_spring(spring, n, vec3::Zero(), 1e-7);
@@ -38,7 +41,8 @@ TEST_CASE("mindlin: the spring turns into the new tangent plane and keeps its le
   CHECK((spring - (vec3(1e-6, 0, -1e-6) / std::sqrt(2.0) + vt * 1e-7)).norm() < 1e-15);
 }
 
-TEST_CASE("constant torque rolling: |tau| = mu_r F_n lever, with the elastic or the total F_n", "[contact][rolling]") {
+TEST_CASE("constant torque rolling: |tau| = mu_r F_n lever, with the elastic or the total F_n",
+          "[contact][rolling]") {
   contact_geometry g;
   g.radius = 7.5e-4;
   g.lever_i = 1.4e-3;

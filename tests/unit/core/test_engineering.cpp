@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Quantities in engineering notation (core/engineering.hpp), as messages print them.
-#include <catch2/catch.hpp>
 #include <granulartriax/core/engineering.hpp>
+
+#include <catch2/catch.hpp>
 
 using granulartriax::engineering;
 using granulartriax::significant;

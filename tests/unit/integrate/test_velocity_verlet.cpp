@@ -36,7 +36,7 @@ double oscillator_error(int n) {
   return std::abs(s.position.x[0] - std::cos(w));
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("velocity verlet is second order", "[integrate]") {
   const double e1 = oscillator_error(100), e2 = oscillator_error(200), e4 = oscillator_error(400);
@@ -110,7 +110,9 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops (bit for bit wit
       const double w = std::sqrt(ax * ax + ay * ay + az * az);
       if (w > 0) {
         const double scale = std::max(0.0, w - h * r.rolling_torque[i] * r.inv_inertia[i]) / w;
-        ax *= scale; ay *= scale; az *= scale;
+        ax *= scale;
+        ay *= scale;
+        az *= scale;
       }
     }
     r.angular_velocity.set(i, vec3(ax, ay, az));
@@ -125,53 +127,57 @@ TEST_CASE("the kicks and the drift equal the plain scalar loops (bit for bit wit
   // as simulation::run() kicks), whose element 0 is the range's first particle.
   static_assert(integrate::ColumnKickIntegrator<integrate::velocity_verlet>);
   for (const std::size_t piece : {n, (n + 1) / 2, std::size_t(1000), std::size_t(7)})
-  for (const bool columns : {false, true}) {
-    CAPTURE(piece, columns);
-    storage::particle_store x = s;
-    if (columns)  // the store's own forces must not be read
-      for (std::size_t i = 0; i < n; ++i) {
-        x.force.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-        x.torque.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
-      }
-    integrate::velocity_verlet vv;
-    for (std::size_t b = 0; b < n; b += piece) {
-      const std::size_t e = std::min(n, b + piece);
-      if (columns) {
-        std::vector<double> c[7];
-        for (std::size_t i = b; i < e; ++i) {
-          c[0].push_back(s.force.x[i]), c[1].push_back(s.force.y[i]), c[2].push_back(s.force.z[i]);
-          c[3].push_back(s.torque.x[i]), c[4].push_back(s.torque.y[i]), c[5].push_back(s.torque.z[i]);
-          c[6].push_back(s.rolling_torque[i]);
+    for (const bool columns : {false, true}) {
+      CAPTURE(piece, columns);
+      storage::particle_store x = s;
+      if (columns)  // the store's own forces must not be read
+        for (std::size_t i = 0; i < n; ++i) {
+          x.force.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
+          x.torque.set(i, vec3::Constant(std::numeric_limits<double>::quiet_NaN()));
         }
-        std::fill(x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(b), x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(e),
-                  std::numeric_limits<double>::quiet_NaN());
-        vv.kick(x, h, b, e, {c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), c[6].data()});
-      } else {
-        vv.kick(x, h, b, e);
+      integrate::velocity_verlet vv;
+      for (std::size_t b = 0; b < n; b += piece) {
+        const std::size_t e = std::min(n, b + piece);
+        if (columns) {
+          std::vector<double> c[7];
+          for (std::size_t i = b; i < e; ++i) {
+            c[0].push_back(s.force.x[i]), c[1].push_back(s.force.y[i]), c[2].push_back(s.force.z[i]);
+            c[3].push_back(s.torque.x[i]), c[4].push_back(s.torque.y[i]), c[5].push_back(s.torque.z[i]);
+            c[6].push_back(s.rolling_torque[i]);
+          }
+          std::fill(x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(b),
+                    x.rolling_torque.begin() + static_cast<std::ptrdiff_t>(e),
+                    std::numeric_limits<double>::quiet_NaN());
+          vv.kick(
+              x, h, b, e,
+              {c[0].data(), c[1].data(), c[2].data(), c[3].data(), c[4].data(), c[5].data(), c[6].data()});
+        } else {
+          vv.kick(x, h, b, e);
+        }
+        vv.drift(x, dt, b, e);
       }
-      vv.drift(x, dt, b, e);
-    }
-    // Without fused multiply-adds each particle gets the plain loop's bits. With them the
-    // compiler fuses other products in the two (v + k f, w + h t/I, w - h T_r/I): each value is
-    // then within a few roundings (2^-53) of the largest of its kind, 1e-14 of it.
-    const auto f_fields = {&storage::particle_store::position, &storage::particle_store::velocity,
-                           &storage::particle_store::angular_velocity};
-    std::size_t stopped = 0, differ = 0;
-    for (const auto f : f_fields) {
-      double scale = 0;
-      for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, (r.*f)(i).cwiseAbs().maxCoeff());
+      // Without fused multiply-adds each particle gets the plain loop's bits. With them the
+      // compiler fuses other products in the two (v + k f, w + h t/I, w - h T_r/I): each value is
+      // then within a few roundings (2^-53) of the largest of its kind, 1e-14 of it.
+      const auto f_fields = {&storage::particle_store::position, &storage::particle_store::velocity,
+                             &storage::particle_store::angular_velocity};
+      std::size_t stopped = 0, differ = 0;
+      for (const auto f : f_fields) {
+        double scale = 0;
+        for (std::size_t i = 0; i < n; ++i) scale = std::max(scale, (r.*f)(i).cwiseAbs().maxCoeff());
+        for (std::size_t i = 0; i < n; ++i)
+          for (int c = 0; c < 3; ++c) {
+            const double a = (x.*f)(i)[c], b = (r.*f)(i)[c];
+            differ += test::bitwise ? std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b)
+                                    : !(std::abs(a - b) <= 1e-14 * scale);
+          }
+      }
       for (std::size_t i = 0; i < n; ++i)
-        for (int c = 0; c < 3; ++c) {
-          const double a = (x.*f)(i)[c], b = (r.*f)(i)[c];
-          differ += test::bitwise ? std::bit_cast<std::uint64_t>(a) != std::bit_cast<std::uint64_t>(b)
-                                  : !(std::abs(a - b) <= 1e-14 * scale);
-        }
+        stopped +=
+            s.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
+      CHECK(differ == 0);
+      CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
     }
-    for (std::size_t i = 0; i < n; ++i)
-      stopped += s.rolling_torque[i] > 0 && x.angular_velocity(i).squaredNorm() == 0 && i % 7 != 0 && i % 11 != 3;
-    CHECK(differ == 0);
-    CHECK(stopped > 0);  // some spins were stopped by their torque, not only slowed
-  }
 }
 
 TEST_CASE("time step helpers: Rayleigh steps of the paper's materials", "[integrate]") {

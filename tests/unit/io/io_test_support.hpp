@@ -6,19 +6,20 @@
 
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace granulartriax::test {
 
 /// The per-process temporary folder of the io tests, removed with its content at exit.
 inline const std::filesystem::path& test_folder() {
   struct folder {
-    std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                 ("granulartriax-io-test-" + std::to_string(::getpid()));
+    std::filesystem::path path =
+        std::filesystem::temp_directory_path() / ("granulartriax-io-test-" + std::to_string(::getpid()));
     folder() { std::filesystem::create_directories(path); }
     folder(const folder&) = delete;
     folder& operator=(const folder&) = delete;
@@ -74,7 +75,7 @@ io_error require_io_error(F&& f) {
     FAIL("expected granulartriax::io_error, got another exception: " << e.what());
   }
   FAIL("expected granulartriax::io_error, nothing was thrown");
-  throw; // unreachable: FAIL throws
+  throw;  // unreachable: FAIL throws
 }
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

@@ -36,7 +36,7 @@ std::string malformed(const std::string& text, std::size_t line, const std::stri
   return what;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("contact CSV round trip is bitwise", "[io][contact_csv]") {
   io::contact_dump d;
@@ -44,7 +44,7 @@ TEST_CASE("contact CSV round trip is bitwise", "[io][contact_csv]") {
   std::uniform_real_distribution<real> u(-1, 1);
   for (int k = 0; k < 300; ++k) {
     d.id_i.push_back(k);
-    d.id_j.push_back(k % 7 == 0 ? -1 - k % 3 : k + 1 + k % 5); // negative ids: walls
+    d.id_j.push_back(k % 7 == 0 ? -1 - k % 3 : k + 1 + k % 5);  // negative ids: walls
     d.point.push_back(vec3{u(rng), u(rng), 1e-3 * u(rng)});
     d.force.push_back(vec3{u(rng) * 1e-9, -0.0, std::nextafter(1.0, 0.0) * u(rng)});
   }
@@ -52,7 +52,8 @@ TEST_CASE("contact CSV round trip is bitwise", "[io][contact_csv]") {
   d.extra = {std::vector<real>(300, 1e-7), std::vector<real>(300, 5e-324)};
   temp_file f("contacts.csv");
   io::write_contact_csv(f.path(), d, "contacts at t = 1.5 s");
-  CHECK(read_text(f.path()).starts_with("# contacts at t = 1.5 s\nid_i,id_j,cx,cy,cz,fx,fy,fz,overlap,tangential_slip\n"));
+  CHECK(read_text(f.path()).starts_with(
+      "# contacts at t = 1.5 s\nid_i,id_j,cx,cy,cz,fx,fy,fz,overlap,tangential_slip\n"));
   const io::contact_dump back = io::read_contact_csv(f.path());
   REQUIRE(back.size() == d.size());
   REQUIRE(back.extra_names == d.extra_names);

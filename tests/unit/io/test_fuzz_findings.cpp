@@ -51,25 +51,38 @@ const std::string float_cast_overflow_raw =
     "0 1\n"
     "0 1\n"
     "0 1\n"
-    "ITEM: ENTRIES c_pg[]_ c0pg[2] c_pg[3] c_pg[4] c_pg[5] c_pg[6] c_pg[7] c_pg[8] c_pg[9] c_pg[102] c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] c_cpgl[22] c_cpgl[23] c_cpgl[24] c_cpgl[25] c_cpgl[26] c_cpgl[27] c_cpgl[28] c] c_pg[11] c_pg[12] c_pg[13] c_pITEMUNDS ff ff ff\n"
+    "ITEM: ENTRIES c_pg[]_ c0pg[2] c_pg[3] c_pg[4] c_pg[5] c_pg[6] c_pg[7] c_pg[8] c_pg[9] c_pg[102] "
+    "c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] "
+    "c_cpgl[22] c_cpgl[23] c_cpgl[24] c_cpgl[25] c_cpgl[26] c_cpgl[27] c_cpgl[28] c] c_pg[11] c_pg[12] "
+    "c_pg[13] c_pITEMUNDS ff ff ff\n"
     "0 1\n"
     "0 1\n"
     "0 1\n"
-    "ITEM: ENTRIES c_pg[]_ c0pg[2] c_pg[3] c_pg[4] c_pg[5] c_pg[6] c_pg[7] c_pg[8] c_pg[9] c_pg[102] c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] c_cpgl[22] c_cpgl[23] c_cpgl[24] c_cpgl[25] c_cpgl[26\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde] c_cpgl[27] c_cpgl[28] c] c_pg[11] c_pg[12] c_pg[13] c_pITEM: BOX BOUNDSg[14] cITEM: NUMBER OF ENTRIES_pg[15]\n"
+    "ITEM: ENTRIES c_pg[]_ c0pg[2] c_pg[3] c_pg[4] c_pg[5] c_pg[6] c_pg[7] c_pg[8] c_pg[9] c_pg[102] "
+    "c_cpgl[13] c_cpgl[14] c_cpgl[15] c_cpgl[16] c_cpgl[17] c_cpgl[18] c_cpgl[19] c_cpgl[20] c_cpgl[21] "
+    "c_cpgl[22] c_cpgl[23] c_cpgl[24] c_cpgl[25] "
+    "c_cpgl["
+    "26\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde"
+    "\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde\xde] c_cpgl[27] c_cpgl[28] c] c_pg[11] c_pg[12] "
+    "c_pg[13] c_pITEM: BOX BOUNDSg[14] cITEM: NUMBER OF ENTRIES_pg[15]\n"
     "0 0 0 1 1 1 5 6 1 2 3 0.5 0.5 0.5 0\n";
 
 std::string one_contact(const std::string& timestep, const std::string& count, const std::string& id) {
   return "ITEM: TIMESTEP\n" + timestep + "\nITEM: NUMBER OF ENTRIES\n" + count +
          "\nITEM: BOX BOUNDS ff ff ff\n0 1\n0 1\n0 1\nITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] "
-         "c_cpgl[5] c_cpgl[6] c_cpgl[7] c_cpgl[8] c_cpgl[9] c_cpgl[10] c_cpgl[11] c_cpgl[12] c_cpgl[13] c_cpgl[14] "
-         "c_cpgl[15]\n0 0 0 1 1 1 " + id + " 6 1 2 3 0.5 0.5 0.5 0\n";
+         "c_cpgl[5] c_cpgl[6] c_cpgl[7] c_cpgl[8] c_cpgl[9] c_cpgl[10] c_cpgl[11] c_cpgl[12] c_cpgl[13] "
+         "c_cpgl[14] "
+         "c_cpgl[15]\n0 0 0 1 1 1 " +
+         id + " 6 1 2 3 0.5 0.5 0.5 0\n";
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("fuzz finding: a LIGGGHTS contact dump with an integer too large for int64 written as a real",
           "[io][fuzz]") {
-  auto read = [](const std::string& path) { (void)io::read_liggghts_contact_dump(path, pos_id_force_point()); };
+  auto read = [](const std::string& path) {
+    (void)io::read_liggghts_contact_dump(path, pos_id_force_point());
+  };
   require_clean_error(float_cast_overflow_raw, read, 4, "NUMBER OF ENTRIES", "out of range");
   require_clean_error(one_contact("0", "1e300", "5"), read, 4, "NUMBER OF ENTRIES", "out of range");
   require_clean_error(one_contact("-1e300", "1", "5"), read, 2, "TIMESTEP", "out of range");

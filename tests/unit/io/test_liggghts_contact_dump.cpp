@@ -47,7 +47,8 @@ ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] c_cpgl[6] c_cpgl
 )";
 
 // The same contacts with the keywords given out of order,
-//   compute cpgl all pair/gran/local contactPoint torque delta force_tangential force id vel contactArea force_normal pos
+//   compute cpgl all pair/gran/local contactPoint torque delta force_tangential force id vel contactArea
+//   force_normal pos
 // which LIGGGHTS writes in its own fixed order (pos vel id force force_normal force_tangential
 // torque contactArea delta contactPoint: 32 values); first two rows.
 const std::string all_keywords = R"(ITEM: TIMESTEP
@@ -65,7 +66,8 @@ ITEM: ENTRIES c_cpgl[1] c_cpgl[2] c_cpgl[3] c_cpgl[4] c_cpgl[5] c_cpgl[6] c_cpgl
 
 /// Requires `f` to throw io_error at `file`:`line`, column `column`, with `what` in its message.
 template <class F>
-void require_error_at(F&& f, const std::string& file, std::size_t line, const std::string& column, const std::string& what) {
+void require_error_at(F&& f, const std::string& file, std::size_t line, const std::string& column,
+                      const std::string& what) {
   const io_error e = require_io_error(f);
   const std::string message = e.what();
   INFO(message);
@@ -79,7 +81,7 @@ io::contact_columns default_columns() {
   return io::pair_gran_local_columns("cpgl", {"pos", "id", "force", "contactPoint"});
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("pair_gran_local_columns follows LIGGGHTS' fixed order, whatever the keyword order", "[io]") {
   const auto c = default_columns();
@@ -87,17 +89,20 @@ TEST_CASE("pair_gran_local_columns follows LIGGGHTS' fixed order, whatever the k
   CHECK(c.id_j == "c_cpgl[8]");
   CHECK(c.force[0] == "c_cpgl[10]");
   CHECK(c.point[2] == "c_cpgl[15]");
-  const auto all = io::pair_gran_local_columns(
-      "cpgl", {"contactPoint", "torque", "delta", "force_tangential", "force", "id", "vel", "contactArea", "force_normal", "pos"});
+  const auto all =
+      io::pair_gran_local_columns("cpgl", {"contactPoint", "torque", "delta", "force_tangential", "force",
+                                           "id", "vel", "contactArea", "force_normal", "pos"});
   CHECK(all.id_i == "c_cpgl[13]");
   CHECK(all.force[0] == "c_cpgl[16]");
   CHECK(all.point[0] == "c_cpgl[30]");
   CHECK(io::pair_gran_local_width({"pos", "vel", "id", "force", "force_normal", "force_tangential", "torque",
                                    "contactArea", "delta", "contactPoint"}) == 32);
-  CHECK_THROWS_WITH(io::pair_gran_local_columns("c", {"id", "force"}), Catch::Contains("'contactPoint' is needed"));
+  CHECK_THROWS_WITH(io::pair_gran_local_columns("c", {"id", "force"}),
+                    Catch::Contains("'contactPoint' is needed"));
   CHECK_THROWS_WITH(io::pair_gran_local_columns("c", {"id", "force", "contactPoint", "history"}),
                     Catch::Contains("depends on the pair style"));
-  CHECK_THROWS_WITH(io::pair_gran_local_columns("c", {"id", "id", "force", "contactPoint"}), Catch::Contains("twice"));
+  CHECK_THROWS_WITH(io::pair_gran_local_columns("c", {"id", "id", "force", "contactPoint"}),
+                    Catch::Contains("twice"));
 }
 
 TEST_CASE("read_liggghts_contact_dump reads LIGGGHTS 3.8's pair/gran/local dumps", "[io]") {
@@ -123,7 +128,8 @@ TEST_CASE("read_liggghts_contact_dump reads LIGGGHTS 3.8's pair/gran/local dumps
     // LIGGGHTS' own conventions, which the pressure reconstruction relies on: the force acts on
     // the first body and pushes it away from the second; the contact point lies between the
     // centres (at r_i / (r_i + r_j) of the way).
-    const vec3 xi{d.extra[0][k], d.extra[1][k], d.extra[2][k]}, xj{d.extra[3][k], d.extra[4][k], d.extra[5][k]};
+    const vec3 xi{d.extra[0][k], d.extra[1][k], d.extra[2][k]},
+        xj{d.extra[3][k], d.extra[4][k], d.extra[5][k]};
     CHECK((xi - xj).dot(d.force[k]) > 0);
     const real s = (d.point[k] - xi).dot(xj - xi) / (xj - xi).squaredNorm();
     CHECK(s > 0);
@@ -134,8 +140,9 @@ TEST_CASE("read_liggghts_contact_dump reads LIGGGHTS 3.8's pair/gran/local dumps
   temp_file g("all.dump");
   write_text(g.path(), all_keywords);
   const auto all = io::read_liggghts_contact_dump(
-      g.path(), io::pair_gran_local_columns("cpgl", {"pos", "vel", "id", "force", "force_normal", "force_tangential",
-                                                     "torque", "contactArea", "delta", "contactPoint"}));
+      g.path(),
+      io::pair_gran_local_columns("cpgl", {"pos", "vel", "id", "force", "force_normal", "force_tangential",
+                                           "torque", "contactArea", "delta", "contactPoint"}));
   REQUIRE(all.size() == 1);
   REQUIRE(all[0].contacts.size() == 2);
   for (std::size_t k = 0; k < 2; ++k) {  // the same contacts as in the first dump
@@ -153,11 +160,12 @@ TEST_CASE("read_liggghts_contact_dump on malformed dumps names the file, line an
     REQUIRE(at != std::string::npos);
     return s.replace(at, from.size(), to);
   };
-  auto check = [](const std::string& text, std::size_t line, const std::string& column, const std::string& what) {
+  auto check = [](const std::string& text, std::size_t line, const std::string& column,
+                  const std::string& what) {
     temp_file f("bad.dump");
     write_text(f.path(), text);
-    require_error_at([&] { (void)io::read_liggghts_contact_dump(f.path(), default_columns()); }, f.path(), line, column,
-                     what);
+    require_error_at([&] { (void)io::read_liggghts_contact_dump(f.path(), default_columns()); }, f.path(),
+                     line, column, what);
   };
   check(with("c_cpgl[13] ", ""), 9, "c_cpgl[13]", "missing from ITEM: ENTRIES");
   check(with(" 1 2 0 -1343.02", " 1 x 0 -1343.02"), 10, "c_cpgl[8]", "an integer");
@@ -167,11 +175,13 @@ TEST_CASE("read_liggghts_contact_dump on malformed dumps names the file, line an
   check(with("-1343.02 0 0 0.00145", "-1343.02 0 0.00145"), 10, "c_cpgl[15]", "15 columns");
   check(with("-1343.02 0 0 0.00145", "-1343.02 nan 0 0.00145"), 10, "c_cpgl[11]", "finite");
   check(with("NUMBER OF ENTRIES\n5", "NUMBER OF ENTRIES\n6"), 15, "", "ITEM line after 5 of the 6 entries");
-  check(with("NUMBER OF ENTRIES\n5", "NUMBER OF ENTRIES\n4"), 14, "", "more entries than NUMBER OF ENTRIES (4)");
+  check(with("NUMBER OF ENTRIES\n5", "NUMBER OF ENTRIES\n4"), 14, "",
+        "more entries than NUMBER OF ENTRIES (4)");
   check(with("NUMBER OF ENTRIES", "NUMBER OF ATOMS"), 3, "", "a dump local");
   temp_file empty("empty.dump");
   write_text(empty.path(), "\n");
-  require_error_at([&] { (void)io::read_liggghts_contact_dump(empty.path(), default_columns()); }, empty.path(), 0, "",
-                   "empty file");
-  require_error_at([&] { (void)io::first_local_compute(empty.path()); }, empty.path(), 1, "ENTRIES", "no 'ITEM: ENTRIES'");
+  require_error_at([&] { (void)io::read_liggghts_contact_dump(empty.path(), default_columns()); },
+                   empty.path(), 0, "", "empty file");
+  require_error_at([&] { (void)io::first_local_compute(empty.path()); }, empty.path(), 1, "ENTRIES",
+                   "no 'ITEM: ENTRIES'");
 }

@@ -64,7 +64,7 @@ std::string replace_line(std::string text, std::size_t line, const std::string& 
   return text.replace(start, end - start, with);
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("LIGGGHTS dump: two frames read into snapshots", "[io][liggghts_dump]") {
   temp_file f("two.dump");
@@ -89,7 +89,8 @@ TEST_CASE("LIGGGHTS dump: two frames read into snapshots", "[io][liggghts_dump]"
   CHECK(frames[1].particles.position[1].z() == 0.0029);
 }
 
-TEST_CASE("LIGGGHTS dump: LAMMPS variants (units, time, triclinic, scaled, diameter)", "[io][liggghts_dump]") {
+TEST_CASE("LIGGGHTS dump: LAMMPS variants (units, time, triclinic, scaled, diameter)",
+          "[io][liggghts_dump]") {
   temp_file f("variants.dump");
   write_text(f.path(), "ITEM: UNITS\nsi\nITEM: TIME\n0.5\nITEM: TIMESTEP\n7\nITEM: NUMBER OF ATOMS\n1\n"
                        "ITEM: BOX BOUNDS pp pp pp\n0 2\n0 4\n-1 1\n"
@@ -103,9 +104,9 @@ TEST_CASE("LIGGGHTS dump: LAMMPS variants (units, time, triclinic, scaled, diame
   REQUIRE(frames.size() == 2);
   const auto& s = frames[0].particles;
   REQUIRE(s.size() == 1);
-  CHECK(s.position[0] == vec3{1.0, 1.0, 0.5}); // scaled by the box
-  CHECK(s.radius[0] == 0.0015);                // diameter / 2
-  CHECK(s.species[0] == 0);                    // no type column
+  CHECK(s.position[0] == vec3{1.0, 1.0, 0.5});  // scaled by the box
+  CHECK(s.radius[0] == 0.0015);                 // diameter / 2
+  CHECK(s.species[0] == 0);                     // no type column
   CHECK(s.extra_names == std::vector<std::string>{"c_ke", "f_force[1]"});
   CHECK(frames[1].box.triclinic);
   CHECK(frames[1].box.tilt[0] == 0.1);
@@ -153,7 +154,7 @@ TEST_CASE("LIGGGHTS dump: write then read is bitwise", "[io][liggghts_dump]") {
       CHECK(got.particles.extra[1][i] == want.particles.extra[1][i]);
     }
   }
-  CHECK(a.box.lo[1] == 1.0 / 3.0 - 1.5e-3); // bounding box of the spheres
+  CHECK(a.box.lo[1] == 1.0 / 3.0 - 1.5e-3);  // bounding box of the spheres
   CHECK(a.box.hi[1] == 1e300);
   CHECK(a.box.hi[0] == 3.1);
   auto bad = a;
@@ -185,14 +186,16 @@ TEST_CASE("LIGGGHTS dump: malformed input names file, line and item or column", 
   malformed(replace_line(two_frames, 11, "3 2 -0.01 0.02 0.1 0.5 0 0 1 9"), 11, "");
   CHECK(malformed(replace_line(two_frames, 12, "1 1 0.004 0.005 0.006 0 0 0 0.0015"), 12, "id")
             .find("duplicate id 1 in timestep 1000 (first on line 10)") != std::string::npos);
-  CHECK(malformed(replace_line(two_frames, 4, "4"), 13, "").find("ITEM line after 3 of the 4") != std::string::npos);
+  CHECK(malformed(replace_line(two_frames, 4, "4"), 13, "").find("ITEM line after 3 of the 4") !=
+        std::string::npos);
   CHECK(malformed(replace_line(two_frames, 4, "2"), 12, "").find("more atom lines") != std::string::npos);
   CHECK(malformed(two_frames.substr(0, two_frames.find("1 1 0.001 0.002 0.0029")), 22, "")
             .find("file ends after 1 of the 2 atom lines") != std::string::npos);
-  const std::string triclinic = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"
-                                "0 1 0.1\n0 1 0\n0 1 0\nITEM: ATOMS id xs ys zs radius\n1 0.5 0.5 0.5 0.1\n";
+  const std::string triclinic =
+      "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS xy xz yz pp pp pp\n"
+      "0 1 0.1\n0 1 0\n0 1 0\nITEM: ATOMS id xs ys zs radius\n1 0.5 0.5 0.5 0.1\n";
   malformed(triclinic, 9, "xs");
-  malformed(replace_line(triclinic, 6, "0 1"), 6, "BOX BOUNDS x"); // triclinic bounds have 3 values
+  malformed(replace_line(triclinic, 6, "0 1"), 6, "BOX BOUNDS x");  // triclinic bounds have 3 values
   require_io_error([] { (void)io::read_liggghts_dump("/nonexistent-granulartriax-dir/d.dump"); });
 }
 
@@ -210,7 +213,8 @@ TEST_CASE("read_liggghts_dump: a huge NUMBER OF ATOMS with many columns reserves
   std::string columns = "id x y z radius";
   for (int k = 0; k < 700; ++k) columns += " c" + std::to_string(k);
   const std::string text = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1000000000\nITEM: BOX BOUNDS ff ff ff\n"
-                           "0 1\n0 1\n0 1\nITEM: ATOMS " + columns + "\n";
+                           "0 1\n0 1\n0 1\nITEM: ATOMS " +
+                           columns + "\n";
   const std::string what = malformed(text, 9, "");
   CHECK(what.find("file ends after 0 of the 1000000000 atom lines") != std::string::npos);
 }

@@ -26,8 +26,14 @@ io::snapshot awkward_snapshot() {
   io::snapshot s;
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<real> u(-1, 1);
-  const real specials[] = {0.1, -0.0, 1.0 / 3.0, 5e-324, 2.2250738585072014e-308,
-                           std::numeric_limits<real>::max(), -1e-300, 123456789.123456789};
+  const real specials[] = {0.1,
+                           -0.0,
+                           1.0 / 3.0,
+                           5e-324,
+                           2.2250738585072014e-308,
+                           std::numeric_limits<real>::max(),
+                           -1e-300,
+                           123456789.123456789};
   s.extra_names = {"vx", "strain_zx", "w"};
   s.extra.resize(3);
   for (int i = 0; i < 200; ++i) {
@@ -75,17 +81,18 @@ std::string malformed(const std::string& text, std::size_t line, const std::stri
   return what;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("snapshot CSV round trip is bitwise", "[io][snapshot_csv]") {
   const io::snapshot s = awkward_snapshot();
   temp_file f("round_trip.csv");
   io::write_snapshot_csv(f.path(), s, "written by the round-trip test\nsecond line");
   const std::string text = read_text(f.path());
-  CHECK(text.starts_with("# written by the round-trip test\n# second line\nid,x,y,z,radius,species,vx,strain_zx,w\n"));
+  CHECK(text.starts_with(
+      "# written by the round-trip test\n# second line\nid,x,y,z,radius,species,vx,strain_zx,w\n"));
   const io::snapshot back = io::read_snapshot_csv(f.path());
   require_bitwise_equal(s, back);
-  CHECK(std::signbit(back.position[1].x())); // -0 survives
+  CHECK(std::signbit(back.position[1].x()));  // -0 survives
 
   // Writing what was read gives the same bytes.
   temp_file g("round_trip_again.csv");
@@ -116,7 +123,7 @@ TEST_CASE("snapshot CSV reader: comments, blank lines, blanks, CRLF, BOM, option
   CHECK(s.position[0] == vec3{1.5, 2, 3});
   CHECK(s.position[1] == vec3{2, 1e-3, 0});
   CHECK(s.radius == std::vector<real>{0.5e-3, 1e-3});
-  CHECK(s.species == std::vector<std::int32_t>{0, 0}); // no species column
+  CHECK(s.species == std::vector<std::int32_t>{0, 0});  // no species column
   REQUIRE(s.extra_names == std::vector<std::string>{"temperature"});
   CHECK(s.extra[0] == std::vector<real>{300, 301.5});
   CHECK(s.find_extra("temperature") == 0);
@@ -160,8 +167,7 @@ TEST_CASE("snapshot CSV reader: a column mapping reads other codes' names", "[io
   CHECK_THROWS_AS(io::read_snapshot_csv(f.path(), none), config_error);
 }
 
-TEST_CASE("snapshot CSV reader: every malformed input names file, line and column",
-          "[io][snapshot_csv]") {
+TEST_CASE("snapshot CSV reader: every malformed input names file, line and column", "[io][snapshot_csv]") {
   const std::string header = "# comment\nid,x,y,z,radius,species,vx\n";
   SECTION("missing required column") {
     const auto what = malformed("# c\n\nid,x,y,radius\n1,0,0,1\n", 3, "z");
@@ -181,7 +187,7 @@ TEST_CASE("snapshot CSV reader: every malformed input names file, line and colum
     malformed(header + "1,0,0,0,nan,0,0\n", 3, "radius");
     malformed(header + "1,0,inf,0,1,0,0\n", 3, "y");
     malformed(header + "1,0,0,0,1,0,-inf\n", 3, "vx");
-    malformed(header + "1,0,0,0,1,0,1e999\n", 3, "vx"); // overflows a double
+    malformed(header + "1,0,0,0,1,0,1e999\n", 3, "vx");  // overflows a double
   }
   SECTION("too few fields names the first missing column") {
     const auto what = malformed(header + "1,0,0,0,1,0,0\n2,0,0,0,1\n", 4, "species");
@@ -218,7 +224,7 @@ TEST_CASE("snapshot CSV reader: every malformed input names file, line and colum
   }
   SECTION("species not an integer") {
     malformed(header + "1,0,0,0,1,2.5,0\n", 3, "species");
-    malformed(header + "1,0,0,0,1,3000000000,0\n", 3, "species"); // beyond int32
+    malformed(header + "1,0,0,0,1,3000000000,0\n", 3, "species");  // beyond int32
   }
   SECTION("radius not positive") {
     const auto what = malformed(header + "1,0,0,0,0,0,0\n", 3, "radius");
@@ -273,7 +279,7 @@ TEST_CASE("snapshot CSV writer: unwritable paths and inconsistent snapshots", "[
       CHECK(std::string(err.what()).find(needle) != std::string::npos);
       CHECK(std::string(err.what()).find(f.path()) != std::string::npos);
     }
-    CHECK_FALSE(std::filesystem::exists(f.path())); // nothing half-written
+    CHECK_FALSE(std::filesystem::exists(f.path()));  // nothing half-written
   };
   {
     auto t = s;

@@ -54,7 +54,7 @@ public:
     skip_blanks();
     element root = parse_element();
     skip_blanks();
-    REQUIRE(m_p == m_s.size()); // one root element, nothing after it
+    REQUIRE(m_p == m_s.size());  // one root element, nothing after it
     return root;
   }
 
@@ -79,7 +79,8 @@ private:
       const std::size_t semi = v.find(';', i);
       REQUIRE(semi != std::string::npos);
       const std::string ent = v.substr(i + 1, semi - i - 1);
-      const std::map<std::string, char> known{{"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"apos", '\''}};
+      const std::map<std::string, char> known{
+          {"amp", '&'}, {"lt", '<'}, {"gt", '>'}, {"quot", '"'}, {"apos", '\''}};
       REQUIRE(known.count(ent) == 1);
       out += known.at(ent);
       i = semi;
@@ -134,7 +135,7 @@ std::vector<double> numbers(const std::string& text) {
   std::vector<double> v;
   double x = 0;
   while (in >> x) v.push_back(x);
-  REQUIRE(in.eof()); // nothing but numbers
+  REQUIRE(in.eof());  // nothing but numbers
   return v;
 }
 
@@ -151,7 +152,7 @@ io::snapshot sample(std::size_t n) {
   return s;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("particle VTU is well-formed with one vertex per particle", "[io][vtu]") {
   const std::size_t n = GENERATE(std::size_t{0}, std::size_t{1}, std::size_t{37});
@@ -171,7 +172,7 @@ TEST_CASE("particle VTU is well-formed with one vertex per particle", "[io][vtu]
   for (std::size_t i = 0; i < n; ++i) {
     CHECK(points[3 * i] == s.position[i].x());
     CHECK(points[3 * i + 1] == s.position[i].y());
-    CHECK(points[3 * i + 2] == s.position[i].z()); // 17 digits read back exactly
+    CHECK(points[3 * i + 2] == s.position[i].z());  // 17 digits read back exactly
   }
 
   std::map<std::string, std::vector<double>> point_data;
@@ -187,7 +188,7 @@ TEST_CASE("particle VTU is well-formed with one vertex per particle", "[io][vtu]
   CHECK(types.at("id") == "Int64");
   CHECK(types.at("species") == "Int32");
   CHECK(types.at("radius") == "Float64");
-  CHECK(types.at("E<zx>&'q'") == "Float64"); // the name was escaped and unescapes back
+  CHECK(types.at("E<zx>&'q'") == "Float64");  // the name was escaped and unescapes back
   for (const auto& [name, values] : point_data) {
     INFO(name);
     REQUIRE(values.size() == n);
@@ -208,7 +209,7 @@ TEST_CASE("particle VTU is well-formed with one vertex per particle", "[io][vtu]
   for (std::size_t i = 0; i < n; ++i) {
     CHECK(cells.at("connectivity")[i] == static_cast<double>(i));
     CHECK(cells.at("offsets")[i] == static_cast<double>(i + 1));
-    CHECK(cells.at("types")[i] == 1); // VTK_VERTEX
+    CHECK(cells.at("types")[i] == 1);  // VTK_VERTEX
   }
 }
 

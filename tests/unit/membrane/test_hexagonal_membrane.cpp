@@ -22,7 +22,11 @@ namespace {
 /// The paper's specimen: 38 mm across, 76 mm high, platens at z = 0 and z = 76 mm; the end rings
 /// rest on the platens, so their centres lie r_m inside.
 membrane::hexagonal_membrane_params paper_membrane(material::material_id m) {
-  return {.radius = 19e-3 + 0.5e-3, .z_bottom = 0.5e-3, .z_top = 76e-3 - 0.5e-3, .particle_radius = 0.5e-3, .material = m};
+  return {.radius = 19e-3 + 0.5e-3,
+          .z_bottom = 0.5e-3,
+          .z_top = 76e-3 - 0.5e-3,
+          .particle_radius = 0.5e-3,
+          .material = m};
 }
 
 /// A store holding the membrane's particles, in the builder's order (ring by ring).
@@ -32,7 +36,7 @@ storage::particle_store store_of(const membrane::hexagonal_membrane& b, const ma
   return s;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("hexagonal_membrane: the paper's membrane, in numbers", "[membrane][hexagonal]") {
   auto p = material::paper_table_1();
@@ -65,7 +69,8 @@ TEST_CASE("hexagonal_membrane: the paper's membrane, in numbers", "[membrane][he
   CHECK(ps.back().position.z() == Approx(75.5e-3));
 }
 
-TEST_CASE("hexagonal_membrane: spacing_rule::nearest picks the arc spacing nearest 2 r_m", "[membrane][hexagonal]") {
+TEST_CASE("hexagonal_membrane: spacing_rule::nearest picks the arc spacing nearest 2 r_m",
+          "[membrane][hexagonal]") {
   auto p = material::paper_table_1();
   auto q = paper_membrane(p.membrane);
   q.spacing = membrane::spacing_rule::nearest;
@@ -86,7 +91,8 @@ TEST_CASE("hexagonal_membrane: spacing_rule::nearest picks the arc spacing neare
   for (std::size_t k = 0; k < b.size(); ++k) CHECK(b.rest_length(k) >= 1e-3 * (1 - 0.01 * 0.5));
 }
 
-TEST_CASE("hexagonal_membrane: every inner particle is bonded to exactly its six immediate neighbours", "[membrane][hexagonal][bonds]") {
+TEST_CASE("hexagonal_membrane: every inner particle is bonded to exactly its six immediate neighbours",
+          "[membrane][hexagonal][bonds]") {
   auto p = material::paper_table_1();
   const membrane::hexagonal_membrane m(paper_membrane(p.membrane));
   const auto& l = m.layout();
@@ -97,8 +103,9 @@ TEST_CASE("hexagonal_membrane: every inner particle is bonded to exactly its six
   // Particle (ring k, index j) sits in slot k n + j; odd rings are turned by half a spacing, so
   // the neighbours in rings k +- 1 are j and j + 1 (k odd) or j - 1 and j (k even), modulo n.
   auto slot = [&](std::size_t k, std::ptrdiff_t j) {
-    const auto jn = static_cast<std::size_t>((j % static_cast<std::ptrdiff_t>(n) + static_cast<std::ptrdiff_t>(n)) %
-                                             static_cast<std::ptrdiff_t>(n));
+    const auto jn =
+        static_cast<std::size_t>((j % static_cast<std::ptrdiff_t>(n) + static_cast<std::ptrdiff_t>(n)) %
+                                 static_cast<std::ptrdiff_t>(n));
     return static_cast<index_t>(k * n + jn);
   };
   std::vector<std::set<index_t>> partners(s.size());
@@ -129,7 +136,8 @@ TEST_CASE("hexagonal_membrane: every inner particle is bonded to exactly its six
   CHECK(b.contains(s.id[slot(5, 0)], s.id[slot(5, -1)]));
 }
 
-TEST_CASE("hexagonal_membrane: the end rings are clamped (fixed) and flagged for their platens", "[membrane][hexagonal][rings]") {
+TEST_CASE("hexagonal_membrane: the end rings are clamped (fixed) and flagged for their platens",
+          "[membrane][hexagonal][rings]") {
   auto p = material::paper_table_1();
   const membrane::hexagonal_membrane m(paper_membrane(p.membrane));
   const auto ps = m.particles();
@@ -156,36 +164,47 @@ TEST_CASE("hexagonal_membrane: the end rings are clamped (fixed) and flagged for
 TEST_CASE("hexagonal_membrane: any particle radius and a small cylinder", "[membrane][hexagonal]") {
   auto p = material::paper_table_1();
   for (const auto rule : {membrane::spacing_rule::no_overlap, membrane::spacing_rule::nearest})
-  for (double r : {0.2e-3, 0.35e-3, 1e-3}) {
-    const membrane::hexagonal_membrane m({.radius = 6e-3, .z_bottom = -2e-3, .z_top = 9e-3, .particle_radius = r,
-                                          .centre_x = 1e-3, .centre_y = -2e-3, .material = p.membrane, .spacing = rule});
-    const auto& l = m.layout();
-    INFO("r_m = " << r << (rule == membrane::spacing_rule::nearest ? ", nearest" : ", no overlap"));
-    const double circumference = 2 * std::numbers::pi * 6e-3, n = static_cast<double>(l.per_ring);
-    if (rule == membrane::spacing_rule::nearest) {
-      // No other count brings the arc spacing closer to 2 r_m.
-      CHECK(std::abs(l.arc_spacing - 2 * r) <= std::abs(circumference / (n - 1) - 2 * r));
-      CHECK(std::abs(l.arc_spacing - 2 * r) <= std::abs(circumference / (n + 1) - 2 * r));
-    } else {
-      // The most particles whose centres stay 2 r_m apart, in the ring and between rings.
-      CHECK(l.spacing >= 2 * r);
-      CHECK(2 * 6e-3 * std::sin(std::numbers::pi / (n + 1)) < 2 * r);
-      CHECK(l.diagonal_spacing >= 2 * r);
-      CHECK(l.rest_overlap == 0);
+    for (double r : {0.2e-3, 0.35e-3, 1e-3}) {
+      const membrane::hexagonal_membrane m({.radius = 6e-3,
+                                            .z_bottom = -2e-3,
+                                            .z_top = 9e-3,
+                                            .particle_radius = r,
+                                            .centre_x = 1e-3,
+                                            .centre_y = -2e-3,
+                                            .material = p.membrane,
+                                            .spacing = rule});
+      const auto& l = m.layout();
+      INFO("r_m = " << r << (rule == membrane::spacing_rule::nearest ? ", nearest" : ", no overlap"));
+      const double circumference = 2 * std::numbers::pi * 6e-3, n = static_cast<double>(l.per_ring);
+      if (rule == membrane::spacing_rule::nearest) {
+        // No other count brings the arc spacing closer to 2 r_m.
+        CHECK(std::abs(l.arc_spacing - 2 * r) <= std::abs(circumference / (n - 1) - 2 * r));
+        CHECK(std::abs(l.arc_spacing - 2 * r) <= std::abs(circumference / (n + 1) - 2 * r));
+      } else {
+        // The most particles whose centres stay 2 r_m apart, in the ring and between rings.
+        CHECK(l.spacing >= 2 * r);
+        CHECK(2 * 6e-3 * std::sin(std::numbers::pi / (n + 1)) < 2 * r);
+        CHECK(l.diagonal_spacing >= 2 * r);
+        CHECK(l.rest_overlap == 0);
+      }
+      const auto s = store_of(m, p.table);
+      bond::bond_list b;
+      CHECK(b.form_within(s, 1.5, 0, static_cast<index_t>(s.size())) == l.bonds);
+      const auto count = b.bonds_per_particle(s.size());
+      for (std::size_t k = l.per_ring; k + l.per_ring < s.size(); ++k) CHECK(count[k] == 6);
+      for (const auto& q : m.particles())
+        CHECK(std::hypot(q.position.x() - 1e-3, q.position.y() + 2e-3) == Approx(6e-3));
     }
-    const auto s = store_of(m, p.table);
-    bond::bond_list b;
-    CHECK(b.form_within(s, 1.5, 0, static_cast<index_t>(s.size())) == l.bonds);
-    const auto count = b.bonds_per_particle(s.size());
-    for (std::size_t k = l.per_ring; k + l.per_ring < s.size(); ++k) CHECK(count[k] == 6);
-    for (const auto& q : m.particles()) CHECK(std::hypot(q.position.x() - 1e-3, q.position.y() + 2e-3) == Approx(6e-3));
-  }
 }
 
 TEST_CASE("hexagonal_membrane: bad parameters are refused by name", "[membrane][hexagonal][errors]") {
   auto p = material::paper_table_1();
   auto q = paper_membrane(p.membrane);
-  auto with = [&](auto change) { auto c = q; change(c); return membrane::hexagonal_membrane(c); };
+  auto with = [&](auto change) {
+    auto c = q;
+    change(c);
+    return membrane::hexagonal_membrane(c);
+  };
   CHECK_THROWS_WITH(with([](auto& c) { c.radius = 0; }), Contains("radius"));
   CHECK_THROWS_WITH(with([](auto& c) { c.radius = 0.9e-3; }), Contains("radius") && Contains("too small"));
   CHECK_THROWS_WITH(with([](auto& c) { c.particle_radius = -1; }), Contains("particle_radius"));
@@ -195,7 +214,8 @@ TEST_CASE("hexagonal_membrane: bad parameters are refused by name", "[membrane][
   CHECK_THROWS_AS(with([](auto& c) { c.centre_x = NAN; }), config_error);
 }
 
-TEST_CASE("membrane::build: a bond formation factor that misses or over-reaches is refused", "[membrane][build][errors]") {
+TEST_CASE("membrane::build: a bond formation factor that misses or over-reaches is refused",
+          "[membrane][build][errors]") {
   auto p = material::paper_table_1();
   for (double factor : {0.9, 1.8}) {
     auto q = paper_membrane(p.membrane);
@@ -209,13 +229,19 @@ TEST_CASE("membrane::build: a bond formation factor that misses or over-reaches 
   }
 }
 
-TEST_CASE("membrane::build: the membrane must enclose the specimen and be fine enough for it", "[membrane][build][errors]") {
+TEST_CASE("membrane::build: the membrane must enclose the specimen and be fine enough for it",
+          "[membrane][build][errors]") {
   auto p = material::paper_table_1();
   auto specimen = [&](simulation::simulation<>& sim, double grain_radius, double outer) {
     // Grains whose outer surface reaches `outer` from the axis.
-    sim.add_particle({.position = vec3(outer - grain_radius, 0, 0.01), .radius = grain_radius, .material = p.glass,
+    sim.add_particle({.position = vec3(outer - grain_radius, 0, 0.01),
+                      .radius = grain_radius,
+                      .material = p.glass,
                       .groups = storage::group_glass});
-    sim.add_particle({.position = vec3(0, 0, 0.02), .radius = 2.5e-3, .material = p.glass, .groups = storage::group_glass});
+    sim.add_particle({.position = vec3(0, 0, 0.02),
+                      .radius = 2.5e-3,
+                      .material = p.glass,
+                      .groups = storage::group_glass});
   };
   const membrane::hexagonal_membrane m(paper_membrane(p.membrane));
   {
@@ -233,7 +259,8 @@ TEST_CASE("membrane::build: the membrane must enclose the specimen and be fine e
     simulation::simulation<> sim(p.table, {.time_step = 1e-7});
     specimen(sim, 1.5e-3, 19.2e-3);  // a bead bulges 0.2 mm beyond the membrane's inner surface
     bond::bond_list b;
-    CHECK_THROWS_WITH(membrane::build(sim, m, b), Contains("radius") && Contains("enclose") && Contains("0.019700"));
+    CHECK_THROWS_WITH(membrane::build(sim, m, b),
+                      Contains("radius") && Contains("enclose") && Contains("0.019700"));
     CHECK(sim.particles().size() == 2);
   }
   {
@@ -243,22 +270,32 @@ TEST_CASE("membrane::build: the membrane must enclose the specimen and be fine e
     CHECK_THROWS_WITH(membrane::build(sim, m, b), Contains("particle_radius") && Contains("third"));
   }
   // Checked directly, with the specimen's extent given.
-  CHECK_NOTHROW(m.check_specimen(membrane::specimen_extent{.particles = 10, .outer_radius = 19e-3, .smallest_radius = 1.5e-3}));
-  CHECK_THROWS_AS(m.check_specimen(membrane::specimen_extent{.particles = 10, .outer_radius = 19.1e-3, .smallest_radius = 1.5e-3}),
+  CHECK_NOTHROW(m.check_specimen(
+      membrane::specimen_extent{.particles = 10, .outer_radius = 19e-3, .smallest_radius = 1.5e-3}));
+  CHECK_THROWS_AS(m.check_specimen(membrane::specimen_extent{
+                      .particles = 10, .outer_radius = 19.1e-3, .smallest_radius = 1.5e-3}),
                   config_error);
 }
 
-TEST_CASE("tie_rings_to_platens: the rings move with their platens, the membrane in between follows", "[membrane][rings]") {
+TEST_CASE("tie_rings_to_platens: the rings move with their platens, the membrane in between follows",
+          "[membrane][rings]") {
   auto p = material::paper_table_1();
   simulation::simulation<> sim(p.table, {.time_step = 1e-6, .gravity = vec3::Zero()});
-  const membrane::hexagonal_membrane m({.radius = 5.5e-3, .z_bottom = 0.5e-3, .z_top = 7.5e-3, .particle_radius = 0.5e-3,
+  const membrane::hexagonal_membrane m({.radius = 5.5e-3,
+                                        .z_bottom = 0.5e-3,
+                                        .z_top = 7.5e-3,
+                                        .particle_radius = 0.5e-3,
                                         .material = p.membrane});
   bond::bond_list bonds;
   membrane::build(sim, m, bonds);
   bond::attach(sim, bonds, bond::linear_bond{.normal_damping = 2e-3, .tangential_damping = 1e-3});
-  const std::size_t bottom = sim.add_plane({.name = "bottom", .point = vec3(0, 0, 0), .normal = vec3::UnitZ(), .material = p.loading_plate});
-  const std::size_t top = sim.add_plane({.name = "top", .point = vec3(0, 0, 8e-3), .normal = -vec3::UnitZ(),
-                                         .velocity = vec3(0, 0, -0.05), .material = p.loading_plate});
+  const std::size_t bottom = sim.add_plane(
+      {.name = "bottom", .point = vec3(0, 0, 0), .normal = vec3::UnitZ(), .material = p.loading_plate});
+  const std::size_t top = sim.add_plane({.name = "top",
+                                         .point = vec3(0, 0, 8e-3),
+                                         .normal = -vec3::UnitZ(),
+                                         .velocity = vec3(0, 0, -0.05),
+                                         .material = p.loading_plate});
   CHECK_THROWS_WITH(membrane::tie_rings_to_platens(sim, bottom, 5), Contains("out of range"));
   membrane::tie_rings_to_platens(sim, bottom, top);
   std::vector<double> z0(sim.particles().size());
@@ -279,7 +316,10 @@ TEST_CASE("tie_rings_to_platens: the rings move with their platens, the membrane
   std::size_t mid = 0;
   for (std::size_t k = 0; k < s.size(); ++k) {
     const double start = z0[static_cast<std::size_t>(s.id[k])];
-    if (start > 3.5e-3 && start < 4.5e-3) { sum += s.position.z[k] - start; ++mid; }
+    if (start > 3.5e-3 && start < 4.5e-3) {
+      sum += s.position.z[k] - start;
+      ++mid;
+    }
   }
   REQUIRE(mid > 0);
   CHECK(sum / static_cast<double>(mid) < -0.03e-3);

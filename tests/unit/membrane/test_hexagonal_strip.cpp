@@ -31,8 +31,16 @@ TEST_CASE("hexagonal_strip: the paper's 8 mm x 4 mm strip of 0.5 mm particles", 
   for (std::size_t k = 0; k < sim.particles().size(); ++k) {
     const auto g = sim.particles().groups[k];
     const double x = sim.particles().position.x[k];
-    if (g & storage::group_bottom_ring) { ++left; CHECK(x <= 0.5e-3 + 1e-15); CHECK((g & storage::group_fixed)); }
-    if (g & storage::group_top_ring) { ++right; CHECK(x >= 8e-3 - 1e-15); CHECK((g & storage::group_fixed)); }
+    if (g & storage::group_bottom_ring) {
+      ++left;
+      CHECK(x <= 0.5e-3 + 1e-15);
+      CHECK((g & storage::group_fixed));
+    }
+    if (g & storage::group_top_ring) {
+      ++right;
+      CHECK(x >= 8e-3 - 1e-15);
+      CHECK((g & storage::group_fixed));
+    }
     const double y = sim.particles().position.y[k];
     const bool edge = (g & (storage::group_bottom_ring | storage::group_top_ring)) || y < 1e-6 || y > 3.4e-3;
     if (!edge) CHECK(count[k] == 6);
@@ -49,7 +57,8 @@ TEST_CASE("hexagonal_strip: bad parameters are refused by name", "[membrane][str
   CHECK_THROWS_WITH(membrane::hexagonal_strip({.particle_radius = 0}), Contains("particle_radius"));
   CHECK_THROWS_WITH(membrane::hexagonal_strip({.length = 1e-4}), Contains("length"));
   CHECK_THROWS_WITH(membrane::hexagonal_strip({.width = -1}), Contains("width"));
-  CHECK_THROWS_WITH(membrane::hexagonal_strip({.bond_formation_factor = -1}), Contains("bond_formation_factor"));
+  CHECK_THROWS_WITH(membrane::hexagonal_strip({.bond_formation_factor = -1}),
+                    Contains("bond_formation_factor"));
 }
 
 TEST_CASE("lattice moduli: the triangular lattice's plane-stress constants", "[membrane][stiffness]") {

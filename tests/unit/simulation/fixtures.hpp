@@ -10,12 +10,20 @@ namespace granulartriax::test {
 /// A column of n beads on a square lattice with a particle of 0.65 mm radius at the centre of
 /// each lattice square of every layer (inside the mould): two size classes side by side in space,
 /// as beads beside a membrane, each small particle within the skin of four beads.
-inline simulation::simulation<> mixed_column(std::size_t n, int threads, std::size_t resort_interval, real speed = 0.05) {
+inline simulation::simulation<> mixed_column(std::size_t n, int threads, std::size_t resort_interval,
+                                             real speed = 0.05) {
   auto p = material::paper_table_1();
-  simulation::simulation<> sim(p.table, {.time_step = 1e-7, .resort_interval = resort_interval, .threads = threads});
+  simulation::simulation<> sim(p.table,
+                               {.time_step = 1e-7, .resort_interval = resort_interval, .threads = threads});
   const real r = 0.0015, small = 0.00065, a = 1.05 * 2 * r, mould = 0.01;
-  for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = r, .cylinder_radius = mould, .spacing = 1.05,
-                                                .jitter = 0, .speed = speed, .seed = 3, .material = p.glass})) {
+  for (const auto& x : triaxial::fill_cylinder({.count = n,
+                       .radius = r,
+                       .cylinder_radius = mould,
+                       .spacing = 1.05,
+                       .jitter = 0,
+                       .speed = speed,
+                       .seed = 3,
+                       .material = p.glass})) {
     sim.add_particle(x);
     auto centre = x;
     centre.position += vec3(a / 2, a / 2, 0);
@@ -27,4 +35,4 @@ inline simulation::simulation<> mixed_column(std::size_t n, int threads, std::si
   return sim;
 }
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

@@ -11,12 +11,18 @@
 
 using namespace granulartriax;
 
-TEST_CASE("simulation: no allocation in the step, rebuilds and re-sorts included", "[simulation][allocation]") {
+TEST_CASE("simulation: no allocation in the step, rebuilds and re-sorts included",
+          "[simulation][allocation]") {
   auto p = material::paper_table_1();
   simulation::simulation<> sim(p.table, {.time_step = 4e-7, .resort_interval = 2, .threads = 1});
-  for (const auto& x : triaxial::fill_cylinder({.count = 500, .radius = 0.0015, .cylinder_radius = 0.01,
-                                                .spacing = 1.05, .jitter = 0.01, .speed = 0.05,
-                                                .seed = 3, .material = p.glass}))
+  for (const auto& x : triaxial::fill_cylinder({.count = 500,
+                       .radius = 0.0015,
+                       .cylinder_radius = 0.01,
+                       .spacing = 1.05,
+                       .jitter = 0.01,
+                       .speed = 0.05,
+                       .seed = 3,
+                       .material = p.glass}))
     sim.add_particle(x);
   sim.add_plane({.name = "floor", .material = p.glass});
   sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});

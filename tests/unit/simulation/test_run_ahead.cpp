@@ -16,8 +16,8 @@
 #include "fixtures.hpp"
 
 using namespace granulartriax;
-using granulartriax::test::mixed_column;
 using Catch::Matchers::Contains;
+using granulartriax::test::mixed_column;
 
 namespace {
 
@@ -30,14 +30,15 @@ std::size_t state_differences(const simulation::simulation<>& a, const simulatio
   std::size_t differ = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
     differ += s.id[i] != t.id[i] || s.position(i) != t.position(i) || s.velocity(i) != t.velocity(i) ||
-              s.angular_velocity(i) != t.angular_velocity(i) || s.force(i) != t.force(i) || s.torque(i) != t.torque(i) ||
-              s.rolling_torque[i] != t.rolling_torque[i];
+              s.angular_velocity(i) != t.angular_velocity(i) || s.force(i) != t.force(i) ||
+              s.torque(i) != t.torque(i) || s.rolling_torque[i] != t.rolling_torque[i];
   for (std::size_t w = 0; w < a.planes(); ++w)
     differ += a.plane_load(w).force != b.plane_load(w).force || a.plane(w).point != b.plane(w).point;
   for (std::size_t w = 0; w < a.cylinders(); ++w)
-    differ += a.cylinder_load(w).force != b.cylinder_load(w).force || a.cylinder(w).radius != b.cylinder(w).radius;
-  differ += a.pair_stats().contacts != b.pair_stats().contacts || a.time() != b.time() || a.step_count() != b.step_count() ||
-            a.neighbours().rebuilds() != b.neighbours().rebuilds();
+    differ +=
+        a.cylinder_load(w).force != b.cylinder_load(w).force || a.cylinder(w).radius != b.cylinder(w).radius;
+  differ += a.pair_stats().contacts != b.pair_stats().contacts || a.time() != b.time() ||
+            a.step_count() != b.step_count() || a.neighbours().rebuilds() != b.neighbours().rebuilds();
   return differ;
 }
 
@@ -58,9 +59,10 @@ simulation::simulation<> busy_column(int threads) {
   return sim;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("simulation: run() and run_until() give the bits of step() in a loop, on 1 to 3 threads", "[simulation][threads]") {
+TEST_CASE("simulation: run() and run_until() give the bits of step() in a loop, on 1 to 3 threads",
+          "[simulation][threads]") {
   // Inside run(), a step gives each particle the next step's half kick and drift as it finishes
   // it, and the next step skips its drift pass. The oracle: the same steps one step() at a time,
   // which never does that. With rebuilds and re-sorts, moving walls, fixed particles, a force
@@ -68,7 +70,8 @@ TEST_CASE("simulation: run() and run_until() give the bits of step() in a loop, 
   // drifted ahead).
   for (int threads : {1, 2, 3}) {
     for (const bool hooked : {false, true}) {
-      DYNAMIC_SECTION(threads << " thread(s), " << (hooked ? "a force hook and an observer" : "nothing else")) {
+      DYNAMIC_SECTION(threads << " thread(s), "
+                              << (hooked ? "a force hook and an observer" : "nothing else")) {
         auto by_run = busy_column(threads), by_step = busy_column(threads);
         std::vector<real> seen_by_run, seen_by_step;
         if (hooked)
@@ -85,7 +88,8 @@ TEST_CASE("simulation: run() and run_until() give the bits of step() in a loop, 
             sim->add_observer(7, [&seen](const auto& self) {
               real sum = 0;
               const auto& s = self.particles();
-              for (std::size_t i = 0; i < s.size(); ++i) sum += s.position.z[i] + s.velocity.z[i] + s.force.z[i];
+              for (std::size_t i = 0; i < s.size(); ++i)
+                sum += s.position.z[i] + s.velocity.z[i] + s.force.z[i];
               seen.push_back(sum);
             });
           }
@@ -137,9 +141,10 @@ std::string fault_message(simulation::simulation<>& sim, bool by_run, int steps)
   return "no fault";
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("simulation: a fault inside run() stops it at the step and particle that step() names", "[simulation][errors][threads]") {
+TEST_CASE("simulation: a fault inside run() stops it at the step and particle that step() names",
+          "[simulation][errors][threads]") {
   // A NaN velocity set by a force hook at step 90, and a particle thrown out of the domain: run()
   // must name the same step and particle as step() does, however far the others drifted ahead.
   for (int threads : {1, 2}) {
@@ -147,7 +152,8 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
       const auto nan_message = [&](bool by_run) {
         auto sim = busy_column(threads);
         sim.add_force_hook([](auto& self) {
-          if (self.step_count() == 89) self.particles().velocity.y[123] = std::numeric_limits<real>::quiet_NaN();
+          if (self.step_count() == 89)
+            self.particles().velocity.y[123] = std::numeric_limits<real>::quiet_NaN();
         });
         return fault_message(sim, by_run, 200);
       };
@@ -157,13 +163,20 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
 
       const auto out_message = [&](bool by_run) {
         // The top bead of a column leaves at 3 m/s through a lid 1 mm above it.
-        const auto beads = triaxial::fill_cylinder({.count = 300, .radius = 0.0015, .cylinder_radius = 0.01, .spacing = 1.05,
-                                                    .jitter = 0.01, .speed = 0.05, .seed = 3, .material = 0});
+        const auto beads = triaxial::fill_cylinder({.count = 300,
+                                                    .radius = 0.0015,
+                                                    .cylinder_radius = 0.01,
+                                                    .spacing = 1.05,
+                                                    .jitter = 0.01,
+                                                    .speed = 0.05,
+                                                    .seed = 3,
+                                                    .material = 0});
         std::size_t top = 0;
         for (std::size_t i = 0; i < beads.size(); ++i)
           if (beads[i].position.z() > beads[top].position.z()) top = i;
         auto p = material::paper_table_1();
-        simulation::simulation<> sim(p.table, {.time_step = 4e-7, .threads = threads,
+        simulation::simulation<> sim(p.table, {.time_step = 4e-7,
+                                               .threads = threads,
                                                .domain_max = vec3(1, 1, beads[top].position.z() + 1e-3)});
         for (auto x : beads) {
           x.material = p.glass;
@@ -181,7 +194,8 @@ TEST_CASE("simulation: a fault inside run() stops it at the step and particle th
   }
 }
 
-TEST_CASE("simulation: inside run(), the bound on the particles' moves never hides a rebuild", "[simulation][neighbours]") {
+TEST_CASE("simulation: inside run(), the bound on the particles' moves never hides a rebuild",
+          "[simulation][neighbours]") {
   // Inside run() a step knows from the largest speed that no particle can have moved skin/2
   // since the list was built, until the sum of dt max |v| comes near skin/2; then the build
   // positions decide again. With a skin of a few micrometres, particles at 1 m/s cross skin/2
@@ -194,10 +208,16 @@ TEST_CASE("simulation: inside run(), the bound on the particles' moves never hid
       DYNAMIC_SECTION("skin " << skin << " m, " << threads << " thread(s)") {
         const auto make = [&] {
           auto p = material::paper_table_1();
-          simulation::simulation<> sim(p.table, {.time_step = 4e-7, .skin = skin, .resort_interval = 3, .threads = threads});
-          for (const auto& x : triaxial::fill_cylinder({.count = 500, .radius = 0.0015, .cylinder_radius = 0.01,
-                                                        .spacing = 1.02, .jitter = 0.01, .speed = 1.0, .seed = 5,
-                                                        .material = p.glass}))
+          simulation::simulation<> sim(
+              p.table, {.time_step = 4e-7, .skin = skin, .resort_interval = 3, .threads = threads});
+          for (const auto& x : triaxial::fill_cylinder({.count = 500,
+                               .radius = 0.0015,
+                               .cylinder_radius = 0.01,
+                               .spacing = 1.02,
+                               .jitter = 0.01,
+                               .speed = 1.0,
+                               .seed = 5,
+                               .material = p.glass}))
             sim.add_particle(x);
           sim.add_plane({.name = "floor", .material = p.loading_plate});
           sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});

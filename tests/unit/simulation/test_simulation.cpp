@@ -8,13 +8,13 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <random>
 #include <string>
-#include <algorithm>
 #include <vector>
 
 #ifdef _OPENMP
@@ -28,22 +28,30 @@ using granulartriax::test::mixed_column;
 namespace {
 
 /// A small column of the paper's glass beads in a mould, dropped from a lattice.
-simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_interval = 20, bool wall_lists = true) {
+simulation::simulation<> column(std::size_t n, int threads, std::size_t resort_interval = 20,
+                                bool wall_lists = true) {
   auto p = material::paper_table_1();
-  simulation::simulation<> sim(p.table, {.time_step = 4e-7, .resort_interval = resort_interval, .threads = threads,
-                                         .wall_lists = wall_lists});
-  for (const auto& x : triaxial::fill_cylinder({.count = n, .radius = 0.0015, .cylinder_radius = 0.01,
-                                                .spacing = 1.05, .jitter = 0.01, .speed = 0.05,
-                                                .seed = 3, .material = p.glass}))
+  simulation::simulation<> sim(
+      p.table,
+      {.time_step = 4e-7, .resort_interval = resort_interval, .threads = threads, .wall_lists = wall_lists});
+  for (const auto& x : triaxial::fill_cylinder({.count = n,
+                       .radius = 0.0015,
+                       .cylinder_radius = 0.01,
+                       .spacing = 1.05,
+                       .jitter = 0.01,
+                       .speed = 0.05,
+                       .seed = 3,
+                       .material = p.glass}))
     sim.add_particle(x);
   sim.add_plane({.name = "floor", .material = p.loading_plate});
   sim.add_cylinder({.name = "mould", .radius = 0.01, .material = p.glass});
   return sim;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("simulation: a time step above the stability limit is refused, naming the particle", "[simulation][errors]") {
+TEST_CASE("simulation: a time step above the stability limit is refused, naming the particle",
+          "[simulation][errors]") {
   auto p = material::paper_table_1();
   simulation::simulation<> sim(p.table, {.time_step = 1e-6});
   sim.add_particle({.id = 17, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass});
@@ -56,7 +64,8 @@ TEST_CASE("simulation: particles created overlapping are refused, naming both", 
   simulation::simulation<> sim(p.table, {.time_step = 3e-7, .max_initial_overlap = 0.05});
   sim.add_particle({.id = 4, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass});
   sim.add_particle({.id = 9, .position = vec3(0.0027, 0, 0.01), .radius = 0.0015, .material = p.glass});
-  CHECK_THROWS_WITH(sim.prepare(), Contains("particle 4") && Contains("particle 9") && Contains("max_initial_overlap"));
+  CHECK_THROWS_WITH(sim.prepare(),
+                    Contains("particle 4") && Contains("particle 9") && Contains("max_initial_overlap"));
 }
 
 TEST_CASE("simulation: bad particles and walls are refused", "[simulation][errors]") {
@@ -66,8 +75,10 @@ TEST_CASE("simulation: bad particles and walls are refused", "[simulation][error
   CHECK_THROWS_AS(sim.add_particle({.radius = 1e-3, .material = 9}), config_error);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CHECK_THROWS_AS(sim.add_particle({.position = vec3(nan, 0, 0), .radius = 1e-3}), config_error);
-  CHECK_THROWS_WITH(sim.add_plane({.name = "tilted", .normal = vec3(1, 1, 0)}), Contains("tilted") && Contains("unit"));
-  CHECK_THROWS_WITH(sim.add_cylinder({.name = "mould", .radius = -1}), Contains("mould") && Contains("radius"));
+  CHECK_THROWS_WITH(sim.add_plane({.name = "tilted", .normal = vec3(1, 1, 0)}),
+                    Contains("tilted") && Contains("unit"));
+  CHECK_THROWS_WITH(sim.add_cylinder({.name = "mould", .radius = -1}),
+                    Contains("mould") && Contains("radius"));
 }
 
 TEST_CASE("simulation: a NaN stops the run at its step and names the particle", "[simulation][errors]") {
@@ -83,13 +94,17 @@ TEST_CASE("simulation: a NaN stops the run at its step and names the particle", 
 TEST_CASE("simulation: an exploding overlap stops the run as unstable", "[simulation][errors]") {
   auto p = material::paper_table_1();
   simulation::simulation<> sim(p.table, {.time_step = 3e-7, .max_overlap = 0.2});
-  sim.add_particle({.id = 5, .position = vec3(0, 0, 0.01), .radius = 0.0015, .material = p.glass,
+  sim.add_particle({.id = 5,
+                    .position = vec3(0, 0, 0.01),
+                    .radius = 0.0015,
+                    .material = p.glass,
                     .velocity = vec3(2000, 0, 0)});
   sim.add_particle({.id = 6, .position = vec3(0.0035, 0, 0.01), .radius = 0.0015, .material = p.glass});
   CHECK_THROWS_AS(sim.run(100), instability_error);
 }
 
-TEST_CASE("simulation: wall loads balance the particles' forces (Newton's third law)", "[simulation][walls]") {
+TEST_CASE("simulation: wall loads balance the particles' forces (Newton's third law)",
+          "[simulation][walls]") {
   // Pair forces cancel, so the sum of the forces on the particles equals their weight minus what
   // the walls take: sum_i F_i = sum_i m_i g - sum_w load_w, at every step, to rounding.
   auto sim = column(300, 2);
@@ -126,7 +141,8 @@ TEST_CASE("simulation: results are bitwise reproducible for a given thread count
   }
 }
 
-TEST_CASE("simulation: the wall lists change no result, with walls that move, jump and turn", "[simulation][walls]") {
+TEST_CASE("simulation: the wall lists change no result, with walls that move, jump and turn",
+          "[simulation][walls]") {
   // The oracle: the same run testing every particle against every wall at every step. The floor
   // rises and the mould shrinks at a steady speed, and between steps both jump (each jump below
   // skin/2, so only their sum calls for a new list); later the floor tilts and the mould's axis
@@ -167,8 +183,8 @@ TEST_CASE("simulation: the wall lists change no result, with walls that move, ju
         const auto& b = every.particles();
         bool same = true;
         for (std::size_t i = 0; i < a.size(); ++i)
-          same = same && a.id[i] == b.id[i] && a.position(i) == b.position(i) && a.velocity(i) == b.velocity(i) &&
-                 a.angular_velocity(i) == b.angular_velocity(i);
+          same = same && a.id[i] == b.id[i] && a.position(i) == b.position(i) &&
+                 a.velocity(i) == b.velocity(i) && a.angular_velocity(i) == b.angular_velocity(i);
         INFO("after block " << block);
         REQUIRE(same);
         CHECK(listed.plane_load(0).force == every.plane_load(0).force);
@@ -195,15 +211,21 @@ TEST_CASE("simulation: a wall that creeps up on particles at rest finds them", "
   // without wall lists.
   auto p = material::paper_table_1();
   const auto make = [&](bool wall_lists) {
-    simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .skin = 0.45e-3,
-                                           .threads = 1, .wall_lists = wall_lists});
+    simulation::simulation<> sim(p.table, {.time_step = 4e-7,
+                                           .gravity = vec3::Zero(),
+                                           .skin = 0.45e-3,
+                                           .threads = 1,
+                                           .wall_lists = wall_lists});
     particle_id id = 0;
     for (int a = -3; a <= 3; ++a)
       for (int b = -3; b <= 3; ++b)
-        sim.add_particle({.id = id++, .position = vec3(3.2e-3 * a, 3.2e-3 * b, 0.01), .radius = 0.0015,
+        sim.add_particle({.id = id++,
+                          .position = vec3(3.2e-3 * a, 3.2e-3 * b, 0.01),
+                          .radius = 0.0015,
                           .material = p.glass});
     sim.add_plane({.name = "floor", .point = vec3(0, 0, 0.01 - 0.0015 - 1.15e-3), .material = p.glass});
-    sim.add_cylinder({.name = "mould", .radius = std::hypot(9.6e-3, 9.6e-3) + 0.0015 + 1.15e-3, .material = p.glass});
+    sim.add_cylinder(
+        {.name = "mould", .radius = std::hypot(9.6e-3, 9.6e-3) + 0.0015 + 1.15e-3, .material = p.glass});
     return sim;
   };
   auto listed = make(true), every = make(false);
@@ -232,8 +254,8 @@ TEST_CASE("simulation: a wall that creeps up on particles at rest finds them", "
 }
 
 TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[simulation][storage]") {
-  auto sorted = column(400, 1, 1);   // re-sort at every rebuild
-  auto plain = column(400, 1, 0);    // never
+  auto sorted = column(400, 1, 1);  // re-sort at every rebuild
+  auto plain = column(400, 1, 0);   // never
   for (auto* sim : {&sorted, &plain})
     for (std::size_t i = 0; i < 400; ++i) sim->particles().velocity.z[i] -= 0.5;  // keep the list busy
   sorted.run(4000);
@@ -241,18 +263,22 @@ TEST_CASE("simulation: re-sorting changes the memory order, not the physics", "[
   REQUIRE(sorted.neighbours().rebuilds() > 2);
   // Same particles by id, same positions up to the rounding of a different summation order.
   std::vector<vec3> by_id(400);
-  for (std::size_t i = 0; i < 400; ++i) by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
+  for (std::size_t i = 0; i < 400; ++i)
+    by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
   bool reordered = false;
   double worst = 0;
   for (std::size_t i = 0; i < 400; ++i) {
     reordered = reordered || sorted.particles().id[i] != static_cast<particle_id>(i);
-    worst = std::max(worst, (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
+    worst = std::max(
+        worst,
+        (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
   }
   CHECK(reordered);
   CHECK(worst < 1e-9);
 }
 
-TEST_CASE("simulation: re-sorting two size classes changes the memory order, not the physics", "[simulation][storage]") {
+TEST_CASE("simulation: re-sorting two size classes changes the memory order, not the physics",
+          "[simulation][storage]") {
   // Random speeds of 0.5 m/s: the small particles collide with the beads around them.
   auto sorted = mixed_column(400, 1, 1, 0.5);  // re-sort at every rebuild
   auto plain = mixed_column(400, 1, 0, 0.5);   // never
@@ -266,17 +292,21 @@ TEST_CASE("simulation: re-sorting two size classes changes the memory order, not
   REQUIRE(sorted.pair_stats().contacts > 20);
   bool reordered = false;
   std::vector<vec3> by_id(n);
-  for (std::size_t i = 0; i < n; ++i) by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
+  for (std::size_t i = 0; i < n; ++i)
+    by_id[static_cast<std::size_t>(plain.particles().id[i])] = plain.particles().position(i);
   double worst = 0;
   for (std::size_t i = 0; i < n; ++i) {
     reordered = reordered || sorted.particles().id[i] != plain.particles().id[i];
-    worst = std::max(worst, (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
+    worst = std::max(
+        worst,
+        (sorted.particles().position(i) - by_id[static_cast<std::size_t>(sorted.particles().id[i])]).norm());
   }
   CHECK(reordered);
   CHECK(worst < 1e-9);
 }
 
-TEST_CASE("simulation: after a re-sort, small and large particles that touch sit close in the store", "[simulation][storage]") {
+TEST_CASE("simulation: after a re-sort, small and large particles that touch sit close in the store",
+          "[simulation][storage]") {
   // A column 20 bead layers tall. Ordered by layer of the coarser class's cells first, a small
   // particle and a bead within the skin of each other sit in the same layer or the next: at
   // most about two layers (an eighth of the store) apart. Ordered by size class first, the small
@@ -300,7 +330,8 @@ TEST_CASE("simulation: after a re-sort, small and large particles that touch sit
   CHECK(farthest < s.size() / 4);
 }
 
-TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes, merged over threads", "[simulation][walls][threads]") {
+TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes, merged over threads",
+          "[simulation][walls][threads]") {
   // Eight glass beads at rest, far apart from each other, each pressed against the inside of the
   // mould by a known overlap delta_k and onto the floor by a known overlap epsilon_k. At rest
   // there is no damping and no tangential force, so each contact carries the Hertz force
@@ -321,8 +352,11 @@ TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes,
       simulation::simulation<> sim(p.table, {.time_step = 3e-7, .gravity = vec3::Zero(), .threads = threads});
       for (int k = 0; k < 8; ++k) {
         const double angle = 2 * std::numbers::pi * k / 8, rho = mould - r + 1e-6 * (k + 1);
-        sim.add_particle({.id = k, .position = vec3(rho * std::cos(angle), rho * std::sin(angle), r - 0.5e-6 * (k + 2)),
-                          .radius = r, .material = p.glass});
+        sim.add_particle(
+            {.id = k,
+             .position = vec3(rho * std::cos(angle), rho * std::sin(angle), r - 0.5e-6 * (k + 2)),
+             .radius = r,
+             .material = p.glass});
       }
       sim.add_plane({.name = "floor", .material = p.glass});
       sim.add_cylinder({.name = "mould", .radius = mould, .material = p.glass});
@@ -340,15 +374,18 @@ TEST_CASE("simulation: wall_load::normal_force sums the normal force magnitudes,
   }
 }
 
-TEST_CASE("simulation: the step profile gives each phase and each named force hook its time", "[simulation][profile]") {
+TEST_CASE("simulation: the step profile gives each phase and each named force hook its time",
+          "[simulation][profile]") {
   auto sim = column(200, 1);
   sim.add_force_hook([](simulation::simulation<>&) {}, "idle");
   // A hook that takes at least 2 ms: its share must go to it and to nothing else.
-  sim.add_force_hook([](simulation::simulation<>&) {
-    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
-    while (std::chrono::steady_clock::now() < until) {
-    }
-  }, "slow");
+  sim.add_force_hook(
+      [](simulation::simulation<>&) {
+        const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(2);
+        while (std::chrono::steady_clock::now() < until) {
+        }
+      },
+      "slow");
   sim.prepare();
   sim.reset_profile();
   sim.run(10);
@@ -363,7 +400,8 @@ TEST_CASE("simulation: the step profile gives each phase and each named force ho
   CHECK(p.contacts < p.hooks[1].seconds);
   CHECK(p.contacts > 0);
   CHECK(p.integrate > 0);
-  CHECK(p.total() == Approx(p.integrate + p.neighbours + p.contacts + p.checks + p.observers + p.hook_seconds()));
+  CHECK(p.total() ==
+        Approx(p.integrate + p.neighbours + p.contacts + p.checks + p.observers + p.hook_seconds()));
   const simulation::step_profile before = p;
   sim.run(5);
   const simulation::step_profile d = sim.profile().since(before);
@@ -386,17 +424,23 @@ simulation::simulation<> lopsided(int threads) {
   simulation::simulation<> sim(p.table, {.time_step = 4e-7, .gravity = vec3::Zero(), .threads = threads});
   int id = 0;
   for (int k = 0; k < 1000; ++k)
-    sim.add_particle({.id = id++, .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r, .material = p.glass});
+    sim.add_particle({.id = id++,
+                      .position = 6 * r * vec3(k % 10, (k / 10) % 10, k / 100),
+                      .radius = r,
+                      .material = p.glass});
   const real a = 2 * r * 0.9995;
   for (int k = 0; k < 1000; ++k)
-    sim.add_particle({.id = id++, .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100), .radius = r,
+    sim.add_particle({.id = id++,
+                      .position = vec3(0, 0, 0.1) + a * vec3(k % 10, (k / 10) % 10, k / 100),
+                      .radius = r,
                       .material = p.glass});
   return sim;
 }
 
-} // namespace
+}  // namespace
 
-TEST_CASE("simulation: the step profile gives each thread's kernels and its wait for the others", "[simulation][profile][threads]") {
+TEST_CASE("simulation: the step profile gives each thread's kernels and its wait for the others",
+          "[simulation][profile][threads]") {
 #ifdef _OPENMP
   const std::vector<int> counts = {1, 2};
 #else
@@ -442,7 +486,8 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
     CHECK(sim.profile().since(prof).threads[busy].kernels == 0);
     sim.run(10);
     const simulation::step_profile later = sim.profile();
-    CHECK(later.since(prof).threads[busy].kernels == later.threads[busy].kernels - prof.threads[busy].kernels);
+    CHECK(later.since(prof).threads[busy].kernels ==
+          later.threads[busy].kernels - prof.threads[busy].kernels);
     CHECK(later.since(prof).threads[busy].kernels > 0);
     sim.reset_profile();
     CHECK(sim.profile().threads.size() == static_cast<std::size_t>(threads));
@@ -453,7 +498,8 @@ TEST_CASE("simulation: the step profile gives each thread's kernels and its wait
 }
 
 #ifdef _OPENMP
-TEST_CASE("simulation: a team smaller than the threads asked for does every block, with the same bits", "[simulation][threads]") {
+TEST_CASE("simulation: a team smaller than the threads asked for does every block, with the same bits",
+          "[simulation][threads]") {
   // step() inside the caller's own parallel region, with nesting off: the step's regions get a
   // team of one thread however many they ask for. That thread must do both blocks (before, it
   // did block 0 only, so the other half of the store got no loads, no kick and no fault scan).
@@ -489,7 +535,8 @@ TEST_CASE("simulation: a team smaller than the threads asked for does every bloc
 }
 #endif
 
-TEST_CASE("simulation: the forces are the kernels' loads added block after block, on 1 to 3 threads", "[simulation][threads]") {
+TEST_CASE("simulation: the forces are the kernels' loads added block after block, on 1 to 3 threads",
+          "[simulation][threads]") {
   // The simulation adds its kernels' loads into a ring per thread and finishes particles as the
   // pair kernel passes them; particles another thread also adds to go through a side buffer.
   // Against that: the kernels run by hand, each block of rows (the simulation's split) into a
@@ -515,9 +562,12 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           std::vector<storage::particle_init> beads;
           const auto bead = [&](const vec3& x, real radius) {
             const real k = static_cast<real>(beads.size());
-            return storage::particle_init{.position = x, .radius = radius, .material = p.glass,
-                                          .velocity = 0.05 * vec3(std::sin(k), std::cos(1.3 * k), std::sin(0.7 * k)),
-                                          .angular_velocity = 20 * vec3(std::cos(0.9 * k), std::sin(1.7 * k), std::cos(k))};
+            return storage::particle_init{
+                .position = x,
+                .radius = radius,
+                .material = p.glass,
+                .velocity = 0.05 * vec3(std::sin(k), std::cos(1.3 * k), std::sin(0.7 * k)),
+                .angular_velocity = 20 * vec3(std::cos(0.9 * k), std::sin(1.7 * k), std::cos(k))};
           };
           // A simple cubic lattice of beads overlapping by 0.1 % of a diameter (the lower one on
           // the floor by 1 um), against the mould by 1 um (4 per layer); a small bead in each
@@ -530,7 +580,8 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
                   const vec3 x(ix * a, iy * a, z0 + iz * a);
                   if (x.head<2>().norm() <= 3 * a) (order == "layers" ? large : beads).push_back(bead(x, r));
                   const vec3 c = x + vec3(a / 2, a / 2, 0);
-                  if (c.head<2>().norm() < mould - small) (order == "layers" ? smalls : beads).push_back(bead(c, small));
+                  if (c.head<2>().norm() < mould - small)
+                    (order == "layers" ? smalls : beads).push_back(bead(c, small));
                 }
               beads.insert(beads.end(), smalls.begin(), smalls.end());
               beads.insert(beads.end(), large.begin(), large.end());
@@ -540,7 +591,8 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           if (order == "lone") {
             for (int k = 0; k < 600; ++k) {
               const real angle = 2 * std::numbers::pi * (k % 8) / 8, z = 7 * a + 3 * r * (k / 8);
-              beads.push_back(bead(vec3((mould - r + 1e-6) * std::cos(angle), (mould - r + 1e-6) * std::sin(angle), z), r));
+              beads.push_back(bead(
+                  vec3((mould - r + 1e-6) * std::cos(angle), (mould - r + 1e-6) * std::sin(angle), z), r));
             }
           }
           if (order == "shuffled") std::shuffle(beads.begin(), beads.end(), std::mt19937_64(7));
@@ -548,10 +600,13 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           for (const auto& b : beads) sim.add_particle(b);
           sim.add_plane({.name = "floor", .material = p.loading_plate});
           sim.add_cylinder({.name = "mould", .radius = mould, .material = p.glass});
-          const auto hook_force = [](std::size_t i) { return vec3(1e-4 * std::sin(real(i)), 2e-4, -1e-4 * std::cos(real(i))); };
+          const auto hook_force = [](std::size_t i) {
+            return vec3(1e-4 * std::sin(real(i)), 2e-4, -1e-4 * std::cos(real(i)));
+          };
           if (hook)
             sim.add_force_hook([&](sim_t& s) {
-              for (std::size_t i = 0; i < s.particles().size(); ++i) s.particles().force.add(i, hook_force(i));
+              for (std::size_t i = 0; i < s.particles().size(); ++i)
+                s.particles().force.add(i, hook_force(i));
             });
           sim.prepare();
           REQUIRE(sim.threads() == threads);
@@ -590,8 +645,9 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
             contact::pair_forces(view, list, sim.materials(), sim.law(), dt, lo, hi, out.data(), st);
             contact::plane_forces(view, sim.plane(0), sim.materials(), sim.law(), dt, floor_history.data(),
                                   contact::slot_range{lo, hi}, out.data(), fl, walls);
-            contact::cylinder_forces(view, sim.cylinder(0), sim.materials(), sim.law(), dt, mould_history.data(),
-                                     contact::slot_range{lo, hi}, out.data(), ml, walls);
+            contact::cylinder_forces(view, sim.cylinder(0), sim.materials(), sim.law(), dt,
+                                     mould_history.data(), contact::slot_range{lo, hi}, out.data(), ml,
+                                     walls);
             pairs.merge(st);
             for (const auto& [total, part] : {std::pair{&floor, &fl}, std::pair{&side, &ml}}) {
               total->force += part->force;
@@ -619,8 +675,10 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
             rmax = std::max(rmax, std::abs(rolling[i]));
           }
           const auto near = [](const auto& got, const auto& want, real scale) {
-            if constexpr (test::bitwise) return got == want;
-            else return vec3(got - want).norm() <= 1e-14 * scale;
+            if constexpr (test::bitwise)
+              return got == want;
+            else
+              return vec3(got - want).norm() <= 1e-14 * scale;
           };
           std::size_t differ = 0;
           for (std::size_t i = 0; i < n; ++i)

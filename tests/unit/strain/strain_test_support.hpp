@@ -15,9 +15,9 @@ namespace granulartriax::test {
 /// Centres and ids of a random packing of equal spheres.
 struct packing {
   std::vector<particle_id> id;
-  std::vector<vec3> centre; ///< [m]
-  real radius = 0;          ///< [m]
-  real side = 0;            ///< edge of the cubic box [m]
+  std::vector<vec3> centre;  ///< [m]
+  real radius = 0;           ///< [m]
+  real side = 0;             ///< edge of the cubic box [m]
 };
 
 /// Random sequential addition of `n` non-overlapping spheres of radius `r` in a cube, at solid
@@ -78,4 +78,4 @@ inline mat3 expected_green(const mat3& f) {
   return e;
 }
 
-} // namespace granulartriax::test
+}  // namespace granulartriax::test

@@ -17,14 +17,14 @@ TEST_CASE("aspect ratio is 1 for the regular tetrahedron, whatever its pose", "[
   // Alternate corners of a cube: a regular tetrahedron of edge sqrt(2).
   const vec3 a{0, 0, 0}, b{1, 1, 0}, c{1, 0, 1}, d{0, 1, 1};
   CHECK_THAT(strain::aspect_ratio(a, b, c, d), WithinAbs(1.0, 1e-12));
-  CHECK_THAT(strain::aspect_ratio(b, a, c, d), WithinAbs(1.0, 1e-12)); // orientation flipped
+  CHECK_THAT(strain::aspect_ratio(b, a, c, d), WithinAbs(1.0, 1e-12));  // orientation flipped
   CHECK_THAT(strain::aspect_ratio(d, c, b, a), WithinAbs(1.0, 1e-12));
   const mat3 q = test::rotation(vec3{1, 2, 3}, 0.7);
   const vec3 t{5, -3, 2};
   const real s = 1e-3;
   CHECK_THAT(strain::aspect_ratio(s * q * a + t, s * q * b + t, s * q * c + t, s * q * d + t),
              WithinAbs(1.0, 1e-9));
-  CHECK(strain::signed_volume(a, b, c, d) == Approx(-1.0 / 3.0)); // edge^3 / (6 sqrt 2), left-handed
+  CHECK(strain::signed_volume(a, b, c, d) == Approx(-1.0 / 3.0));  // edge^3 / (6 sqrt 2), left-handed
   CHECK(strain::signed_volume(b, a, c, d) == Approx(1.0 / 3.0));
 }
 
@@ -42,16 +42,16 @@ TEST_CASE("aspect ratio grows without bound for degenerate tetrahedra", "[strain
     // Sliver: the corners of a unit square lifted alternately by +-eps. Every edge is 1 or
     // sqrt 2 long, yet the volume is 2 eps / 3: R stays near sqrt(2)/2 while r = 3V/S ~ eps,
     // so R/(3r) ~ 0.24/eps.
-    const real sliver = strain::aspect_ratio(vec3{0, 0, eps}, vec3{1, 0, -eps}, vec3{1, 1, eps},
-                                             vec3{0, 1, -eps});
+    const real sliver =
+        strain::aspect_ratio(vec3{0, 0, eps}, vec3{1, 0, -eps}, vec3{1, 1, eps}, vec3{0, 1, -eps});
     CAPTURE(eps, sliver);
     CHECK(sliver > 0.1 / eps);
     // Needle: a unit triangle and a far apex.
     const real needle = strain::aspect_ratio(vec3{0, 0, 0}, vec3{eps, 0, 0}, vec3{0, eps, 0}, vec3{0, 0, 1});
     CHECK(needle > 0.1 / eps);
     // Cap: an apex just above the centroid of a triangle.
-    const real cap = strain::aspect_ratio(vec3{0, 0, 0}, vec3{1, 0, 0}, vec3{0.5, 0.8, 0},
-                                          vec3{0.5, 0.3, eps});
+    const real cap =
+        strain::aspect_ratio(vec3{0, 0, 0}, vec3{1, 0, 0}, vec3{0.5, 0.8, 0}, vec3{0.5, 0.3, eps});
     CHECK(cap > 0.1 / eps);
   }
   const real inf = std::numeric_limits<real>::infinity();

@@ -35,7 +35,7 @@ std::vector<particle_id> ids_of(std::size_t n) {
   return ids;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("mesh of one regular tetrahedron keeps it", "[strain][delaunay_mesh]") {
   const std::vector<vec3> x{{0, 0, 0}, {1, 1, 0}, {1, 0, 1}, {0, 1, 1}};
@@ -54,7 +54,8 @@ TEST_CASE("mesh of one regular tetrahedron keeps it", "[strain][delaunay_mesh]")
   CHECK((mesh.deformation_gradient(0, x) - mat3::Identity()).cwiseAbs().maxCoeff() < 1e-15);
 }
 
-TEST_CASE("the aspect-ratio filter drops a sliver and keeps the regular elements", "[strain][delaunay_mesh]") {
+TEST_CASE("the aspect-ratio filter drops a sliver and keeps the regular elements",
+          "[strain][delaunay_mesh]") {
   // A sliver (unit square, corners lifted by +-0.01: aspect ratio ~ 24) under an apex. The apex is
   // outside the sliver's circumsphere (centre ~ (0.5, 0.5, 0), radius ~ 0.71), so the Delaunay
   // mesh is the sliver plus the two tetrahedra joining the apex to its upper faces.
@@ -66,11 +67,10 @@ TEST_CASE("the aspect-ratio filter drops a sliver and keeps the regular elements
   REQUIRE(mesh.num_elements() == 2);
   REQUIRE(mesh.dropped_aspect_ratios().size() == 1);
   CHECK(mesh.dropped_aspect_ratios()[0] > 20);
-  CHECK(mesh.dropped_aspect_ratios()[0] ==
-        Approx(strain::aspect_ratio(x[0], x[1], x[2], x[3])));
+  CHECK(mesh.dropped_aspect_ratios()[0] == Approx(strain::aspect_ratio(x[0], x[1], x[2], x[3])));
   for (std::size_t e = 0; e < mesh.num_elements(); ++e) {
     const auto& n = mesh.nodes(e);
-    CHECK(std::find(n.begin(), n.end(), index_t{4}) != n.end()); // every kept element has the apex
+    CHECK(std::find(n.begin(), n.end(), index_t{4}) != n.end());  // every kept element has the apex
     CHECK(mesh.aspect_ratio(e) <= 5);
   }
   // With no limit the sliver is kept.
@@ -85,7 +85,7 @@ TEST_CASE("the filter on a random packing: kept <= limit < dropped", "[strain][d
     CAPTURE(limit);
     const strain::delaunay_mesh mesh(p.id, p.centre, {.max_aspect_ratio = limit});
     CHECK(mesh.num_elements() + mesh.num_dropped() == mesh.num_cells());
-    CHECK(mesh.num_cells() > 5 * p.id.size()); // ~6.5 tetrahedra per point in 3D
+    CHECK(mesh.num_cells() > 5 * p.id.size());  // ~6.5 tetrahedra per point in 3D
     for (std::size_t e = 0; e < mesh.num_elements(); ++e) {
       const auto& n = mesh.nodes(e);
       const real ratio = strain::aspect_ratio(p.centre[n[0]], p.centre[n[1]], p.centre[n[2]], p.centre[n[3]]);
@@ -143,13 +143,15 @@ TEST_CASE("matching by id rearranges rows into node order", "[strain][delaunay_m
 
 TEST_CASE("mesh input errors", "[strain][delaunay_mesh]") {
   const std::vector<vec3> tet{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
-  require_config_error([&] { strain::delaunay_mesh(ids_of(3), std::vector<vec3>(tet.begin(), tet.begin() + 3)); },
-                       {"at least 4 particles, got 3"});
+  require_config_error(
+      [&] { strain::delaunay_mesh(ids_of(3), std::vector<vec3>(tet.begin(), tet.begin() + 3)); },
+      {"at least 4 particles, got 3"});
   require_config_error([&] { strain::delaunay_mesh(ids_of(3), tet); }, {"3 ids but 4 reference positions"});
   std::vector<particle_id> dup{1, 2, 3, 2};
   require_config_error([&] { strain::delaunay_mesh(dup, tet); }, {"duplicate id 2", "rows 1 and 3"});
   const std::vector<vec3> plane{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0.3, 0.7, 0}, {2, 5, 0}};
-  require_config_error([&] { strain::delaunay_mesh(ids_of(6), plane); }, {"all 6 reference points are coplanar"});
+  require_config_error([&] { strain::delaunay_mesh(ids_of(6), plane); },
+                       {"all 6 reference points are coplanar"});
   const std::vector<vec3> line{{0, 0, 0}, {1, 1, 1}, {2, 2, 2}, {3, 3, 3}};
   require_config_error([&] { strain::delaunay_mesh(ids_of(4), line); }, {"collinear"});
   auto twice = tet;
@@ -162,6 +164,8 @@ TEST_CASE("mesh input errors", "[strain][delaunay_mesh]") {
   require_config_error([&] { strain::delaunay_mesh(ids_of(4), tet, {.max_aspect_ratio = 0.5}); },
                        {"max_aspect_ratio must be >= 1"});
   require_config_error(
-      [&] { strain::delaunay_mesh(ids_of(4), tet, {.max_aspect_ratio = std::numeric_limits<real>::quiet_NaN()}); },
+      [&] {
+        strain::delaunay_mesh(ids_of(4), tet, {.max_aspect_ratio = std::numeric_limits<real>::quiet_NaN()});
+      },
       {"max_aspect_ratio"});
 }

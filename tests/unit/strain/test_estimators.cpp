@@ -21,7 +21,7 @@ static_assert(!strain::StrainEstimator<strain::particle_strain>);
 
 namespace {
 
-struct no_name { // estimate() but no name: not a model
+struct no_name {  // estimate() but no name: not a model
   strain::particle_strain estimate(const strain::delaunay_mesh&, std::span<const vec3>) const { return {}; }
 };
 static_assert(!strain::StrainEstimator<no_name>);
@@ -60,8 +60,9 @@ strain::particle_strain oracle(const strain::delaunay_mesh& mesh, const std::vec
     }
     out.id.push_back(mesh.ids()[p]);
     out.elements.push_back(count);
-    out.green.push_back(count == 0 ? mat3::Constant(std::nan(""))
-                                   : average_gradients ? test::expected_green(sum / wsum) : mat3(sum / wsum));
+    out.green.push_back(count == 0          ? mat3::Constant(std::nan(""))
+                        : average_gradients ? test::expected_green(sum / wsum)
+                                            : mat3(sum / wsum));
   }
   return out;
 }
@@ -81,7 +82,7 @@ void require_close(const strain::particle_strain& a, const strain::particle_stra
   }
 }
 
-} // namespace
+}  // namespace
 
 TEMPLATE_TEST_CASE("estimators agree with the brute-force definition", "[strain][estimators]",
                    strain::element_average, strain::gradient_average) {
@@ -112,7 +113,7 @@ TEMPLATE_TEST_CASE("a particle without elements is flagged, not given zero strai
   const real eps = 0.01;
   const std::vector<vec3> x{{0, 0, eps}, {1, 0, -eps}, {1, 1, eps}, {0, 1, -eps}};
   const std::vector<particle_id> ids{4, 3, 2, 1};
-  const strain::delaunay_mesh mesh(ids, x); // the one cell is a sliver: dropped
+  const strain::delaunay_mesh mesh(ids, x);  // the one cell is a sliver: dropped
   REQUIRE(mesh.num_elements() == 0);
   const auto s = TestType{}.estimate(mesh, x);
   REQUIRE(s.size() == 4);
@@ -132,8 +133,10 @@ TEMPLATE_TEST_CASE("a particle without elements is flagged, not given zero strai
   const auto got = TestType{}.estimate(strict, cur);
   CHECK(got.num_flagged() > 0);
   CHECK(got.num_flagged() < got.size());
-  require_close(got, oracle(strict, p.centre, cur, std::is_same_v<TestType, strain::gradient_average>,
-                            strain::element_weight::unweighted), 1e-12);
+  require_close(got,
+                oracle(strict, p.centre, cur, std::is_same_v<TestType, strain::gradient_average>,
+                       strain::element_weight::unweighted),
+                1e-12);
 }
 
 TEMPLATE_TEST_CASE("rows shuffled between configurations give the same strain", "[strain][estimators]",

@@ -85,7 +85,8 @@ TEST_CASE("bad specimens are rejected, naming the parameter") {
   p.layers = {{.diameter = 3e-3, .share = 0.7}, {.diameter = 5e-3, .share = 0.7}};
   CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table), Catch::Contains("shares add up to 1.4"));
   p.layers = {{.diameter = -3e-3}};
-  CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table), Catch::Contains("layer 1: diameter must be positive"));
+  CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table),
+                    Catch::Contains("layer 1: diameter must be positive"));
   p.layers = {{.diameter = 3e-3, .diameter_max = 2e-3}};
   CHECK_THROWS_WITH(triaxial::plan_specimen(p, paper.table), Catch::Contains("diameter_max"));
   p.layers = {};

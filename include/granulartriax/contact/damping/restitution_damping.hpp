@@ -25,8 +25,7 @@ constexpr Scalar restitution_damping_coefficient(Scalar beta, Scalar stiffness, 
 struct restitution_damping {
   static constexpr std::size_t history_size = 0;
   /// eta [N s/m] for a contact of stiffness S [N/m] between bodies of effective mass m* [kg].
-  [[nodiscard]] real coefficient(const material::pair_constants& c, real stiffness,
-                                 real mass) const {
+  [[nodiscard]] real coefficient(const material::pair_constants& c, real stiffness, real mass) const {
     return restitution_damping_coefficient(c.beta, stiffness, mass);
   }
   /// coefficient() of lane_width contacts.
@@ -43,4 +42,4 @@ struct no_damping {
   [[nodiscard]] lane coefficient_lanes(const constants_lanes&, const lane&, const lane&) const { return 0; }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

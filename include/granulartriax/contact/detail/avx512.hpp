@@ -14,12 +14,13 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/concepts.hpp>
 
+#include <experimental/simd>
+
 #include <algorithm>
 #include <bit>
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
-#include <experimental/simd>
 #if defined(__AVX512F__) && defined(__AVX512VL__) && defined(__BMI2__)
 #include <immintrin.h>
 #define GRANULARTRIAX_CONTACT_AVX512 1
@@ -42,7 +43,8 @@ using simd_tag = portable_tag;
 // loop one at a time (each returns where that loop starts).
 
 /// The particles in the layout the vector passes read: none.
-template <class P> [[gnu::always_inline]] inline packed_particles packed_view(portable_tag, const P&) {
+template <class P>
+[[gnu::always_inline]] inline packed_particles packed_view(portable_tag, const P&) {
   return {};
 }
 
@@ -71,7 +73,8 @@ template <class Batch, std::size_t HistorySize, class L>
 
 /// The packing of the particles into their window as the kernel enters each chunk of the list:
 /// none (active() is false, so the kernel walks the list by chunks only for `on_final`).
-template <class Tag, class P> struct window_packing {
+template <class Tag, class P>
+struct window_packing {
   template <class List>
   window_packing(const P&, const packed_particles&, const List&, index_t, index_t) {}
   [[nodiscard]] static constexpr bool active() { return false; }
@@ -169,10 +172,10 @@ template <class Batch, std::size_t HistorySize>
                          __m512d& even, __m512d& odd, __m512d& even2, __m512d& odd2) {
     const __m512d a = _mm512_shuffle_f64x2(p01, p23, 0x88), b = _mm512_shuffle_f64x2(p45, p67, 0x88);
     const __m512d c = _mm512_shuffle_f64x2(p01, p23, 0xDD), d = _mm512_shuffle_f64x2(p45, p67, 0xDD);
-    even = _mm512_shuffle_f64x2(a, b, 0x88);  // lane 0 (lo) or 1 (hi)
-    odd = _mm512_shuffle_f64x2(a, b, 0xDD);   // lane 4 or 5
-    even2 = _mm512_shuffle_f64x2(c, d, 0x88); // lane 2 or 3
-    odd2 = _mm512_shuffle_f64x2(c, d, 0xDD);  // lane 6 or 7
+    even = _mm512_shuffle_f64x2(a, b, 0x88);   // lane 0 (lo) or 1 (hi)
+    odd = _mm512_shuffle_f64x2(a, b, 0xDD);    // lane 4 or 5
+    even2 = _mm512_shuffle_f64x2(c, d, 0x88);  // lane 2 or 3
+    odd2 = _mm512_shuffle_f64x2(c, d, 0xDD);   // lane 6 or 7
   };
   gather(lo01, lo23, lo45, lo67, f[0], f[4], f[2], f[6]);
   gather(hi01, hi23, hi45, hi67, f[1], f[5], f[3], f[7]);
@@ -230,7 +233,8 @@ template <class Batch, std::size_t HistorySize>
 }
 
 /// The particles as the vector passes read them (packed_of()).
-template <class P> [[gnu::always_inline]] inline packed_particles packed_view(avx512_tag, const P& p) {
+template <class P>
+[[gnu::always_inline]] inline packed_particles packed_view(avx512_tag, const P& p) {
   return packed_of(p);
 }
 
@@ -323,14 +327,15 @@ template <class Batch, std::size_t HistorySize, class L>
 /// Packs store_particles with a packing window chunk by chunk: entering chunk c, the chunk's
 /// particles not packed yet go into the slots of particles no later entry reads (the windows
 /// only slide forward). Other particles are read where they are.
-template <class P> struct window_packing<avx512_tag, P> {
-  std::size_t packed_end = 0; ///< the end of the particles packed so far
-  std::size_t last_hi = 0;    ///< the end of the last chunk's window
+template <class P>
+struct window_packing<avx512_tag, P> {
+  std::size_t packed_end = 0;  ///< the end of the particles packed so far
+  std::size_t last_hi = 0;     ///< the end of the last chunk's window
   bool packing = false;
 
   template <class List>
-  window_packing([[maybe_unused]] const P& p, const packed_particles& pos, const List& list,
-                 index_t k, index_t k_end) {
+  window_packing([[maybe_unused]] const P& p, const packed_particles& pos, const List& list, index_t k,
+                 index_t k_end) {
     if constexpr (std::same_as<P, store_particles>) {
       constexpr std::size_t chunk = List::window_chunk;
       last_hi = k < k_end ? list.window_hi[(k_end - 1) / chunk] : 0;
@@ -357,4 +362,4 @@ template <class P> struct window_packing<avx512_tag, P> {
 
 #endif
 
-} // namespace granulartriax::contact::detail
+}  // namespace granulartriax::contact::detail

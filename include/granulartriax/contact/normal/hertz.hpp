@@ -32,8 +32,7 @@ struct hertz {
   static constexpr bool is_cohesive = false;
   static constexpr bool acts_beyond_contact = false;
 
-  [[nodiscard]] normal_state evaluate(const material::pair_constants& c,
-                                      const contact_geometry& g) const {
+  [[nodiscard]] normal_state evaluate(const material::pair_constants& c, const contact_geometry& g) const {
     normal_state s;
     s.contact_radius = std::sqrt(g.radius * g.overlap);
     s.stiffness = 2 * c.effective_youngs * s.contact_radius;
@@ -55,4 +54,4 @@ struct hertz {
   }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -61,8 +61,8 @@ struct constant_torque {
   static constexpr std::size_t history_size = 0;
 
   template <class Geometry, class NormalState, class Result>
-  [[gnu::always_inline]] static void torques(const auto& rolling_friction, const Geometry& g, const NormalState& ns,
-                                             Result& r) {
+  [[gnu::always_inline]] static void torques(const auto& rolling_friction, const Geometry& g,
+                                             const NormalState& ns, Result& r) {
     const auto force = Normal::of(ns);
     r.rolling_i = rolling_friction * force * Lever::on_i(g);
     r.rolling_j = rolling_friction * force * Lever::on_j(g);
@@ -96,4 +96,4 @@ struct no_rolling {
   }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -39,8 +39,10 @@ inline void rotate_and_advance_spring(vec3& spring, const vec3& n, const vec3& v
       projected *= 1 + x * (real(0.5) + real(0.375) * x);
     } else {
       const real p2 = projected.squaredNorm();
-      if (p2 > spring_turn_floor * length2) projected *= std::sqrt(length2 / p2);
-      else projected = vec3::Zero();  // along n: nothing in the plane to keep
+      if (p2 > spring_turn_floor * length2)
+        projected *= std::sqrt(length2 / p2);
+      else
+        projected = vec3::Zero();  // along n: nothing in the plane to keep
     }
     spring = projected;
   }
@@ -123,8 +125,8 @@ using mindlin_liggghts_history = mindlin<elastic_cap_damped_sticking, total_norm
 struct no_tangential {
   static constexpr std::size_t history_size = 0;
   template <class Damping>
-  vec3 evaluate(const material::pair_constants&, const contact_geometry&, const normal_state&,
-                const vec3&, real, const Damping&, real*) const {
+  vec3 evaluate(const material::pair_constants&, const contact_geometry&, const normal_state&, const vec3&,
+                real, const Damping&, real*) const {
     return vec3::Zero();
   }
   template <class Damping>
@@ -134,4 +136,4 @@ struct no_tangential {
   }
 };
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

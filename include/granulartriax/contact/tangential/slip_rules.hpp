@@ -4,9 +4,10 @@
 // the contact slides. Each rule is written once, on real and vec3 or on lane and lane3.
 #pragma once
 
+#include <granulartriax/core/values.hpp>
+
 #include <cmath>
 #include <concepts>
-#include <granulartriax/core/values.hpp>
 
 namespace granulartriax::contact {
 
@@ -14,7 +15,8 @@ namespace detail {
 /// The spring force -S_t xi capped at F_crit, where it exceeds it (`slides`) the spring rescaled
 /// along itself to the capped length: the first half of elastic_cap and of
 /// elastic_cap_damped_sticking. Where nothing slides, the force is -S_t xi untouched.
-template <class V, class S> struct capped_spring {
+template <class V, class S>
+struct capped_spring {
   V force;
   decltype(S() > S()) slides;
 };
@@ -26,13 +28,13 @@ template <class V, class S>
   const S e2 = dot(out.force, out.force);
   out.slides = e2 > critical * critical;
   if (any_of(out.slides)) {
-    const S ratio = critical / sqrt(e2); // used only where the spring slides, so e2 > 0
+    const S ratio = critical / sqrt(e2);  // used only where the spring slides, so e2 > 0
     out.force = select(out.slides, out.force * ratio, out.force);
     spring = select(out.slides, spring * ratio, spring);
   }
   return out;
 }
-} // namespace detail
+}  // namespace detail
 
 /// The default rule. The spring force -S_t xi is capped at F_crit (the paper's ceiling on the
 /// tangential stiffness; EDEM's manual limits F_t = -S_t delta_t, the elastic part, by
@@ -44,8 +46,8 @@ template <class V, class S>
 /// rigid-body limit; at contact onset, where eta_t |v_t| ~ delta^(1/4) far exceeds
 /// mu_s F_n ~ delta^(3/2), the force is F_crit, not a spring thrown backwards by the damping.
 struct elastic_cap {
-  static constexpr bool bounds_spring = true; ///< |S_t xi| <= F_crit after every step
-  static constexpr bool bounds_force = true;  ///< |F_t| <= F_crit after every step
+  static constexpr bool bounds_spring = true;  ///< |S_t xi| <= F_crit after every step
+  static constexpr bool bounds_force = true;   ///< |F_t| <= F_crit after every step
   /// The tangential force on i [N]; `spring` xi [m], already turned and advanced, is updated.
   /// \param stiffness S_t [N/m] \param damping eta_t [N s/m] \param critical F_crit [N]
   template <class V, class S>
@@ -80,7 +82,7 @@ struct elastic_cap_damped_sticking {
 /// and, like the others, never points backwards. In steady sliding the spring then carries
 /// F_crit - eta_t |v_t| (zero while the damping alone exceeds F_crit).
 struct total_cap_elastic_share {
-  static constexpr bool bounds_spring = false; // a spring beyond F_crit stays while damping offsets it
+  static constexpr bool bounds_spring = false;  // a spring beyond F_crit stays while damping offsets it
   static constexpr bool bounds_force = true;
   template <class V, class S>
   [[nodiscard, gnu::always_inline]] static V force(V& spring, const V& v_t, const S& stiffness,
@@ -116,4 +118,4 @@ concept SlipRule = requires(vec3& s, const vec3& v, real k, lane3& sl, const lan
 static_assert(SlipRule<elastic_cap> && SlipRule<elastic_cap_damped_sticking> &&
               SlipRule<total_cap_elastic_share>);
 
-} // namespace granulartriax::contact
+}  // namespace granulartriax::contact

@@ -80,7 +80,8 @@ public:
                                          std::to_string(n) + " columns: this and later columns are missing");
       if (m_fields.size() > n)
         throw io_error(path(), line(), "",
-                       std::to_string(m_fields.size()) + " fields but the header has " + std::to_string(n) + " columns");
+                       std::to_string(m_fields.size()) + " fields but the header has " + std::to_string(n) +
+                           " columns");
       return true;
     }
     return false;
@@ -122,4 +123,4 @@ private:
   std::size_t m_header_line = 0;
 };
 
-} // namespace granulartriax::io::detail
+}  // namespace granulartriax::io::detail

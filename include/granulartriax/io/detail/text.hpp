@@ -71,11 +71,16 @@ enum class parse_status { ok, empty, not_a_number, out_of_range, not_finite };
                                           std::string_view expected) {
   const std::string quoted = "'" + std::string(field) + "'";
   switch (st) {
-  case parse_status::ok: return "no error";
-  case parse_status::empty: return "empty field, expected " + std::string(expected);
-  case parse_status::not_a_number: return quoted + " is not " + std::string(expected);
-  case parse_status::out_of_range: return quoted + " is out of range for " + std::string(expected);
-  case parse_status::not_finite: return quoted + " is not finite";
+  case parse_status::ok:
+    return "no error";
+  case parse_status::empty:
+    return "empty field, expected " + std::string(expected);
+  case parse_status::not_a_number:
+    return quoted + " is not " + std::string(expected);
+  case parse_status::out_of_range:
+    return quoted + " is out of range for " + std::string(expected);
+  case parse_status::not_finite:
+    return quoted + " is not finite";
   }
   return "unknown parse status";
 }
@@ -84,7 +89,7 @@ enum class parse_status { ok, empty, not_a_number, out_of_range, not_finite };
 [[nodiscard]] inline parse_status parse_real(std::string_view field, real& value) noexcept {
   if (field.empty()) return parse_status::empty;
   if (field.front() == '+') {
-    field.remove_prefix(1); // from_chars rejects '+'; a sign after it is still an error
+    field.remove_prefix(1);  // from_chars rejects '+'; a sign after it is still an error
     if (field.empty() || field.front() == '-' || field.front() == '+') return parse_status::not_a_number;
   }
   const char* first = field.data();
@@ -102,7 +107,7 @@ template <class Int>
   static_assert(std::is_integral_v<Int>, "parse_integer needs an integral type");
   if (field.empty()) return parse_status::empty;
   if (field.front() == '+') {
-    field.remove_prefix(1); // from_chars rejects '+'; a sign after it is still an error
+    field.remove_prefix(1);  // from_chars rejects '+'; a sign after it is still an error
     if (field.empty() || field.front() == '-' || field.front() == '+') return parse_status::not_a_number;
   }
   const char* first = field.data();
@@ -125,7 +130,7 @@ template <class Int>
 void append_integer(std::string& out, Int v) {
   char buf[24];
   const auto [ptr, ec] = std::to_chars(buf, buf + sizeof buf, v);
-  (void)ec; // 24 characters hold any 64-bit integer
+  (void)ec;  // 24 characters hold any 64-bit integer
   out.append(buf, ptr);
 }
 
@@ -202,4 +207,4 @@ inline void write_file(const std::string& path, const std::string& content) {
   return name.find_first_of(",\"\n\r") == std::string_view::npos;
 }
 
-} // namespace granulartriax::io::detail
+}  // namespace granulartriax::io::detail

@@ -4,10 +4,11 @@
 // fault scan, drift ahead) while its lines are in cache. Included by simulation.hpp.
 #pragma once
 
+#include <granulartriax/simulation/simulation.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
-#include <granulartriax/simulation/simulation.hpp>
 #include <span>
 #include <utility>
 #include <vector>

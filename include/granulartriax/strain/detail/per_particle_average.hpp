@@ -3,7 +3,8 @@
 #pragma once
 
 #ifndef GRANULARTRIAX_STRAIN_PUBLIC_HEADER
-#error "granulartriax/strain/detail/per_particle_average.hpp is internal: include <granulartriax/strain/strain.hpp>"
+#error                                                                                                       \
+    "granulartriax/strain/detail/per_particle_average.hpp is internal: include <granulartriax/strain/strain.hpp>"
 #endif
 // IWYU pragma: private, include <granulartriax/strain/strain.hpp>
 
@@ -25,8 +26,8 @@ namespace granulartriax::strain::detail {
 /// over the elements and one over the nodes: linear in the size of the mesh.
 template <class OfElement, class Finish>
 particle_strain per_particle_average(const delaunay_mesh& mesh, std::span<const vec3> current,
-                                     element_weight weight, std::string_view who,
-                                     OfElement&& of_element, Finish&& finish) {
+                                     element_weight weight, std::string_view who, OfElement&& of_element,
+                                     Finish&& finish) {
   const std::size_t n = mesh.num_nodes();
   if (current.size() != n)
     throw config_error(std::string(who) + ": " + std::to_string(current.size()) +
@@ -65,4 +66,4 @@ particle_strain per_particle_average(const delaunay_mesh& mesh, std::span<const 
   return out;
 }
 
-} // namespace granulartriax::strain::detail
+}  // namespace granulartriax::strain::detail
