@@ -43,11 +43,13 @@ simulation::simulation<> ring(double radius, int n) {
 
 TEST_CASE("servo_cylinder: the measured pressure is its own state, through save and load", "[confinement]") {
   confinement::servo_cylinder a;
-  binary_reader r(one_real(12.5e3), "test");
+  // The reader views its bytes: they must outlive it.
+  const std::string first = one_real(12.5e3), second = one_real(7e3);
+  binary_reader r(first, "test");
   a.load(r);
   CHECK(a.measured_pressure() == 12.5e3);
   const confinement::servo_cylinder copy = a;  // a value, not a handle on shared state
-  binary_reader r2(one_real(7e3), "test");
+  binary_reader r2(second, "test");
   a.load(r2);
   CHECK(copy.measured_pressure() == 12.5e3);
   CHECK(a.measured_pressure() == 7e3);
