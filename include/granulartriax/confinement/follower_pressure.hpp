@@ -4,6 +4,7 @@
 #pragma once
 
 #include <granulartriax/confinement/concepts.hpp>
+#include <granulartriax/confinement/imposed_force.hpp>
 #include <granulartriax/confinement/ramp.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -40,7 +41,7 @@ inline vec3 triangle_vertex_force(const vec3& a, const vec3& b, const vec3& c, r
 /// away from the specimen (membrane::hexagonal_membrane provides them); a permute hook keeps
 /// them right when the store is re-sorted. On a closed surface the forces of a uniform pressure
 /// add up to zero exactly, whatever its shape.
-class follower_pressure {
+class follower_pressure : public imposed_force {
 public:
   /// Unset: the protocol sets it up with install(sim, frame).
   follower_pressure() = default;
@@ -49,11 +50,8 @@ public:
     validate();
   }
 
-  static constexpr bool follows_every_step = false;
   static constexpr int parameter_code = 1;
 
-  template <class Sim>
-  void prepare(Sim&, const confinement_frame&) {}
   /// P on the frame's triangles, scaled by (R_c - r_m) / R_c so that the contact pressure on the
   /// specimen's surface is P; then install(sim).
   template <class Sim>
@@ -67,16 +65,6 @@ public:
     validate();
     install(sim);
   }
-  template <class Sim>
-  void after_steps(Sim&) {}
-  /// An imposed pressure: it holds P by construction.
-  template <class Sim>
-  [[nodiscard]] bool holds_pressure(const Sim&, real) const {
-    return true;
-  }
-  /// Its triangles go into the checkpoint through triangles(): a 0 keeps the layout.
-  void save(binary_writer& w) const { w.put<real>(0); }
-  void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
 
   /// Registers the force hook and the permute hook that keeps the triangles right through
   /// re-sorts. Both read this object: it must stay where it is while the simulation runs.

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <granulartriax/confinement/concepts.hpp>
+#include <granulartriax/confinement/imposed_force.hpp>
 #include <granulartriax/confinement/ramp.hpp>
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
@@ -47,18 +48,14 @@ struct radial_body_force_params {
 /// specimen is P up to a ring pitch in h0 (0.2 % for the paper's 80 mm; with the free particles
 /// alone as N_p it would be h0 / (h0 - 2 r_m - pitch) P, 2.4 % high). The forces then add up to
 /// F_c (N_p - N_rings) / N_p; without clamped particles, to F_c.
-class radial_body_force {
+class radial_body_force : public imposed_force {
 public:
   /// Unset: the protocol sets it up with install(sim, frame).
   radial_body_force() = default;
   explicit radial_body_force(radial_body_force_params p) : m_p(p) { validate(m_p); }
 
-  static constexpr bool follows_every_step = false;
   static constexpr int parameter_code = 0;
 
-  /// Nothing to add before the force acts.
-  template <class Sim>
-  void prepare(Sim&, const confinement_frame&) {}
   /// The paper's set-up from the specimen: r0 the membrane's centres, F_c on the specimen's
   /// surface (loaded_radius = R_c - r_m), h0 after consolidation; then install(sim).
   template <class Sim>
@@ -75,16 +72,6 @@ public:
     validate(m_p);
     install(sim);
   }
-  template <class Sim>
-  void after_steps(Sim&) {}
-  /// An imposed force: it holds P by construction.
-  template <class Sim>
-  [[nodiscard]] bool holds_pressure(const Sim&, real) const {
-    return true;
-  }
-  /// No state of its own beyond what install() recomputes: a 0 keeps the checkpoint's layout.
-  void save(binary_writer& w) const { w.put<real>(0); }
-  void load(binary_reader& r) { (void)r.get<real>("servo pressure"); }
 
   /// Counts the membrane particles (N_p) and registers the body force as a force hook.
   template <class Sim>
