@@ -239,21 +239,24 @@ triaxial::triaxial_params confined_specimen(int threads) {
   return p;
 }
 
-/// Seconds per call of the pair kernel over the entries of `full` whose pair `keep(i, j)`
-/// selects, on the packed particles `p` (a copy of the list: the simulation's is not touched).
+/// Seconds per call of the pair kernel over the entries of the simulation's list whose pair
+/// `keep(i, j)` selects, on the packed particles `p` (a copy of the list and of its contact
+/// history: the simulation's are not touched).
 template <class Keep>
 double pair_kernel_seconds(const contact::store_particles& p, std::size_t n,
-                           const neighbour::verlet_list& full, const simulation::simulation<>& sim, Keep keep,
-                           std::size_t& entries) {
-  neighbour::verlet_list l(full.skin(), full.history_size());
+                           const simulation::simulation<>& sim, Keep keep, std::size_t& entries) {
+  const neighbour::verlet_list& full = sim.neighbours();
+  const std::vector<real>& full_history = sim.contact_history().values();
+  const std::size_t h = sim.contact_history().history_size();
+  neighbour::verlet_list l(full.skin());
+  std::vector<real> history;
   l.offsets.assign(n + 1, 0);
-  const std::size_t h = full.history_size();
   for (std::size_t i = 0; i < n; ++i) {
     l.offsets[i] = static_cast<index_t>(l.neighbours.size());
     for (index_t k = full.offsets[i]; k < full.offsets[i + 1]; ++k)
       if (keep(i, full.neighbours[k])) {
         l.neighbours.push_back(full.neighbours[k]);
-        l.history.insert(l.history.end(), full.history.begin() + k * h, full.history.begin() + (k + 1) * h);
+        history.insert(history.end(), full_history.begin() + k * h, full_history.begin() + (k + 1) * h);
       }
   }
   l.offsets[n] = static_cast<index_t>(l.neighbours.size());
@@ -264,7 +267,8 @@ double pair_kernel_seconds(const contact::store_particles& p, std::size_t n,
   const int calls = 200;
   const auto t0 = std::chrono::steady_clock::now();
   for (int c = 0; c < calls; ++c)
-    contact::pair_forces(p, l, sim.materials(), sim.law(), sim.time_step(), 0, n, out.data(), stats);
+    contact::pair_forces(p, l, history.data(), sim.materials(), sim.law(), sim.time_step(), 0, n, out.data(),
+                         stats);
   benchmark::DoNotOptimize(out.data());
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / calls;
 }
@@ -321,16 +325,14 @@ void run_confined(benchmark::State& state, int threads) {
     const contact::store_particles p(s);  // as the simulation's kernels read the store
     auto membrane = [&](index_t i) { return (s.groups[i] & storage::group_membrane) != 0; };
     std::size_t e_all = 0, e_beads = 0, e_membrane = 0;
-    const auto& list = sim.neighbours();
     const double k_all = pair_kernel_seconds(
-        p, n, list, sim, [](std::size_t, index_t) { return true; }, e_all);
+        p, n, sim, [](std::size_t, index_t) { return true; }, e_all);
     const double k_beads = pair_kernel_seconds(
-        p, n, list, sim,
+        p, n, sim,
         [&](std::size_t i, index_t j) { return !membrane(static_cast<index_t>(i)) && !membrane(j); },
         e_beads);
     const double k_membrane = pair_kernel_seconds(
-        p, n, list, sim,
-        [&](std::size_t i, index_t j) { return membrane(static_cast<index_t>(i)) || membrane(j); },
+        p, n, sim, [&](std::size_t i, index_t j) { return membrane(static_cast<index_t>(i)) || membrane(j); },
         e_membrane);
     const double total = prof.total(), steps = static_cast<double>(prof.steps);
     auto share = [&](double seconds) { return seconds / total; };

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The Verlet list against the O(N^2) oracle on random polydisperse packings with a size ratio of
-// 10, after moves, rebuilds and re-sorts; and contact history carried over pair by pair.
+// 10, after moves, rebuilds and re-sorts; and the contact history beside it (contact::pair_history)
+// carried over pair by pair.
 #include <granulartriax/granulartriax.hpp>
 
 #include <catch2/catch.hpp>
@@ -88,7 +89,7 @@ TEST_CASE("verlet list equals brute force on polydisperse sets (size ratio 10)",
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     DYNAMIC_SECTION("seed " << seed) {
       auto s = random_store(1500, 0.5e-3, 5e-3, 0.04, seed);
-      neighbour::verlet_list list(skin, 0);
+      neighbour::verlet_list list(skin);
       list.build(s);
       CHECK(list_pairs(s, list) == oracle_pairs(s, skin));
       // Move everything at random by up to a few skins, rebuild, compare again.
@@ -111,7 +112,7 @@ TEST_CASE("verlet list: degenerate packings (all in one plane, one line, coincid
   for (int i = 0; i < 40; ++i)
     for (int j = 0; j < 40; ++j) s.add({.position = vec3(i * 1e-3, j * 1e-3, 0), .radius = 0.5e-3}, t);
   for (int i = 0; i < 50; ++i) s.add({.position = vec3(0.05 + i * 0.9e-3, 0, 0), .radius = 0.5e-3}, t);
-  neighbour::verlet_list list(0.05e-3, 0);
+  neighbour::verlet_list list(0.05e-3);
   list.build(s);
   CHECK(list_pairs(s, list) == oracle_pairs(s, 0.05e-3));
 }
@@ -119,8 +120,11 @@ TEST_CASE("verlet list: degenerate packings (all in one plane, one line, coincid
 TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", "[oracle][neighbour]") {
   const double skin = 0.2e-3;
   auto s = random_store(800, 0.5e-3, 5e-3, 0.03, 9);
-  neighbour::verlet_list list(skin, 3);
+  neighbour::verlet_list list(skin);
+  contact::pair_history history(3);
   list.build(s);
+  history.follow(list);
+  REQUIRE(history.size() == 3 * list.size());
   // History of the pair (a, b), oriented from a to b: (a - b) * (1, 2, 3).
   auto expected = [](particle_id a, particle_id b) -> vec3 {
     return vec3(1, 2, 3) * static_cast<double>(a - b);
@@ -129,14 +133,15 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
     for (std::size_t i = 0; i + 1 < list.offsets.size(); ++i)
       for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
         const vec3 h = expected(s.id[i], s.id[list.neighbours[k]]);
-        for (int c = 0; c < 3; ++c) list.history[3 * k + c] = h[c];
+        for (int c = 0; c < 3; ++c) history.values()[3 * k + c] = h[c];
       }
   };
   auto check = [&] {
     std::size_t carried = 0, fresh = 0;
     for (std::size_t i = 0; i + 1 < list.offsets.size(); ++i)
       for (index_t k = list.offsets[i]; k < list.offsets[i + 1]; ++k) {
-        const vec3 h(list.history[3 * k], list.history[3 * k + 1], list.history[3 * k + 2]);
+        const real* v = history.data() + 3 * k;
+        const vec3 h(v[0], v[1], v[2]);
         if (h.isZero()) {
           ++fresh;
           continue;
@@ -155,7 +160,9 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
   std::shuffle(perm.begin(), perm.end(), std::mt19937_64(5));
   std::vector<unsigned char> scratch;
   s.permute(perm, scratch);
-  list.build(s, &perm);
+  list.build(s);
+  history.follow(list, &perm);
+  REQUIRE(history.size() == 3 * list.size());
   auto [carried, fresh] = check();
   CHECK(fresh == 0);  // nothing moved: every pair kept its history
   CHECK(carried == list.size());
@@ -164,6 +171,7 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
   std::normal_distribution<double> g(0, skin);
   for (std::size_t i = 0; i < s.size(); ++i) s.position.add(i, vec3(g(rng), g(rng), g(rng)));
   list.build(s);
+  history.follow(list);
   std::tie(carried, fresh) = check();
   CHECK(carried > 0);
   CHECK(fresh > 0);
@@ -172,7 +180,7 @@ TEST_CASE("verlet list: history follows its pair across rebuilds and re-sorts", 
 TEST_CASE("verlet list: a small particle among large ones scans few candidates", "[oracle][neighbour]") {
   // 0.5 mm membrane-like particles beside 5 mm beads: candidates per small particle stay small.
   auto s = random_store(3000, 0.5e-3, 5e-3, 0.05, 21);
-  neighbour::verlet_list list(0.1e-3, 0);
+  neighbour::verlet_list list(0.1e-3);
   list.build(s);
   const auto& grid = list.grid();
   std::size_t small = 0, candidates = 0;

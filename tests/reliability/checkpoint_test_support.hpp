@@ -95,7 +95,7 @@ void require_same_state(const Sim& a, const Sim& b) {
     REQUIRE(s.velocity(i) == t.velocity(i));
     REQUIRE(s.angular_velocity(i) == t.angular_velocity(i));
   }
-  REQUIRE(a.neighbours().history == b.neighbours().history);
+  REQUIRE(a.contact_history().values() == b.contact_history().values());
   REQUIRE(a.plane(1).point == b.plane(1).point);
   REQUIRE(a.plane_load(0).force == b.plane_load(0).force);
 }

@@ -11,6 +11,7 @@
 #include <granulartriax/contact/damping/restitution_damping.hpp>
 #include <granulartriax/contact/normal/hertz.hpp>
 #include <granulartriax/contact/normal_force_measure.hpp>
+#include <granulartriax/contact/pair_history.hpp>
 #include <granulartriax/contact/rolling/constant_torque.hpp>
 #include <granulartriax/contact/tangential/mindlin_no_slip.hpp>
 #include <granulartriax/contact/tangential/slip_rules.hpp>

@@ -14,6 +14,7 @@
 #include <granulartriax/contact/kernel_loads.hpp>
 #include <granulartriax/contact/kernel_particles.hpp>
 #include <granulartriax/contact/pair_geometry.hpp>
+#include <granulartriax/contact/pair_history.hpp>
 #include <granulartriax/contact/pair_kernel_lanes.hpp>
 #include <granulartriax/contact/pair_kernel_scalar.hpp>
 #include <granulartriax/contact/wall_forces.hpp>
@@ -27,7 +28,9 @@
 namespace granulartriax::contact {
 
 /// The pair kernel: contacts of rows [row_begin, row_end) of the half list, added to `out` (the
-/// lane form when the law has one, pair_forces_lanes(); else pair_forces_scalar()).
+/// lane form when the law has one, pair_forces_lanes(); else pair_forces_scalar()). `history`
+/// holds Law::history_size reals per entry of the list, laid out as its entries and updated in
+/// place (pair_history::data()).
 ///
 /// `on_final(q)`, when given, is called with bounds that only grow, at points where every
 /// particle below q has received all of this call's contributions (and no later entry reads
@@ -38,13 +41,13 @@ namespace granulartriax::contact {
 /// call.
 template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces(const P& p, List& list, const material::material_table& materials, const Law& law, real dt,
-                 std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
-                 Final&& on_final = {}) {
+void pair_forces(const P& p, const List& list, real* history, const material::material_table& materials,
+                 const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
+                 kernel_stats& stats, Final&& on_final = {}) {
   if constexpr (LaneContactLaw<Law>)
-    pair_forces_lanes(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
+    pair_forces_lanes(p, list, history, materials, law, dt, row_begin, row_end, out, stats, on_final);
   else
-    pair_forces_scalar(p, list, materials, law, dt, row_begin, row_end, out, stats, on_final);
+    pair_forces_scalar(p, list, history, materials, law, dt, row_begin, row_end, out, stats, on_final);
 }
 
 }  // namespace granulartriax::contact

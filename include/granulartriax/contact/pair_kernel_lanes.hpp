@@ -34,7 +34,8 @@ inline constexpr bool packed_kernels = std::same_as<detail::simd_tag, detail::av
 
 /// pair_forces_scalar() with the law in its lane form: the touching pairs are gathered into a
 /// batch, the law runs on lane_width of them at a time, and the results are added to `out`,
-/// `stats` and the history in the scalar kernel's order, so that every sum rounds as there.
+/// `stats` and `history` (Law::history_size reals per entry of the list) in the scalar kernel's
+/// order, so that every sum rounds as there.
 /// Without fused multiply-adds (builds without -march=native) the result is the scalar kernel's
 /// bit for bit (tests/unit/contact/test_pair_kernel_lanes.cpp checks it); with them, they differ by rounding.
 ///
@@ -52,16 +53,15 @@ inline constexpr bool packed_kernels = std::same_as<detail::simd_tag, detail::av
 /// has all of this call's contributions in `out`.
 template <LaneContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces_lanes(const P& p, List& list, const material::material_table& materials, const Law& law,
-                       real dt, std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
-                       Final&& on_final = {}) {
+void pair_forces_lanes(const P& p, const List& list, real* history, const material::material_table& materials,
+                       const Law& law, real dt, std::size_t row_begin, std::size_t row_end, const L& out,
+                       kernel_stats& stats, Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   using batch_t = contact_batch<hs>;
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
   const index_t* nb = list.neighbours.data();
   const index_t* off = list.offsets.data();
-  real* hist = list.history.data();
   kernel_stats st = stats;
   batch_t batch;
   // The vector paths of this build (detail/avx512.hpp), or none.
@@ -82,7 +82,7 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
     namespace stdx = std::experimental;
     batch_t& b = batch;
     const L loads = out;
-    real* const history = hist;
+    real* const hist = history;
     std::size_t open = row;
     load_line sum_i([&](auto f) {
       constexpr int c = f;
@@ -91,7 +91,7 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
     kernel_stats s = st;
     // 8 pairs at a time where the build has the vector path (detail::add_loads), then one at a
     // time.
-    std::size_t m = detail::add_loads<batch_t, hs>(simd, b, loads, history, open, sum_i);
+    std::size_t m = detail::add_loads<batch_t, hs>(simd, b, loads, hist, open, sum_i);
     for (; m < b.size; ++m) {
       const index_t i = b.row[m], j = b.other[m], k = b.entry[m];
       if (i != open) {
@@ -115,7 +115,7 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
          constexpr int c = f;
          return c < 3 ? -b.out[to_j[c]][m] : c < 7 ? b.out[to_j[c]][m] : real(0);
        })).copy_to(lj, stdx::vector_aligned);
-      for (std::size_t c = 0; c < hs; ++c) history[std::size_t(k) * hs + c] = b.in[batch_t::history + c][m];
+      for (std::size_t c = 0; c < hs; ++c) hist[std::size_t(k) * hs + c] = b.in[batch_t::history + c][m];
     }
     // Most batches hold no new worst overlap (evaluate() says so): they only add their count.
     if (new_worst) {
@@ -192,7 +192,7 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
     std::size_t n = first;
     // 8 entries at a time where the particles are packed (detail::distance_test), then one at a
     // time.
-    n = detail::distance_test<batch_t, hs>(simd, pos, own, nb, k, k_stop, k_end, hist, batch, n);
+    n = detail::distance_test<batch_t, hs>(simd, pos, own, nb, k, k_stop, k_end, history, batch, n);
     for (; k < k_stop && n < batch_t::capacity; ++k) {
       const index_t i = own[k], j = nb[k];
       vec3 dx;
@@ -205,18 +205,18 @@ void pair_forces_lanes(const P& p, List& list, const material::material_table& m
       n += touch;
       // h & mask: compilers turn the select `touch ? h : 0` back into a branch around a store.
       const std::uint64_t keep = std::uint64_t(0) - std::uint64_t(touch);
-      real* h = hist + std::size_t(k) * hs;
+      real* h = history + std::size_t(k) * hs;
       for (std::size_t c = 0; c < hs; ++c)
         h[c] = std::bit_cast<real>(std::bit_cast<std::uint64_t>(h[c]) & keep);
     }
     // What the law needs of the touching pairs found: 8 at a time where the particles are
     // packed, from two 8 x 8 transposes (detail::gather), then one at a time.
-    std::size_t m = detail::gather<batch_t, hs>(simd, pos, p, batch, first, n, hist, nmat);
+    std::size_t m = detail::gather<batch_t, hs>(simd, pos, p, batch, first, n, history, nmat);
     for (; m < n; ++m) {
       const auto& a = p[batch.row[m]];
       const auto& b = p[batch.other[m]];
       batch.put_particles(m, a, b, static_cast<index_t>(a.material * nmat + b.material),
-                          hist + std::size_t(batch.entry[m]) * hs);
+                          history + std::size_t(batch.entry[m]) * hs);
     }
     batch.size = n;
     if (batch.full()) run_batch();

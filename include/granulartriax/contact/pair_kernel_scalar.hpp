@@ -18,23 +18,24 @@
 
 namespace granulartriax::contact {
 
-/// Contacts of rows [row_begin, row_end) of the half list, one at a time. History of entries
-/// that do not touch is reset, so a contact that opens and closes again starts with a fresh
-/// spring. Particle i's sums are kept in registers over its row and added to `out[i]` once; each
-/// j receives its share per contact. `on_final(q)` as in pair_forces(), at the start of each row
-/// whose first entry opens a new chunk of the list (so a load ring must hold two chunks'
-/// windows: the row may run into the next chunk).
+/// Contacts of rows [row_begin, row_end) of the half list, one at a time. `history` holds
+/// Law::history_size reals per entry of the list, laid out as its entries (pair_history::data());
+/// the history of entries that do not touch is reset, so a contact that opens and closes again
+/// starts with a fresh spring. Particle i's sums are kept in registers over its row and added to
+/// `out[i]` once; each j receives its share per contact. `on_final(q)` as in pair_forces(), at
+/// the start of each row whose first entry opens a new chunk of the list (so a load ring must
+/// hold two chunks' windows: the row may run into the next chunk).
 template <ContactLaw Law, KernelParticles P, neighbour::NeighbourList List, KernelLoads L = kernel_load*,
           class Final = no_flush>
-void pair_forces_scalar(const P& p, List& list, const material::material_table& materials, const Law& law,
-                        real dt, std::size_t row_begin, std::size_t row_end, const L& out,
-                        kernel_stats& stats, Final&& on_final = {}) {
+void pair_forces_scalar(const P& p, const List& list, real* history,
+                        const material::material_table& materials, const Law& law, real dt,
+                        std::size_t row_begin, std::size_t row_end, const L& out, kernel_stats& stats,
+                        Final&& on_final = {}) {
   constexpr std::size_t hs = Law::history_size;
   const material::pair_constants* table = materials.constants_data();
   const std::size_t nmat = materials.size();
   const index_t* nb = list.neighbours.data();
   const index_t* off = list.offsets.data();
-  real* hist = list.history.data();
   kernel_stats st = stats;  // a local copy stays in registers
   constexpr bool tell = !std::same_as<std::remove_cvref_t<Final>, no_flush>;
   constexpr std::size_t chunk = List::window_chunk;
@@ -60,12 +61,12 @@ void pair_forces_scalar(const P& p, List& list, const material::material_table& 
       vec3 dx;
       real d2, sum;
       if (!touching(a, b, dx, d2, sum)) {
-        for (std::size_t c = 0; c < hs; ++c) hist[k * hs + c] = 0;
+        for (std::size_t c = 0; c < hs; ++c) history[k * hs + c] = 0;
         continue;
       }
       vec3 v_rel;
       const contact_geometry g = pair_geometry(a, b, dx, d2, sum, v_rel);
-      const contact_result r = law.evaluate(row[b.material], g, v_rel, dt, hist + k * hs);
+      const contact_result r = law.evaluate(row[b.material], g, v_rel, dt, history + k * hs);
       force_i += r.force;
       torque_i += r.torque_i;
       rolling_i += r.rolling_i;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Half Verlet list in CSR form with a skin, and per-pair contact history carried over rebuilds.
+// Half Verlet list in CSR form with a skin, rebuilt when a particle moved skin/2.
 #pragma once
 
 #include <granulartriax/core/binary_stream.hpp>
@@ -19,14 +19,13 @@ namespace granulartriax::neighbour {
 /// Half neighbour list: row i holds the j found from i (each pair once), with every pair whose
 /// centres are closer than r_i + r_j + skin at build time. Rebuilt when a particle has moved more
 /// than skin / 2 since the last build, which guarantees no contact is missed in between.
-/// Contact history lives in `history`, `history_size` reals per entry, parallel to `neighbours`;
-/// a rebuild (also after a re-sort of the store) carries it over pair by pair.
+/// The contact history of its entries is kept beside it (contact::pair_history), which follows
+/// each rebuild pair by pair.
 class verlet_list {
 public:
   std::vector<index_t> offsets;     ///< size n+1; row i is neighbours[offsets[i] .. offsets[i+1])
   std::vector<index_t> neighbours;  ///< j of each entry
   std::vector<index_t> owners;      ///< i of each entry, the row it is in (index_owners())
-  std::vector<real> history;        ///< history_size reals per entry, oriented from row owner i to j
   /// Entries [c window_chunk, (c + 1) window_chunk) read only particles in
   /// [window_lo[c], window_hi[c]) (their rows and their j), and both bounds never decrease with c
   /// (index_owners()): the pair kernel packs the particles it reads into a ring of
@@ -35,12 +34,10 @@ public:
   static constexpr std::size_t window_chunk = 1024;
 
   verlet_list() = default;
-  /// \param skin extra distance [m] beyond contact kept in the list; \param history_size reals of
-  /// history per pair (the contact law's history_size).
-  verlet_list(real skin, std::size_t history_size) : m_skin(skin), m_history_size(history_size) {}
+  /// \param skin extra distance [m] beyond contact kept in the list.
+  explicit verlet_list(real skin) : m_skin(skin) {}
 
   [[nodiscard]] real skin() const noexcept { return m_skin; }
-  [[nodiscard]] std::size_t history_size() const noexcept { return m_history_size; }
   [[nodiscard]] std::size_t size() const noexcept { return neighbours.size(); }
   [[nodiscard]] std::size_t rebuilds() const noexcept { return m_rebuilds; }
   [[nodiscard]] const cell_grid& grid() const noexcept { return m_grid; }
@@ -86,15 +83,9 @@ public:
     return !built_for(s) || moved_beyond_half_skin(s, 0, s.size()) > 0;
   }
 
-  /// Rebuilds from the current positions. `new_to_old`, when not null, is the permutation the
-  /// store went through since the previous build (slot k now holds old slot new_to_old[k]), so
-  /// that history is matched to the right pairs.
-  void build(const storage::particle_store& s, const std::vector<index_t>* new_to_old = nullptr) {
-    std::swap(m_old_offsets, offsets);
-    std::swap(m_old_neighbours, neighbours);
-    std::swap(m_old_history, history);
-    const bool carry = m_old_offsets.size() == s.size() + 1 && m_history_size > 0;
-
+  /// Rebuilds from the current positions (what is kept per entry beside the list follows the new
+  /// rows by itself: contact::pair_history::follow()).
+  void build(const storage::particle_store& s) {
     m_grid.build(s, m_skin);
     const std::size_t n = s.size();
     offsets.resize(n + 1);
@@ -116,17 +107,6 @@ public:
     }
     offsets[n] = static_cast<index_t>(neighbours.size());
     index_owners();
-
-    history.assign(neighbours.size() * m_history_size, 0.0);
-    if (carry) {
-      for (std::size_t i = 0; i < n; ++i)
-        for (index_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-          const index_t j = neighbours[k];
-          const index_t oi = new_to_old ? (*new_to_old)[i] : static_cast<index_t>(i);
-          const index_t oj = new_to_old ? (*new_to_old)[j] : j;
-          carry_over(oi, oj, &history[k * m_history_size]);
-        }
-    }
     m_x0.assign(s.position.x.begin(), s.position.x.end());
     m_y0.assign(s.position.y.begin(), s.position.y.end());
     m_z0.assign(s.position.z.begin(), s.position.z.end());
@@ -134,40 +114,47 @@ public:
     ++m_rebuilds;
   }
 
-  /// Writes the list as it stands: rows, history and the positions of the last build (so that
-  /// the next rebuild comes at the same step after a restart).
-  void save(binary_writer& w) const {
+  /// Writes the list as it stands: rows and the positions of the last build (so that the next
+  /// rebuild comes at the same step after a restart), with `entry_values`, the `entry_reals`
+  /// reals per entry kept beside the list (the contact history, contact::pair_history::save()),
+  /// between them: a checkpoint keeps the contact history inside the list's section.
+  void save(binary_writer& w, std::size_t entry_reals, const std::vector<real>& entry_values) const {
     w.tag("NBRS");
     w.put(m_skin);
-    w.put<std::uint64_t>(m_history_size);
+    w.put<std::uint64_t>(entry_reals);
     w.put<std::uint64_t>(m_rebuilds);
     w.put_array(offsets);
     w.put_array(neighbours);
-    w.put_array(history);
+    w.put_array(entry_values);
     w.put_array(m_x0);
     w.put_array(m_y0);
     w.put_array(m_z0);
   }
 
-  /// Replaces the list by what save() wrote for the store `s` (the store as it was saved). The
+  /// Replaces the list by what save() wrote for the store `s` (the store as it was saved), and
+  /// `entry_values` by the contact history kept beside it, `entry_reals` reals per entry. The
   /// cell grid of the last build is rebuilt from the saved build positions: the next re-sort
-  /// orders the particles as the uninterrupted run would. Throws io_error on rows that do not
-  /// fit `s` or a skin or history size other than this list's.
-  void load(binary_reader& r, const storage::particle_store& s) {
+  /// orders the particles as the uninterrupted run would. Throws io_error, leaving the list and
+  /// `entry_values` as they were, on rows that do not fit `s`, a skin that is not a positive
+  /// length, a history size other than `entry_reals` (the contact law's) or history values that
+  /// are not finite.
+  void load(binary_reader& r, const storage::particle_store& s, std::size_t entry_reals,
+            std::vector<real>& entry_values) {
     r.expect_tag("NBRS");
     const real skin = r.get<real>("neighbour skin");
     const auto h = static_cast<std::size_t>(r.get<std::uint64_t>("history size"));
-    if (h != m_history_size)
+    if (h != entry_reals)
       r.fail("history size", "the checkpoint keeps " + std::to_string(h) +
                                  " history values per contact, this contact law " +
-                                 std::to_string(m_history_size));
+                                 std::to_string(entry_reals));
     if (!(skin > 0) || !std::isfinite(skin)) r.fail("neighbour skin", "not a positive finite length");
     const auto rebuilds = static_cast<std::size_t>(r.get<std::uint64_t>("rebuilds"));
     const std::size_t n = s.size();
-    verlet_list l(skin, h);
+    verlet_list l(skin);
+    std::vector<real> values;
     r.get_array(l.offsets, "neighbour offsets", n + 1);
     r.get_array(l.neighbours, "neighbours");
-    r.get_array(l.history, "contact history", l.neighbours.size() * h);
+    r.get_array(values, "contact history", l.neighbours.size() * h);
     r.get_array(l.m_x0, "build positions", n);
     r.get_array(l.m_y0, "build positions", n);
     r.get_array(l.m_z0, "build positions", n);
@@ -186,7 +173,7 @@ public:
     for (std::size_t i = 0; i < n; ++i)
       if (!std::isfinite(l.m_x0[i]) || !std::isfinite(l.m_y0[i]) || !std::isfinite(l.m_z0[i]))
         r.fail("build positions", "not finite");
-    for (real value : l.history)
+    for (real value : values)
       if (!std::isfinite(value)) r.fail("contact history", "not finite");
     storage::particle_store at_build = s;
     at_build.position.x.assign(l.m_x0.begin(), l.m_x0.end());
@@ -197,6 +184,7 @@ public:
     l.m_largest_coordinate = l.largest_abs();
     l.index_owners();
     *this = std::move(l);
+    entry_values = std::move(values);
   }
 
   /// Sets owners[k] to the row of entry k. build() and load() call it; a list whose offsets
@@ -239,28 +227,9 @@ private:
       m_window_span = std::max<std::size_t>(m_window_span, window_hi[c] - window_lo[c]);
   }
 
-  /// Copies the old history of pair (oi, oj), in old indices, into `dst`, oriented from oi to oj.
-  void carry_over(index_t oi, index_t oj, real* dst) const {
-    const std::size_t h = m_history_size;
-    for (index_t k = m_old_offsets[oi]; k < m_old_offsets[oi + 1]; ++k)
-      if (m_old_neighbours[k] == oj) {
-        std::copy_n(&m_old_history[k * h], h, dst);
-        return;
-      }
-    // Stored the other way round: the history (a relative displacement) changes sign.
-    for (index_t k = m_old_offsets[oj]; k < m_old_offsets[oj + 1]; ++k)
-      if (m_old_neighbours[k] == oi) {
-        for (std::size_t c = 0; c < h; ++c) dst[c] = -m_old_history[k * h + c];
-        return;
-      }
-  }
-
   real m_skin = 0;
-  std::size_t m_history_size = 0;
   std::size_t m_rebuilds = 0;
   cell_grid m_grid;
-  std::vector<index_t> m_old_offsets, m_old_neighbours;
-  std::vector<real> m_old_history;
   std::vector<real> m_x0, m_y0, m_z0;
   real m_largest_coordinate = 0;
 

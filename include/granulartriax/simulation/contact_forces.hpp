@@ -34,6 +34,7 @@ void for_each_contact(const Sim& sim, Visit&& visit) {
   constexpr std::size_t hs = Sim::history_size;
   const auto& s = sim.particles();
   const auto& list = sim.neighbours();
+  const real* stored = sim.contact_history().data();
   const auto& law = sim.law();
   const auto& materials = sim.materials();
   std::array<real, hs == 0 ? 1 : hs> history{};
@@ -49,7 +50,7 @@ void for_each_contact(const Sim& sim, Visit&& visit) {
       if (!contact::touching(a, b, dx, d2, sum) || d2 == 0) continue;
       vec3 v_rel;
       const contact::contact_geometry g = contact::pair_geometry(a, b, dx, d2, sum, v_rel);
-      std::copy_n(list.history.data() + static_cast<std::size_t>(k) * hs, hs, history.data());
+      std::copy_n(stored + static_cast<std::size_t>(k) * hs, hs, history.data());
       const contact::contact_result r = law.evaluate(materials.constants(a.material, b.material), g, v_rel,
                                                      sim.time_step(), history.data());
       contact_view c;

@@ -7,6 +7,7 @@
 
 #include <granulartriax/contact/concepts.hpp>
 #include <granulartriax/contact/pair_forces.hpp>
+#include <granulartriax/contact/pair_history.hpp>
 #include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/error.hpp>
@@ -111,6 +112,9 @@ public:
   [[nodiscard]] const simulation_params& params() const noexcept { return m_params; }
   [[nodiscard]] const contact_law& law() const noexcept { return m_law; }
   [[nodiscard]] const neighbour_list& neighbours() const noexcept { return m_list; }
+  /// The contact history of the pairs of neighbours(), history_size reals per entry, laid out as
+  /// its entries.
+  [[nodiscard]] const contact::pair_history& contact_history() const noexcept { return m_history; }
 
   /// Adds a particle (before or between runs; the neighbour list is rebuilt).
   index_t add_particle(const storage::particle_init& p) {
@@ -197,8 +201,10 @@ public:
   void prepare() {
     check_time_step(m_store, m_materials, m_params, m_warnings);
     m_skin = m_params.skin > 0 ? m_params.skin : 0.3 * smallest_radius();
-    m_list = neighbour_list(m_skin, history_size);
+    m_list = neighbour_list(m_skin);
     m_list.build(m_store);
+    m_history = contact::pair_history(history_size);
+    m_history.follow(m_list);
     m_rebuilds_since_sort = 0;
     m_walls.reset_histories(m_store.size());
     allocate_work_buffers();
@@ -252,9 +258,10 @@ public:
   }
 
   /// Writes the whole dynamic state to `w`: particles (forces included), walls with their
-  /// contact histories and loads, the neighbour list with its contact history, time, step and
-  /// the re-sort counter. Hooks and observers are code, not state: whoever installed them
-  /// installs them again before load_state() (in the same order, for bitwise identity).
+  /// contact histories and loads, the neighbour list with the contact history of its pairs,
+  /// time, step and the re-sort counter. Hooks and observers are code, not state: whoever
+  /// installed them installs them again before load_state() (in the same order, for bitwise
+  /// identity).
   void save_state(binary_writer& w) const {
     w.tag("SIMU");
     w.put(m_params.time_step);
@@ -269,7 +276,7 @@ public:
     w.put(m_pair_stats);
     w.put(m_wall_stats);
     // Not prepared (particles or walls added since): the next step builds the list afresh.
-    if (m_prepared) m_list.save(w);
+    if (m_prepared) m_history.save(w, m_list);
   }
 
   /// Replaces the state by what save_state() wrote; the next step() continues exactly as the
@@ -300,14 +307,16 @@ public:
     wall_set walls = wall_set::load(r, history_size, wall_history, m_materials.size());
     const auto pair_stats = r.get<contact::kernel_stats>("pair statistics");
     const auto wall_stats = r.get<contact::kernel_stats>("wall statistics");
-    neighbour_list list(skin, history_size);
-    if (prepared) list.load(r, store);
+    neighbour_list list(skin);
+    contact::pair_history history(history_size);
+    if (prepared) history.load(r, store, list);
     // Everything read and checked: now replace the state.
     m_store = std::move(store);
     m_walls = std::move(walls);
     m_pair_stats = pair_stats;
     m_wall_stats = wall_stats;
     m_list = std::move(list);
+    m_history = std::move(history);
     m_time = time;
     m_step = step;
     m_rebuilds_since_sort = since_sort;
@@ -428,14 +437,16 @@ private:
   }
 
   /// The neighbour list built again, after a spatial re-sort every resort_interval rebuilds; the
-  /// thread plan and the walls' lists follow.
+  /// contact history, the thread plan and the walls' lists follow.
   void rebuild() {
     if (m_params.resort_interval > 0 && ++m_rebuilds_since_sort >= m_params.resort_interval) {
       m_rebuilds_since_sort = 0;
       resort();
-      m_list.build(m_store, &m_sort.permutation());
+      m_list.build(m_store);
+      m_history.follow(m_list, &m_sort.permutation());
     } else {
       m_list.build(m_store);
+      m_history.follow(m_list);
     }
     m_plan.update(m_list, m_store.size());
     build_wall_lists();
@@ -483,6 +494,7 @@ private:
   integrator m_integrator;
   storage::particle_store m_store;
   neighbour_list m_list;
+  contact::pair_history m_history{history_size};  // the contact history of m_list's pairs
   wall_set m_walls{history_size};
   thread_plan m_plan;
   force_buffers m_buffers;

@@ -81,13 +81,13 @@ std::size_t two_chunk_span(const neighbour::verlet_list& list) {
 
 /// The pair kernel into a load ring of `lines` lines with on_final, as the simulation runs it
 /// (two blocks of rows, one after the other, the ring reused), through `ring_view`, against each
-/// block into a buffer of the whole store through `whole_view`. When the kernel hands particles
-/// back, each must hold all of its block's contributions, bit for bit; the caller then clears
-/// its line, which the ring reuses.
+/// block into a buffer of the whole store through `whole_view`, each from a copy of `history`.
+/// When the kernel hands particles back, each must hold all of its block's contributions, bit
+/// for bit; the caller then clears its line, which the ring reuses.
 template <class V, class W, class Law>
 void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::verlet_list& list,
-                     const material::material_table& table, const Law& law, std::size_t lines,
-                     std::size_t n) {
+                     const std::vector<real>& history, const material::material_table& table, const Law& law,
+                     std::size_t lines, std::size_t n) {
   INFO("a load ring of " << lines << " lines for " << n << " particles");
   REQUIRE(lines < n);
   const real dt = 3e-7;
@@ -96,7 +96,7 @@ void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::v
            std::memcmp(a.torque.data(), b.torque.data(), 3 * sizeof(real)) == 0 &&
            std::memcmp(&a.rolling, &b.rolling, sizeof(real)) == 0;
   };
-  neighbour::verlet_list lr = list, lw = list;
+  std::vector<real> hr = history, hw = history;
   std::vector<kernel_load> lines_of_ring(lines);
   const load_ring ring{lines_of_ring.data(), lines - 1};
   std::size_t calls = 0;
@@ -104,7 +104,7 @@ void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::v
        {std::pair<std::size_t, std::size_t>{0, n / 3}, std::pair<std::size_t, std::size_t>{n / 3, n}}) {
     std::vector<kernel_load> whole(n);
     kernel_stats st_w, st_r;
-    pair_forces(whole_view, lw, table, law, dt, lo, hi, whole.data(), st_w);
+    pair_forces(whole_view, list, hw.data(), table, law, dt, lo, hi, whole.data(), st_w);
     std::size_t done = 0, differ = 0;
     bool monotone = true;
     const auto take = [&](std::size_t to) {
@@ -113,7 +113,7 @@ void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::v
         ring[done] = {};
       }
     };
-    pair_forces(ring_view, lr, table, law, dt, lo, hi, ring, st_r, [&](std::size_t bound) {
+    pair_forces(ring_view, list, hr.data(), table, law, dt, lo, hi, ring, st_r, [&](std::size_t bound) {
       monotone = monotone && bound >= done;
       ++calls;
       take(std::max(bound, done));
@@ -125,15 +125,23 @@ void check_load_ring(const V& whole_view, const W& ring_view, const neighbour::v
     CHECK(st_r.worst_overlap_ratio == st_w.worst_overlap_ratio);
   }
   CHECK(calls > n / lines);  // the ring went round
-  CHECK(std::memcmp(lr.history.data(), lw.history.data(), lr.history.size() * sizeof(real)) == 0);
+  CHECK(std::memcmp(hr.data(), hw.data(), hr.size() * sizeof(real)) == 0);
 }
+
+/// A hand-made list and the contact history of its entries (3 reals per entry), as the kernels
+/// take them.
+struct list_and_history {
+  neighbour::verlet_list list;
+  std::vector<real> history;
+};
 
 /// The half list of every pair within `cutoff` of touching, in random row order (j may be
 /// below or above i), with springs of every kind: small and in the tangent plane, long enough to
 /// slide, turned out of the plane by a large angle, and zero.
-neighbour::verlet_list random_list(const std::vector<kernel_particle>& p, real cutoff, std::mt19937_64& rng) {
+list_and_history random_list(const std::vector<kernel_particle>& p, real cutoff, std::mt19937_64& rng) {
   std::uniform_real_distribution<real> u(-1, 1), u01(0, 1);
-  neighbour::verlet_list l(cutoff, 3);
+  list_and_history out{neighbour::verlet_list(cutoff), {}};
+  neighbour::verlet_list& l = out.list;
   const std::size_t n = p.size();
   l.offsets.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
@@ -150,12 +158,12 @@ neighbour::verlet_list random_list(const std::vector<kernel_particle>& p, real c
       const real out_of_plane = kind > 0.9 ? 0.3 : 1e-7;  // a few turned a lot
       s = (s - s.dot(normal) * normal) * length + out_of_plane * length * normal;
       if (kind > 0.8 && kind < 0.85) s.setZero();
-      for (int c = 0; c < 3; ++c) l.history.push_back(s[c]);
+      for (int c = 0; c < 3; ++c) out.history.push_back(s[c]);
     }
   }
   l.offsets[n] = static_cast<index_t>(l.neighbours.size());
   l.index_owners();
-  return l;
+  return out;
 }
 
 /// The law without its lane form: the kernels then take the scalar path.
@@ -277,14 +285,16 @@ TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact]
       INFO("material " << material);
       std::mt19937_64 rng_m(7);
       const std::vector<kernel_particle> p = random_particles(n, 0.03, paper, rng_m, material);
-      const neighbour::verlet_list list = random_list(p, 0.3e-3, rng_m);
-      neighbour::verlet_list ls = list, ll = list;
+      const list_and_history made = random_list(p, 0.3e-3, rng_m);
+      const neighbour::verlet_list& list = made.list;
+      const std::vector<real>& history = made.history;
+      std::vector<real> hs = history, hl = history;
       std::vector<kernel_load> out_s(n), out_l(n);
       kernel_stats st_s, st_l, st_s2, st_l2;
-      pair_forces_scalar(p.data(), ls, paper.table, law, dt, 0, split, out_s.data(), st_s);
-      pair_forces_lanes(p.data(), ll, paper.table, law, dt, 0, split, out_l.data(), st_l);
-      pair_forces_scalar(p.data(), ls, paper.table, law, dt, split, n, out_s.data(), st_s2);
-      pair_forces_lanes(p.data(), ll, paper.table, law, dt, split, n, out_l.data(), st_l2);
+      pair_forces_scalar(p.data(), list, hs.data(), paper.table, law, dt, 0, split, out_s.data(), st_s);
+      pair_forces_lanes(p.data(), list, hl.data(), paper.table, law, dt, 0, split, out_l.data(), st_l);
+      pair_forces_scalar(p.data(), list, hs.data(), paper.table, law, dt, split, n, out_s.data(), st_s2);
+      pair_forces_lanes(p.data(), list, hl.data(), paper.table, law, dt, split, n, out_l.data(), st_l2);
       st_s.merge(st_s2);
       st_l.merge(st_l2);
 
@@ -302,7 +312,7 @@ TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact]
         tmax = std::max(tmax, out_s[i].torque.norm());
         rmax = std::max(rmax, out_s[i].rolling);
       }
-      for (const real h : ls.history) hmax = std::max(hmax, std::abs(h));
+      for (const real h : hs) hmax = std::max(hmax, std::abs(h));
       comparison cmp;
       std::size_t unused_set = 0;  // the load line's eighth real, which the lanes add +0 to, stays +0
       for (std::size_t i = 0; i < n; ++i) {
@@ -313,9 +323,9 @@ TEST_CASE("pair kernel: pair_forces_lanes equals pair_forces_scalar", "[contact]
       }
       CHECK(unused_set == 0);
       std::size_t reset = 0;
-      for (std::size_t e = 0; e < ls.history.size(); ++e) {
-        cmp.check(ls.history[e], ll.history[e], hmax);
-        reset += ls.history[e] == 0 && list.history[e] != 0;
+      for (std::size_t e = 0; e < hs.size(); ++e) {
+        cmp.check(hs[e], hl[e], hmax);
+        reset += hs[e] == 0 && history[e] != 0;
       }
       INFO(cmp.differing << " of " << cmp.compared << " values differ");
       CHECK(cmp.differing == 0);
@@ -457,19 +467,21 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
     return a.size() == b.size();
   };
 
-  const neighbour::verlet_list list = random_list(p, 0.3e-3, rng);
-  neighbour::verlet_list la = list, ls = list;
+  const list_and_history made = random_list(p, 0.3e-3, rng);
+  const neighbour::verlet_list& list = made.list;
+  const std::vector<real>& history = made.history;
+  std::vector<real> ha = history, hs = history;
   std::vector<kernel_load> out_a(n), out_s(n);
   kernel_stats st_a, st_s;
-  pair_forces(p.data(), la, paper.table, law, dt, 0, n, out_a.data(), st_a);
-  pair_forces(view, ls, paper.table, law, dt, 0, n, out_s.data(), st_s);
+  pair_forces(p.data(), list, ha.data(), paper.table, law, dt, 0, n, out_a.data(), st_a);
+  pair_forces(view, list, hs.data(), paper.table, law, dt, 0, n, out_s.data(), st_s);
   REQUIRE(st_a.contacts > 3 * lane_width * 64);
   CHECK(st_s.contacts == st_a.contacts);
   CHECK(st_s.worst_overlap_ratio == st_a.worst_overlap_ratio);
   CHECK(st_s.worst_i == st_a.worst_i);
   CHECK(st_s.worst_j == st_a.worst_j);
   CHECK(same_loads(out_a, out_s));
-  CHECK(same_bits(la.history, ls.history));
+  CHECK(same_bits(ha, hs));
 
   // The view with a packing window, as the simulation gives it (with AVX-512 the pair kernel
   // packs the particles its entries read into the window's ring and runs the distance test and
@@ -492,16 +504,16 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
       packed_b.window = {ring_b.data(), ring_b.data() + 4 * slots, slots};
       REQUIRE(packed_of(packed_a).xyzr == ring_a.data());
       REQUIRE(packed_of(packed_a).mask == slots - 1);
-      neighbour::verlet_list lp = list;
+      std::vector<real> hp = history;
       std::vector<kernel_load> out_p(n);
       kernel_stats st_p, st_p2;
-      pair_forces(packed_a, lp, paper.table, law, dt, 0, n / 3, out_p.data(), st_p);
-      pair_forces(packed_b, lp, paper.table, law, dt, n / 3, n, out_p.data(), st_p2);
+      pair_forces(packed_a, list, hp.data(), paper.table, law, dt, 0, n / 3, out_p.data(), st_p);
+      pair_forces(packed_b, list, hp.data(), paper.table, law, dt, n / 3, n, out_p.data(), st_p2);
       st_p.merge(st_p2);
       CHECK(st_p.contacts == st_s.contacts);
       CHECK(st_p.worst_overlap_ratio == st_s.worst_overlap_ratio);
       CHECK(same_loads(out_s, out_p));
-      CHECK(same_bits(ls.history, lp.history));
+      CHECK(same_bits(hs, hp));
       if (contact::packed_kernels) {
         // What the ring holds at the end: the last particles the list reads, each in its slot.
         const std::size_t last = list.window_hi.back();
@@ -524,10 +536,10 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
     storage::aligned_vector<real> ring(12 * slots);
     store_particles small = view;
     small.window = {ring.data(), ring.data() + 4 * slots, slots};
-    neighbour::verlet_list lp = list;
+    std::vector<real> hp = history;
     std::vector<kernel_load> out_p(n);
     kernel_stats st_p;
-    CHECK_THROWS_AS(pair_forces(small, lp, paper.table, law, dt, 0, n, out_p.data(), st_p),
+    CHECK_THROWS_AS(pair_forces(small, list, hp.data(), paper.table, law, dt, 0, n, out_p.data(), st_p),
                     test::assertion_failure);
   }
 
@@ -573,12 +585,12 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   cylinder_forces(view, mould, paper.table, law, dt, h_s.data(), near, out_s.data(), w_s, st_s);
   check_same_wall_results();
   const scalar_only<hertz_mindlin_rolling> scalar_law{};
-  la = list;
-  ls = list;
-  pair_forces(p.data(), la, paper.table, scalar_law, dt, 0, n, out_a.data(), st_a);
-  pair_forces(view, ls, paper.table, scalar_law, dt, 0, n, out_s.data(), st_s);
+  ha = history;
+  hs = history;
+  pair_forces(p.data(), list, ha.data(), paper.table, scalar_law, dt, 0, n, out_a.data(), st_a);
+  pair_forces(view, list, hs.data(), paper.table, scalar_law, dt, 0, n, out_s.data(), st_s);
   CHECK(same_loads(out_a, out_s));
-  CHECK(same_bits(la.history, ls.history));
+  CHECK(same_bits(ha, hs));
 
   // A load ring with on_final, as the simulation runs the kernels, with the packing window of
   // the main build. The lane form needs window_span() lines, the scalar one two chunks' windows.
@@ -586,15 +598,18 @@ TEST_CASE("kernels: the store read in place gives what an array of its particles
   storage::aligned_vector<real> packing(12 * slots);
   store_particles packed = view;
   packed.window = {packing.data(), packing.data() + 4 * slots, slots};
-  SECTION("load ring, lane form") { check_load_ring(view, packed, list, paper.table, law, slots, n); }
+  SECTION("load ring, lane form") {
+    check_load_ring(view, packed, list, history, paper.table, law, slots, n);
+  }
   SECTION("load ring, scalar form") {
-    check_load_ring(view, packed, list, paper.table, scalar_law, std::bit_ceil(two_chunk_span(list)), n);
+    check_load_ring(view, packed, list, history, paper.table, scalar_law, std::bit_ceil(two_chunk_span(list)),
+                    n);
   }
   SECTION("a load ring smaller than a chunk's window") {
     std::vector<kernel_load> lines(std::bit_floor(list.window_span() - 1));
-    neighbour::verlet_list lr = list;
+    std::vector<real> hr = history;
     kernel_stats st_r;
-    CHECK_THROWS_AS(pair_forces(view, lr, paper.table, law, dt, 0, n,
+    CHECK_THROWS_AS(pair_forces(view, list, hr.data(), paper.table, law, dt, 0, n,
                                 load_ring{lines.data(), lines.size() - 1}, st_r, [](std::size_t) {}),
                     test::assertion_failure);
   }
@@ -624,7 +639,7 @@ TEST_CASE("pair kernel: a load ring gets back whole a row whose contacts ended c
     p[i].angular_velocity = 20 * vec3(std::cos(0.9 * k), std::sin(1.7 * k), std::cos(k));
     p[i].material = paper.glass;
   }
-  neighbour::verlet_list list(0.3e-3, 3);
+  neighbour::verlet_list list(0.3e-3);
   list.offsets.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     list.offsets[i] = static_cast<index_t>(list.neighbours.size());
@@ -632,9 +647,13 @@ TEST_CASE("pair kernel: a load ring gets back whole a row whose contacts ended c
       if (i >= back) list.neighbours.push_back(static_cast<index_t>(i - back));
   }
   list.offsets[n] = static_cast<index_t>(list.neighbours.size());
-  list.history.assign(list.neighbours.size() * 3, 0);
   list.index_owners();
+  contact::pair_history history(3);
+  history.follow(list);  // a new list: every pair at zero
+  REQUIRE(history.size() == list.neighbours.size() * 3);
   REQUIRE(list.window_span() < n / 4);
-  check_load_ring(p.data(), p.data(), list, paper.table, law, std::bit_ceil(list.window_span()), n);
-  check_load_ring(p.data(), p.data(), list, paper.table, scalar_law, std::bit_ceil(two_chunk_span(list)), n);
+  check_load_ring(p.data(), p.data(), list, history.values(), paper.table, law,
+                  std::bit_ceil(list.window_span()), n);
+  check_load_ring(p.data(), p.data(), list, history.values(), paper.table, scalar_law,
+                  std::bit_ceil(two_chunk_span(list)), n);
 }

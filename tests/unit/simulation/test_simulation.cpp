@@ -612,9 +612,11 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
           REQUIRE(sim.threads() == threads);
           const auto& s = sim.particles();
           const std::size_t n = s.size();
-          neighbour::verlet_list list(sim.neighbours().skin(), hs);
+          neighbour::verlet_list list(sim.neighbours().skin());
           list.build(s);
           REQUIRE(list.neighbours == sim.neighbours().neighbours);
+          contact::pair_history history(hs);
+          history.follow(list);  // a list just built: every pair at zero, as the simulation's
           // Whether the threads' rows reach into other blocks, as each order means them to.
           bool into_next = false, into_previous = false;
           for (int t = 0; t < threads; ++t)
@@ -642,7 +644,8 @@ TEST_CASE("simulation: the forces are the kernels' loads added block after block
             std::vector<contact::kernel_load> out(n);
             contact::kernel_stats st;
             geometry::wall_load fl, ml;
-            contact::pair_forces(view, list, sim.materials(), sim.law(), dt, lo, hi, out.data(), st);
+            contact::pair_forces(view, list, history.data(), sim.materials(), sim.law(), dt, lo, hi,
+                                 out.data(), st);
             contact::plane_forces(view, sim.plane(0), sim.materials(), sim.law(), dt, floor_history.data(),
                                   contact::slot_range{lo, hi}, out.data(), fl, walls);
             contact::cylinder_forces(view, sim.cylinder(0), sim.materials(), sim.law(), dt,

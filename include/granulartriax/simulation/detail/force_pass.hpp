@@ -202,7 +202,8 @@ force_times simulation<Policies>::compute_forces(bool finish_step, bool drift_ah
           finished = b;
         }
       };
-      contact::pair_forces(p, m_list, m_materials, m_law, dt, lo, hi, ring, pair_stats, finish_below);
+      contact::pair_forces(p, m_list, m_history.data(), m_materials, m_law, dt, lo, hi, ring, pair_stats,
+                           finish_below);
       finish_below(touched_hi);
       m_buffers.pair_stats[k] = pair_stats;
       m_buffers.wall_stats[k] = wall_stats;
