@@ -64,6 +64,8 @@ private:
 class binary_reader {
 public:
   binary_reader(std::string_view bytes, std::string source) : m_bytes(bytes), m_source(std::move(source)) {}
+  /// The reader views the bytes it is given: a temporary string would be gone before the reading.
+  binary_reader(std::string&& bytes, std::string source) = delete;
 
   template <class T>
   [[nodiscard]] T get(const char* field) {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The pieces of the triaxial protocol's consolidation: a consolidated snapshot's grains checked
-// against the mould, the mould and the platens as walls, and the specimen's packing fraction.
+// against the mould, the mould and the platens as walls, the specimen's packing fraction, and its
+// snapshot.
 #pragma once
 
 #include <granulartriax/core/error.hpp>
@@ -72,6 +73,18 @@ void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id p
                  .point = vec3(sp.centre_x, sp.centre_y, top),
                  .normal = -vec3::UnitZ(),
                  .material = plate});
+}
+
+/// Writes the consolidated specimen `s` to the snapshot CSV `path`, the platens at sp.z_bottom and
+/// `top` [m] and the mould radius in its comment (`label`: the test's, in parentheses), and returns
+/// `path`.
+inline std::string write_consolidated(const std::string& path, const storage::particle_store& s,
+                                      const specimen_params& sp, real top, const std::string& label) {
+  io::write_snapshot_csv(path, io::snapshot_of(s),
+                         "consolidated specimen" + label + ": platens at z = " + std::to_string(sp.z_bottom) +
+                             " and " + std::to_string(top) + " m, mould radius " +
+                             std::to_string(sp.mould_radius) + " m");
+  return path;
 }
 
 /// Mean diameter of the particles of `s` [m].

@@ -12,20 +12,21 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/material/presets.hpp>
-#include <granulartriax/membrane/build.hpp>
 #include <granulartriax/membrane/concepts.hpp>
 #include <granulartriax/membrane/hexagonal_membrane.hpp>
 #include <granulartriax/membrane/platen_tie.hpp>
-#include <granulartriax/membrane/specimen_extent.hpp>
 #include <granulartriax/simulation/simulation.hpp>
 #include <granulartriax/triaxial/checkpoint_fields.hpp>
+#include <granulartriax/triaxial/confine_stage.hpp>
 #include <granulartriax/triaxial/consolidation.hpp>
 #include <granulartriax/triaxial/measurements.hpp>
+#include <granulartriax/triaxial/membrane_stage.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/protocol_checkpoint.hpp>
 #include <granulartriax/triaxial/protocol_setup.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
 #include <granulartriax/triaxial/settle.hpp>
+#include <granulartriax/triaxial/shear_schedule.hpp>
 #include <granulartriax/triaxial/snapshot_files.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
 #include <granulartriax/triaxial/stage_clock.hpp>
@@ -173,7 +174,7 @@ public:
   /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
   /// Writes consolidated.csv, reusable through use_consolidated().
   void consolidate() {
-    const warnings_at_exit take_warnings{*this};
+    const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::consolidate, "consolidate");
     const stage_clock timing(m_timings, m_sim, stage::consolidate);
     if (m_s.phase == consolidation::not_started) {
@@ -207,32 +208,17 @@ public:
   /// grain, from the bottom platen to the top one, bonded to their six neighbours), end rings
   /// clamped to the platens, bonds acting with the law m_p.bond.
   void build_membrane() {
-    const warnings_at_exit take_warnings{*this};
+    const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::membrane, "build_membrane");
     const stage_clock timing(m_timings, m_sim, stage::membrane);
-    const auto& s = m_sim.particles();
-    const membrane::specimen_extent e =
-        membrane::measure_specimen(s, m_p.specimen.centre_x, m_p.specimen.centre_y);
-    const real rm = m_p.membrane_particle_radius;
-    const real inner = std::max(m_p.specimen.mould_radius, e.outer_radius);
-    const real z0 = m_sim.plane(bottom_platen).point.z(), z1 = m_sim.plane(top_platen).point.z();
-    m_sim.remove_cylinders();
-    const Membrane builder = Membrane::around({.radius = inner + rm,
-                                               .z_bottom = z0 + rm,
-                                               .z_top = z1 - rm,
-                                               .particle_radius = rm,
-                                               .centre_x = m_p.specimen.centre_x,
-                                               .centre_y = m_p.specimen.centre_y,
-                                               .material = m_paper.membrane,
-                                               .species = membrane_species});
-    const membrane::build_result b = membrane::build(m_sim, builder, m_bonds);
-    m_triangles = builder.triangles(b.first);
-    m_s.membrane_pitch = builder.ring_pitch();
-    bond::attach(m_sim, m_bonds, m_p.bond);
-    membrane::tie_rings_to_platens(m_sim, bottom_platen, top_platen);
-    m_s.membrane_radius0 = inner + rm;
-    m_s.summary.membrane_particles = b.particles();
-    m_s.summary.bonds = b.bonds;
+    built_membrane m =
+        build_membrane_around<Membrane>(m_sim, m_bonds, m_p.bond, m_p.specimen, m_p.membrane_particle_radius,
+                                        m_paper.membrane, bottom_platen, top_platen);
+    m_triangles = std::move(m.triangles);
+    m_s.membrane_pitch = m.ring_pitch;
+    m_s.membrane_radius0 = m.radius;
+    m_s.summary.membrane_particles = m.particles;
+    m_s.summary.bonds = m.bonds;
     m_s.at = stage::confine;
     report(stage::membrane, 1);
   }
@@ -242,7 +228,7 @@ public:
   /// within axial_tolerance of P; the policy holding P within axial_tolerance) and hold_time has
   /// passed. convergence_error after max_hold_time.
   void confine() {
-    const warnings_at_exit take_warnings{*this};
+    const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::confine, "confine");
     const stage_clock timing(m_timings, m_sim, stage::confine);
     if (!m_s.loop_started) {
@@ -258,27 +244,15 @@ public:
     const auto every =
         std::max<std::size_t>(1, static_cast<std::size_t>((m_p.ramp_time + m_p.hold_time) / dt /
                                                           static_cast<real>(m_p.records_per_stage)));
+    const auto criterion = confine_equilibrium::of(m_p);
     // Whether the record of this step shows the specimen in equilibrium.
     auto equilibrated = [&] {
       const record_row& r = record(stage::confine, 0);
       report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
       if (m_sim.time() < t_ramp_end + m_p.hold_time) return false;
-      const bool balanced = r.unbalanced_force_ratio <= m_p.equilibrium_ratio;
-      const real axial_error = std::abs(r.top_force / area() - m_p.pressure) / m_p.pressure;
-      const bool axial_ok = m_p.axial == axial_control::fixed || axial_error <= m_p.axial_tolerance;
       // A servo-controlled confinement holds P only as well as its control: wait until it does.
-      const bool radial_ok = m_confinement.holds_pressure(m_sim, m_p.axial_tolerance);
-      if (balanced && axial_ok && radial_ok) return true;
-      if (m_sim.time() > t_limit)
-        throw convergence_error("granulartriax::triaxial" + label_suffix() + ": no equilibrium " +
-                                std::to_string(m_p.max_hold_time) +
-                                " s after the confinement ramp: unbalanced-force ratio " +
-                                std::to_string(r.unbalanced_force_ratio) +
-                                " (bound equilibrium_ratio = " + std::to_string(m_p.equilibrium_ratio) +
-                                "), axial stress off P by " + std::to_string(100 * axial_error) +
-                                " % (bound axial_tolerance = " + std::to_string(100 * m_p.axial_tolerance) +
-                                " %), applied pressure " + std::to_string(r.applied_pressure) + " Pa");
-      return false;
+      return criterion.reached(r, area(), m_confinement.holds_pressure(m_sim, m_p.axial_tolerance),
+                               m_sim.time(), t_limit, "granulartriax::triaxial" + label_suffix());
     };
     // Several steps at a time (steps_before_look()) unless a servo acts after every step.
     const bool servo = m_p.axial == axial_control::isotropic || Confinement::follows_every_step;
@@ -299,19 +273,17 @@ public:
   /// Moves the top platen down at loading_rate x rate_scale until the stroke is reached, the
   /// bottom platen fixed, neither rotating; snapshots at the snapshot strokes.
   void shear() {
-    const warnings_at_exit take_warnings{*this};
+    const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::shear, "shear");
     const stage_clock timing(m_timings, m_sim, stage::shear);
     const real v = m_p.loading_rate * m_p.rate_scale;
     const real dt = m_sim.time_step();
     const auto every = std::max<std::size_t>(
         1, static_cast<std::size_t>(m_p.stroke / v / dt / static_cast<real>(m_p.records_per_stage)));
-    std::vector<real> pending = m_p.snapshot_strokes;
-    std::sort(pending.begin(), pending.end());
+    const shear_schedule schedule(v, dt, m_p.stroke, m_p.snapshot_strokes);
     std::size_t& next = m_s.snapshot_next;
     auto snapshots_due = [&](real stroke) {
-      while (next < pending.size() && stroke >= pending[next] - 0.25 * v * dt)
-        write_snapshot(pending[next++]);
+      schedule.write_due(stroke, next, [this](real s) { write_snapshot(s); });
     };
     if (!m_s.loop_started) {
       open_recorder(true);
@@ -326,25 +298,18 @@ public:
       m_s.loop_started = true;
     }
     // Several steps at a time (steps_before_look()), all of them short of the next snapshot and
-    // of the end: 2 steps short of where the stroke, growing by v dt a step, would reach them.
-    // One at a time when the confinement follows every step.
-    const auto steps_short_of = [&](real target) {
-      const real left = std::floor((target - (m_s.top0 - m_sim.plane(top_platen).point.z())) / (v * dt)) - 2;
-      return left >= 1 ? static_cast<std::size_t>(std::min<real>(left, 1e9)) : std::size_t(1);
-    };
+    // of the end (shear_schedule); one at a time when the confinement follows every step.
     m_sim.reset_peak_overlap();
     for (;;) {
       std::size_t steps = 1;
-      if (!Confinement::follows_every_step) {
-        steps = steps_short_of(m_p.stroke - 0.5 * v * dt);
-        if (next < pending.size()) steps = std::min(steps, steps_short_of(pending[next] - 0.25 * v * dt));
-        steps = steps_before_look(every, steps);
-      }
+      if (!Confinement::follows_every_step)
+        steps = steps_before_look(
+            every, schedule.steps_before_event(m_s.top0 - m_sim.plane(top_platen).point.z(), next));
       m_sim.run(steps);
       note_overlap();
       m_confinement.after_steps(m_sim);
       const real stroke = m_s.top0 - m_sim.plane(top_platen).point.z();
-      const bool end = stroke >= m_p.stroke - 0.5 * v * dt;
+      const bool end = schedule.at_end(stroke);
       if (m_sim.step_count() % every == 0 || end) {
         const record_row& r = record(stage::shear, v);
         m_s.summary.max_inertial_number = std::max(m_s.summary.max_inertial_number, r.inertial_number);
@@ -361,7 +326,7 @@ public:
       snapshots_due(stroke);
       checkpoint_point();
     }
-    while (next < pending.size()) write_snapshot(pending[next++]);  // those at the full stroke
+    schedule.write_rest(next, [this](real s) { write_snapshot(s); });  // those at the full stroke
     m_sim.plane(top_platen).velocity = vec3::Zero();
     m_s.at = stage::done;
     m_s.loop_started = false;
@@ -503,28 +468,22 @@ private:
     settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
     const real top = m_sim.plane(top_platen).point.z();  // the platen stays where it was laid
     m_s.summary.initial_height = top - m_p.specimen.z_bottom;
-    const real R = m_p.specimen.mould_radius;
-    m_s.summary.packing_fraction = packing_fraction_in(s, R, m_s.summary.initial_height);
-    if (!m_p.output_dir.empty()) {
-      const std::string path = file("consolidated.csv");
-      io::write_snapshot_csv(path, io::snapshot_of(s),
-                             "consolidated specimen" + label_suffix() +
-                                 ": platens at z = " + std::to_string(m_p.specimen.z_bottom) + " and " +
-                                 std::to_string(top) + " m, mould radius " + std::to_string(R) + " m");
-      m_s.summary.files.push_back(path);
-    }
+    m_s.summary.packing_fraction =
+        packing_fraction_in(s, m_p.specimen.mould_radius, m_s.summary.initial_height);
+    if (!m_p.output_dir.empty())
+      m_s.summary.files.push_back(
+          write_consolidated(file("consolidated.csv"), s, m_p.specimen, top, label_suffix()));
     m_s.at = stage::membrane;
     report(stage::consolidate, 1);
   }
 
-  /// Sets the top platen's speed from the axial stress error: v = v_max clamp(e / (band P A)),
-  /// upwards when the specimen pushes harder than `pressure` asks.
+  /// Sets the top platen's speed from the axial stress error (axial_servo_speed), upwards when the
+  /// specimen pushes harder than `pressure` [Pa] asks.
   void servo_top_platen(real pressure) {
-    const real target = pressure * area();
-    const real error = m_sim.plane_load(top_platen).force.z() - target;
-    const real band = m_p.platen_servo_band * m_p.pressure * area();
     m_sim.plane(top_platen).velocity =
-        vec3(0, 0, m_p.platen_max_speed * std::clamp(error / band, real(-1), real(1)));
+        vec3(0, 0,
+             axial_servo_speed(m_sim.plane_load(top_platen).force.z(), pressure * area(),
+                               m_p.platen_servo_band * m_p.pressure * area(), m_p.platen_max_speed));
   }
 
   /// Creates record.csv (`listed`: and adds it to the summary's files).
@@ -534,19 +493,6 @@ private:
       if (listed) m_s.summary.files.push_back(m_recorder.path());
     }
   }
-
-  /// The simulation's warnings (a coarse time step) into the summary, each once.
-  void take_simulation_warnings() {
-    auto& list = m_s.summary.warnings;
-    for (const auto& w : m_sim.warnings())
-      if (std::find(list.begin(), list.end(), w) == list.end()) list.push_back(w);
-  }
-  /// Takes the simulation's warnings when a stage ends, normally or by an exception: the tool runs
-  /// the stages one by one, then prints the summary's warnings.
-  struct warnings_at_exit {
-    triaxial_protocol& protocol;
-    ~warnings_at_exit() { protocol.take_simulation_warnings(); }
-  };
 
   /// Called at the end of every step of a stage's loop: a checkpoint when one is due or a stop
   /// was asked for (then interrupted_error).
@@ -592,13 +538,12 @@ private:
 
   void report(stage at, real fraction) {
     if (!m_progress) return;
-    progress_info i;
-    i.at = at;
-    i.fraction = fraction;
-    i.time = m_sim.time();
-    i.stroke = m_s.rows.empty() ? 0 : m_s.rows.back().stroke;
-    i.row = m_s.rows.empty() ? nullptr : &m_s.rows.back();
-    m_progress(i);
+    const record_row* last = m_s.rows.empty() ? nullptr : &m_s.rows.back();
+    m_progress({.at = at,
+                .fraction = fraction,
+                .time = m_sim.time(),
+                .stroke = last ? last->stroke : 0,
+                .row = last});
   }
 
   /// The snapshot files at `stroke` [m] and a row of membrane_balance.csv (with its header at the
