@@ -44,7 +44,8 @@ TEST_CASE("shear_schedule writes the snapshots in stroke order, each once") {
   CHECK(next == 3);
 }
 
-TEST_CASE("confine_equilibrium: balanced, the axial stress at P under the servo, else an error past the limit") {
+TEST_CASE(
+    "confine_equilibrium: balanced, the axial stress at P under the servo, else an error past the limit") {
   const triaxial::confine_equilibrium c{.pressure = 1e5,
                                         .equilibrium_ratio = 0.01,
                                         .axial_tolerance = 0.02,
