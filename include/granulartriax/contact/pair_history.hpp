@@ -2,6 +2,7 @@
 // The contact history of the pairs of a neighbour list, carried over the list's rebuilds pair by pair.
 #pragma once
 
+#include <granulartriax/core/assert.hpp>
 #include <granulartriax/core/binary_stream.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/neighbour/concepts.hpp>
@@ -16,7 +17,8 @@ namespace granulartriax::contact {
 
 /// The contact history of the pairs of a neighbour list: history_size() reals per entry of the
 /// list, laid out as its entries and oriented from the row's particle i to its neighbour j (the
-/// pair kernels read and update them through data()). It keeps a copy of the rows (offsets,
+/// pair kernels read and update them through data()), in the contact law's units (Mindlin's
+/// tangential spring: a displacement [m]). It keeps a copy of the rows (offsets,
 /// neighbours) its values are laid out for: follow() finds each pair of a rebuilt list there,
 /// whatever the list did with its own rows.
 class pair_history {
@@ -67,6 +69,8 @@ public:
   /// positions (the list's save() takes the values beside it): a checkpoint holds both.
   template <neighbour::NeighbourList List>
   void save(binary_writer& w, const List& list) const {
+    GRANULARTRIAX_ASSERT(m_values.size() == list.neighbours.size() * m_history_size,
+                         "pair_history::save: the history is laid out for other rows than the list's");
     list.save(w, m_history_size, m_values);
   }
 

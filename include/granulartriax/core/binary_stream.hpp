@@ -7,6 +7,7 @@
 #include <granulartriax/core/types.hpp>
 
 #include <bit>
+#include <concepts>
 #include <cstdint>
 #include <cstring>
 #include <string>
@@ -65,7 +66,10 @@ class binary_reader {
 public:
   binary_reader(std::string_view bytes, std::string source) : m_bytes(bytes), m_source(std::move(source)) {}
   /// The reader views the bytes it is given: a temporary string would be gone before the reading.
-  binary_reader(std::string&& bytes, std::string source) = delete;
+  /// (A template, so that a string literal still takes the string_view constructor.)
+  template <class S>
+  requires std::same_as<S, std::string> binary_reader(S&& bytes, std::string source)
+  = delete;
 
   template <class T>
   [[nodiscard]] T get(const char* field) {

@@ -83,8 +83,8 @@ public:
     return !built_for(s) || moved_beyond_half_skin(s, 0, s.size()) > 0;
   }
 
-  /// Rebuilds from the current positions (what is kept per entry beside the list follows the new
-  /// rows by itself: contact::pair_history::follow()).
+  /// Rebuilds from the current positions. What is kept per entry beside the list is laid out for
+  /// the old rows: its owner lays it out again after every build (contact::pair_history::follow()).
   void build(const storage::particle_store& s) {
     m_grid.build(s, m_skin);
     const std::size_t n = s.size();

@@ -114,7 +114,7 @@ public:
   [[nodiscard]] const neighbour_list& neighbours() const noexcept { return m_list; }
   /// The contact history of the pairs of neighbours(), history_size reals per entry, laid out as
   /// its entries.
-  [[nodiscard]] const contact::pair_history& contact_history() const noexcept { return m_history; }
+  [[nodiscard]] const contact::pair_history& contact_history() const noexcept { return m_pair_history; }
 
   /// Adds a particle (before or between runs; the neighbour list is rebuilt).
   index_t add_particle(const storage::particle_init& p) {
@@ -203,8 +203,8 @@ public:
     m_skin = m_params.skin > 0 ? m_params.skin : 0.3 * smallest_radius();
     m_list = neighbour_list(m_skin);
     m_list.build(m_store);
-    m_history = contact::pair_history(history_size);
-    m_history.follow(m_list);
+    m_pair_history = contact::pair_history(history_size);
+    m_pair_history.follow(m_list);
     m_rebuilds_since_sort = 0;
     m_walls.reset_histories(m_store.size());
     allocate_work_buffers();
@@ -276,7 +276,7 @@ public:
     w.put(m_pair_stats);
     w.put(m_wall_stats);
     // Not prepared (particles or walls added since): the next step builds the list afresh.
-    if (m_prepared) m_history.save(w, m_list);
+    if (m_prepared) m_pair_history.save(w, m_list);
   }
 
   /// Replaces the state by what save_state() wrote; the next step() continues exactly as the
@@ -316,7 +316,7 @@ public:
     m_pair_stats = pair_stats;
     m_wall_stats = wall_stats;
     m_list = std::move(list);
-    m_history = std::move(history);
+    m_pair_history = std::move(history);
     m_time = time;
     m_step = step;
     m_rebuilds_since_sort = since_sort;
@@ -443,10 +443,10 @@ private:
       m_rebuilds_since_sort = 0;
       resort();
       m_list.build(m_store);
-      m_history.follow(m_list, &m_sort.permutation());
+      m_pair_history.follow(m_list, &m_sort.permutation());
     } else {
       m_list.build(m_store);
-      m_history.follow(m_list);
+      m_pair_history.follow(m_list);
     }
     m_plan.update(m_list, m_store.size());
     build_wall_lists();
@@ -494,7 +494,7 @@ private:
   integrator m_integrator;
   storage::particle_store m_store;
   neighbour_list m_list;
-  contact::pair_history m_history{history_size};  // the contact history of m_list's pairs
+  contact::pair_history m_pair_history{history_size};  // the contact history of m_list's pairs
   wall_set m_walls{history_size};
   thread_plan m_plan;
   force_buffers m_buffers;

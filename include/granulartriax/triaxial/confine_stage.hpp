@@ -32,9 +32,9 @@ struct confine_equilibrium {
     return std::abs(r.top_force / area - pressure) / pressure;
   }
 
-  /// Whether the row shows the specimen in equilibrium: unbalanced-force ratio <=
-  /// equilibrium_ratio, the axial stress within axial_tolerance of P when the isotropic servo
-  /// holds it, and `radial_ok` (the policy holding P as well as its control allows). Throws
+  /// Whether the row shows the specimen in equilibrium (`area` [m^2] the specimen's cross-section):
+  /// unbalanced-force ratio <= equilibrium_ratio, the axial stress within axial_tolerance of P when the
+  /// isotropic servo holds it, and `radial_ok` (the policy holding P as well as its control allows). Throws
   /// convergence_error, with every bound and value, when `time` [s] is past `time_limit` [s] and
   /// it is not; `who` names the test.
   [[nodiscard]] bool reached(const record_row& r, real area, bool radial_ok, real time, real time_limit,

@@ -76,8 +76,8 @@ void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id p
 }
 
 /// Writes the consolidated specimen `s` to the snapshot CSV `path`, the platens at sp.z_bottom and
-/// `top` [m] and the mould radius in its comment (`label`: the test's, in parentheses), and returns
-/// `path`.
+/// `top` [m] and the mould radius in its comment, `label` right after "consolidated specimen" (the
+/// protocol's label_suffix(): " (name)" or empty), and returns `path`.
 inline std::string write_consolidated(const std::string& path, const storage::particle_store& s,
                                       const specimen_params& sp, real top, const std::string& label) {
   io::write_snapshot_csv(path, io::snapshot_of(s),

@@ -30,8 +30,8 @@ struct built_membrane {
   std::size_t bonds = 0;
 };
 
-/// Removes the mould and builds the membrane of `Membrane` (by default hexagonal close packing of
-/// radius-`particle_radius` [m] particles) on the cylinder just outside the mould or the outermost
+/// Removes the mould and builds the membrane of `Membrane` (the protocol's default: hexagonal close
+/// packing) of radius-`particle_radius` [m] particles on the cylinder just outside the mould or the outermost
 /// grain of specimen `sp`, whichever is larger, from the bottom platen to the top one; bonds it
 /// with `law` into `bonds` and clamps its end rings to the platens `bottom` and `top`.
 template <membrane::CylinderMembraneBuilder Membrane, class Sim, class BondLaw>

@@ -1,16 +1,14 @@
 // SPDX-License-Identifier: MIT
-// What a stage of the triaxial protocol leaves behind when it ends, normally or by an exception:
-// stage_clock, its wall time and steps by phase; stage_warnings, the simulation's warnings.
+// stage_clock: times one stage of the triaxial protocol, wall time and steps by phase, from its
+// construction to its destruction (an exception included).
 #pragma once
 
 #include <granulartriax/simulation/step_profile.hpp>
 #include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
 
-#include <algorithm>
 #include <chrono>
 #include <exception>
-#include <string>
 #include <utility>
 #include <vector>
 
@@ -46,27 +44,6 @@ private:
   std::chrono::steady_clock::time_point m_start;
   granulartriax::simulation::step_profile m_profile;
   int m_exceptions;
-};
-
-/// Adds the simulation's warnings (a coarse time step) to `out`, each once, when it goes out of
-/// scope: the tool runs the stages one by one, then prints the summary's warnings.
-template <class Sim>
-class stage_warnings {
-public:
-  stage_warnings(std::vector<std::string>& out, const Sim& sim) : m_out(out), m_sim(sim) {}
-  stage_warnings(const stage_warnings&) = delete;
-  stage_warnings& operator=(const stage_warnings&) = delete;
-  ~stage_warnings() {
-    try {
-      for (const auto& w : m_sim.warnings())
-        if (std::find(m_out.begin(), m_out.end(), w) == m_out.end()) m_out.push_back(w);
-    } catch (...) {  // as stage_clock: a report never replaces the error that ends a stage
-    }
-  }
-
-private:
-  std::vector<std::string>& m_out;
-  const Sim& m_sim;
 };
 
 }  // namespace granulartriax::triaxial

@@ -30,6 +30,7 @@
 #include <granulartriax/triaxial/snapshot_files.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
 #include <granulartriax/triaxial/stage_clock.hpp>
+#include <granulartriax/triaxial/stage_warnings.hpp>
 
 #include <algorithm>
 #include <chrono>

@@ -202,7 +202,9 @@ force_times simulation<Policies>::compute_forces(bool finish_step, bool drift_ah
           finished = b;
         }
       };
-      contact::pair_forces(p, m_list, m_history.data(), m_materials, m_law, dt, lo, hi, ring, pair_stats,
+      GRANULARTRIAX_ASSERT(m_pair_history.size() == m_list.neighbours.size() * history_size,
+                           "the pair history is laid out for the list's rows (pair_history::follow())");
+      contact::pair_forces(p, m_list, m_pair_history.data(), m_materials, m_law, dt, lo, hi, ring, pair_stats,
                            finish_below);
       finish_below(touched_hi);
       m_buffers.pair_stats[k] = pair_stats;
