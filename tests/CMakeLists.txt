@@ -11,7 +11,10 @@ target_include_directories(granulartriax_test_main PUBLIC ${CMAKE_CURRENT_SOURCE
 target_compile_options(granulartriax_test_main PUBLIC
   -include ${CMAKE_CURRENT_SOURCE_DIR}/support/test_assert.hpp)
 
-# One executable per folder of test files; each TEST_CASE becomes a ctest test.
+# One executable per folder of test files; each TEST_CASE becomes a ctest test. `-w NoTests`: a
+# ctest test whose name matches no TEST_CASE fails instead of passing with nothing run (ctest cuts
+# a name at each ';' into two that match nothing; a '[' in a name, which CMake's lists group up to
+# the next ']', swallows the names that follow it into one).
 function(granulartriax_add_test_folder folder)
   cmake_parse_arguments(ARG "" "LABEL" "LIBRARIES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
@@ -21,7 +24,7 @@ function(granulartriax_add_test_folder folder)
   string(REPLACE "/" "_" name "test_${folder}")
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE granulartriax_test_main ${ARG_LIBRARIES})
-  catch_discover_tests(${name} TEST_PREFIX "${folder}: " PROPERTIES LABELS "${ARG_LABEL}"
+  catch_discover_tests(${name} TEST_PREFIX "${folder}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "${ARG_LABEL}"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
@@ -46,7 +49,7 @@ function(granulartriax_add_native_test name source prefix)
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE granulartriax_test_main)
   target_compile_options(${name} PRIVATE -march=native -Wno-maybe-uninitialized ${ARGN})
-  catch_discover_tests(${name} TEST_PREFIX "${prefix}: " PROPERTIES LABELS "unit"
+  catch_discover_tests(${name} TEST_PREFIX "${prefix}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "unit"
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 # The lane kernels once more, compiled for this machine's widest vectors (8 lanes, the load

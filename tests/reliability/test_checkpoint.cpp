@@ -175,7 +175,7 @@ TEST_CASE(
   fs::remove_all(dir);
 }
 
-TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoints; a failed resume leaves "
+TEST_CASE("triaxial test: a new run refuses a folder of another run's checkpoints, a failed resume leaves "
           "the test unusable",
           "[checkpoint][triaxial]") {
   const fs::path dir = fresh_dir("earlier");

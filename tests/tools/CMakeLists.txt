@@ -22,5 +22,5 @@ target_compile_definitions(test_tools PRIVATE
   "GRANULARTRIAX_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\""
   GRANULARTRIAX_TOOL_HAS_STRAIN=${_gt_tool_has_strain})
 add_dependencies(test_tools granulartriax_tool)
-catch_discover_tests(test_tools TEST_PREFIX "tools: " PROPERTIES LABELS tools
+catch_discover_tests(test_tools TEST_PREFIX "tools: " EXTRA_ARGS -w NoTests PROPERTIES LABELS tools
                      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

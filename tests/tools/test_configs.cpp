@@ -88,7 +88,7 @@ TEST_CASE("run: the example configs of the paper's five specimens are the preset
   }
 }
 
-TEST_CASE("run: the example configs run, shrunk by --set; their settings and commit in run_summary.toml") {
+TEST_CASE("run: the example configs run, shrunk by --set, their settings and commit in run_summary.toml") {
   for (const auto& name : tool::paper_specimens()) {
     INFO(name);
     const toml::table t = run_tiny(example(name + ".toml"), name);
@@ -97,7 +97,7 @@ TEST_CASE("run: the example configs run, shrunk by --set; their settings and com
   }
 }
 
-TEST_CASE("run: the custom layered example runs; report writes results.md from its run_summary.toml",
+TEST_CASE("run: the custom layered example runs, report writes results.md from its run_summary.toml",
           "[report]") {
   const toml::table t = run_tiny(example("layered_custom.toml"), "layered");
   CHECK(t["settings"]["confine"]["pressure"].value<double>() == 50e3);

@@ -206,7 +206,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "resume: a corrupt newest checkpoint is reported and the previous one is used; none good is refused") {
+    "resume: a corrupt newest checkpoint is reported and the previous one is used, none good is refused") {
   (void)reference();
   const fs::path dir = scratch() / "corrupt";
   const process p =
@@ -265,7 +265,7 @@ TEST_CASE("resume: a full disk stops the run with a clear error and keeps the la
   require_same_as_reference(dir);
 }
 
-TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with the path; nothing to resume is "
+TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with the path, nothing to resume is "
           "refused") {
   const fs::path dir = scratch() / "blocked";
   fs::create_directories(dir);

@@ -7,7 +7,8 @@
 using granulartriax::engineering;
 using granulartriax::significant;
 
-TEST_CASE("engineering: SI prefixes put the mantissa in [1, 1000)", "[core][engineering]") {
+TEST_CASE("engineering: SI prefixes put the mantissa between 1 (included) and 1000 (excluded)",
+          "[core][engineering]") {
   CHECK(engineering(0.000001, "s") == "1 µs");
   CHECK(engineering(1.5247e-6, "s") == "1.525 µs");
   CHECK(engineering(6.1e-7, "s") == "610 ns");
