@@ -115,8 +115,9 @@ TEST_CASE("run: the custom layered example runs, report writes results.md from i
   CHECK(md.find("packing fraction (paper: 0.60)") != std::string::npos);
   const auto grains = *t["result"]["grains"].value<long long>();
   const auto packing = *t["result"]["packing_fraction"].value<double>();
+  const auto bulk = *t["result"]["bulk_packing_fraction"].value<double>();
   CHECK(md.find("| layered | " + std::to_string(grains) + " | ") != std::string::npos);
-  CHECK(md.find(tool::format(" | %.3f | ", packing)) != std::string::npos);
+  CHECK(md.find(tool::format(" | %.3f | %.3f | ", packing, bulk)) != std::string::npos);
   CHECK(md.find("Table 2, mean |E_zx|") != std::string::npos);
 #endif
 }

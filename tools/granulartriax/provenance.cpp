@@ -32,7 +32,9 @@ void write_run_summary(const std::string& folder, const run_config& c, const run
   t += "time_step = " + show_real(s.time_step) + "  # [s]\n";
   t += "initial_height = " + show_real(s.initial_height) + "  # h0 [m]\n";
   t += "initial_radius = " + show_real(s.initial_radius) + "  # r0 [m]\n";
-  t += "packing_fraction = " + show_real(s.packing_fraction) + "\n";
+  t += "packing_fraction = " + show_real(s.packing_fraction) + "  # grain volume / (pi R^2 h0)\n";
+  t += "bulk_packing_fraction = " + show_real(s.bulk_packing_fraction) +
+       "  # 2 mean diameters inside the walls\n";
   t += "mean_diameter = " + show_real(s.mean_diameter) + "  # [m]\n";
   t += "peak_deviatoric_load = " + show_real(s.peak_deviatoric_load) + "  # [N]\n";
   t += "final_stroke = " + show_real(last.stroke) + "  # [m]\n";

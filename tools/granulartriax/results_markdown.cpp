@@ -120,10 +120,11 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
   }
 
   md +=
-      format("\n| specimen | grains | h0 [mm] | packing fraction (paper: %.2f) | peak deviatoric load [N] | "
+      format("\n| specimen | grains | h0 [mm] | packing fraction (paper: %.2f) | in the bulk | peak "
+             "deviatoric load [N] | "
              "q at the "
              "end [kPa] | volumetric strain at the end | membrane pressure from the contacts, start → end of "
-             "shearing (paper: within %g %%) |\n|---|---|---|---|---|---|---|---|\n",
+             "shearing (paper: within %g %%) |\n|---|---|---|---|---|---|---|---|---|\n",
              paper_packing_fraction, paper_confinement_tolerance_percent);
   for (std::size_t k = 0; k < tests.size(); ++k) {
     const auto& s = summaries[k];
@@ -134,8 +135,8 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
                            tests[k].confinement.back().second, tests[k].confinement.back().first);
     md += "| " + tests[k].name + " | " + or_dash(r("grains"), "%.0f") + " | " +
           or_dash(r("initial_height"), "%.2f", 1e3) + " | " + or_dash(r("packing_fraction"), "%.3f") + " | " +
-          or_dash(r("peak_deviatoric_load"), "%.1f") + " | " +
-          or_dash(r("final_deviatoric_stress"), "%.1f", 1e-3) + " | " +
+          or_dash(r("bulk_packing_fraction"), "%.3f") + " | " + or_dash(r("peak_deviatoric_load"), "%.1f") +
+          " | " + or_dash(r("final_deviatoric_stress"), "%.1f", 1e-3) + " | " +
           or_dash(r("final_volumetric_strain"), "%.4f") + " | " + confinement + " |\n";
   }
   md += "\n" + table_2;

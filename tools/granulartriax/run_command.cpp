@@ -215,9 +215,9 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
         else
           test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
         const auto& s = test.summary();
-        display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f, dt = %.3g s",
+        display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f (bulk %.3f), dt = %.3g s",
                                r.label.c_str(), s.grains, 1e3 * s.initial_height, s.packing_fraction,
-                               s.time_step));
+                               s.bulk_packing_fraction, s.time_step));
       }
       if (test.current_stage() == triaxial::stage::membrane) {
         test.build_membrane();
@@ -297,13 +297,15 @@ std::string config_text(const std::string& path) {
 void print_result(std::ostream& out, const job_result& r) {
   const auto& s = r.summary;
   out << format(
-      "%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f; peak deviatoric load "
+      "%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f (bulk %.3f); peak "
+      "deviatoric load "
       "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; peak overlap %.3g "
       "of "
       "the smaller radius; wall time %s\n",
       r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
-      s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain,
-      s.max_inertial_number, s.peak_overlap_ratio, duration_text(r.wall_seconds).c_str());
+      s.bulk_packing_fraction, s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress,
+      r.last.volumetric_strain, s.max_inertial_number, s.peak_overlap_ratio,
+      duration_text(r.wall_seconds).c_str());
   out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
 }
 
@@ -476,7 +478,9 @@ command add_paper_command(CLI::App& parent) {
               throw_interrupted(results);
             }
             std::string csv =
-                "specimen,grains,membrane_particles,initial_height,packing_fraction,peak_deviatoric_load,"
+                "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"
+                "peak_deviatoric_"
+                "load,"
                 "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
                 "seconds,"
                 "status\n";
@@ -490,10 +494,11 @@ command add_paper_command(CLI::App& parent) {
                 if (!r.timings.empty())
                   out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
               }
-              csv += format("%s,%zu,%zu,%.9g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
+              csv += format("%s,%zu,%zu,%.9g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
                             r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
-                            r.summary.packing_fraction, r.summary.peak_deviatoric_load,
-                            r.last.deviatoric_stress, r.last.volumetric_strain, r.summary.max_inertial_number,
+                            r.summary.packing_fraction, r.summary.bulk_packing_fraction,
+                            r.summary.peak_deviatoric_load, r.last.deviatoric_stress,
+                            r.last.volumetric_strain, r.summary.max_inertial_number,
                             r.summary.peak_overlap_ratio, r.wall_seconds, r.ok ? "ok" : "failed");
             }
             std::filesystem::create_directories(o->output);

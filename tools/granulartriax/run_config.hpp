@@ -210,6 +210,10 @@ inline const std::vector<config_key>& config_keys() {
         [](run_config& r) -> real& { return r.test.pour.min_time; }, check::non_negative));
     k.push_back(real_key("consolidate.max_time", "s", "error when not settled by then",
                          [](run_config& r) -> real& { return r.test.pour.max_time; }));
+    k.push_back(real_key("consolidate.pour_friction_scale", "-",
+                         "multiplies the grains' friction in the pour (densification; 0: frictionless); "
+                         "Table 1 is restored before the top platen is laid",
+                         [](run_config& r) -> real& { return r.test.pour_friction_scale; }));
     k.push_back(real_key("membrane.particle_radius", "m", "r_m, at most a third of the smallest bead radius",
                          [](run_config& r) -> real& { return r.test.membrane_particle_radius; }));
     k.push_back(real_key("membrane.normal_stiffness", "N/m", "bond k_n",

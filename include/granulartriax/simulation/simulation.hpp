@@ -109,6 +109,14 @@ public:
   [[nodiscard]] storage::particle_store& particles() noexcept { return m_store; }
   [[nodiscard]] const storage::particle_store& particles() const noexcept { return m_store; }
   [[nodiscard]] const material::material_table& materials() const noexcept { return m_materials; }
+  /// Replaces the contact properties of the material pair (a, b) from the next step on
+  /// (material_table::set_pair; the kernels read the table every step): a pour with lowered
+  /// friction restores Table 1 this way. Not part of save_state(): like a hook, whoever changes
+  /// them changes them again before load_state().
+  void set_pair_properties(material::material_id a, material::material_id b,
+                           const material::pair_properties& p) {
+    m_materials.set_pair(a, b, p);
+  }
   [[nodiscard]] const simulation_params& params() const noexcept { return m_params; }
   [[nodiscard]] const contact_law& law() const noexcept { return m_law; }
   [[nodiscard]] const neighbour_list& neighbours() const noexcept { return m_list; }

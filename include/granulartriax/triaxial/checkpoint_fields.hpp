@@ -94,8 +94,8 @@ inline void write_summary(binary_writer& w, const triaxial_summary& m) {
   w.put<std::uint64_t>(m.grains);
   w.put<std::uint64_t>(m.membrane_particles);
   w.put<std::uint64_t>(m.bonds);
-  for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.mean_diameter,
-                 m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
+  for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.bulk_packing_fraction,
+                 m.mean_diameter, m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
     w.put(x);
   for (const auto* list : {&m.warnings, &m.files}) {
     w.put<std::uint64_t>(list->size());
@@ -107,8 +107,9 @@ inline void write_summary(binary_writer& w, const triaxial_summary& m) {
   m.grains = r.get<std::uint64_t>("summary");
   m.membrane_particles = r.get<std::uint64_t>("summary");
   m.bonds = r.get<std::uint64_t>("summary");
-  for (real* x : {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.mean_diameter,
-                  &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
+  for (real* x :
+       {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.bulk_packing_fraction,
+        &m.mean_diameter, &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
     *x = r.get<real>("summary");
   for (auto* list : {&m.warnings, &m.files}) {
     const auto n = r.get<std::uint64_t>("summary lists");
@@ -278,6 +279,7 @@ template <bond::DescribedBondLaw Bond>
     line(std::string(name) + ".max_time", c.max_time);
     line(std::string(name) + ".check_every", static_cast<double>(c.check_every));
   }
+  line("pour_friction_scale", p.pour_friction_scale);
   line("membrane_particle_radius", p.membrane_particle_radius);
   p.bond.for_each_parameter([&](const char* name, real v) { line(std::string("bond.") + name, v); });
   line("confinement", confinement_code);

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The pieces of the triaxial protocol's consolidation: a consolidated snapshot's grains checked
-// against the mould, the mould and the platens as walls, the specimen's packing fraction, and its
-// snapshot.
+// against the mould, the mould and the platens as walls, the pour's friction, and the specimen's
+// snapshot (its packing fraction: packing.hpp).
 #pragma once
 
 #include <granulartriax/core/error.hpp>
@@ -9,6 +9,8 @@
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/storage/particle_store.hpp>
+#include <granulartriax/triaxial/packing.hpp>
+#include <granulartriax/triaxial/parameters.hpp>
 #include <granulartriax/triaxial/specimen.hpp>
 
 #include <algorithm>
@@ -75,6 +77,34 @@ void lay_top_platen(Sim& sim, const specimen_params& sp, material::material_id p
                  .material = plate});
 }
 
+/// Sets the sliding and rolling friction of every pair of material `grain` in `sim` (with the
+/// grains and with the walls' materials) to `scale` times its value in `table` (Table 1), the
+/// restitution unchanged: the pour's densification (pour_friction_scale), and with scale 1 Table 1
+/// again.
+template <class Sim>
+void scale_grain_friction(Sim& sim, const material::material_table& table, material::material_id grain,
+                          real scale) {
+  for (std::size_t b = 0; b < table.size(); ++b) {
+    const auto other = static_cast<material::material_id>(b);
+    if (!table.pair_is_set(grain, other)) continue;
+    material::pair_properties p = table.pair(grain, other);
+    p.static_friction *= scale;
+    p.rolling_friction *= scale;
+    sim.set_pair_properties(grain, other, p);
+  }
+}
+
+/// The consolidated specimen `s` of `sp` under the top platen at `top` [m] into `m`: its height h0
+/// and its packing fractions, overall (grain volume over pi R^2 h0) and in the bulk (the cylinder
+/// 2 mean diameters inside the mould and the platens; m.mean_diameter set before).
+inline void measure_consolidated(triaxial_summary& m, const storage::particle_store& s,
+                                 const specimen_params& sp, real top) {
+  m.initial_height = top - sp.z_bottom;
+  m.packing_fraction = packing_fraction_in(s, sp.mould_radius, m.initial_height);
+  m.bulk_packing_fraction = bulk_packing_fraction(s, sp.centre_x, sp.centre_y, sp.mould_radius, sp.z_bottom,
+                                                  top, 2 * m.mean_diameter);
+}
+
 /// Writes the consolidated specimen `s` to the snapshot CSV `path`, the platens at sp.z_bottom and
 /// `top` [m] and the mould radius in its comment, `label` right after "consolidated specimen" (the
 /// protocol's label_suffix(): " (name)" or empty), and returns `path`.
@@ -92,14 +122,6 @@ inline std::string write_consolidated(const std::string& path, const storage::pa
   real d = 0;
   for (std::size_t i = 0; i < s.size(); ++i) d += 2 * s.radius[i];
   return d / static_cast<real>(s.size());
-}
-
-/// Volume of the particles of `s` over that of the mould of radius `R` [m] up to `height` [m].
-[[nodiscard]] inline real packing_fraction_in(const storage::particle_store& s, real R, real height) {
-  real volume = 0;
-  for (std::size_t i = 0; i < s.size(); ++i)
-    volume += 4.0 / 3.0 * std::numbers::pi_v<real> * std::pow(s.radius[i], 3);
-  return volume / (std::numbers::pi_v<real> * R * R * height);
 }
 
 }  // namespace granulartriax::triaxial

@@ -71,6 +71,11 @@ struct basic_triaxial_params {
   // consolidate: pour under gravity in the mould, then the top platen is laid on the specimen
   settle_criterion pour{.energy_ratio = 1e-4, .min_time = 0.1, .max_time = 3.0, .check_every = 200};
   settle_criterion platen_settle{.energy_ratio = 1e-4, .min_time = 0.01, .max_time = 1.0, .check_every = 200};
+  /// Densification: multiplies the grains' sliding and rolling friction (with each other and with
+  /// the walls) during the pour; Table 1 is restored before the top platen is laid and the
+  /// specimen settles again under it. 1: Table 1 throughout; 0: a frictionless deposition, the
+  /// densest a pour gives [-], in [0, 1].
+  real pour_friction_scale = 1;
 
   // membrane
   real membrane_particle_radius = 0.5e-3;  ///< r_m [m] (paper: a third of the smallest bead radius)
@@ -117,9 +122,12 @@ struct progress_info {
 struct triaxial_summary {
   std::size_t grains = 0, membrane_particles = 0, bonds = 0;
   real time_step = 0;
-  real initial_height = 0;        ///< h0, platen separation after consolidation [m]
-  real initial_radius = 0;        ///< r0 of the specimen (membrane inner surface) [m]
-  real packing_fraction = 0;      ///< grain volume / (pi r0^2 h0) [-]
+  real initial_height = 0;    ///< h0, platen separation after consolidation [m]
+  real initial_radius = 0;    ///< r0 of the specimen (membrane inner surface) [m]
+  real packing_fraction = 0;  ///< grain volume / (pi R^2 h0), R the mould's radius [-]
+  /// The solid fraction of the bulk: the cylinder 2 mean diameters inside the mould and the
+  /// platens (bulk_packing_fraction) [-]
+  real bulk_packing_fraction = 0;
   real mean_diameter = 0;         ///< [m]
   real max_inertial_number = 0;   ///< over the shear stage [-]
   real peak_deviatoric_load = 0;  ///< [N]

@@ -55,6 +55,9 @@ void validate_params(const basic_triaxial_params<Bond>& p, const std::vector<lay
     throw config_error(who + "max_hold_time must be at least hold_time, got " +
                        std::to_string(p.max_hold_time) + " s");
   if (p.time_step < 0) throw config_error(who + "time_step must be >= 0 (0: automatic)");
+  if (!(p.pour_friction_scale >= 0 && p.pour_friction_scale <= 1))
+    throw config_error(who + "pour_friction_scale must lie in [0, 1], got " +
+                       std::to_string(p.pour_friction_scale));
   if (p.records_per_stage == 0) throw config_error(who + "records_per_stage must be >= 1");
   if (p.stroke >= 0.9 * p.specimen.amount && p.specimen.basis == amount_basis::height)
     throw config_error(who + "stroke " + std::to_string(p.stroke) + " m would crush the specimen of height " +

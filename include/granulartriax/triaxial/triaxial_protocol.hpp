@@ -171,9 +171,10 @@ public:
   /// Whether this protocol continues a checkpoint.
   [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
 
-  /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour),
-  /// lays the top platen on its highest grain and lets it settle again (m_p.platen_settle).
-  /// Writes consolidated.csv, reusable through use_consolidated().
+  /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour; the
+  /// grains' friction times m_p.pour_friction_scale), restores Table 1, lays the top platen on the
+  /// highest grain and lets it settle again (m_p.platen_settle). Writes consolidated.csv, reusable
+  /// through use_consolidated().
   void consolidate() {
     const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::consolidate, "consolidate");
@@ -185,8 +186,11 @@ public:
       m_s.phase = consolidation::pour;
       m_s.settle_from = {m_sim.time(), m_sim.step_count()};
     }
-    if (m_s.phase == consolidation::pour)
+    if (m_s.phase == consolidation::pour) {
+      // (Resumed in the pour, the friction is lowered again: it is not in the simulation's state.)
+      scale_grain_friction(m_sim, m_paper.table, m_paper.glass, m_p.pour_friction_scale);
       settle(m_sim, m_p.pour, m_s.settle_from, [this] { checkpoint_point(); });
+    }
     finish_consolidation();
   }
 
@@ -462,15 +466,14 @@ private:
   void finish_consolidation() {
     const auto& s = m_sim.particles();
     if (m_s.phase != consolidation::platen) {
+      scale_grain_friction(m_sim, m_paper.table, m_paper.glass, 1);  // Table 1 from here on
       lay_top_platen(m_sim, m_p.specimen, m_paper.loading_plate);
       m_s.phase = consolidation::platen;
       m_s.settle_from = {m_sim.time(), m_sim.step_count()};
     }
     settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
     const real top = m_sim.plane(top_platen).point.z();  // the platen stays where it was laid
-    m_s.summary.initial_height = top - m_p.specimen.z_bottom;
-    m_s.summary.packing_fraction =
-        packing_fraction_in(s, m_p.specimen.mould_radius, m_s.summary.initial_height);
+    measure_consolidated(m_s.summary, s, m_p.specimen, top);
     if (!m_p.output_dir.empty())
       m_s.summary.files.push_back(
           write_consolidated(file("consolidated.csv"), s, m_p.specimen, top, label_suffix()));
