@@ -67,6 +67,7 @@ if(GRANULARTRIAX_HAS_MARCH_NATIVE AND NOT GRANULARTRIAX_NATIVE)
   target_compile_definitions(test_unit_contact_slip_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
   # The lane helpers of core/ too (largest_norm2 on 8 lanes, as the main job runs it).
   granulartriax_add_native_test(test_unit_core_native unit/core/test_lanes.cpp "unit/core (native)" -ffp-contract=off)
+  target_compile_definitions(test_unit_core_native PRIVATE GRANULARTRIAX_TEST_NO_CONTRACTION)
 endif()
 # And as the main job compiles them (-O3, multiply-adds contracted): the lanes then differ from
 # the scalar law by rounding, but the vector distance test (AVX-512) must still give the bits of

@@ -26,8 +26,9 @@ namespace granulartriax::triaxial {
 /// centre_y) between platens at `z_bottom` and `z_top` [m]: the solid fraction of the cylinder
 /// `margin` [m] inside the mould and both platens (analysis::packing_fraction, sampled at a
 /// twentieth of the smallest diameter). 0 when the margin leaves no region.
-[[nodiscard]] inline real bulk_packing_fraction(const storage::particle_store& s, real centre_x, real centre_y,
-                                                real R, real z_bottom, real z_top, real margin) {
+[[nodiscard]] inline real bulk_packing_fraction(const storage::particle_store& s, real centre_x,
+                                                real centre_y, real R, real z_bottom, real z_top,
+                                                real margin) {
   if (s.size() == 0 || !(R - margin > 0) || !(z_top - margin > z_bottom + margin)) return 0;
   const real r_min = *std::min_element(s.radius.begin(), s.radius.end());
   return analysis::packing_fraction(s,

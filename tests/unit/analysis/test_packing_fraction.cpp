@@ -34,7 +34,8 @@ std::pair<storage::particle_store, real> whole_spheres(const analysis::cylinder_
   for (int i = -6; i <= 6; ++i)
     for (int j = -6; j <= 6; ++j)
       for (int k = -6; k <= 6; ++k)
-        for (const auto& [offset, r] : {std::pair{vec3(0, 0, 0), 0.9e-3}, std::pair{vec3(0.5, 0.5, 0.5), 0.6e-3}}) {
+        for (const auto& [offset, r] :
+             {std::pair{vec3(0, 0, 0), 0.9e-3}, std::pair{vec3(0.5, 0.5, 0.5), 0.6e-3}}) {
           const vec3 x = a * (vec3(i, j, k) + offset);
           const real rho = std::hypot(x.x() - c.centre_x, x.y() - c.centre_y);
           const bool in = rho + r <= c.radius && x.z() - r >= c.z_min && x.z() + r <= c.z_max;
@@ -49,7 +50,8 @@ std::pair<storage::particle_store, real> whole_spheres(const analysis::cylinder_
 }  // namespace
 
 TEST_CASE("packing_fraction of whole spheres of two sizes is their volume over the region's") {
-  const analysis::cylinder_region c{.centre_x = 0.3e-3, .centre_y = -0.2e-3, .radius = 9e-3, .z_min = -7e-3, .z_max = 8e-3};
+  const analysis::cylinder_region c{
+      .centre_x = 0.3e-3, .centre_y = -0.2e-3, .radius = 9e-3, .z_min = -7e-3, .z_max = 8e-3};
   const auto [s, inside] = whole_spheres(c);
   const real exact = inside / (std::numbers::pi * c.radius * c.radius * (c.z_max - c.z_min));
   REQUIRE(exact > 0.2);  // hundreds of spheres inside

@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: MIT
-// core/lanes.hpp: largest_norm2 against a plain loop over every range.
+// core/lanes.hpp: largest_norm2 against a plain loop over every range, bit for bit where no
+// multiply-add is fused.
 #include <granulartriax/core/lanes.hpp>
+
+#include "bitwise.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -32,7 +37,10 @@ TEST_CASE("largest_norm2 is the largest squared length, or distance, over every 
         }
         const real got = largest_norm2(c[0].data(), c[1].data(), c[2].data(), from ? c[3].data() : nullptr,
                                        from ? c[4].data() : nullptr, from ? c[5].data() : nullptr, b, e);
-        wrong += got != expected;
+        // Bit for bit where no multiply-add is fused (test::bitwise); else each squared length is
+        // a sum of three products, fused differently in the lanes and here: within 4 ulp of it.
+        const real bound = test::bitwise ? 0 : 4 * std::numeric_limits<real>::epsilon() * expected;
+        wrong += !(std::abs(got - expected) <= bound);
         ++ranges;
       }
   CHECK(ranges == 2 * (n + 1) * (n + 2) / 2);

@@ -41,4 +41,3 @@ TEST_CASE("bulk_packing_fraction leaves the margin out, packing_fraction_in by h
   for (int k = 0; k < 10; ++k) ten.add({.position = vec3(0, 0, 3e-3 * k), .radius = 1e-3}, t);
   CHECK(triaxial::packing_fraction_in(ten, 5e-3, 10e-3) == Approx(40.0 / 750));
 }
-
