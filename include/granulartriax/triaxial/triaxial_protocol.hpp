@@ -171,10 +171,9 @@ public:
   /// Whether this protocol continues a checkpoint.
   [[nodiscard]] bool resumed() const noexcept { return m_resumed; }
 
-  /// Inserts the specimen in the mould, pours it under gravity and lets it settle (m_p.pour; the
-  /// grains' friction times m_p.pour_friction_scale), restores Table 1, lays the top platen on the
-  /// highest grain and lets it settle again (m_p.platen_settle). Writes consolidated.csv, reusable
-  /// through use_consolidated().
+  /// Pours the specimen into the mould under gravity until it settles (m_p.pour; the grains'
+  /// friction times m_p.pour_friction_scale), restores Table 1, lays the top platen on the highest
+  /// grain, settles again (m_p.platen_settle). Writes consolidated.csv, for use_consolidated().
   void consolidate() {
     const stage_warnings take_warnings(m_s.summary.warnings, m_sim);
     expect(stage::consolidate, "consolidate");
@@ -186,8 +185,7 @@ public:
       m_s.phase = consolidation::pour;
       m_s.settle_from = {m_sim.time(), m_sim.step_count()};
     }
-    if (m_s.phase == consolidation::pour) {
-      // (Resumed in the pour, the friction is lowered again: it is not in the simulation's state.)
+    if (m_s.phase == consolidation::pour) {  // (a resumed pour lowers it again: not in the state)
       scale_grain_friction(m_sim, m_paper.table, m_paper.glass, m_p.pour_friction_scale);
       settle(m_sim, m_p.pour, m_s.settle_from, [this] { checkpoint_point(); });
     }
@@ -249,15 +247,15 @@ public:
     const auto every =
         std::max<std::size_t>(1, static_cast<std::size_t>((m_p.ramp_time + m_p.hold_time) / dt /
                                                           static_cast<real>(m_p.records_per_stage)));
-    const auto criterion = confine_equilibrium::of(m_p);
     // Whether the record of this step shows the specimen in equilibrium.
     auto equilibrated = [&] {
       const record_row& r = record(stage::confine, 0);
       report(stage::confine, std::min<real>(1, (m_sim.time() - t0) / (m_p.ramp_time + m_p.hold_time)));
       if (m_sim.time() < t_ramp_end + m_p.hold_time) return false;
       // A servo-controlled confinement holds P only as well as its control: wait until it does.
-      return criterion.reached(r, area(), m_confinement.holds_pressure(m_sim, m_p.axial_tolerance),
-                               m_sim.time(), t_limit, "granulartriax::triaxial" + label_suffix());
+      return confine_equilibrium::of(m_p).reached(
+          r, area(), m_confinement.holds_pressure(m_sim, m_p.axial_tolerance), m_sim.time(), t_limit,
+          "granulartriax::triaxial" + label_suffix());
     };
     // Several steps at a time (steps_before_look()) unless a servo acts after every step.
     const bool servo = m_p.axial == axial_control::isotropic || Confinement::follows_every_step;

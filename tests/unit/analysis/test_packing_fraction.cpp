@@ -6,6 +6,8 @@
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/storage/particle_store.hpp>
 
+#include "whole_spheres.hpp"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -22,38 +24,12 @@ material::material_table one_material() {
   return t;
 }
 
-/// Spheres on a body-centred cubic lattice of cube 2 mm filling +-12 mm, radius 0.9 mm at the
-/// corners and 0.6 mm at the centres (none touch: corner to centre is sqrt(3) mm), kept where they
-/// lie wholly inside or wholly outside the cylinder `c`: then the solid fraction of `c` is exactly
-/// the volume of those inside over its own. Returns the store and that volume [m^3].
-std::pair<storage::particle_store, real> whole_spheres(const analysis::cylinder_region& c) {
-  const auto t = one_material();
-  storage::particle_store s;
-  real inside = 0;
-  const real a = 2e-3;
-  for (int i = -6; i <= 6; ++i)
-    for (int j = -6; j <= 6; ++j)
-      for (int k = -6; k <= 6; ++k)
-        for (const auto& [offset, r] :
-             {std::pair{vec3(0, 0, 0), 0.9e-3}, std::pair{vec3(0.5, 0.5, 0.5), 0.6e-3}}) {
-          const vec3 x = a * (vec3(i, j, k) + offset);
-          const real rho = std::hypot(x.x() - c.centre_x, x.y() - c.centre_y);
-          const bool in = rho + r <= c.radius && x.z() - r >= c.z_min && x.z() + r <= c.z_max;
-          const bool out = rho - r >= c.radius || x.z() + r <= c.z_min || x.z() - r >= c.z_max;
-          if (!in && !out) continue;
-          s.add({.position = x, .radius = r}, t);
-          if (in) inside += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-        }
-  return {std::move(s), inside};
-}
-
 }  // namespace
 
 TEST_CASE("packing_fraction of whole spheres of two sizes is their volume over the region's") {
   const analysis::cylinder_region c{
       .centre_x = 0.3e-3, .centre_y = -0.2e-3, .radius = 9e-3, .z_min = -7e-3, .z_max = 8e-3};
-  const auto [s, inside] = whole_spheres(c);
-  const real exact = inside / (std::numbers::pi * c.radius * c.radius * (c.z_max - c.z_min));
+  const auto [s, exact] = test::whole_spheres(c);
   REQUIRE(exact > 0.2);  // hundreds of spheres inside
   CHECK(analysis::packing_fraction(s, c, 0.6e-3 / 10) == Approx(exact).epsilon(3e-3));
 }
