@@ -14,9 +14,14 @@ target_compile_options(granulartriax_test_main PUBLIC
 # One executable per folder of test files; each TEST_CASE becomes a ctest test. `-w NoTests`: a
 # ctest test whose name matches no TEST_CASE fails instead of passing with nothing run (ctest cuts
 # a name at each ';' into two that match nothing; a '[' in a name, which CMake's lists group up to
-# the next ']', swallows the names that follow it into one).
+# the next ']', swallows the names that follow it into one). COST: ctest -j starts the costlier
+# tests first (a fresh build has no timings of its own yet), so that a long one runs beside the
+# short ones instead of after them.
 function(granulartriax_add_test_folder folder)
-  cmake_parse_arguments(ARG "" "LABEL" "LIBRARIES" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL;COST" "LIBRARIES" ${ARGN})
+  if(NOT ARG_COST)
+    set(ARG_COST 0)
+  endif()
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   if(NOT sources)
     return()
@@ -24,8 +29,8 @@ function(granulartriax_add_test_folder folder)
   string(REPLACE "/" "_" name "test_${folder}")
   add_executable(${name} ${sources})
   target_link_libraries(${name} PRIVATE granulartriax_test_main ${ARG_LIBRARIES})
-  catch_discover_tests(${name} TEST_PREFIX "${folder}: " EXTRA_ARGS -w NoTests PROPERTIES LABELS "${ARG_LABEL}"
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  catch_discover_tests(${name} TEST_PREFIX "${folder}: " EXTRA_ARGS -w NoTests
+                       PROPERTIES LABELS "${ARG_LABEL}" COST ${ARG_COST} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
 file(GLOB unit_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}
@@ -90,8 +95,9 @@ target_compile_definitions(test_numeric PRIVATE GRANULARTRIAX_NUMERIC_DATA="${CM
 # Long runs (seconds to a minute each in a release build): not repeated under the sanitizers.
 granulartriax_add_test_folder(numeric/slow LABEL slow)
 granulartriax_add_test_folder(oracle LABEL oracle)
-# Checkpoints, restarts and faults (issue 8): small runs, also under the sanitizers.
-granulartriax_add_test_folder(reliability LABEL reliability)
+# Checkpoints, restarts and faults: small runs, also under the sanitizers, where the triaxial test
+# interrupted in every stage takes about 10 minutes (14 s in the test preset) and so starts first.
+granulartriax_add_test_folder(reliability LABEL reliability COST 1000)
 # The checkpoint payloads of fuzz/corpus/checkpoint (seeds and the fuzzer's findings) are replayed.
 target_compile_definitions(test_reliability PRIVATE GRANULARTRIAX_FUZZ_CORPUS="${PROJECT_SOURCE_DIR}/fuzz/corpus")
 # The long ones (other confinement models, checkpoints between stages, the soak): not under the

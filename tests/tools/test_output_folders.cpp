@@ -1,0 +1,129 @@
+// SPDX-License-Identifier: MIT
+// An output folder belongs to one run: a second run into a folder in use is refused at once
+// naming the first's pid, a folder of an earlier run's outputs is refused unless --overwrite
+// (which clears only what a run wrote), and `paper` run again goes on where it stopped: it
+// resumes a specimen from its checkpoint and does not run a finished one again.
+#include "tool_runner.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <signal.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace granulartriax::test_tool;
+
+/// A small test: a few seconds (the tiny test of test_cli.cpp).
+std::vector<std::string> tiny(std::vector<std::string> args) {
+  for (const char* set : {"specimen.basis=\"height\"", "specimen.amount=0.01", "specimen.mould_radius=0.005",
+                          "material.glass_youngs_scale=0.01", "consolidate.min_time=0.03",
+                          "confine.ramp_time=0.02", "confine.hold_time=0.005", "confine.max_hold_time=0.5",
+                          "confine.equilibrium_ratio=0.05", "shear.rate_scale=240", "shear.stroke=0.0004",
+                          "shear.snapshot_strokes=[0, 0.0004]", "shear.records=20"}) {
+    args.emplace_back("--set");
+    args.emplace_back(set);
+  }
+  return args;
+}
+
+bool has_checkpoint(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints", ec))
+    if (e.path().extension() == ".gtxc") return true;
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("output folder: a second run into a folder in use is refused at once, naming the first's pid") {
+  const fs::path dir = scratch() / "busy";
+  const process first = start(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string(),
+                                    "--checkpoint-steps", "2000", "--set", "threads=1"}),
+                              "busy-first");
+  for (int k = 0; k < 3000 && !has_checkpoint(dir); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(has_checkpoint(dir));
+  const auto t0 = std::chrono::steady_clock::now();
+  const result second = run(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string()}));
+  REQUIRE_STATUS(second, 1);
+  CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
+  CHECK(second.err.find(dir.string() + " is in use by another granulartriax run (pid " +
+                        std::to_string(first.pid) + ")") != std::string::npos);
+  // Nor may --resume take it while the first runs.
+  const result resume = run({"run", "--resume", dir.string()});
+  REQUIRE_STATUS(resume, 1);
+  CHECK(resume.err.find("(pid " + std::to_string(first.pid) + ")") != std::string::npos);
+  // Killed, the first lets go of the folder (the kernel drops its lock) and the run resumes.
+  ::kill(first.pid, SIGKILL);
+  REQUIRE(finish(first) == 1000 + SIGKILL);
+  const result resumed = run({"run", "--resume", dir.string()});
+  REQUIRE_STATUS(resumed, 0);
+  CHECK(fs::exists(dir / "run_summary.toml"));
+}
+
+TEST_CASE("output folder: a run into a finished folder is refused, --overwrite clears only a run's files") {
+  const fs::path dir = scratch() / "finished";
+  const result first = run(tiny({"run", "--size", "quick", "--output", dir.string()}));
+  REQUIRE_STATUS(first, 0);
+  const std::string first_record = read_text((dir / "record.csv").string());
+  const result again = run(tiny({"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3"}));
+  REQUIRE_STATUS(again, 1);
+  CHECK(again.err.find(dir.string() + " holds the outputs of an earlier run") != std::string::npos);
+  CHECK(again.err.find("(consolidated.csv, ") != std::string::npos);  // the first of its files
+  CHECK(read_text((dir / "record.csv").string()) == first_record);  // untouched
+  // --overwrite: the earlier run's files go first, none of them is left beside the new run's.
+  std::ofstream(dir / "particles_stroke_99.00mm.csv") << "a snapshot the new run does not write";
+  const result anew = run(tiny({"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3",
+                                "--overwrite"}));
+  REQUIRE_STATUS(anew, 0);
+  CHECK(!fs::exists(dir / "particles_stroke_99.00mm.csv"));
+  CHECK(read_text((dir / "run_summary.toml").string()).find("pressure = 50000") != std::string::npos);
+  // A folder no run made is never cleared.
+  const fs::path mine = scratch() / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "my notes";
+  const result refused = run(tiny({"run", "--size", "quick", "--output", mine.string(), "--overwrite"}));
+  REQUIRE_STATUS(refused, 1);
+  CHECK(refused.err.find("holds files no granulartriax run wrote (notes.txt)") != std::string::npos);
+  CHECK(read_text((mine / "notes.txt").string()) == "my notes");
+  // No folder at all: refused before anything runs.
+  const result nowhere = run(tiny({"run", "--size", "quick", "--set", "label=\"\""}));
+  REQUIRE_STATUS(nowhere, 2);
+  CHECK(nowhere.err.find("no output folder") != std::string::npos);
+}
+
+TEST_CASE("paper: the same command again goes on: a stopped specimen resumes, a finished one is not run again") {
+  const fs::path dir = scratch() / "paper";
+  const auto paper = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = tiny({"paper", "--size", "quick", "--only", "mono3", "--output", dir.string()});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  };
+  const result part = paper({"--until", "consolidate"});
+  REQUIRE_STATUS(part, 0);
+  CHECK(part.out.find("mono3: stopped after consolidate") != std::string::npos);
+  const result rest = paper({});
+  REQUIRE_STATUS(rest, 0);
+  CHECK(rest.err.find("mono3: resumed from") != std::string::npos);
+  const std::string record = read_text((dir / "mono3" / "record.csv").string());
+  const result none = paper({});
+  REQUIRE_STATUS(none, 0);
+  CHECK(none.out.find("mono3: finished earlier with these settings, not run again") != std::string::npos);
+  CHECK(read_text((dir / "mono3" / "record.csv").string()) == record);
+  CHECK(read_text((dir / "summary.csv").string()).find("mono3,") != std::string::npos);
+  // Other settings: refused, nothing lost; --overwrite runs it anew.
+  const result other = paper({"--set", "confine.pressure=50e3"});
+  REQUIRE_STATUS(other, 1);
+  CHECK(other.err.find("holds the outputs of an earlier run") != std::string::npos);
+  CHECK(read_text((dir / "mono3" / "record.csv").string()) == record);
+  const result anew = paper({"--set", "confine.pressure=50e3", "--overwrite"});
+  REQUIRE_STATUS(anew, 0);
+  CHECK(read_text((dir / "mono3" / "run_summary.toml").string()).find("pressure = 50000") != std::string::npos);
+}
