@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The packing study behind the paper-size presets' densification (docs/triaxial.md, "Packing"):
 # the five specimens poured and consolidated (`paper --size paper --until consolidate`) at
-# consolidate.pour_friction_scale 1 (Table 1), 0.35 (the presets') and 0 (frictionless), three
+# consolidate.pour_friction_scale 1 (Table 1), 0.35 (the presets') and 0.1 (nearly frictionless: a
+# frictionless pour need not come to rest within consolidate.max_time), three
 # seeds at 0.35 and one at the others, then studies/packing_table.py writes OUT/packing.md (the
 # packing fractions, overall and in the bulk, and the stresses the pour leaves, with the commit)
 # and OUT/packing.png, and copies both into docs/ (docs/triaxial.md, docs/figures/packing.png).
@@ -26,5 +27,8 @@ pour() {  # SCALE SEED
 }
 for seed in 1 2 3; do pour 0.35 "$seed"; done
 pour 1 1
-pour 0 1
-python3 studies/packing_table.py "$out" --docs
+pour 0.1 1
+# Debian's python3, with python3-matplotlib (tools/install-debian-deps.sh), not whatever comes first on PATH.
+python=${PYTHON:-/usr/bin/python3}
+[ -x "$python" ] || python=python3
+"$python" studies/packing_table.py "$out" --docs

@@ -34,7 +34,7 @@ def read(out):
 def spread(values, fmt):
     """The mean, and the range over the seeds where there are several."""
     mean = sum(values) / len(values)
-    if len(values) == 1:
+    if len(values) == 1 or min(values) == max(values):
         return fmt % mean
     return (fmt + " (" + fmt + "–" + fmt + ")") % (mean, min(values), max(values))
 

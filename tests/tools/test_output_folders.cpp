@@ -48,10 +48,12 @@ TEST_CASE("output folder: a second run into a folder in use is refused at once, 
   const process first = start(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string(),
                                     "--checkpoint-steps", "2000", "--set", "threads=1"}),
                               "busy-first");
-  for (int k = 0; k < 3000 && !has_checkpoint(dir); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  for (int k = 0; k < 3000 && !has_checkpoint(dir); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   REQUIRE(has_checkpoint(dir));
   const auto t0 = std::chrono::steady_clock::now();
-  const result second = run(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string()}));
+  const result second =
+      run(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string()}));
   REQUIRE_STATUS(second, 1);
   CHECK(std::chrono::steady_clock::now() - t0 < std::chrono::seconds(5));
   CHECK(second.err.find(dir.string() + " is in use by another granulartriax run (pid " +
@@ -73,15 +75,16 @@ TEST_CASE("output folder: a run into a finished folder is refused, --overwrite c
   const result first = run(tiny({"run", "--size", "quick", "--output", dir.string()}));
   REQUIRE_STATUS(first, 0);
   const std::string first_record = read_text((dir / "record.csv").string());
-  const result again = run(tiny({"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3"}));
+  const result again =
+      run(tiny({"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3"}));
   REQUIRE_STATUS(again, 1);
   CHECK(again.err.find(dir.string() + " holds the outputs of an earlier run") != std::string::npos);
   CHECK(again.err.find("(consolidated.csv, ") != std::string::npos);  // the first of its files
-  CHECK(read_text((dir / "record.csv").string()) == first_record);  // untouched
+  CHECK(read_text((dir / "record.csv").string()) == first_record);    // untouched
   // --overwrite: the earlier run's files go first, none of them is left beside the new run's.
   std::ofstream(dir / "particles_stroke_99.00mm.csv") << "a snapshot the new run does not write";
-  const result anew = run(tiny({"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3",
-                                "--overwrite"}));
+  const result anew = run(tiny(
+      {"run", "--size", "quick", "--output", dir.string(), "--set", "confine.pressure=50e3", "--overwrite"}));
   REQUIRE_STATUS(anew, 0);
   CHECK(!fs::exists(dir / "particles_stroke_99.00mm.csv"));
   CHECK(read_text((dir / "run_summary.toml").string()).find("pressure = 50000") != std::string::npos);
@@ -99,10 +102,12 @@ TEST_CASE("output folder: a run into a finished folder is refused, --overwrite c
   CHECK(nowhere.err.find("no output folder") != std::string::npos);
 }
 
-TEST_CASE("paper: the same command again goes on: a stopped specimen resumes, a finished one is not run again") {
+TEST_CASE(
+    "paper: the same command again goes on: a stopped specimen resumes, a finished one is not run again") {
   const fs::path dir = scratch() / "paper";
   const auto paper = [&](std::vector<std::string> extra) {
-    std::vector<std::string> args = tiny({"paper", "--size", "quick", "--only", "mono3", "--output", dir.string()});
+    std::vector<std::string> args =
+        tiny({"paper", "--size", "quick", "--only", "mono3", "--output", dir.string()});
     args.insert(args.end(), extra.begin(), extra.end());
     return run(args);
   };
@@ -125,5 +130,49 @@ TEST_CASE("paper: the same command again goes on: a stopped specimen resumes, a 
   CHECK(read_text((dir / "mono3" / "record.csv").string()) == record);
   const result anew = paper({"--set", "confine.pressure=50e3", "--overwrite"});
   REQUIRE_STATUS(anew, 0);
-  CHECK(read_text((dir / "mono3" / "run_summary.toml").string()).find("pressure = 50000") != std::string::npos);
+  CHECK(read_text((dir / "mono3" / "run_summary.toml").string()).find("pressure = 50000") !=
+        std::string::npos);
+}
+
+TEST_CASE("strain and pressure refuse an output that is an input or another output, by file identity") {
+  // The inputs: two configurations of four particles, and their contacts.
+  const fs::path dir = scratch() / "identity";
+  fs::create_directories(dir);
+  const std::string ref = (dir / "ref.csv").string(), cur = (dir / "cur.csv").string();
+  const std::string particles = "id,x,y,z,radius,species\n1,0,0,0,0.001,0\n2,0.01,0,0,0.001,0\n"
+                                "3,0,0.01,0,0.001,0\n4,0,0,0.01,0.001,0\n";
+  std::ofstream(ref) << particles;
+  std::ofstream(cur) << particles;
+  fs::create_symlink(cur, dir / "link-to-cur.csv");
+  fs::create_hard_link(ref, dir / "hard-to-ref.csv");
+  struct refused {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::string up = (dir / "sub" / ".." / "cur.csv").string();
+  fs::create_directories(dir / "sub");
+  for (const auto& [args, expect] :
+       std::vector<refused>{{{"--output", (dir / "link-to-cur.csv").string()}, "is the input --current"},
+                            {{"--output", (dir / "hard-to-ref.csv").string()}, "is the input --reference"},
+                            {{"--output", up}, "is the input --current"},
+                            {{"--output", (dir / "e.csv").string(), "--histogram", (dir / "e.csv").string()},
+                             "--histogram " + (dir / "e.csv").string() + " is also --output"}}) {
+    std::vector<std::string> all{"strain", "--reference", ref, "--current", cur};
+    all.insert(all.end(), args.begin(), args.end());
+    const result r = run(all);
+    INFO(expect);
+    REQUIRE_STATUS(r, 2);
+    CHECK(r.err.find(expect) != std::string::npos);
+  }
+  CHECK(read_text(cur) == particles);  // never written
+  CHECK(read_text(ref) == particles);
+  CHECK(!fs::exists(dir / "e.csv"));
+  // pressure --output STEM writes STEM.csv and STEM.vtu: neither may be the snapshot.
+  const std::string contacts = (dir / "contacts.csv").string();
+  std::ofstream(contacts) << "id_i,id_j,cx,cy,cz,fx,fy,fz\n1,3,0.005,0,0.005,1,0,0\n";
+  const result p =
+      run({"pressure", "--snapshot", ref, "--contacts", contacts, "--output", (dir / "ref").string()});
+  REQUIRE_STATUS(p, 2);
+  CHECK(p.err.find("is the input --snapshot") != std::string::npos);
+  CHECK(read_text(ref) == particles);
 }

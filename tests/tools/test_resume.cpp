@@ -19,18 +19,17 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <spawn.h>
+#include <signal.h>
 #include <sys/wait.h>
-#include <unistd.h>
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
 
+using granulartriax::test_tool::finish;
+using granulartriax::test_tool::process;
 using granulartriax::test_tool::scratch;
+using granulartriax::test_tool::start;
 
 std::string read_text(const fs::path& path) { return granulartriax::test_tool::read_text(path.string()); }
 
@@ -63,38 +62,6 @@ records = 20
   return path;
 }
 
-/// A running tool: its pid and where its output goes.
-struct process {
-  pid_t pid = -1;
-  std::string out, err;
-};
-
-process start(const std::vector<std::string>& args, const std::string& name) {
-  process p;
-  p.out = (scratch() / (name + ".out")).string();
-  p.err = (scratch() / (name + ".err")).string();
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<std::string> all{GRANULARTRIAX_TOOL};
-  all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (auto& a : all) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const int rc = posix_spawn(&p.pid, GRANULARTRIAX_TOOL, &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
-  REQUIRE(rc == 0);
-  return p;
-}
-
-/// Exit status, or 1000 + the signal that killed it.
-int finish(const process& p) {
-  int raw = 0;
-  REQUIRE(::waitpid(p.pid, &raw, 0) == p.pid);
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 1000 + WTERMSIG(raw);
-}
-
 int run_to_end(const std::vector<std::string>& args, const std::string& name, std::string* err = nullptr) {
   const process p = start(args, name);
   const int status = finish(p);
@@ -120,11 +87,12 @@ void wait_for_checkpoint(const process& p, const fs::path& dir, std::size_t more
   }
 }
 
-/// The files a run wrote (checkpoints aside).
+/// The files a run wrote (checkpoints and the folder's lock file, which holds a pid, aside).
 std::map<std::string, std::string> outputs(const fs::path& dir) {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(dir))
-    if (e.is_regular_file()) out[e.path().filename().string()] = read_text(e.path());
+    if (e.is_regular_file() && e.path().filename() != ".granulartriax-run")
+      out[e.path().filename().string()] = read_text(e.path());
   return out;
 }
 
@@ -181,6 +149,38 @@ TEST_CASE("resume: killed with SIGKILL at random moments, the run resumes to the
   REQUIRE(status == 0);
   CHECK(err.find("resumed from") != std::string::npos);
   require_same_as_reference(dir);
+}
+
+TEST_CASE("resume: --until stops after a stage with a checkpoint, and --resume goes on to the uninterrupted "
+          "run's files") {
+  (void)reference();
+  const fs::path dir = scratch() / "until";
+  const auto run_until = [&](std::vector<std::string> args, const std::string& stage) {
+    const process p = start(args, "until-" + stage);
+    const int status = finish(p);
+    const std::string out = read_text(p.out), err = read_text(p.err);
+    INFO(out << err);
+    REQUIRE(status == 0);
+    CHECK(out.find("tiny: stopped after " + stage) != std::string::npos);
+    CHECK(out.find("continue with: granulartriax run --resume " + dir.string()) != std::string::npos);
+    CHECK(read_text(dir / "run_summary.toml").find("last_stage = \"" + stage + "\"") != std::string::npos);
+    REQUIRE(checkpoints_in(dir) >= 1);
+  };
+  run_until({"run", config_file(), "--output", dir.string(), "--until", "consolidate"}, "consolidate");
+  // The consolidated specimen is written; no stage after it ran.
+  REQUIRE(fs::exists(dir / "consolidated.csv"));
+  REQUIRE(!fs::exists(dir / "membrane_balance.csv"));
+  run_until({"run", "--resume", dir.string(), "--until", "confine"}, "confine");
+  REQUIRE(!fs::exists(dir / "particles_stroke_00.40mm.csv"));
+  std::string err;
+  REQUIRE(run_to_end({"run", "--resume", dir.string()}, "until-rest", &err) == 0);
+  INFO(err);
+  require_same_as_reference(dir);
+  // An unknown stage is a usage error (exit status 2) naming the option.
+  REQUIRE(
+      run_to_end({"run", config_file(), "--output", (scratch() / "until-bad").string(), "--until", "pour"},
+                 "until-bad", &err) == 2);
+  CHECK(err.find("--until") != std::string::npos);
 }
 
 TEST_CASE(
@@ -265,16 +265,19 @@ TEST_CASE("resume: a full disk stops the run with a clear error and keeps the la
   require_same_as_reference(dir);
 }
 
-TEST_CASE("resume: an unwritable checkpoint folder stops the run at once with the path, nothing to resume is "
-          "refused") {
+TEST_CASE(
+    "resume: a folder whose checkpoint folder is blocked is refused before the run, nothing to resume is "
+    "refused") {
+  // (A checkpoint that cannot be written inside a run: reliability/test_checkpoint.cpp.)
   const fs::path dir = scratch() / "blocked";
   fs::create_directories(dir);
   std::ofstream(dir / "checkpoints") << "a file where the folder should be";
   std::string err;
   REQUIRE(run_to_end({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "2000"},
                      "blocked", &err) == 1);
-  CHECK(err.find((dir / "checkpoints").string()) != std::string::npos);
-  CHECK(err.find("cannot create the checkpoint folder") != std::string::npos);
+  CHECK(err.find(dir.string() + " holds the outputs of an earlier run or other files (checkpoints)") !=
+        std::string::npos);
+  CHECK(read_text(dir / "checkpoints") == "a file where the folder should be");  // left as it was
   const fs::path empty = scratch() / "empty";
   fs::create_directories(empty);
   REQUIRE(run_to_end({"run", "--resume", empty.string()}, "empty", &err) == 1);

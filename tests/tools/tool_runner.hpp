@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: MIT
 // Running the built `granulartriax` from a test: a scratch folder per process, the tool's exit
-// status and output, and REQUIRE_STATUS, which shows both outputs when the status is not the one
-// expected.
+// status and output, a run in the background (start, finish), and REQUIRE_STATUS, which shows
+// both outputs when the status is not the one expected.
 #pragma once
 
 #include <catch2/catch.hpp>
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +16,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+extern char** environ;
 
 namespace granulartriax::test_tool {
 
@@ -78,6 +82,39 @@ inline result run_program(const std::string& program, const std::vector<std::str
 
 /// Runs `granulartriax ARGS`.
 inline result run(const std::vector<std::string>& args) { return run_program(GRANULARTRIAX_TOOL, args); }
+
+/// A tool running in the background: its pid and where its output goes.
+struct process {
+  pid_t pid = -1;
+  std::string out, err;
+};
+
+/// Starts the tool with `args`, its stdout and stderr to scratch/`name`.out and .err.
+inline process start(const std::vector<std::string>& args, const std::string& name) {
+  process p;
+  p.out = (scratch() / (name + ".out")).string();
+  p.err = (scratch() / (name + ".err")).string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, p.out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, p.err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  std::vector<std::string> all{GRANULARTRIAX_TOOL};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const int rc = posix_spawn(&p.pid, GRANULARTRIAX_TOOL, &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  REQUIRE(rc == 0);
+  return p;
+}
+
+/// Waits for `p`: its exit status, or 1000 + the signal that killed it.
+inline int finish(const process& p) {
+  int raw = 0;
+  REQUIRE(::waitpid(p.pid, &raw, 0) == p.pid);
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : 1000 + WTERMSIG(raw);
+}
 
 }  // namespace granulartriax::test_tool
 

@@ -47,17 +47,6 @@ inline void install_stop_handlers() {
   sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
-/// A new run refuses an output folder holding an earlier run's checkpoints (they would be
-/// mixed): resume that run, or remove them.
-inline void refuse_earlier_checkpoints(const std::string& output_dir) {
-  const std::string dir = (std::filesystem::path(output_dir) / "checkpoints").string();
-  const auto found = io::list_checkpoints(dir);
-  if (!found.empty())
-    throw error(dir + " holds checkpoints of an earlier run (" + found.front().filename().string() +
-                "): resume it with `granulartriax run --resume " + output_dir +
-                "`, or remove that folder to start anew");
-}
-
 /// The signal that asked to stop, 0 while none did.
 [[nodiscard]] inline int stop_signal() { return detail::stop_signal.load(std::memory_order_relaxed); }
 

@@ -111,7 +111,9 @@ public:
       for (const auto& name : names) {
         std::error_code ec;
         fs::remove_all(fs::path(m_dir) / name, ec);
-        if (ec) throw error("--overwrite: cannot remove " + (fs::path(m_dir) / name).string() + ": " + ec.message());
+        if (ec)
+          throw error("--overwrite: cannot remove " + (fs::path(m_dir) / name).string() + ": " +
+                      ec.message());
       }
       return;
     }

@@ -92,6 +92,9 @@ void write_element_vtu(const std::string& path, const analysis::membrane_pressur
 }  // namespace
 
 pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
+  refuse_overlapping_files(
+      {{"--snapshot", o.snapshot}, {"--contacts", o.contacts}},
+      {{"--output (its .csv)", o.output + ".csv"}, {"--output (its .vtu)", o.output + ".vtu"}});
   const io::snapshot particles =
       read_particles(o.snapshot, o.input, true, o.timestep ? &*o.timestep : nullptr);
   const io::contact_dump dump =

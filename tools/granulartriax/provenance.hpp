@@ -9,6 +9,7 @@
 
 #include <granulartriax/triaxial/parameters.hpp>
 
+#include <optional>
 #include <string>
 
 namespace granulartriax::tool {
@@ -23,8 +24,25 @@ inline constexpr const char* run_summary_file = "run_summary.toml";
 /// Writes FOLDER/run_summary.toml: [provenance] (version, commit, preset, size, config file,
 /// threads), [result] (the summary and the last record row, SI units) and [settings] (every
 /// config key as the test ran it, the output folder aside, so that two runs of one config in two
-/// folders write the same file). Throws io_error when it cannot be written.
+/// folders write the same file); `last_stage` is the last stage the run did (`run --until`).
+/// Throws io_error when it cannot be written.
 void write_run_summary(const std::string& folder, const run_config& c, const run_invocation& invocation,
-                       const triaxial::triaxial_summary& s, const triaxial::record_row& last);
+                       const triaxial::triaxial_summary& s, const triaxial::record_row& last,
+                       triaxial::stage last_stage = triaxial::stage::shear);
+
+/// The [settings] section of run_summary.toml for `c`: every config key as the test runs it,
+/// the output folder aside.
+[[nodiscard]] std::string settings_text(const run_config& c);
+
+/// A run that finished earlier, as its run_summary.toml has it.
+struct finished_run {
+  std::string last_stage;  ///< "shear" when the whole test ran
+  triaxial::triaxial_summary summary;
+  triaxial::record_row last;  ///< stroke, deviatoric stress and volumetric strain at the end
+};
+
+/// The run FOLDER/run_summary.toml records when it ran with the settings of `c` (the same
+/// [settings] text), nothing otherwise (no file, other settings, a file that does not parse).
+[[nodiscard]] std::optional<finished_run> read_finished_run(const std::string& folder, const run_config& c);
 
 }  // namespace granulartriax::tool

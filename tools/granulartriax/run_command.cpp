@@ -2,6 +2,8 @@
 // `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
 // specimens. A progress bar on a terminal, plain lines otherwise.
 #include "checkpointing.hpp"
+#include "output_folder.hpp"
+#include "progress_display.hpp"
 #include "protocols.hpp"
 #include "provenance.hpp"
 #include "run_config.hpp"
@@ -33,126 +35,11 @@ namespace {
 
 using clock_type = std::chrono::steady_clock;
 
-/// Share of a whole test's wall time each stage takes, roughly, for the time-left estimate.
-real overall_fraction(const triaxial::progress_info& i) {
-  switch (i.at) {
-  case triaxial::stage::consolidate:
-    return 0.10 * i.fraction;
-  case triaxial::stage::membrane:
-    return 0.10;
-  case triaxial::stage::confine:
-    return 0.10 + 0.25 * i.fraction;
-  case triaxial::stage::shear:
-    return 0.35 + 0.65 * i.fraction;
-  case triaxial::stage::done:
-    return 1;
-  }
-  return 0;
+/// The bulk packing fraction as text: "-" where the specimen has no bulk (a mould less than 4
+/// mean diameters across or a specimen less than 4 high: bulk_packing_fraction 0).
+std::string bulk_text(const triaxial::triaxial_summary& s) {
+  return s.bulk_packing_fraction > 0 ? format("%.3f", s.bulk_packing_fraction) : std::string("-");
 }
-
-std::string duration_text(double s) {
-  if (!(s >= 0) || s > 1e7) return "?";
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) return format("%ldh%02ldm", t / 3600, (t / 60) % 60);
-  if (t >= 60) return format("%ldm%02lds", t / 60, t % 60);
-  return format("%lds", t);
-}
-
-/// Progress of one or several tests on stderr: a bar redrawn in place on a terminal, a plain
-/// line per tenth of each test otherwise.
-class progress_display {
-public:
-  explicit progress_display(std::vector<std::string> labels)
-      : m_tty(::isatty(STDERR_FILENO) == 1), m_jobs(labels.size()) {
-    for (std::size_t k = 0; k < labels.size(); ++k) m_jobs[k].label = std::move(labels[k]);
-  }
-
-  void update(std::size_t job, const triaxial::progress_info& i, real stroke_end) {
-    std::lock_guard lock(m_mutex);
-    job_state& j = m_jobs[job];
-    j.at = i.at;
-    j.fraction = overall_fraction(i);
-    if (!j.started) {
-      j.started = true;
-      j.start = clock_type::now();
-      j.fraction0 = j.fraction;  // a resumed run starts part of the way
-    }
-    j.stroke = i.stroke;
-    j.stroke_end = stroke_end;
-    j.time = i.time;
-    const double elapsed = std::chrono::duration<double>(clock_type::now() - j.start).count();
-    // From this process's own progress: a resumed run did the part before it elsewhere.
-    const real done = j.fraction - j.fraction0;
-    j.left = done > 0.02 ? elapsed * (1 - j.fraction) / done : -1;
-    if (m_tty) {
-      const auto now = clock_type::now();
-      if (now - m_last < std::chrono::milliseconds(200) && i.at != triaxial::stage::done) return;
-      m_last = now;
-      draw();
-    } else {
-      const int tenth = static_cast<int>(10 * j.fraction);
-      if (tenth == j.printed && i.at != triaxial::stage::done) return;
-      j.printed = tenth;
-      std::fprintf(stderr, "%s: %-11s %3.0f%%  stroke %.2f/%.2f mm  t = %.4f s  time left %s\n",
-                   j.label.c_str(), triaxial::stage_name(j.at), 100 * j.fraction, 1e3 * j.stroke,
-                   1e3 * j.stroke_end, j.time, duration_text(j.left).c_str());
-    }
-  }
-
-  void message(const std::string& text) {
-    std::lock_guard lock(m_mutex);
-    if (m_tty) std::fprintf(stderr, "\r\033[K");
-    std::fprintf(stderr, "%s\n", text.c_str());
-    if (m_tty) draw();
-  }
-
-  void finish() {
-    std::lock_guard lock(m_mutex);
-    if (m_tty) {
-      draw();
-      std::fprintf(stderr, "\n");
-    }
-  }
-
-private:
-  struct job_state {
-    std::string label;
-    bool started = false;
-    clock_type::time_point start;
-    triaxial::stage at = triaxial::stage::consolidate;
-    real fraction = 0, stroke = 0, stroke_end = 0, time = 0;
-    real fraction0 = 0;  ///< at this process's first update
-    double left = -1;
-    int printed = -1;
-  };
-
-  void draw() {
-    std::string line;
-    if (m_jobs.size() == 1) {
-      const job_state& j = m_jobs[0];
-      const int width = 30, filled = static_cast<int>(width * j.fraction);
-      line = format("%s [%s%s] %3.0f%% %-11s stroke %.2f/%.2f mm  t = %.3f s  left %s", j.label.c_str(),
-                    std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                    std::string(static_cast<std::size_t>(width - filled), '.').c_str(), 100 * j.fraction,
-                    triaxial::stage_name(j.at), 1e3 * j.stroke, 1e3 * j.stroke_end, j.time,
-                    duration_text(j.left).c_str());
-    } else {
-      for (const job_state& j : m_jobs) {
-        if (!line.empty()) line += " | ";
-        line += j.started ? format("%s %s %.0f%% %s", j.label.c_str(), triaxial::stage_name(j.at),
-                                   100 * j.fraction, duration_text(j.left).c_str())
-                          : j.label + " waiting";
-      }
-    }
-    std::fprintf(stderr, "\r\033[K%s", line.c_str());
-    std::fflush(stderr);
-  }
-
-  bool m_tty;
-  std::vector<job_state> m_jobs;
-  std::mutex m_mutex;
-  clock_type::time_point m_last{};
-};
 
 /// What one test gave, for the summary.
 struct job_result {
@@ -166,7 +53,9 @@ struct job_result {
   triaxial::triaxial_summary summary;
   double wall_seconds = 0;
   triaxial::record_row last;
-  std::vector<triaxial::stage_timing> timings;  ///< what each stage took in this process
+  std::vector<triaxial::stage_timing> timings;          ///< what each stage took in this process
+  triaxial::stage last_stage = triaxial::stage::shear;  ///< the last stage run (`--until`)
+  bool finished_earlier = false;  ///< `paper`: run_summary.toml had it done with these settings
 };
 
 /// How often checkpoints are written, and the invocation they record.
@@ -177,11 +66,12 @@ struct checkpoint_plan {
   const io::good_checkpoint* resume = nullptr;  ///< continue from this one
 };
 
-/// One test with the protocol `Protocol`.
+/// One test with the protocol `Protocol`, its stages up to `until`.
 template <class Protocol>
 job_result run_test_with(const run_config& c, progress_display& display, std::size_t job,
-                         const checkpoint_plan& plan) {
+                         const checkpoint_plan& plan, triaxial::stage until) {
   job_result r;
+  r.last_stage = until;
   r.label = c.test.label;
   r.output_dir = c.test.output_dir;
   const auto t0 = clock_type::now();
@@ -209,27 +99,31 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
                                plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
                                triaxial::stage_name(test.current_stage())));
       }
-      if (test.current_stage() == triaxial::stage::consolidate) {
+      // Whether the next stage is `s` and the run goes that far.
+      const auto next = [&](triaxial::stage s) { return test.current_stage() == s && s <= until; };
+      if (next(triaxial::stage::consolidate)) {
         if (c.consolidated.empty() || test.resumed())
           test.consolidate();
         else
           test.use_consolidated(io::read_snapshot_csv(c.consolidated), c.consolidated);
         const auto& s = test.summary();
-        display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f (bulk %.3f), dt = %.3g s",
+        display.message(format("%s: %zu grains, h0 = %.2f mm, packing fraction %.3f (bulk %s), dt = %.3g s",
                                r.label.c_str(), s.grains, 1e3 * s.initial_height, s.packing_fraction,
-                               s.bulk_packing_fraction, s.time_step));
+                               bulk_text(s).c_str(), s.time_step));
       }
-      if (test.current_stage() == triaxial::stage::membrane) {
+      if (next(triaxial::stage::membrane)) {
         test.build_membrane();
         display.message(format("%s: membrane of %zu particles, %zu bonds", r.label.c_str(),
                                test.summary().membrane_particles, test.summary().bonds));
       }
-      if (test.current_stage() == triaxial::stage::confine) {
+      if (next(triaxial::stage::confine)) {
         test.confine();
         display.message(format("%s: confined at %.0f kPa after t = %.3f s", r.label.c_str(),
                                1e-3 * c.test.pressure, test.sim().time()));
       }
-      if (test.current_stage() == triaxial::stage::shear) test.shear();
+      if (next(triaxial::stage::shear)) test.shear();
+      // Stopped after `until`: a checkpoint between the stages, from which --resume goes on.
+      if (test.current_stage() != triaxial::stage::done) test.write_checkpoint();
     } catch (...) {
       try {
         r.timings = test.stage_timings();
@@ -241,7 +135,14 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
     r.summary = test.summary();
     if (!test.rows().empty()) r.last = test.rows().back();
     for (const auto& w : r.summary.warnings) display.message(r.label + ": warning: " + w);
-    write_run_summary(c.test.output_dir, c, plan.invocation, r.summary, r.last);
+    write_run_summary(c.test.output_dir, c, plan.invocation, r.summary, r.last, until);
+    // A whole test is complete in its outputs: its checkpoints would only rewind it (the
+    // rejected ones stay for inspection).
+    if (test.current_stage() == triaxial::stage::done)
+      for (const auto& path : io::list_checkpoints(test.checkpoint_directory())) {
+        std::error_code ec;
+        std::filesystem::remove(path, ec);
+      }
     r.ok = true;
   } catch (const interrupted_error& e) {
     r.interrupted = true;
@@ -255,10 +156,10 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
 
 /// One test with the protocol of its confinement (chosen here, once).
 job_result run_test(const run_config& c, progress_display& display, std::size_t job,
-                    const checkpoint_plan& plan) {
+                    const checkpoint_plan& plan, triaxial::stage until) {
   try {
     return with_protocol(c.confinement, [&]<class Protocol>(std::type_identity<Protocol>) {
-      return run_test_with<Protocol>(c, display, job, plan);
+      return run_test_with<Protocol>(c, display, job, plan, until);
     });
   } catch (const std::exception& e) {  // an unknown name, which the config reader refuses first
     job_result r;
@@ -267,6 +168,17 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
     r.error = e.what();
     return r;
   }
+}
+
+/// Builds the protocol of `c` and lets it go: its checks of the parameters (the cross-key ones
+/// among them) before any folder is made or claimed. Throws what the protocol throws.
+void check_runnable(const run_config& c) {
+  triaxial::triaxial_params probe = c.test;
+  probe.output_dir.clear();
+  with_protocol(c.confinement, [&]<class Protocol>(std::type_identity<Protocol>) {
+    const Protocol test(probe);
+    return 0;
+  });
 }
 
 /// The message and exit status of runs stopped by a signal.
@@ -294,23 +206,44 @@ std::string config_text(const std::string& path) {
   return s.str();
 }
 
+/// The status column of summary.csv: ok, failed, or the stage a run stopped after (--until).
+const char* status_text(const job_result& r) {
+  if (!r.ok) return "failed";
+  return r.last_stage == triaxial::stage::shear ? "ok" : triaxial::stage_name(r.last_stage);
+}
+
 void print_result(std::ostream& out, const job_result& r) {
   const auto& s = r.summary;
+  if (r.finished_earlier) {
+    out << format("%s: finished earlier with these settings, not run again (%s/run_summary.toml; --overwrite "
+                  "runs it anew): %zu grains, h0 %.2f mm, packing fraction %.3f (bulk %s), peak deviatoric "
+                  "load %.2f N\n",
+                  r.label.c_str(), r.output_dir.c_str(), s.grains, 1e3 * s.initial_height, s.packing_fraction,
+                  bulk_text(s).c_str(), s.peak_deviatoric_load);
+    return;
+  }
+  if (r.last_stage != triaxial::stage::shear) {
+    out << format("%s: stopped after %s: %zu grains, h0 %.2f mm, packing fraction %.3f (bulk %s); wall "
+                  "time %s\n  continue with: granulartriax run --resume %s\n",
+                  r.label.c_str(), triaxial::stage_name(r.last_stage), s.grains, 1e3 * s.initial_height,
+                  s.packing_fraction, bulk_text(s).c_str(), duration_text(r.wall_seconds).c_str(),
+                  r.output_dir.c_str());
+    out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+    return;
+  }
   out << format(
-      "%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f (bulk %.3f); peak "
-      "deviatoric load "
-      "%.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number %.2g; peak overlap %.3g "
-      "of "
-      "the smaller radius; wall time %s\n",
+      "%s: %zu grains + %zu membrane particles, h0 %.2f mm, packing fraction %.3f (bulk %s); peak "
+      "deviatoric load %.2f N; at the end q = %.1f kPa, volumetric strain %.4f; max inertial number "
+      "%.2g; peak overlap %.3g of the smaller radius; wall time %s\n",
       r.label.c_str(), s.grains, s.membrane_particles, 1e3 * s.initial_height, s.packing_fraction,
-      s.bulk_packing_fraction, s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress,
-      r.last.volumetric_strain, s.max_inertial_number, s.peak_overlap_ratio,
-      duration_text(r.wall_seconds).c_str());
+      bulk_text(s).c_str(), s.peak_deviatoric_load, 1e-3 * r.last.deviatoric_stress, r.last.volumetric_strain,
+      s.max_inertial_number, s.peak_overlap_ratio, duration_text(r.wall_seconds).c_str());
   out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
 }
 
 struct run_options {
-  std::string config, specimen = "mono3", size = "paper", output, resume;
+  std::string config, specimen = "mono3", size = "paper", output, resume, until = "shear";
+  bool overwrite = false;
   std::vector<std::string> overrides;
   double checkpoint_minutes = 30;
   std::size_t checkpoint_steps = 0;
@@ -326,6 +259,22 @@ void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) 
       ->capture_default_str();
 }
 
+/// The --until option of run and paper.
+void add_until_option(CLI::App* app, std::string& until) {
+  app->add_option("--until", until,
+                  "Stop after this stage (consolidate, membrane, confine, shear) with a checkpoint that "
+                  "`run --resume` continues from")
+      ->check(CLI::IsMember({"consolidate", "membrane", "confine", "shear"}))
+      ->capture_default_str();
+}
+
+/// The stage named `name` (one --until accepts).
+triaxial::stage stage_named(const std::string& name) {
+  for (auto s : {triaxial::stage::consolidate, triaxial::stage::membrane, triaxial::stage::confine})
+    if (name == triaxial::stage_name(s)) return s;
+  return triaxial::stage::shear;
+}
+
 /// The --set option of run and paper.
 void add_set_option(CLI::App* app, std::vector<std::string>& overrides) {
   app->add_option(
@@ -335,10 +284,11 @@ void add_set_option(CLI::App* app, std::vector<std::string>& overrides) {
 }
 
 struct paper_options {
-  std::string size = "quick", output = "triaxial";
+  std::string size = "quick", output = "triaxial", until = "shear";
   std::vector<std::string> overrides;
   std::vector<std::string> only;
   int jobs = 2;
+  bool overwrite = false;
   double checkpoint_minutes = 30;
   std::size_t checkpoint_steps = 0;
 };
@@ -366,15 +316,22 @@ command add_run_command(CLI::App& parent) {
       ->excludes(app->get_option("--size"))
       ->excludes(app->get_option("--output"))
       ->excludes(app->get_option("--set"));
+  app->add_flag("--overwrite", o->overwrite,
+                "Clear the output folder of an earlier run's files first (without it such a folder is "
+                "refused)")
+      ->excludes(resume);
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
+  add_until_option(app, o->until);
   app->footer(config_help());
   return {app, [o](std::ostream& out) {
             checkpoint_plan plan;
             plan.minutes = o->checkpoint_minutes;
             plan.steps = o->checkpoint_steps;
             std::optional<io::good_checkpoint> found;
+            std::optional<output_folder_lock> lock;
             run_config c;
             if (!o->resume.empty()) {
+              lock.emplace(o->resume);  // before the checkpoints are read: no run is writing them
               const std::string dir = (std::filesystem::path(o->resume) / "checkpoints").string();
               std::vector<std::string> why;
               found = io::newest_good_checkpoint(dir, &why);
@@ -401,11 +358,19 @@ command add_run_command(CLI::App& parent) {
               apply_overrides(o->overrides, c);
               if (!o->output.empty()) c.test.output_dir = o->output;
               if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
-              refuse_earlier_checkpoints(c.test.output_dir);
+              if (c.test.output_dir.empty())
+                throw usage_error("no output folder: give --output, or `output` or `label` in the config");
+              try {
+                check_runnable(c);
+              } catch (const std::exception& e) {
+                throw error((o->config.empty() ? std::string() : o->config + ": ") + e.what());
+              }
+              lock.emplace(c.test.output_dir);
+              lock->require_empty(o->overwrite);
             }
             install_stop_handlers();
             progress_display display({c.test.label});
-            const job_result r = run_test(c, display, 0, plan);
+            const job_result r = run_test(c, display, 0, plan, stage_named(o->until));
             display.finish();
             if (!r.ok && !r.timings.empty())
               out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
@@ -429,85 +394,128 @@ command add_paper_command(CLI::App& parent) {
       ->capture_default_str();
   app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
+  add_until_option(app, o->until);
   add_set_option(app, o->overrides);
-  return {app, [o](std::ostream& out) {
-            std::vector<run_config> configs;
-            std::vector<checkpoint_plan> plans;
-            for (const auto& name : o->only.empty() ? paper_specimens() : o->only) {
-              run_config c = preset(name, o->size);
-              apply_overrides(o->overrides, c);
-              c.test.output_dir = (std::filesystem::path(o->output) / name).string();
-              c.test.threads = 1;
-              refuse_earlier_checkpoints(c.test.output_dir);
-              configs.push_back(c);
-              checkpoint_plan& plan = plans.emplace_back();
-              plan.minutes = o->checkpoint_minutes;
-              plan.steps = o->checkpoint_steps;
-              plan.invocation.specimen = name;
-              plan.invocation.size = o->size;
-              plan.invocation.threads = 1;
-              plan.invocation.overrides = o->overrides;
-            }
-            install_stop_handlers();
-            std::vector<std::string> labels;
-            for (const auto& c : configs) labels.push_back(c.test.label);
-            progress_display display(labels);
-            std::vector<job_result> results(configs.size());
-            std::atomic<std::size_t> next{0};
-            std::vector<std::thread> workers;
-            for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
-              workers.emplace_back([&] {
-                for (std::size_t k; (k = next++) < configs.size();) {
-                  if (stop_signal() != 0) {  // stopped before this specimen began
-                    results[k].label = configs[k].test.label;
-                    results[k].not_started = true;
-                    results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen +
-                                       " --size " + o->size + " --output " + o->output;
-                    for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
-                    continue;
-                  }
-                  results[k] = run_test(configs[k], display, k, plans[k]);
-                }
-              });
-            for (auto& w : workers) w.join();
-            display.finish();
-            if (stop_signal() != 0) {
-              for (const auto& r : results)
-                if (!r.timings.empty())
-                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
-              throw_interrupted(results);
-            }
-            std::string csv =
-                "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"
-                "peak_deviatoric_"
-                "load,"
-                "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
-                "seconds,"
-                "status\n";
-            std::size_t failed = 0;
-            for (const auto& r : results) {
-              if (r.ok)
-                print_result(out, r);
-              else {
-                ++failed;
-                out << r.label << ": FAILED: " << r.error << "\n";
-                if (!r.timings.empty())
-                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+  app->add_flag("--overwrite", o->overwrite,
+                "Start every specimen anew, clearing its folder of an earlier run's files (without it a "
+                "specimen resumes from its checkpoint, a finished one is not run again, and a folder of "
+                "another run is refused)");
+  return {
+      app, [o](std::ostream& out) {
+        const std::vector<std::string> names = o->only.empty() ? paper_specimens() : o->only;
+        std::vector<run_config> configs;
+        std::vector<checkpoint_plan> plans(names.size());
+        std::vector<std::optional<io::good_checkpoint>> found(names.size());
+        std::vector<output_folder_lock> locks;
+        std::vector<job_result> results(names.size());
+        std::vector<bool> to_run(names.size(), true);
+        for (const auto& name : names) {  // every config checked before any folder is claimed
+          run_config c = preset(name, o->size);
+          apply_overrides(o->overrides, c);
+          c.test.output_dir = (std::filesystem::path(o->output) / name).string();
+          c.test.threads = 1;
+          check_runnable(c);
+          configs.push_back(c);
+        }
+        for (std::size_t k = 0; k < names.size(); ++k) {
+          const run_config& c = configs[k];
+          checkpoint_plan& plan = plans[k];
+          plan.minutes = o->checkpoint_minutes;
+          plan.steps = o->checkpoint_steps;
+          plan.invocation.specimen = names[k];
+          plan.invocation.size = o->size;
+          plan.invocation.threads = 1;
+          plan.invocation.overrides = o->overrides;
+          locks.emplace_back(c.test.output_dir);
+          if (o->overwrite) {
+            locks.back().require_empty(true);
+            continue;
+          }
+          // The same command again goes on: past a specimen finished with these settings, or
+          // from a checkpoint of this very run; any other folder content is refused.
+          if (const auto done = read_finished_run(c.test.output_dir, c);
+              done && stage_named(done->last_stage) >= stage_named(o->until)) {
+            job_result& r = results[k];
+            r.label = c.test.label;
+            r.output_dir = c.test.output_dir;
+            r.ok = r.finished_earlier = true;
+            r.last_stage = stage_named(done->last_stage);
+            r.summary = done->summary;
+            r.last = done->last;
+            to_run[k] = false;
+            continue;
+          }
+          found[k] =
+              io::newest_good_checkpoint((std::filesystem::path(c.test.output_dir) / "checkpoints").string());
+          if (found[k]) {
+            const run_invocation was = decode_invocation(
+                triaxial::checkpoint_note(found[k]->payload, found[k]->path), found[k]->path);
+            if (encode(was) != encode(plan.invocation))
+              throw error(found[k]->path + " is a checkpoint of another run (" +
+                          (was.size != o->size ? "size " + was.size : std::string("other --set options")) +
+                          "): --overwrite starts " + names[k] + " anew");
+            plan.resume = &*found[k];
+            continue;
+          }
+          locks.back().require_empty(false);
+        }
+        install_stop_handlers();
+        std::vector<std::string> labels;
+        for (const auto& c : configs) labels.push_back(c.test.label);
+        progress_display display(labels);
+        std::atomic<std::size_t> next{0};
+        std::vector<std::thread> workers;
+        for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
+          workers.emplace_back([&] {
+            for (std::size_t k; (k = next++) < configs.size();) {
+              if (!to_run[k]) continue;
+              if (stop_signal() != 0) {  // stopped before this specimen began
+                results[k].label = configs[k].test.label;
+                results[k].not_started = true;
+                results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen + " --size " +
+                                   o->size + " --output " + o->output;
+                for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
+                continue;
               }
-              csv += format("%s,%zu,%zu,%.9g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
-                            r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
-                            r.summary.packing_fraction, r.summary.bulk_packing_fraction,
-                            r.summary.peak_deviatoric_load, r.last.deviatoric_stress,
-                            r.last.volumetric_strain, r.summary.max_inertial_number,
-                            r.summary.peak_overlap_ratio, r.wall_seconds, r.ok ? "ok" : "failed");
+              results[k] = run_test(configs[k], display, k, plans[k], stage_named(o->until));
             }
-            std::filesystem::create_directories(o->output);
-            write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
-            out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
-            if (failed)
-              throw error(std::to_string(failed) + " of " + std::to_string(results.size()) +
-                          " specimens failed");
-          }};
+          });
+        for (auto& w : workers) w.join();
+        display.finish();
+        if (stop_signal() != 0) {
+          for (const auto& r : results)
+            if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+          throw_interrupted(results);
+        }
+        std::string csv =
+            "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"
+            "peak_deviatoric_"
+            "load,"
+            "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
+            "seconds,"
+            "status\n";
+        std::size_t failed = 0;
+        for (const auto& r : results) {
+          if (r.ok)
+            print_result(out, r);
+          else {
+            ++failed;
+            out << r.label << ": FAILED: " << r.error << "\n";
+            if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+          }
+          csv += format("%s,%zu,%zu,%.9g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
+                        r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
+                        r.summary.packing_fraction, r.summary.bulk_packing_fraction,
+                        r.summary.peak_deviatoric_load, r.last.deviatoric_stress, r.last.volumetric_strain,
+                        r.summary.max_inertial_number, r.summary.peak_overlap_ratio, r.wall_seconds,
+                        status_text(r));
+        }
+        std::filesystem::create_directories(o->output);
+        write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
+        out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
+        if (failed)
+          throw error(std::to_string(failed) + " of " + std::to_string(results.size()) + " specimens failed");
+      }};
 }
 
 }  // namespace granulartriax::tool

@@ -68,7 +68,7 @@ inline std::string toml_quoted(const std::string& s) {
   return out + "\"";
 }
 
-enum class check { any, positive, non_negative, fraction };
+enum class check { any, positive, non_negative, fraction, unit_interval };
 
 inline const char* type_name(const toml::node& n) {
   switch (n.type()) {
@@ -100,6 +100,7 @@ inline std::string real_from(const toml::node& n, real& out, check c) {
     if (c == check::positive && !(*v > 0)) return "must be positive, got " + show_real(*v);
     if (c == check::non_negative && !(*v >= 0)) return "must be >= 0, got " + show_real(*v);
     if (c == check::fraction && !(*v > 0 && *v < 1)) return "must lie in (0, 1), got " + show_real(*v);
+    if (c == check::unit_interval && !(*v >= 0 && *v <= 1)) return "must lie in [0, 1], got " + show_real(*v);
     if (!std::isfinite(*v)) return "must be finite";
     out = *v;
     return "";
@@ -210,10 +211,11 @@ inline const std::vector<config_key>& config_keys() {
         [](run_config& r) -> real& { return r.test.pour.min_time; }, check::non_negative));
     k.push_back(real_key("consolidate.max_time", "s", "error when not settled by then",
                          [](run_config& r) -> real& { return r.test.pour.max_time; }));
-    k.push_back(real_key("consolidate.pour_friction_scale", "-",
-                         "multiplies the grains' friction in the pour (densification; 0: frictionless); "
-                         "Table 1 is restored before the top platen is laid",
-                         [](run_config& r) -> real& { return r.test.pour_friction_scale; }));
+    k.push_back(real_key(
+        "consolidate.pour_friction_scale", "-",
+        "multiplies the grains' friction in the pour (densification; 0: frictionless); "
+        "Table 1 is restored before the top platen is laid",
+        [](run_config& r) -> real& { return r.test.pour_friction_scale; }, check::unit_interval));
     k.push_back(real_key("membrane.particle_radius", "m", "r_m, at most a third of the smallest bead radius",
                          [](run_config& r) -> real& { return r.test.membrane_particle_radius; }));
     k.push_back(real_key("membrane.normal_stiffness", "N/m", "bond k_n",
@@ -302,7 +304,7 @@ inline const std::vector<std::string>& paper_specimens() {
   return names;
 }
 
-/// The preset of one of the paper's specimens in size "paper" (its dimensions, Table 1, 5 mm/min)
+/// The preset of one of the paper's specimens in size "paper" (its dimensions and packing, Table 1, 5 mm/min)
 /// or "quick" (half the diameter and height, glass 100x softer, 240x the rate: minutes, not days).
 /// Throws usage_error on an unknown name.
 inline run_config preset(const std::string& specimen, const std::string& size) {
@@ -328,6 +330,12 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     for (int k = 0; k <= 10; ++k) t.snapshot_strokes.push_back(t.stroke * k / 10);
   };
   if (size == "paper") {
+    // The paper's 60 % (§2) in the bulk: a pour at 0.35 of Table 1's friction packs the bulk of
+    // all five specimens at 0.60 +- 0.01 (seeds 1-3), against 0.57-0.58 at Table 1's; with the
+    // walls' looser layers that is 0.52-0.56 overall, and 80 mm of specimen hold the grains of
+    // about 0.55 (studies/packing.sh; docs/triaxial.md, "Packing").
+    t.pour_friction_scale = 0.35;
+    t.specimen.packing_fraction = 0.55;
     every_tenth();  // the other defaults of triaxial_params are the paper's
   } else if (size == "quick") {
     t.specimen.mould_radius = 9.5e-3;
@@ -339,9 +347,9 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     t.rate_scale = 240;
     t.stroke = 5e-3;
     // The membrane is as stiff as the paper's but the glass 100x softer. Peak overlaps of the five
-    // specimens on 17 Dec 2026: 0.10-0.18 of the smaller radius, and in seg4-3 a pair of membrane
-    // particles four rings apart under the top clamp (folded, probably, as the platen came down)
-    // passed 0.2 by 4e-5. A rounding change moves these peaks (the trajectories are chaotic).
+    // specimens: 0.10-0.18 of the smaller radius, and in seg4-3 a pair of membrane particles four
+    // rings apart under the top clamp (folded, probably, as the platen came down) passed 0.2 by
+    // 4e-5. A rounding change moves these peaks (the trajectories are chaotic).
     t.max_overlap = 0.3;
     every_tenth();
   } else {

@@ -192,6 +192,8 @@ void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, con
 }  // namespace
 
 strain_outcome run_strain(const strain_request& o, std::ostream& out) {
+  refuse_overlapping_files({{"--reference", o.reference}, {"--current", o.current}},
+                           {{"--output", o.output}, {"--histogram", o.histogram}, {"--slice", o.slice}});
   const auto component = *analysis::parse_tensor_component(o.component);
   const std::int64_t* ref_step = o.reference_timestep ? &*o.reference_timestep : nullptr;
   const std::int64_t* cur_step = o.current_timestep ? &*o.current_timestep : nullptr;

@@ -5,6 +5,7 @@
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/io/contact_csv.hpp>
+#include <granulartriax/io/detail/text.hpp>
 #include <granulartriax/io/liggghts_contact_dump.hpp>
 #include <granulartriax/io/liggghts_dump.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
@@ -84,17 +85,43 @@ inline void append_real(std::string& out, real v) {
   out.append(buf, static_cast<std::size_t>(n));
 }
 
-/// Writes `content` to `path`, replacing the file. Throws io_error when it cannot.
+/// Writes `content` to `path`, replacing the file whole or not at all (io::detail::write_file).
+/// Throws io_error when it cannot.
 inline void write_text_file(const std::string& path, const std::string& content) {
+  io::detail::write_file(path, content);
+}
+
+/// Whether `a` and `b` name one file: the same device and inode when both exist (links, hard
+/// links and `..` resolved), else the same path once made absolute and normal.
+[[nodiscard]] inline bool same_file(const std::string& a, const std::string& b) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw io_error(path, 0, "", "cannot open for writing: it is a directory");
-  std::ofstream out(path, std::ios::out | std::ios::binary | std::ios::trunc);
-  if (!out.is_open())
-    throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.close();
-  if (out.fail()) throw io_error(path, 0, "", "write failed (disk full?)");
+  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
+    return std::filesystem::equivalent(a, b, ec);
+  const auto ca = std::filesystem::weakly_canonical(a, ec), cb = std::filesystem::weakly_canonical(b, ec);
+  return ca == cb;
+}
+
+/// A named file of a command: the option that gave it and its path.
+struct named_file {
+  std::string option, path;
+};
+
+/// Refuses, before anything is read or written, an output that is one of the inputs or another
+/// output (same_file()): throws usage_error naming both options.
+inline void refuse_overlapping_files(const std::vector<named_file>& inputs,
+                                     const std::vector<named_file>& outputs) {
+  for (std::size_t k = 0; k < outputs.size(); ++k) {
+    const auto& o = outputs[k];
+    if (o.path.empty()) continue;
+    for (const auto& i : inputs)
+      if (!i.path.empty() && same_file(o.path, i.path))
+        throw usage_error(o.option + " " + o.path + " is the input " + i.option + " " + i.path +
+                          ": an input is never written; choose another output");
+    for (std::size_t m = 0; m < k; ++m)
+      if (!outputs[m].path.empty() && same_file(o.path, outputs[m].path))
+        throw usage_error(o.option + " " + o.path + " is also " + outputs[m].option +
+                          ": each output needs a file of its own");
+  }
 }
 
 /// Parses a whole field as a finite real; empty on failure.

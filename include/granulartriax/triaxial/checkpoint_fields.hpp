@@ -95,7 +95,8 @@ inline void write_summary(binary_writer& w, const triaxial_summary& m) {
   w.put<std::uint64_t>(m.membrane_particles);
   w.put<std::uint64_t>(m.bonds);
   for (real x : {m.time_step, m.initial_height, m.initial_radius, m.packing_fraction, m.bulk_packing_fraction,
-                 m.mean_diameter, m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
+                 m.consolidated_radial_stress, m.consolidated_axial_stress, m.mean_diameter,
+                 m.max_inertial_number, m.peak_deviatoric_load, m.peak_overlap_ratio})
     w.put(x);
   for (const auto* list : {&m.warnings, &m.files}) {
     w.put<std::uint64_t>(list->size());
@@ -107,9 +108,9 @@ inline void write_summary(binary_writer& w, const triaxial_summary& m) {
   m.grains = r.get<std::uint64_t>("summary");
   m.membrane_particles = r.get<std::uint64_t>("summary");
   m.bonds = r.get<std::uint64_t>("summary");
-  for (real* x :
-       {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction, &m.bulk_packing_fraction,
-        &m.mean_diameter, &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
+  for (real* x : {&m.time_step, &m.initial_height, &m.initial_radius, &m.packing_fraction,
+                  &m.bulk_packing_fraction, &m.consolidated_radial_stress, &m.consolidated_axial_stress,
+                  &m.mean_diameter, &m.max_inertial_number, &m.peak_deviatoric_load, &m.peak_overlap_ratio})
     *x = r.get<real>("summary");
   for (auto* list : {&m.warnings, &m.files}) {
     const auto n = r.get<std::uint64_t>("summary lists");

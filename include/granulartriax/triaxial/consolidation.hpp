@@ -6,6 +6,7 @@
 
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
+#include <granulartriax/geometry/walls.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 #include <granulartriax/material/material_table.hpp>
 #include <granulartriax/storage/particle_store.hpp>
@@ -94,12 +95,18 @@ void scale_grain_friction(Sim& sim, const material::material_table& table, mater
   }
 }
 
-/// The consolidated specimen `s` of `sp` under the top platen at `top` [m] into `m`: its height h0
-/// and its packing fractions, overall (grain volume over pi R^2 h0) and in the bulk (the cylinder
-/// 2 mean diameters inside the mould and the platens; m.mean_diameter set before).
+/// The consolidated specimen `s` of `sp` under the top platen at `top` [m] into `m`: its height h0,
+/// its packing fractions, overall (grain volume over pi R^2 h0) and in the bulk (the cylinder 2
+/// mean diameters inside the mould and the platens; m.mean_diameter set before), and the stresses
+/// on the mould's wall (its radial load over 2 pi R h0) and on the bottom platen (its axial load
+/// over pi R^2), from the walls' loads of the last step.
 inline void measure_consolidated(triaxial_summary& m, const storage::particle_store& s,
-                                 const specimen_params& sp, real top) {
+                                 const specimen_params& sp, real top, const geometry::wall_load& mould,
+                                 const geometry::wall_load& bottom) {
   m.initial_height = top - sp.z_bottom;
+  const real R = sp.mould_radius;
+  m.consolidated_radial_stress = mould.normal_force / (2 * std::numbers::pi_v<real> * R * m.initial_height);
+  m.consolidated_axial_stress = std::abs(bottom.force.z()) / (std::numbers::pi_v<real> * R * R);
   m.packing_fraction = packing_fraction_in(s, sp.mould_radius, m.initial_height);
   m.bulk_packing_fraction = bulk_packing_fraction(s, sp.centre_x, sp.centre_y, sp.mould_radius, sp.z_bottom,
                                                   top, 2 * m.mean_diameter);

@@ -128,6 +128,12 @@ struct triaxial_summary {
   /// The solid fraction of the bulk: the cylinder 2 mean diameters inside the mould and the
   /// platens (bulk_packing_fraction) [-]
   real bulk_packing_fraction = 0;
+  /// The stress the consolidation leaves, before any confinement: the grains' mean normal stress
+  /// on the mould's wall and on the bottom platen at the end of the platen's settle [Pa] (the
+  /// self-weight's, about 1 kPa at the paper's size; the mould's friction carries the rest of
+  /// the weight, Janssen).
+  real consolidated_radial_stress = 0;
+  real consolidated_axial_stress = 0;
   real mean_diameter = 0;         ///< [m]
   real max_inertial_number = 0;   ///< over the shear stage [-]
   real peak_deviatoric_load = 0;  ///< [N]

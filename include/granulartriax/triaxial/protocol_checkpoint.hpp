@@ -24,7 +24,7 @@
 namespace granulartriax::triaxial {
 
 /// Layout of the protocol's part of a checkpoint (io::checkpoint_version covers the file).
-inline constexpr std::uint32_t triaxial_layout = 3;
+inline constexpr std::uint32_t triaxial_layout = 4;
 
 /// What a payload holds besides what read_protocol_payload() restores in place.
 struct restored_payload {

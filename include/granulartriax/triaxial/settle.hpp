@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <string>
 
 namespace granulartriax::triaxial {
@@ -68,10 +69,15 @@ settle_result settle(Simulation& sim, const settle_criterion& c, settle_start fr
   }
   settle_result r{sim.time() - from.time, sim.step_count() - from.step, simulation::kinetic_energy(s),
                   threshold};
-  if (!ok)
-    throw convergence_error("granulartriax::settle: kinetic energy " + std::to_string(r.kinetic_energy) +
-                            " J still above " + std::to_string(threshold) + " J after " +
-                            std::to_string(c.max_time) + " s");
+  if (!ok) {
+    char text[256];
+    std::snprintf(
+        text, sizeof text,
+        "granulartriax::settle: kinetic energy %.3g J still above %.3g J (energy_ratio %g) after %g s "
+        "(max_time)",
+        r.kinetic_energy, threshold, c.energy_ratio, c.max_time);
+    throw convergence_error(text);
+  }
   return r;
 }
 

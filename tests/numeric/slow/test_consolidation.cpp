@@ -44,7 +44,7 @@ TEST_CASE("consolidated specimen: the walls carry the weight, the mould at most 
   for (std::size_t i = 0; i < s.size(); ++i)
     weight += 2500 * 4.0 / 3.0 * std::numbers::pi * std::pow(s.radius[i], 3) * 9.81;
   const real R = p.specimen.mould_radius;
-  const real bottom = m.consolidated_axial_stress * std::numbers::pi * R * R;               // [N]
+  const real bottom = m.consolidated_axial_stress * std::numbers::pi * R * R;                      // [N]
   const real radial = m.consolidated_radial_stress * 2 * std::numbers::pi * R * m.initial_height;  // [N]
   // The walls' loads are the grains' forces on them: at rest they add up to the weight, downward
   // (within 2 %: the settle's energy criterion leaves the pile rocking a little).
@@ -52,8 +52,8 @@ TEST_CASE("consolidated specimen: the walls carry the weight, the mould at most 
   const auto& top_load = t.sim().plane_load(1);
   const auto& mould_load = t.sim().cylinder_load(0);
   INFO("weight " << weight << " N; axial loads: bottom " << bottom_load.force.z() << " N, top "
-                 << top_load.force.z() << " N, mould " << mould_load.force.z() << " N; the mould's radial load "
-                 << radial << " N");
+                 << top_load.force.z() << " N, mould " << mould_load.force.z()
+                 << " N; the mould's radial load " << radial << " N");
   REQUIRE(radial > 0);
   CHECK(bottom == Approx(std::abs(bottom_load.force.z())));
   CHECK(-(bottom_load.force.z() + top_load.force.z() + mould_load.force.z()) ==
@@ -75,8 +75,9 @@ TEST_CASE("consolidated specimen: a pour at lowered friction packs the bulk dens
   dense.consolidate();
   INFO("bulk " << loose.summary().bulk_packing_fraction << " at Table 1's friction, "
                << dense.summary().bulk_packing_fraction << " at a tenth of it");
-  // At the paper's size 0.58 at Table 1's friction against 0.64 frictionless (docs/triaxial.md,
-  // "Packing"); here, in a mould 6.7 diameters across, 0.59 against 0.63 at a tenth of it.
+  // At the paper's size 0.57-0.58 at Table 1's friction against 0.60 at 0.35 of it
+  // (docs/triaxial.md, "Packing"); here, in a mould 6.7 diameters across, 0.59 against 0.63 at a
+  // tenth of it.
   CHECK(dense.summary().bulk_packing_fraction > loose.summary().bulk_packing_fraction + 0.02);
   CHECK(dense.summary().initial_height < loose.summary().initial_height);
 }

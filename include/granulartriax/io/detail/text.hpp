@@ -186,18 +186,42 @@ private:
   std::size_t m_line = 0;
 };
 
-/// Writes `content` to `path` (replacing the file). Throws io_error when the file cannot be
-/// opened or the write does not complete.
+/// Writes `content` to `path`, replacing the file, so that `path` is either the whole new file or
+/// what it was before: the bytes go to `path`.tmp, which is renamed over `path` once complete (a
+/// rename within a folder is atomic). A `path` that exists and is no regular file (/dev/null, a
+/// pipe) is written in place. Throws io_error when the file cannot be written; the temporary is
+/// removed then.
 inline void write_file(const std::string& path, const std::string& content) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
     throw io_error(path, 0, "", "cannot open for writing: it is a directory");
-  std::ofstream out(path, std::ios::out | std::ios::binary | std::ios::trunc);
-  if (!out.is_open())
-    throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
-  out.write(content.data(), static_cast<std::streamsize>(content.size()));
-  out.close();
-  if (out.fail()) throw io_error(path, 0, "", "write failed (disk full?)");
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    std::ofstream out(path, std::ios::out | std::ios::binary);
+    if (!out.is_open())
+      throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (out.fail()) throw io_error(path, 0, "", "write failed");
+    return;
+  }
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::out | std::ios::binary | std::ios::trunc);
+    if (!out.is_open())
+      throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.close();
+    if (out.fail()) {
+      std::filesystem::remove(tmp, ec);
+      throw io_error(path, 0, "", "write failed (disk full?)");
+    }
+  }
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
+    throw io_error(path, 0, "", "renaming the complete file into place failed: " + ec.message());
+  }
 }
 
 /// True when `name` can be a CSV column name that reads back as itself: not empty, no separator,
