@@ -19,7 +19,9 @@ mkdir -p "$out"
 pour() {  # SCALE SEED
   local dir="$out/scale_$1/seed_$2"
   mkdir -p "$out/scale_$1"
-  if [ -f "$dir/summary.csv" ]; then return; fi  # done by an earlier call
+  # Done by an earlier call when its summary has no failed specimen (`paper` run again would
+  # also skip the finished ones and retry the rest).
+  if [ -f "$dir/summary.csv" ] && ! grep -q ',failed$' "$dir/summary.csv"; then return; fi
   "$tool" paper --size paper --until consolidate --jobs 2 --output "$dir" \
     --set consolidate.pour_friction_scale="$1" --set specimen.seed="$2" > "$dir.log" 2>&1 ||
     { echo "studies/packing.sh: the pour at scale $1, seed $2 failed; see $dir.log" >&2; exit 1; }

@@ -41,20 +41,6 @@ std::string git_commit() {
   return r.out.substr(0, r.out.find('\n'));
 }
 
-/// The shrinking of a config to a test of a few seconds: the tiny test of test_cli.cpp.
-std::vector<std::string> tiny_overrides() {
-  std::vector<std::string> args;
-  for (const char* set : {"specimen.basis=\"height\"", "specimen.amount=0.012", "specimen.mould_radius=0.008",
-                          "material.glass_youngs_scale=0.01", "consolidate.min_time=0.03",
-                          "confine.ramp_time=0.02", "confine.hold_time=0.005", "confine.max_hold_time=0.5",
-                          "confine.equilibrium_ratio=0.05", "shear.rate_scale=240", "shear.stroke=0.0004",
-                          "shear.snapshot_strokes=[0, 0.0004]", "shear.records=20"}) {
-    args.emplace_back("--set");
-    args.emplace_back(set);
-  }
-  return args;
-}
-
 /// Runs `config` shrunk by tiny_overrides() into scratch/`name`; returns its run_summary.toml.
 toml::table run_tiny(const std::string& config, const std::string& name) {
   std::vector<std::string> args{"run", config, "--output", in_scratch(name)};

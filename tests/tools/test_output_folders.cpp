@@ -21,16 +21,10 @@ namespace {
 namespace fs = std::filesystem;
 using namespace granulartriax::test_tool;
 
-/// A small test: a few seconds (the tiny test of test_cli.cpp).
+/// `args` and the shrinking of tiny_overrides(): a test of a few seconds.
 std::vector<std::string> tiny(std::vector<std::string> args) {
-  for (const char* set : {"specimen.basis=\"height\"", "specimen.amount=0.01", "specimen.mould_radius=0.005",
-                          "material.glass_youngs_scale=0.01", "consolidate.min_time=0.03",
-                          "confine.ramp_time=0.02", "confine.hold_time=0.005", "confine.max_hold_time=0.5",
-                          "confine.equilibrium_ratio=0.05", "shear.rate_scale=240", "shear.stroke=0.0004",
-                          "shear.snapshot_strokes=[0, 0.0004]", "shear.records=20"}) {
-    args.emplace_back("--set");
-    args.emplace_back(set);
-  }
+  const auto shrink = tiny_overrides();
+  args.insert(args.end(), shrink.begin(), shrink.end());
   return args;
 }
 
@@ -51,6 +45,7 @@ TEST_CASE("output folder: a second run into a folder in use is refused at once, 
   for (int k = 0; k < 3000 && !has_checkpoint(dir); ++k)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   REQUIRE(has_checkpoint(dir));
+  ::kill(first.pid, SIGSTOP);  // held still: it must not finish while the others knock
   const auto t0 = std::chrono::steady_clock::now();
   const result second =
       run(tiny({"run", "--specimen", "mono3", "--size", "quick", "--output", dir.string()}));
@@ -88,14 +83,28 @@ TEST_CASE("output folder: a run into a finished folder is refused, --overwrite c
   REQUIRE_STATUS(anew, 0);
   CHECK(!fs::exists(dir / "particles_stroke_99.00mm.csv"));
   CHECK(read_text((dir / "run_summary.toml").string()).find("pressure = 50000") != std::string::npos);
-  // A folder no run made is never cleared.
+  // A file no run wrote is never removed: not in a folder of one's own, refused first and then
+  // --overwrite, nor beside a run's files.
   const fs::path mine = scratch() / "mine";
   fs::create_directories(mine);
   std::ofstream(mine / "notes.txt") << "my notes";
-  const result refused = run(tiny({"run", "--size", "quick", "--output", mine.string(), "--overwrite"}));
+  const result refused = run(tiny({"run", "--size", "quick", "--output", mine.string()}));
   REQUIRE_STATUS(refused, 1);
-  CHECK(refused.err.find("holds files no granulartriax run wrote (notes.txt)") != std::string::npos);
+  const result forced = run(tiny({"run", "--size", "quick", "--output", mine.string(), "--overwrite"}));
+  REQUIRE_STATUS(forced, 1);
+  CHECK(forced.err.find("holds files no granulartriax run wrote (notes.txt)") != std::string::npos);
   CHECK(read_text((mine / "notes.txt").string()) == "my notes");
+  std::ofstream(dir / "notes.txt") << "my notes on the run";
+  const result beside = run(tiny({"run", "--size", "quick", "--output", dir.string(), "--overwrite"}));
+  REQUIRE_STATUS(beside, 1);
+  CHECK(read_text((dir / "notes.txt").string()) == "my notes on the run");
+  CHECK(fs::exists(dir / "record.csv"));  // nothing removed
+  // A config the protocol refuses (shares that do not add up) leaves no folder behind.
+  const fs::path never = scratch() / "never-made";
+  const result bad = run(tiny({"run", "--size", "quick", "--output", never.string(), "--set",
+                               "specimen.layers=[{diameter = 0.003, share = 0.7}]"}));
+  REQUIRE_STATUS(bad, 1);
+  CHECK(!fs::exists(never));
   // No folder at all: refused before anything runs.
   const result nowhere = run(tiny({"run", "--size", "quick", "--set", "label=\"\""}));
   REQUIRE_STATUS(nowhere, 2);
@@ -128,7 +137,13 @@ TEST_CASE(
   REQUIRE_STATUS(other, 1);
   CHECK(other.err.find("holds the outputs of an earlier run") != std::string::npos);
   CHECK(read_text((dir / "mono3" / "record.csv").string()) == record);
-  const result anew = paper({"--set", "confine.pressure=50e3", "--overwrite"});
+  // A checkpoint of another invocation is refused too, naming it.
+  const result stopped = paper({"--set", "confine.pressure=50e3", "--overwrite", "--until", "consolidate"});
+  REQUIRE_STATUS(stopped, 0);
+  const result mixed = paper({"--set", "confine.pressure=70e3"});
+  REQUIRE_STATUS(mixed, 1);
+  CHECK(mixed.err.find("is a checkpoint of another run (other --set options)") != std::string::npos);
+  const result anew = paper({"--set", "confine.pressure=50e3"});
   REQUIRE_STATUS(anew, 0);
   CHECK(read_text((dir / "mono3" / "run_summary.toml").string()).find("pressure = 50000") !=
         std::string::npos);

@@ -275,8 +275,7 @@ TEST_CASE(
   std::string err;
   REQUIRE(run_to_end({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "2000"},
                      "blocked", &err) == 1);
-  CHECK(err.find(dir.string() + " holds the outputs of an earlier run or other files (checkpoints)") !=
-        std::string::npos);
+  CHECK(err.find(dir.string() + " holds the outputs of an earlier run (checkpoints)") != std::string::npos);
   CHECK(read_text(dir / "checkpoints") == "a file where the folder should be");  // left as it was
   const fs::path empty = scratch() / "empty";
   fs::create_directories(empty);

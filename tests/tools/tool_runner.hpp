@@ -83,6 +83,20 @@ inline result run_program(const std::string& program, const std::vector<std::str
 /// Runs `granulartriax ARGS`.
 inline result run(const std::vector<std::string>& args) { return run_program(GRANULARTRIAX_TOOL, args); }
 
+/// The shrinking of a config to a test of a few seconds: the tiny test of test_cli.cpp.
+inline std::vector<std::string> tiny_overrides() {
+  std::vector<std::string> args;
+  for (const char* set : {"specimen.basis=\"height\"", "specimen.amount=0.012", "specimen.mould_radius=0.008",
+                          "material.glass_youngs_scale=0.01", "consolidate.min_time=0.03",
+                          "confine.ramp_time=0.02", "confine.hold_time=0.005", "confine.max_hold_time=0.5",
+                          "confine.equilibrium_ratio=0.05", "shear.rate_scale=240", "shear.stroke=0.0004",
+                          "shear.snapshot_strokes=[0, 0.0004]", "shear.records=20"}) {
+    args.emplace_back("--set");
+    args.emplace_back(set);
+  }
+  return args;
+}
+
 /// A tool running in the background: its pid and where its output goes.
 struct process {
   pid_t pid = -1;

@@ -1,13 +1,15 @@
 // SPDX-License-Identifier: MIT
-// An output folder belongs to one run. Its lock file, DIR/.granulartriax-run, is held with
-// flock() for as long as the run's process lives (the kernel lets go of it on any exit, SIGKILL
-// included) and holds that process's pid, so a second run into the folder is refused at once,
-// naming the first. A new run refuses a folder holding anything: an earlier run's outputs
-// (`--overwrite` clears them first) or files no run wrote (never cleared; the lock file marks a
-// folder a run made).
+// An output folder belongs to one run. The folder is held with flock() for as long as the run's
+// process lives (the kernel lets go of it on any exit, SIGKILL included), and DIR/.granulartriax-run
+// holds that process's pid, so a second run into the folder is refused at once, naming the first.
+// A new run refuses a folder holding anything: an earlier run's outputs (`--overwrite` removes
+// them first) or files no run wrote (never removed, --overwrite or not).
 #pragma once
 
+#include "tool_support.hpp"
+
 #include <granulartriax/core/error.hpp>
+#include <granulartriax/io/checkpoint_file.hpp>
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -17,6 +19,7 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <system_error>
 #include <utility>
@@ -45,49 +48,55 @@ inline constexpr const char* output_lock_name = ".granulartriax-run";
   return text;
 }
 
-/// Whether the names of a folder's entries look like a run's outputs (so --overwrite may clear
-/// them even without a lock file: folders of runs before the lock existed).
-[[nodiscard]] inline bool looks_like_run_outputs(const std::vector<std::string>& names) {
-  for (const char* mark : {"run_summary.toml", "record.csv", "consolidated.csv", "checkpoints"})
-    if (std::find(names.begin(), names.end(), mark) != names.end()) return true;
-  return false;
+/// Whether `name` is a file a run or `report` writes into a test's folder (so --overwrite may
+/// remove it): the record, the summaries, the snapshots and contacts, the checkpoints, the
+/// analyses and figures of `report`, and the temporaries of an interrupted write.
+[[nodiscard]] inline bool written_by_a_run(const std::string& name) {
+  const auto starts = [&](const char* p) { return name.rfind(p, 0) == 0; };
+  const auto ends = [&](const char* p) {
+    const std::string s(p);
+    return name.size() >= s.size() && name.compare(name.size() - s.size(), s.size(), s) == 0;
+  };
+  for (const char* exact :
+       {"record.csv", "consolidated.csv", "run_summary.toml", "membrane_balance.csv", "checkpoints",
+        "pressure_evolution.csv", "strain.csv", "table2.csv", "results.md", "report.log", "summary.csv"})
+    if (name == exact) return true;
+  if (starts("particles_stroke_") || starts("membrane_contacts_stroke_") || starts("pressure_stroke_") ||
+      starts("strain_"))
+    return true;
+  return ends(".tmp") || ends(".png");
 }
 
-/// The lock of one output folder, held while this object lives.
+/// The lock of one output folder, held while this object lives: flock() on the folder itself,
+/// so that nothing is written into a folder before it is accepted; the holder's pid goes into
+/// DIR/.granulartriax-run once it is (claim()).
 class output_folder_lock {
 public:
   /// Creates `dir` if need be and locks it. Throws error when another process (or another lock
   /// of this one) holds it, naming the holder's pid.
   explicit output_folder_lock(const std::string& dir) : m_dir(dir) {
     namespace fs = std::filesystem;
-    const fs::path lock = fs::path(dir) / output_lock_name;
     std::error_code ec;
     if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
       throw error(dir + " is not a folder: choose another output folder");
-    m_made_by_a_run = fs::exists(lock, ec);
     fs::create_directories(dir, ec);
     if (ec) throw error("cannot create the output folder " + dir + ": " + ec.message());
-    m_fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (m_fd < 0) throw error("cannot open the lock file " + lock.string() + ": " + std::strerror(errno));
+    m_fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (m_fd < 0) throw error("cannot open the output folder " + dir + ": " + std::strerror(errno));
     if (::flock(m_fd, LOCK_EX | LOCK_NB) != 0) {
       const int why = errno;
-      char buf[32] = {};
-      const ssize_t n = ::pread(m_fd, buf, sizeof buf - 1, 0);
       ::close(m_fd);
       m_fd = -1;
-      if (why != EWOULDBLOCK) throw error("cannot lock " + lock.string() + ": " + std::strerror(why));
-      std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
-      while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
-      throw error(dir + " is in use by another granulartriax run (pid " + holder +
+      if (why != EWOULDBLOCK) throw error("cannot lock the output folder " + dir + ": " + std::strerror(why));
+      std::ifstream in(fs::path(dir) / output_lock_name);
+      std::string holder;
+      std::getline(in, holder);
+      throw error(dir + " is in use by another granulartriax run (pid " + (holder.empty() ? "?" : holder) +
                   "): wait for it to end, or choose another output folder");
     }
-    const std::string pid = std::to_string(::getpid()) + "\n";
-    if (::ftruncate(m_fd, 0) != 0 ||
-        ::pwrite(m_fd, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size()))
-      throw error("cannot write the lock file " + lock.string() + ": " + std::strerror(errno));
   }
   output_folder_lock(output_folder_lock&& o) noexcept
-      : m_dir(std::move(o.m_dir)), m_fd(std::exchange(o.m_fd, -1)), m_made_by_a_run(o.m_made_by_a_run) {}
+      : m_dir(std::move(o.m_dir)), m_fd(std::exchange(o.m_fd, -1)) {}
   output_folder_lock& operator=(output_folder_lock&&) = delete;
   output_folder_lock(const output_folder_lock&) = delete;
   output_folder_lock& operator=(const output_folder_lock&) = delete;
@@ -97,43 +106,52 @@ public:
 
   [[nodiscard]] const std::string& dir() const noexcept { return m_dir; }
 
-  /// For a new run: refuses a folder holding anything, or with `overwrite` empties one that a
-  /// run made (the lock file stays). Throws error naming some of what it holds and how to go on;
-  /// files no run wrote are never removed.
+  /// Marks the folder as this run's: its pid into DIR/.granulartriax-run, for the message a
+  /// second run gets. Call it once the folder is accepted.
+  void claim() const {
+    write_text_file((std::filesystem::path(m_dir) / output_lock_name).string(),
+                    std::to_string(::getpid()) + "\n");
+  }
+
+  /// For a new run: refuses a folder holding anything (naming some of it and how to go on), or
+  /// with `overwrite` a folder holding anything a run did not write; with `overwrite` and only a
+  /// run's files, checks them (clear() removes them). Nothing is removed here.
   void require_empty(bool overwrite) const {
     namespace fs = std::filesystem;
     const auto names = folder_entries(m_dir);
     if (names.empty()) return;
-    if (overwrite) {
-      if (!m_made_by_a_run && !looks_like_run_outputs(names))
-        throw error("--overwrite: " + m_dir + " holds files no granulartriax run wrote (" + some_of(names) +
-                    "); they are left as they are: choose another output folder");
-      for (const auto& name : names) {
-        std::error_code ec;
-        fs::remove_all(fs::path(m_dir) / name, ec);
-        if (ec)
-          throw error("--overwrite: cannot remove " + (fs::path(m_dir) / name).string() + ": " +
-                      ec.message());
-      }
-      return;
+    std::vector<std::string> foreign;
+    for (const auto& name : names)
+      if (!written_by_a_run(name)) foreign.push_back(name);
+    if (!foreign.empty())
+      throw error(m_dir + " holds files no granulartriax run wrote (" + some_of(foreign) +
+                  "); they are never removed: choose another output folder");
+    if (overwrite) return;
+    const auto found = io::list_checkpoints((fs::path(m_dir) / "checkpoints").string());
+    if (!found.empty())
+      throw error((fs::path(m_dir) / "checkpoints").string() + " holds checkpoints of an earlier run (" +
+                  found.front().filename().string() + "): resume it with `granulartriax run --resume " +
+                  m_dir + "`, or start anew with --overwrite");
+    throw error(m_dir + " holds the outputs of an earlier run (" + some_of(names) +
+                "): --overwrite removes them first, or choose another output folder");
+  }
+
+  /// Removes a run's files from the folder (require_empty(true) checked that nothing else is
+  /// there). Throws error naming a file it cannot remove.
+  void clear() const {
+    namespace fs = std::filesystem;
+    for (const auto& name : folder_entries(m_dir)) {
+      if (!written_by_a_run(name)) continue;
+      std::error_code ec;
+      fs::remove_all(fs::path(m_dir) / name, ec);
+      if (ec)
+        throw error("--overwrite: cannot remove " + (fs::path(m_dir) / name).string() + ": " + ec.message());
     }
-    const fs::path checkpoints = fs::path(m_dir) / "checkpoints";
-    std::error_code ec;
-    if (fs::is_directory(checkpoints, ec)) {
-      const auto found = folder_entries(checkpoints);
-      if (!found.empty())
-        throw error(checkpoints.string() + " holds checkpoints of an earlier run (" + found.front() +
-                    "): resume it with `granulartriax run --resume " + m_dir +
-                    "`, or start anew with --overwrite");
-    }
-    throw error(m_dir + " holds the outputs of an earlier run or other files (" + some_of(names) +
-                "): --overwrite clears a run's outputs first, or choose another output folder");
   }
 
 private:
   std::string m_dir;
   int m_fd = -1;
-  bool m_made_by_a_run = false;  ///< the lock file was there before this lock
 };
 
 }  // namespace granulartriax::tool

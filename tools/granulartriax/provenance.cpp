@@ -92,9 +92,14 @@ std::optional<finished_run> read_finished_run(const std::string& folder, const r
   } catch (const toml::parse_error&) {
     return std::nullopt;
   }
-  const auto& r = *t["result"].as_table();
+  const toml::table* result = t["result"].as_table();
+  if (!result) return std::nullopt;
+  const auto& r = *result;
   finished_run f;
-  f.last_stage = r["last_stage"].value_or(std::string("shear"));
+  f.last_stage = r["last_stage"].value_or(std::string());
+  if (f.last_stage != "consolidate" && f.last_stage != "membrane" && f.last_stage != "confine" &&
+      f.last_stage != "shear")
+    return std::nullopt;
   const auto real_of = [&r](const char* key) { return r[key].value_or(0.0); };
   const auto count_of = [&r](const char* key) {
     return static_cast<std::size_t>(std::max<std::int64_t>(0, r[key].value_or(std::int64_t{0})));

@@ -77,15 +77,41 @@ struct test_result {
   std::vector<std::pair<real, real>> confinement;  ///< (stroke [mm], deviation [%]) per snapshot
 };
 
+/// The stage a run stopped after when its run_summary.toml says it did not run the whole test
+/// (`run --until`), "" otherwise (a whole test, or a folder without the file).
+std::string stopped_after(const fs::path& folder) {
+  std::ifstream in(folder / "run_summary.toml");
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind("last_stage = \"", 0) == 0) {
+      const std::string stage = line.substr(14, line.find('"', 14) - 14);
+      return stage == "shear" ? std::string() : stage;
+    }
+  return {};
+}
+
 /// The test folders of `dir`: itself when it holds record.csv, else its sub-folders that do, the
-/// paper's specimens first and in its order.
-std::vector<fs::path> test_folders(const fs::path& dir) {
+/// paper's specimens first and in its order. A test stopped after an earlier stage than the shear
+/// (`run --until`) is no result: refused when it is `dir`, left out with a line on `out` when it
+/// is a sub-folder.
+std::vector<fs::path> test_folders(const fs::path& dir, std::ostream& out) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw io_error(dir.string(), 0, "", "not a folder");
-  if (fs::is_regular_file(dir / "record.csv", ec)) return {dir};
+  if (fs::is_regular_file(dir / "record.csv", ec)) {
+    if (const auto stage = stopped_after(dir); !stage.empty())
+      throw io_error(dir.string(), 0, "",
+                     "the test stopped after " + stage + " (run --until): `granulartriax run --resume " +
+                         dir.string() + "` takes it to the end");
+    return {dir};
+  }
   std::vector<fs::path> found;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_directory() && fs::is_regular_file(e.path() / "record.csv", ec)) found.push_back(e.path());
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (!e.is_directory() || !fs::is_regular_file(e.path() / "record.csv", ec)) continue;
+    if (const auto stage = stopped_after(e.path()); !stage.empty()) {
+      out << e.path().string() << ": left out, the test stopped after " << stage << " (run --until)\n";
+      continue;
+    }
+    found.push_back(e.path());
+  }
   if (ec) throw io_error(dir.string(), 0, "", "cannot list the folder: " + ec.message());
   auto rank = [](const fs::path& p) {
     const auto it = std::find(paper_order.begin(), paper_order.end(), p.filename().string());
@@ -338,7 +364,7 @@ void draw_figures(const report_options& o, const fs::path& data_dir, const fs::p
 
 void run_report(const report_options& o, std::ostream& out) {
   const fs::path dir = o.folder;
-  const auto folders = test_folders(dir);
+  const auto folders = test_folders(dir, out);
   const fs::path out_dir = o.output.empty() ? dir : fs::path(o.output);
   std::error_code ec;
   fs::create_directories(out_dir, ec);

@@ -95,6 +95,10 @@ job_result run_test_with(const run_config& c, progress_display& display, std::si
           std::filesystem::rename(bad, bad + ".rejected", ec);
           if (!ec) display.message(r.label + ": renamed it " + bad + ".rejected");
         }
+        if (until < test.current_stage() && test.current_stage() != triaxial::stage::done)
+          throw usage_error(format("--until %s: the checkpoint %s is already past it, in stage %s",
+                                   triaxial::stage_name(until), plan.resume->path.c_str(),
+                                   triaxial::stage_name(test.current_stage())));
         display.message(format("%s: resumed from %s at step %zu (t = %.4f s, stage %s)", r.label.c_str(),
                                plan.resume->path.c_str(), test.sim().step_count(), test.sim().time(),
                                triaxial::stage_name(test.current_stage())));
@@ -343,6 +347,7 @@ command add_run_command(CLI::App& parent) {
               plan.invocation =
                   decode_invocation(triaxial::checkpoint_note(found->payload, found->path), found->path);
               plan.resume = &*found;
+              lock->claim();
               c = config_of(plan.invocation);
               c.test.output_dir = o->resume;
             } else {
@@ -367,6 +372,8 @@ command add_run_command(CLI::App& parent) {
               }
               lock.emplace(c.test.output_dir);
               lock->require_empty(o->overwrite);
+              if (o->overwrite) lock->clear();
+              lock->claim();
             }
             install_stop_handlers();
             progress_display display({c.test.label});
@@ -428,7 +435,7 @@ command add_paper_command(CLI::App& parent) {
           plan.invocation.overrides = o->overrides;
           locks.emplace_back(c.test.output_dir);
           if (o->overwrite) {
-            locks.back().require_empty(true);
+            locks.back().require_empty(true);  // cleared below, once every folder is accepted
             continue;
           }
           // The same command again goes on: past a specimen finished with these settings, or
@@ -457,7 +464,16 @@ command add_paper_command(CLI::App& parent) {
             plan.resume = &*found[k];
             continue;
           }
-          locks.back().require_empty(false);
+          try {
+            locks.back().require_empty(false);
+          } catch (const error& e) {
+            throw error(std::string(e.what()) + " (this specimen alone: paper --only " + names[k] +
+                        " --overwrite)");
+          }
+        }
+        for (const auto& lock : locks) {
+          if (o->overwrite) lock.clear();
+          lock.claim();
         }
         install_stop_handlers();
         std::vector<std::string> labels;

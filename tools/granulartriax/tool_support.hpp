@@ -91,14 +91,19 @@ inline void write_text_file(const std::string& path, const std::string& content)
   io::detail::write_file(path, content);
 }
 
-/// Whether `a` and `b` name one file: the same device and inode when both exist (links, hard
-/// links and `..` resolved), else the same path once made absolute and normal.
+/// Whether `a` and `b` name one regular file: the same device and inode when both exist (links,
+/// hard links and `..` resolved), else the same path once made absolute and normal.
 [[nodiscard]] inline bool same_file(const std::string& a, const std::string& b) {
-  std::error_code ec;
-  if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec))
-    return std::filesystem::equivalent(a, b, ec);
-  const auto ca = std::filesystem::weakly_canonical(a, ec), cb = std::filesystem::weakly_canonical(b, ec);
-  return ca == cb;
+  namespace fs = std::filesystem;
+  std::error_code ea, eb;
+  if (fs::exists(a, ea) && fs::exists(b, eb)) {
+    // Devices and pipes (/dev/null twice) are no file a write could clobber.
+    if (!fs::is_regular_file(a, ea) || !fs::is_regular_file(b, eb)) return false;
+    std::error_code ec;
+    return fs::equivalent(a, b, ec) && !ec;
+  }
+  const auto ca = fs::weakly_canonical(a, ea), cb = fs::weakly_canonical(b, eb);
+  return !ea && !eb && ca == cb;
 }
 
 /// A named file of a command: the option that gave it and its path.

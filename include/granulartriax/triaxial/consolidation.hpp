@@ -95,14 +95,17 @@ void scale_grain_friction(Sim& sim, const material::material_table& table, mater
   }
 }
 
-/// The consolidated specimen `s` of `sp` under the top platen at `top` [m] into `m`: its height h0,
-/// its packing fractions, overall (grain volume over pi R^2 h0) and in the bulk (the cylinder 2
-/// mean diameters inside the mould and the platens; m.mean_diameter set before), and the stresses
-/// on the mould's wall (its radial load over 2 pi R h0) and on the bottom platen (its axial load
-/// over pi R^2), from the walls' loads of the last step.
-inline void measure_consolidated(triaxial_summary& m, const storage::particle_store& s,
-                                 const specimen_params& sp, real top, const geometry::wall_load& mould,
-                                 const geometry::wall_load& bottom) {
+/// The consolidated specimen of `sp` in `sim` under the top platen at `top` [m] into `m`: its
+/// height h0, its packing fractions, overall (grain volume over pi R^2 h0) and in the bulk (the
+/// cylinder 2 mean diameters inside the mould and the platens; m.mean_diameter set before), and the
+/// stresses on the mould's wall (its radial load over 2 pi R h0) and on the bottom platen (its
+/// axial load over pi R^2), from the walls' loads of the last step. The mould is the simulation's
+/// only cylinder and the bottom platen its first plane (add_mould_and_floor()).
+template <class Sim>
+void measure_consolidated(triaxial_summary& m, const Sim& sim, const specimen_params& sp, real top) {
+  const storage::particle_store& s = sim.particles();
+  const geometry::wall_load& mould = sim.cylinder_load(0);
+  const geometry::wall_load& bottom = sim.plane_load(0);
   m.initial_height = top - sp.z_bottom;
   const real R = sp.mould_radius;
   m.consolidated_radial_stress = mould.normal_force / (2 * std::numbers::pi_v<real> * R * m.initial_height);

@@ -471,8 +471,7 @@ private:
     }
     settle(m_sim, m_p.platen_settle, m_s.settle_from, [this] { checkpoint_point(); });
     const real top = m_sim.plane(top_platen).point.z();  // the platen stays where it was laid
-    measure_consolidated(m_s.summary, s, m_p.specimen, top, m_sim.cylinder_load(0),
-                         m_sim.plane_load(bottom_platen));
+    measure_consolidated(m_s.summary, m_sim, m_p.specimen, top);
     if (!m_p.output_dir.empty())
       m_s.summary.files.push_back(
           write_consolidated(file("consolidated.csv"), s, m_p.specimen, top, label_suffix()));

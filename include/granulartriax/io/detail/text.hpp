@@ -10,6 +10,9 @@
 #include <granulartriax/core/error.hpp>
 #include <granulartriax/core/types.hpp>
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -186,40 +189,43 @@ private:
   std::size_t m_line = 0;
 };
 
+/// Writes `content` to `out`, opened on `path`; throws io_error naming `path` when it fails.
+inline void write_stream(std::ofstream& out, const std::string& path, const std::string& content) {
+  if (!out.is_open())
+    throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
+  out.write(content.data(), static_cast<std::streamsize>(content.size()));
+  out.close();
+  if (out.fail()) throw io_error(path, 0, "", "write failed (disk full?)");
+}
+
 /// Writes `content` to `path`, replacing the file, so that `path` is either the whole new file or
-/// what it was before: the bytes go to `path`.tmp, which is renamed over `path` once complete (a
-/// rename within a folder is atomic). A `path` that exists and is no regular file (/dev/null, a
-/// pipe) is written in place. Throws io_error when the file cannot be written; the temporary is
-/// removed then.
+/// what it was before: the bytes go to a temporary beside it (`path`.PID-N.tmp, its own for each
+/// write of each process), which is renamed over `path` once complete (a rename within a folder
+/// is atomic). A `path` that is a link or exists as no regular file (/dev/null, /dev/stdout, a
+/// pipe) is written in place, through the link. Throws io_error when the file cannot be
+/// written; the temporary is removed then.
 inline void write_file(const std::string& path, const std::string& content) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
-    throw io_error(path, 0, "", "cannot open for writing: it is a directory");
-  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
-    std::ofstream out(path, std::ios::out | std::ios::binary);
-    if (!out.is_open())
-      throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (out.fail()) throw io_error(path, 0, "", "write failed");
+  if (fs::is_directory(path, ec)) throw io_error(path, 0, "", "cannot open for writing: it is a directory");
+  if (fs::is_symlink(path, ec) || (fs::exists(path, ec) && !fs::is_regular_file(path, ec))) {
+    std::ofstream out(path, std::ios::out | std::ios::binary | std::ios::trunc);
+    write_stream(out, path, content);
     return;
   }
-  const std::string tmp = path + ".tmp";
-  {
+  static std::atomic<unsigned long> writes{0};
+  const std::string tmp = path + "." + std::to_string(::getpid()) + "-" + std::to_string(writes++) + ".tmp";
+  try {
     std::ofstream out(tmp, std::ios::out | std::ios::binary | std::ios::trunc);
-    if (!out.is_open())
-      throw io_error(path, 0, "", std::string("cannot open for writing: ") + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
-    out.close();
-    if (out.fail()) {
-      std::filesystem::remove(tmp, ec);
-      throw io_error(path, 0, "", "write failed (disk full?)");
-    }
+    write_stream(out, path, content);
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
   }
-  std::filesystem::rename(tmp, path, ec);
+  fs::rename(tmp, path, ec);
   if (ec) {
     std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
+    fs::remove(tmp, ignored);
     throw io_error(path, 0, "", "renaming the complete file into place failed: " + ec.message());
   }
 }
