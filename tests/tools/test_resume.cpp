@@ -143,11 +143,14 @@ TEST_CASE("resume: killed with SIGKILL at random moments, the run resumes to the
     if (status == 0) break;  // it finished first: nothing left to interrupt
     args = {"run", "--resume", dir.string(), "--checkpoint-steps", "3000"};
   }
-  std::string err;
-  const int status = run_to_end({"run", "--resume", dir.string()}, "killed-final", &err);
-  INFO(err);
-  REQUIRE(status == 0);
-  CHECK(err.find("resumed from") != std::string::npos);
+  // Unless a run finished first (a finished test keeps no checkpoint), the last one resumes.
+  if (!fs::exists(dir / "run_summary.toml")) {
+    std::string err;
+    const int status = run_to_end({"run", "--resume", dir.string()}, "killed-final", &err);
+    INFO(err);
+    REQUIRE(status == 0);
+    CHECK(err.find("resumed from") != std::string::npos);
+  }
   require_same_as_reference(dir);
 }
 

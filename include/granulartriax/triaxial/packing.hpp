@@ -25,12 +25,15 @@ namespace granulartriax::triaxial {
 /// The bulk packing fraction of a specimen in a mould of radius `R` [m] around (centre_x,
 /// centre_y) between platens at `z_bottom` and `z_top` [m]: the solid fraction of the cylinder
 /// `margin` [m] inside the mould and both platens (analysis::packing_fraction, sampled at a
-/// twentieth of the smallest diameter). 0 when the margin leaves no region.
+/// twentieth of the smallest diameter). 0 when the margin leaves no region, or one less than two
+/// sample spacings across or high (a specimen only a few grains across: no bulk to speak of).
 [[nodiscard]] inline real bulk_packing_fraction(const storage::particle_store& s, real centre_x,
                                                 real centre_y, real R, real z_bottom, real z_top,
                                                 real margin) {
-  if (s.size() == 0 || !(R - margin > 0) || !(z_top - margin > z_bottom + margin)) return 0;
+  if (s.size() == 0) return 0;
   const real r_min = *std::min_element(s.radius.begin(), s.radius.end());
+  const real spacing = r_min / 10;
+  if (!(R - margin > 2 * spacing) || !(z_top - z_bottom - 2 * margin > 2 * spacing)) return 0;
   return analysis::packing_fraction(s,
                                     {.centre_x = centre_x,
                                      .centre_y = centre_y,
