@@ -76,6 +76,13 @@ std::string settings_text(const run_config& c) {
   return t + "]\n";
 }
 
+std::optional<triaxial::stage> stage_of_name(const std::string& name) {
+  for (auto s : {triaxial::stage::consolidate, triaxial::stage::membrane, triaxial::stage::confine,
+                 triaxial::stage::shear})
+    if (name == triaxial::stage_name(s)) return s;
+  return std::nullopt;
+}
+
 std::optional<finished_run> read_finished_run(const std::string& folder, const run_config& c) {
   const auto path = std::filesystem::path(folder) / run_summary_file;
   std::error_code ec;
@@ -96,10 +103,9 @@ std::optional<finished_run> read_finished_run(const std::string& folder, const r
   if (!result) return std::nullopt;
   const auto& r = *result;
   finished_run f;
-  f.last_stage = r["last_stage"].value_or(std::string());
-  if (f.last_stage != "consolidate" && f.last_stage != "membrane" && f.last_stage != "confine" &&
-      f.last_stage != "shear")
-    return std::nullopt;
+  const auto stage = stage_of_name(r["last_stage"].value_or(std::string()));
+  if (!stage) return std::nullopt;
+  f.last_stage = *stage;
   const auto real_of = [&r](const char* key) { return r[key].value_or(0.0); };
   const auto count_of = [&r](const char* key) {
     return static_cast<std::size_t>(std::max<std::int64_t>(0, r[key].value_or(std::int64_t{0})));

@@ -34,9 +34,13 @@ void write_run_summary(const std::string& folder, const run_config& c, const run
 /// the output folder aside.
 [[nodiscard]] std::string settings_text(const run_config& c);
 
+/// The stage a run can stop after by its name (consolidate, membrane, confine, shear: what
+/// `--until` and run_summary.toml's last_stage hold); nothing for any other name.
+[[nodiscard]] std::optional<triaxial::stage> stage_of_name(const std::string& name);
+
 /// A run that finished earlier, as its run_summary.toml has it.
 struct finished_run {
-  std::string last_stage;  ///< "shear" when the whole test ran
+  triaxial::stage last_stage = triaxial::stage::shear;  ///< shear when the whole test ran
   triaxial::triaxial_summary summary;
   triaxial::record_row last;  ///< stroke, deviatoric stress and volumetric strain at the end
 };

@@ -272,13 +272,6 @@ void add_until_option(CLI::App* app, std::string& until) {
       ->capture_default_str();
 }
 
-/// The stage named `name` (one --until accepts).
-triaxial::stage stage_named(const std::string& name) {
-  for (auto s : {triaxial::stage::consolidate, triaxial::stage::membrane, triaxial::stage::confine})
-    if (name == triaxial::stage_name(s)) return s;
-  return triaxial::stage::shear;
-}
-
 /// The --set option of run and paper.
 void add_set_option(CLI::App* app, std::vector<std::string>& overrides) {
   app->add_option(
@@ -377,7 +370,7 @@ command add_run_command(CLI::App& parent) {
             }
             install_stop_handlers();
             progress_display display({c.test.label});
-            const job_result r = run_test(c, display, 0, plan, stage_named(o->until));
+            const job_result r = run_test(c, display, 0, plan, *stage_of_name(o->until));
             display.finish();
             if (!r.ok && !r.timings.empty())
               out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
@@ -441,12 +434,12 @@ command add_paper_command(CLI::App& parent) {
           // The same command again goes on: past a specimen finished with these settings, or
           // from a checkpoint of this very run; any other folder content is refused.
           if (const auto done = read_finished_run(c.test.output_dir, c);
-              done && stage_named(done->last_stage) >= stage_named(o->until)) {
+              done && done->last_stage >= *stage_of_name(o->until)) {
             job_result& r = results[k];
             r.label = c.test.label;
             r.output_dir = c.test.output_dir;
             r.ok = r.finished_earlier = true;
-            r.last_stage = stage_named(done->last_stage);
+            r.last_stage = done->last_stage;
             r.summary = done->summary;
             r.last = done->last;
             to_run[k] = false;
@@ -493,7 +486,7 @@ command add_paper_command(CLI::App& parent) {
                 for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
                 continue;
               }
-              results[k] = run_test(configs[k], display, k, plans[k], stage_named(o->until));
+              results[k] = run_test(configs[k], display, k, plans[k], *stage_of_name(o->until));
             }
           });
         for (auto& w : workers) w.join();
