@@ -33,10 +33,11 @@ tool=$(cd "$(dirname "$tool")" && pwd)/$(basename "$tool")
 common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.3)
 
 # NAME SEED RAMP RATE FRACTION, longest first (steps grow with ramp + stroke / rate and 1 / fraction).
-half_rate=$(python3 -c "print($rate / 2)")
-twice_rate=$(python3 -c "print($rate * 2)")
-half_ramp=$(python3 -c "print($ramp / 2)")
-twice_ramp=$(python3 -c "print($ramp * 2)")
+number() { python3 -c "print('%g' % ($1))"; }
+half_rate=$(number "$rate / 2")
+twice_rate=$(number "$rate * 2")
+half_ramp=$(number "$ramp / 2")
+twice_ramp=$(number "$ramp * 2")
 runs="fraction_0.2 1 $ramp $rate 0.2
 rate_$half_rate 1 $ramp $half_rate $fraction
 ramp_$twice_ramp 1 $twice_ramp $rate $fraction
@@ -67,7 +68,7 @@ one() {  # NAME SEED RAMP RATE FRACTION
     "$tool" run --resume "$dir" --checkpoint-minutes 5 > "$dir.log" 2>&1
   else
     "$tool" run "${common[@]}" --output "$dir" --overwrite --checkpoint-minutes 5 \
-      --set specimen.consolidated="$out/pour_seed$2/consolidated.csv" \
+      --set "specimen.consolidated='$out/pour_seed$2/consolidated.csv'" \
       --set confine.ramp_time="$3" --set shear.rate_scale="$4" --set time.time_step_fraction="$5" \
       > "$dir.log" 2>&1
   fi || { echo "studies/convergence.sh: run $1 failed; see $dir.log" >&2; return 1; }

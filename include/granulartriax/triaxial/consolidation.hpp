@@ -23,8 +23,13 @@
 
 namespace granulartriax::triaxial {
 
+/// How far a consolidated grain may reach past the mould or the floor, over its radius: its
+/// overlap with the wall it rests on.
+inline constexpr real consolidated_wall_tolerance = 0.1;
+
 /// The grains of a consolidated snapshot `s` (named `source` in messages), at rest, of material
-/// `glass`. Throws config_error when it is empty or a grain lies outside the mould of `sp`.
+/// `glass`. Throws config_error when it is empty or a grain lies outside the mould of `sp` by more than
+/// consolidated_wall_tolerance of its radius.
 [[nodiscard]] inline std::vector<storage::particle_init> consolidated_grains(const io::snapshot& s,
                                                                              const specimen_params& sp,
                                                                              material::material_id glass,
@@ -40,9 +45,12 @@ namespace granulartriax::triaxial {
     q.species = s.species[k];
     q.material = glass;
     q.groups = storage::group_glass;
+    // Grains at rest press into the mould and the floor: their Hertz overlaps under the weight
+    // of 80 mm of glass reach 1.5e-3 of the radius (5 mm beads, a paper-size pour). A tenth of a
+    // radius still refuses a file of another mould (whose walls stand millimetres apart).
     const real rho = std::hypot(q.position.x() - sp.centre_x, q.position.y() - sp.centre_y);
-    if (rho + q.radius > sp.mould_radius * (1 + 1e-3) ||
-        q.position.z() - q.radius < sp.z_bottom - 1e-3 * q.radius)
+    if (rho + q.radius > sp.mould_radius + consolidated_wall_tolerance * q.radius ||
+        q.position.z() - q.radius < sp.z_bottom - consolidated_wall_tolerance * q.radius)
       throw config_error("granulartriax::triaxial: " + source + ": particle " + std::to_string(q.id) +
                          " lies outside the mould (radius " + std::to_string(sp.mould_radius) + " m, floor " +
                          std::to_string(sp.z_bottom) + " m)");
