@@ -12,7 +12,7 @@ import sys
 import tomllib
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools"))
-from figure_support import ORDER, finish  # noqa: E402
+from figure_support import ORDER, finish, replace_between_markers  # noqa: E402
 
 
 def read(out):
@@ -86,24 +86,12 @@ def figure(runs, path):
            "Densified pour: the five specimens at the paper's size", legend_size=7)
 
 
-BEGIN, END = "<!-- packing:begin -->", "<!-- packing:end -->"
-
-
 def update_docs(text, png):
-    """Replaces what lies between the markers of docs/triaxial.md and copies the figure."""
+    """The table into docs/triaxial.md between its packing markers, the figure into docs/figures."""
     import shutil
 
     root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
-    doc = os.path.join(root, "docs", "triaxial.md")
-    with open(doc) as f:
-        old = f.read()
-    if old.count(BEGIN) != 1 or old.count(END) != 1:
-        sys.exit(f"packing_table.py: {doc} needs one {BEGIN} and one {END}")
-    head, rest = old.split(BEGIN)
-    tail = rest.split(END)[1]
-    note = "<!-- Written by studies/packing.sh; run it again rather than edit this. -->\n\n"
-    with open(doc, "w") as f:
-        f.write(head + BEGIN + "\n" + note + text + END + tail)
+    replace_between_markers(os.path.join(root, "docs", "triaxial.md"), "packing", text, "studies/packing.sh")
     shutil.copyfile(png, os.path.join(root, "docs", "figures", "packing.png"))
 
 

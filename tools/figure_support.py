@@ -43,3 +43,18 @@ def finish(fig, ax, path, xlabel, ylabel, title=None, legend_size=None):
     fig.tight_layout()
     fig.savefig(path, dpi=150)
     plt.close(fig)
+
+
+def replace_between_markers(doc, name, text, script):
+    """Replaces what lies between `<!-- NAME:begin -->` and `<!-- NAME:end -->` in the file `doc`
+    by `text`, with a note that `script` wrote it (a generated table in a hand-written page)."""
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    with open(doc) as f:
+        old = f.read()
+    if old.count(begin) != 1 or old.count(end) != 1:
+        sys.exit(f"{os.path.basename(sys.argv[0])}: {doc} needs one {begin} and one {end}")
+    head, rest = old.split(begin)
+    tail = rest.split(end)[1]
+    note = f"<!-- Written by {script}; run it again rather than edit this. -->\n\n"
+    with open(doc, "w") as f:
+        f.write(head + begin + "\n" + note + text + end + tail)
