@@ -143,7 +143,7 @@ def tables(runs, base):
         "| run | " + " | ".join(m[1] for m in MEASURES) + " |",
         "|---" * (1 + len(MEASURES)) + "|",
     ]
-    spread = {}
+    spread, beyond = {}, []
     for key, _, _, _ in MEASURES:
         values = [r[key] for r in seeds if r[key] is not None]
         spread[key] = max(values) - min(values) if len(values) > 1 else None
@@ -156,12 +156,20 @@ def tables(runs, base):
                 cells.append("-")
                 continue
             change = r[key] - reference[key]
-            mark = " ✓" if spread[key] is not None and abs(change) <= spread[key] else " ✗"
+            within = spread[key] is not None and abs(change) <= spread[key]
+            mark = " ✓" if within else " ✗"
+            if not within:
+                beyond.append(f"{r['name']} ({MEASURES[[m[0] for m in MEASURES].index(key)][1]})")
             cells.append((fmt.replace("%", "%+") if "+" not in fmt else fmt) % (change * scale) + mark)
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("| spread of the seeds | " + " | ".join(
         (fmt.replace("+", "") % (spread[key] * scale)) if spread[key] is not None else "-"
         for key, _, fmt, scale in MEASURES) + " |")
+    lines.append("")
+    if beyond:
+        lines.append("Beyond the spread of the seeds: " + ", ".join(beyond) + ".")
+    else:
+        lines.append("Every setting moved every measure less than the spread of the seeds.")
     return "\n".join(lines) + "\n"
 
 

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 namespace {
@@ -298,4 +299,45 @@ TEST_CASE("resume: a new run refuses a folder holding an earlier run's checkpoin
   CHECK(err.find("holds checkpoints of an earlier run (checkpoint_000000001234.gtxc)") != std::string::npos);
   CHECK(err.find("granulartriax run --resume " + dir.string()) != std::string::npos);
   CHECK(fs::exists(dir / "checkpoints" / "checkpoint_000000001234.gtxc"));  // nothing removed
+}
+
+TEST_CASE("resume: a folder, a FIFO and a link to /dev/zero named like checkpoints are skipped with their "
+          "reasons; a checkpoint under another step's name is refused") {
+  (void)reference();
+  const fs::path dir = scratch() / "not-files";
+  const process p =
+      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, "not-files");
+  wait_for_checkpoint(p, dir, 1);
+  ::kill(p.pid, SIGINT);
+  REQUIRE(finish(p) == 128 + SIGINT);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() == 2);
+  const fs::path misnamed = scratch() / "misnamed";
+  fs::copy(dir, misnamed, fs::copy_options::recursive);
+
+  // Newer names than the good checkpoints: each would be tried first. A read of the FIFO would
+  // hang and one of /dev/zero would fill the memory.
+  const fs::path ckpt = dir / "checkpoints";
+  fs::create_directory(ckpt / "checkpoint_999999999990.gtxc");
+  REQUIRE(::mkfifo((ckpt / "checkpoint_999999999991.gtxc").c_str(), 0644) == 0);
+  fs::create_symlink("/dev/zero", ckpt / "checkpoint_999999999992.gtxc");
+  std::string err;
+  REQUIRE(run_to_end({"run", "--resume", dir.string()}, "not-files-resume", &err) == 0);
+  INFO(err);
+  CHECK(err.find("not a regular file (a folder)") != std::string::npos);
+  CHECK(err.find("not a regular file (a FIFO)") != std::string::npos);
+  CHECK(err.find("not a regular file (a character device)") != std::string::npos);
+  CHECK(err.find("resumed from " + files.back().string()) != std::string::npos);
+  require_same_as_reference(dir);
+
+  // The older checkpoint under a newer step's name: resuming it would rewind the run on every
+  // resume. Refused, naming the file and both steps; nothing is run.
+  const fs::path older = misnamed / "checkpoints" / files.front().filename();
+  const fs::path renamed = misnamed / "checkpoints" / "checkpoint_999999999999.gtxc";
+  fs::rename(older, renamed);
+  REQUIRE(run_to_end({"run", "--resume", misnamed.string()}, "misnamed-resume", &err) == 1);
+  CHECK(err.find(renamed.string()) != std::string::npos);
+  CHECK(err.find("its name says step 999999999999") != std::string::npos);
 }

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace granulartriax::io {
@@ -109,10 +109,40 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
 /// Reads a checkpoint file and returns its payload. Throws io_error naming the file and what is
 /// wrong: not a checkpoint, another version or byte order, cut short, checksum mismatch.
 [[nodiscard]] inline std::string read_checkpoint_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, 0, "", "cannot open the checkpoint");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw io_error(path, 0, "", "reading the checkpoint failed");
+  // Opened without blocking and checked to be a regular file before a byte is read: a FIFO
+  // named like a checkpoint would hang the read, a link to /dev/zero fill the memory, a folder
+  // fail with no file named.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) detail::fail_errno(path, "cannot open the checkpoint", errno);
+  std::string bytes;
+  try {
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) detail::fail_errno(path, "cannot read the checkpoint's file status", errno);
+    if (!S_ISREG(st.st_mode))
+      throw io_error(path, 0, "",
+                     std::string("not a regular file (") +
+                         (S_ISDIR(st.st_mode)    ? "a folder"
+                          : S_ISFIFO(st.st_mode) ? "a FIFO"
+                          : S_ISCHR(st.st_mode)  ? "a character device"
+                          : S_ISBLK(st.st_mode)  ? "a block device"
+                          : S_ISSOCK(st.st_mode) ? "a socket"
+                                                 : "not a file") +
+                         "): not a checkpoint");
+    bytes.resize(static_cast<std::size_t>(st.st_size));
+    std::size_t got = 0;
+    while (got < bytes.size()) {
+      const ssize_t r = ::read(fd, bytes.data() + got, bytes.size() - got);
+      if (r < 0 && errno == EINTR) continue;
+      if (r < 0) detail::fail_errno(path, "reading the checkpoint failed", errno);
+      if (r == 0) break;  // shorter than its size said: the checks below name it
+      got += static_cast<std::size_t>(r);
+    }
+    bytes.resize(got);
+  } catch (...) {
+    ::close(fd);
+    throw;
+  }
+  ::close(fd);
   if (bytes.size() < checkpoint_header_size || std::memcmp(bytes.data(), checkpoint_magic, 8) != 0)
     throw io_error(path, 0, "", "not a granulartriax checkpoint (no GRTXCKPT header)");
   std::uint32_t version, bom;
@@ -135,20 +165,25 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
   return payload;
 }
 
+/// The step in a file name of the form checkpoint_<step>.gtxc (any folder), or std::nullopt when
+/// `path` is not named so.
+[[nodiscard]] inline std::optional<std::uint64_t> checkpoint_name_step(const std::filesystem::path& path) {
+  const std::string name = path.filename().string();
+  if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || path.extension() != ".gtxc") return std::nullopt;
+  const std::string digits = name.substr(11, name.size() - 11 - 5);
+  if (digits.empty() || digits.size() > 19 ||
+      !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    return std::nullopt;
+  return std::stoull(digits);
+}
+
 /// The checkpoint files of folder `dir` named checkpoint_<step>.gtxc, newest (largest step) first.
 [[nodiscard]] inline std::vector<std::filesystem::path> list_checkpoints(const std::string& dir) {
   std::vector<std::pair<std::uint64_t, std::filesystem::path>> found;
   std::error_code ec;
   if (!std::filesystem::is_directory(dir, ec)) return {};
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || e.path().extension() != ".gtxc") continue;
-    const std::string digits = name.substr(11, name.size() - 11 - 5);
-    if (digits.empty() || digits.size() > 19 ||
-        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      continue;
-    found.emplace_back(std::stoull(digits), e.path());
-  }
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (const auto step = checkpoint_name_step(e.path())) found.emplace_back(*step, e.path());
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<std::filesystem::path> out;
   for (auto& f : found) out.push_back(std::move(f.second));
