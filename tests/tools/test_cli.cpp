@@ -398,6 +398,24 @@ TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances t
                           "--membrane-species", "0", "--theta-bins", "12", "--z-bins", "6"});
   REQUIRE_STATUS(given, 0);  // the "membrane" is now the inner layer: it is pushed inwards
   CHECK(number_after(given.out, "average pressure: ") < 0);
+
+  // Finite inputs whose sums overflow: refused before any file is written, not a CSV of NaN.
+  const std::string never = in_scratch("mesh-never");
+  const auto far_axis =
+      run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", never, "--membrane-species",
+           "1", "--axis", "1e300,0", "--theta-bins", "12", "--z-bins", "6"});
+  REQUIRE_STATUS(far_axis, 1);  // (the library finds elements without area)
+  CHECK(far_axis.err.find("reconstruct_membrane_pressure: element 0 has no area") != std::string::npos);
+  auto huge = c.contacts;  // each force finite, their sum per element not
+  for (auto& f : huge.force) f = f.normalized() * 1e308;
+  const std::string huge_contacts = in_scratch("huge-contacts.csv");
+  io::write_contact_csv(huge_contacts, huge);
+  const auto overflow = run({"pressure", "--contacts", huge_contacts, "--snapshot", snap, "--output", never,
+                             "--membrane-species", "1", "--theta-bins", "12", "--z-bins", "6"});
+  REQUIRE_STATUS(overflow, 1);
+  CHECK(overflow.err.find("huge-contacts.csv with ") != std::string::npos);
+  CHECK_FALSE(fs::exists(never + ".csv"));
+  CHECK_FALSE(fs::exists(never + ".vtu"));
 }
 
 TEST_CASE("granulartriax pressure on bad input: the file, line and column, and exit status 1",
@@ -678,6 +696,15 @@ TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with
   const auto bad = run({"report", root.string(), "--no-figures"});
   REQUIRE_STATUS(bad, 1);
   CHECK(bad.err.find("membrane_contacts_stroke_01.00mm.csv:1") != std::string::npos);
+  // The bad test does not stop the others: they are reported, it is listed with its reason, in
+  // the error and on the results page, and the status is 1.
+  CHECK(bad.err.find("1 of the 3 tests could not be reported: mono5: ") != std::string::npos);
+  CHECK(bad.out.find("seg5-3: ") != std::string::npos);
+  const std::string after = read_text((root / "table2.csv").string());
+  CHECK(after.find("\nseg5-3 (5 mm / 3 mm),") != std::string::npos);
+  CHECK(after.find("Mono-sized") == std::string::npos);  // needs mono5
+  CHECK(read_text((root / "results.md").string())
+            .find("**Left out:** 1 test the report could not analyse: mono5 (") != std::string::npos);
 }
 
 #endif  // GRANULARTRIAX_TOOL_HAS_STRAIN

@@ -89,6 +89,27 @@ void write_element_vtu(const std::string& path, const analysis::membrane_pressur
   io::write_quad_mesh_vtu(path, m.node, m.quad, cells, points);
 }
 
+/// Throws config_error, before any file is written, unless every number the mesh's files and
+/// the summary hold is finite: a contact force of 1e308 N or an axis at 1e300 m overflows the
+/// sums, and a CSV of NaN and infinities would pass for a result.
+void require_finite(const analysis::membrane_pressure& m, const pressure_request& o) {
+  std::string what;
+  for (std::size_t k = 0; k < m.num_elements() && what.empty(); ++k)
+    if (!std::isfinite(m.pressure[k]) || !std::isfinite(m.area[k]) || !m.force[k].allFinite() ||
+        !m.area_vector[k].allFinite())
+      what = "element " + std::to_string(k);
+  for (std::size_t k = 0; k < m.node.size() && what.empty(); ++k)
+    if (!m.node[k].allFinite() || !std::isfinite(m.node_radius[k])) what = "node " + std::to_string(k);
+  for (const real v : {m.mean_pressure, m.area_weighted_pressure, m.smooth_cylinder_pressure, m.mesh_area,
+                       m.smooth_cylinder_area})
+    if (what.empty() && !std::isfinite(v)) what = "the mean pressures";
+  if (!what.empty())
+    throw config_error(o.contacts + " with " + o.snapshot + ": the reconstructed mesh is not finite (" +
+                       what +
+                       "): a contact force, a contact point or the axis (--axis) beyond what sums of doubles "
+                       "hold; nothing written");
+}
+
 }  // namespace
 
 pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
@@ -148,6 +169,7 @@ pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
     po.z_max = v[1];
   }
   const auto m = analysis::reconstruct_membrane_pressure(mc.point, mc.force, po);
+  require_finite(m, o);
 
   const auto balance =
       analysis::make_radial_force_balance(mc.point, mc.force, po.axis, o.confinement_force, o.bond_pull);

@@ -362,6 +362,16 @@ void draw_figures(const report_options& o, const fs::path& data_dir, const fs::p
   }
 }
 
+/// "K of N tests could not be reported: NAME: why; ...".
+std::string failure_list(const std::vector<std::pair<std::string, std::string>>& failed, std::size_t of) {
+  std::string m = format("%zu of the %zu tests could not be reported", failed.size(), of);
+  for (std::size_t k = 0; k < failed.size(); ++k)
+    m += (k == 0 ? ": " : "; ") + failed[k].first + ": " + failed[k].second;
+  return m;
+}
+
+void analyse_test(const report_options& o, test_result& t, std::ostream& out);
+
 void run_report(const report_options& o, std::ostream& out) {
   const fs::path dir = o.folder;
   const auto folders = test_folders(dir, out);
@@ -371,10 +381,37 @@ void run_report(const report_options& o, std::ostream& out) {
   if (ec) throw io_error(out_dir.string(), 0, "", "cannot create the output folder: " + ec.message());
 
   std::vector<test_result> tests;
+  // A test that cannot be analysed (a bad file) does not stop the others: it is listed at the end,
+  // left out of the tables with its reason, and the report exits 1.
+  std::vector<std::pair<std::string, std::string>> failed;  // (test, what was wrong)
   for (const auto& folder : folders) {
     test_result t;
     t.folder = folder;
     t.name = folder == dir ? fs::weakly_canonical(folder).filename().string() : folder.filename().string();
+    try {
+      analyse_test(o, t, out);
+    } catch (const std::exception& e) {
+      out << "  " << t.name << ": not reported: " << e.what() << "\n";
+      failed.emplace_back(t.name, e.what());
+      continue;
+    }
+    tests.push_back(std::move(t));
+  }
+  if (tests.empty()) throw config_error(failure_list(failed, folders.size()));
+  const std::string table_2 = write_table_2(tests, o.component, o.estimator, out_dir, out);
+  std::vector<specimen_outcome> outcomes;
+  for (const auto& t : tests) outcomes.push_back({t.name, t.folder, t.confinement});
+  write_results_markdown(outcomes, table_2, failed, out_dir / "results.md", out);
+  if (!o.no_figures) draw_figures(o, dir, out_dir, out);
+  if (!failed.empty()) throw config_error(failure_list(failed, folders.size()));
+}
+
+/// The pressure at every snapshot and the strain of one test folder `t.folder`, into `t` and
+/// the folder's files. Throws on a bad file, naming it.
+void analyse_test(const report_options& o, test_result& t, std::ostream& out) {
+  const fs::path& folder = t.folder;
+  std::error_code ec;
+  {
     t.snapshots = snapshots_of(folder);
     t.target_pressure =
         o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
@@ -474,14 +511,7 @@ void run_report(const report_options& o, std::ostream& out) {
     }
     log.close();
     if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
-    tests.push_back(std::move(t));
   }
-  const std::string table_2 = write_table_2(tests, o.component, o.estimator, out_dir, out);
-  std::vector<specimen_outcome> outcomes;
-  for (const auto& t : tests) outcomes.push_back({t.name, t.folder, t.confinement});
-  write_results_markdown(outcomes, table_2, out_dir / "results.md", out);
-  if (o.no_figures) return;
-  draw_figures(o, dir, out_dir, out);
 }
 
 }  // namespace

@@ -72,6 +72,7 @@ std::string or_dash(const std::optional<real>& v, const char* fmt, real scale = 
 }  // namespace
 
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
+                            const std::vector<std::pair<std::string, std::string>>& left_out,
                             const std::filesystem::path& path, std::ostream& out) {
   std::vector<std::optional<run_summary>> summaries;
   for (const auto& t : tests) summaries.push_back(read_run_summary(t.folder));
@@ -138,6 +139,13 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
           or_dash(r("bulk_packing_fraction"), "%.3f") + " | " + or_dash(r("peak_deviatoric_load"), "%.1f") +
           " | " + or_dash(r("final_deviatoric_stress"), "%.1f", 1e-3) + " | " +
           or_dash(r("final_volumetric_strain"), "%.4f") + " | " + confinement + " |\n";
+  }
+  if (!left_out.empty()) {
+    md += format("\n**Left out:** %zu test%s the report could not analyse:", left_out.size(),
+                 left_out.size() == 1 ? "" : "s");
+    for (std::size_t k = 0; k < left_out.size(); ++k)
+      md += (k == 0 ? " " : "; ") + left_out[k].first + " (" + left_out[k].second + ")";
+    md += ".\n";
   }
   md += "\n" + table_2;
   write_text_file(path.string(), md);

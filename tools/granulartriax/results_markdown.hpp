@@ -27,8 +27,10 @@ struct specimen_outcome {
 /// paper's 60 %, peak deviatoric load, q and volumetric strain at the end, the confinement
 /// validation at the start and the end of shearing beside the paper's 5 %), then `table_2`, the
 /// report's Table 2 of mean |E| as markdown. Throws io_error naming a run_summary.toml it cannot
-/// read.
+/// read. `left_out` (test, reason) are the tests the report could not analyse: named, with why,
+/// so that the page never passes for the whole folder.
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
+                            const std::vector<std::pair<std::string, std::string>>& left_out,
                             const std::filesystem::path& path, std::ostream& out);
 
 }  // namespace granulartriax::tool

@@ -169,7 +169,8 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
 /// `path` is not named so.
 [[nodiscard]] inline std::optional<std::uint64_t> checkpoint_name_step(const std::filesystem::path& path) {
   const std::string name = path.filename().string();
-  if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || path.extension() != ".gtxc") return std::nullopt;
+  if (name.size() < 17 || name.rfind("checkpoint_", 0) != 0 || path.extension() != ".gtxc")
+    return std::nullopt;
   const std::string digits = name.substr(11, name.size() - 11 - 5);
   if (digits.empty() || digits.size() > 19 ||
       !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))

@@ -432,8 +432,9 @@ private:
     // on every resume without a word: the step in its name must be the step it holds.
     if (const auto named = io::checkpoint_name_step(source); named && *named != m_sim.step_count())
       throw io_error(source, 0, "",
-                     "the checkpoint holds step " + std::to_string(m_sim.step_count()) + ", its name says step " +
-                         std::to_string(*named) + " (renamed or copied?): remove it or give it its own name");
+                     "the checkpoint holds step " + std::to_string(m_sim.step_count()) +
+                         ", its name says step " + std::to_string(*named) +
+                         " (renamed or copied?): remove it or give it its own name");
     m_s = std::move(got.progress);
     m_triangles = std::move(got.triangles);
 

@@ -37,5 +37,6 @@ TEST_CASE("consolidated grains: the overlaps of a pour at rest are accepted, ano
                   config_error);
   // A specimen of a 38 mm mould read into a 30 mm one.
   sp.mould_radius = 0.015;
-  CHECK_THROWS_AS(triaxial::consolidated_grains(one_grain({R - r, 0, 0.01}, r), sp, 0, "f.csv"), config_error);
+  CHECK_THROWS_AS(triaxial::consolidated_grains(one_grain({R - r, 0, 0.01}, r), sp, 0, "f.csv"),
+                  config_error);
 }
