@@ -30,7 +30,7 @@ tool=$(cd "$(dirname "$tool")" && pwd)/$(basename "$tool")
 
 # The settings every run shares: the paper's size, one thread, the overlap limit of the paper-size
 # runs (the soft membrane pinched at the clamped rings passes 0.2 late in the stroke; bench/README.md).
-common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.3)
+common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.4)
 
 # NAME SEED RAMP RATE FRACTION, longest first (steps grow with ramp + stroke / rate and 1 / fraction).
 number() { python3 -c "print('%g' % ($1))"; }

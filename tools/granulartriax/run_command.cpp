@@ -385,7 +385,9 @@ command add_paper_command(CLI::App& parent) {
   auto o = std::make_shared<paper_options>();
   CLI::App* app = parent.add_subcommand(
       "paper", "Run the paper's five specimens at 100 kPa (mono3, mono5, seg4-3, seg4.5-3, seg5-3)");
-  app->add_option("--size", o->size, "quick (minutes) or paper (the paper's dimensions and rate: days)")
+  app->add_option("--size", o->size,
+                  "quick (a smoke test: minutes) or paper (the paper's dimensions and Table 1, at the "
+                  "converged accelerations of docs/convergence.md)")
       ->capture_default_str();
   app->add_option("--output", o->output, "Output folder; one sub-folder per specimen, and summary.csv")
       ->capture_default_str();

@@ -304,8 +304,9 @@ inline const std::vector<std::string>& paper_specimens() {
   return names;
 }
 
-/// The preset of one of the paper's specimens in size "paper" (its dimensions and packing, Table 1, 5 mm/min)
-/// or "quick" (half the diameter and height, glass 100x softer, 240x the rate: minutes, not days).
+/// The preset of one of the paper's specimens in size "paper" (its dimensions and packing, Table 1, at 500
+/// times 5 mm/min after a 0.2 s ramp: docs/convergence.md) or "quick" (half the diameter and height, glass
+/// 100x softer, 240x the rate: a smoke test of minutes).
 /// Throws usage_error on an unknown name.
 inline run_config preset(const std::string& specimen, const std::string& size) {
   run_config c;
@@ -336,6 +337,17 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     // about 0.55 (studies/packing.sh; docs/triaxial.md, "Packing").
     t.pour_friction_scale = 0.35;
     t.specimen.packing_fraction = 0.55;
+    // The accelerations studies/convergence.sh found to move the load response, the confinement
+    // validation and the strain less than another realisation does (docs/convergence.md): eq. 8's
+    // force ramped over 0.2 s instead of 1 s, the stroke at 500 times 5 mm/min (inertial number
+    // up to about 5e-4). The paper's own history: --set confine.ramp_time=1 --set shear.rate_scale=1.
+    t.ramp_time = 0.2;
+    t.rate_scale = 500;
+    // In that study the peak overlap rose from 0.08 to 0.27-0.30 of the smaller radius between 3
+    // and 6 mm of stroke, where the membrane folds under the clamped top ring (one run stopped at
+    // 0.300003, a membrane particle four rings down pressed against the ring) and grains come onto
+    // the clamped rings: a steady pinch of soft particles, not an instability (docs/triaxial.md).
+    t.max_overlap = 0.4;
     every_tenth();  // the other defaults of triaxial_params are the paper's
   } else if (size == "quick") {
     t.specimen.mould_radius = 9.5e-3;
