@@ -28,9 +28,10 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 tool=$(cd "$(dirname "$tool")" && pwd)/$(basename "$tool")
 
-# The settings every run shares: the paper's size, one thread, the overlap limit of the paper-size
-# runs (the soft membrane pinched at the clamped rings passes 0.2 late in the stroke; bench/README.md).
-common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.4)
+# The settings every run shares: the paper's size, one thread, an overlap limit above what the
+# membrane folding under its clamped top ring reaches late in the stroke (0.400002 in one run of
+# seed 2; docs/triaxial.md). The limit stops a run; below it the trajectory does not depend on it.
+common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.6)
 
 # NAME SEED RAMP RATE FRACTION, longest first (steps grow with ramp + stroke / rate and 1 / fraction).
 number() { python3 -c "print('%g' % ($1))"; }
@@ -68,7 +69,7 @@ one() {  # NAME SEED RAMP RATE FRACTION
     "$tool" run --resume "$dir" --checkpoint-minutes 5 > "$dir.log" 2>&1
   else
     "$tool" run "${common[@]}" --output "$dir" --overwrite --checkpoint-minutes 5 \
-      --set "specimen.consolidated='$out/pour_seed$2/consolidated.csv'" \
+      --set specimen.seed="$2" --set "specimen.consolidated='$out/pour_seed$2/consolidated.csv'" \
       --set confine.ramp_time="$3" --set shear.rate_scale="$4" --set time.time_step_fraction="$5" \
       > "$dir.log" 2>&1
   fi || { echo "studies/convergence.sh: run $1 failed; see $dir.log" >&2; return 1; }

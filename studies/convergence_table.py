@@ -12,6 +12,7 @@ import csv
 import glob
 import math
 import os
+import re
 import sys
 import tomllib
 
@@ -37,6 +38,13 @@ def setting(settings, dotted):
     return settings
 
 
+def seed_of(settings):
+    """The realisation: the seed of the pour whose consolidated.csv the run started from
+    (OUT/pour_seedN/, as studies/convergence.sh names them), else specimen.seed."""
+    m = re.search(r"pour_seed(\d+)/consolidated\.csv$", setting(settings, "specimen.consolidated"))
+    return int(m.group(1)) if m else setting(settings, "specimen.seed")
+
+
 def read_run(folder):
     """What one finished run measured, or None when it has not finished or has no report."""
     summary = os.path.join(folder, "run_summary.toml")
@@ -51,7 +59,7 @@ def read_run(folder):
         "name": os.path.basename(folder),
         "provenance": t["provenance"],
         "specimen": s["label"],
-        "seed": setting(s, "specimen.seed"),
+        "seed": seed_of(s),
         "ramp": setting(s, "confine.ramp_time"),
         "rate": setting(s, "shear.rate_scale"),
         "fraction": setting(s, "time.time_step_fraction"),
@@ -71,7 +79,12 @@ def read_run(folder):
                 load.append(float(row["deviatoric_load"]))
                 ev.append(float(row["volumetric_strain"]))
     run.update(stroke=stroke, load=load, ev=ev, steps=steps)
-    run["load_half"] = interpolate(stroke, load, 0.5e3 * setting(s, "shear.stroke"))
+    # Window means: a point of the load curve carries its fluctuations (about 10 N here).
+    end = 1e3 * setting(s, "shear.stroke")
+    window = lambda a, b: [f for x, f in zip(stroke, load) if a * end <= x <= b * end]
+    first, second = window(0.1, 0.5), window(0.5, 1.0)
+    run["load_early"] = sum(first) / len(first) if first else None
+    run["load_late"] = sum(second) / len(second) if second else None
     deviation = os.path.join(folder, "pressure_evolution.csv")
     strain = os.path.join(folder, "strain.csv")
     if not (os.path.isfile(deviation) and os.path.isfile(strain)):
@@ -95,7 +108,8 @@ def read_run(folder):
 # What the study compares: (key, column head, format, scale).
 MEASURES = [
     ("peak_load", "peak load [N]", "%.1f", 1),
-    ("load_half", "load at half the stroke [N]", "%.1f", 1),
+    ("load_early", "mean load, 0.1-0.5 stroke [N]", "%.1f", 1),
+    ("load_late", "mean load, 0.5-1 stroke [N]", "%.1f", 1),
     ("q_end", "q at the end [kPa]", "%.1f", 1e-3),
     ("ev_end", "ε_v at the end [%]", "%.2f", 100),
     ("pressure_start", "pressure, start [%]", "%+.1f", 1),
@@ -114,6 +128,7 @@ def tables(runs, base):
         f"`bash studies/convergence.sh` (the {runs[0]['specimen']} specimen at the paper's size, Table 1's "
         f"stiffness, one thread per run). The base: confinement ramp {ramp:g} s, rate scale {rate:g}, "
         f"time-step fraction {fraction:g}; every other run changes one of them on seed 1's specimen. "
+        "Mean load: the deviatoric load averaged over the record rows of that part of the stroke. "
         "Pressure: the reconstructed membrane pressure's deviation from the applied one (§3.4) at the "
         "start of shearing and the largest over the snapshots; abs(E_zx): the mean magnitude of the "
         "Green strain's zx component over the grains, from the start of shearing to the end of the stroke.",
