@@ -88,6 +88,21 @@ void wait_for_checkpoint(const process& p, const fs::path& dir, std::size_t more
   }
 }
 
+/// The tiny test run into `dir` with a checkpoint every 4,000 steps and stopped by SIGINT once it
+/// holds two: their paths, oldest first.
+std::vector<fs::path> stopped_with_two_checkpoints(const fs::path& dir, const std::string& name) {
+  const process p =
+      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, name);
+  wait_for_checkpoint(p, dir, 1);
+  ::kill(p.pid, SIGINT);
+  REQUIRE(finish(p) == 128 + SIGINT);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  REQUIRE(files.size() == 2);
+  return files;
+}
+
 /// The files a run wrote (checkpoints and the folder's lock file, which holds a pid, aside).
 std::map<std::string, std::string> outputs(const fs::path& dir) {
   std::map<std::string, std::string> out;
@@ -213,15 +228,7 @@ TEST_CASE(
     "resume: a corrupt newest checkpoint is reported and the previous one is used, none good is refused") {
   (void)reference();
   const fs::path dir = scratch() / "corrupt";
-  const process p =
-      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, "corrupt");
-  wait_for_checkpoint(p, dir, 1);
-  ::kill(p.pid, SIGINT);
-  REQUIRE(finish(p) == 128 + SIGINT);
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  REQUIRE(files.size() == 2);
+  const std::vector<fs::path> files = stopped_with_two_checkpoints(dir, "corrupt");
   {
     std::string bytes = read_text(files.back());
     bytes[bytes.size() / 2] = static_cast<char>(bytes[bytes.size() / 2] ^ 0x10);
@@ -305,15 +312,7 @@ TEST_CASE("resume: a folder, a FIFO and a link to /dev/zero named like checkpoin
           "reasons; a checkpoint under another step's name is refused") {
   (void)reference();
   const fs::path dir = scratch() / "not-files";
-  const process p =
-      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, "not-files");
-  wait_for_checkpoint(p, dir, 1);
-  ::kill(p.pid, SIGINT);
-  REQUIRE(finish(p) == 128 + SIGINT);
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir / "checkpoints")) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  REQUIRE(files.size() == 2);
+  const std::vector<fs::path> files = stopped_with_two_checkpoints(dir, "not-files");
   const fs::path misnamed = scratch() / "misnamed";
   fs::copy(dir, misnamed, fs::copy_options::recursive);
 
