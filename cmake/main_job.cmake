@@ -10,12 +10,14 @@ find_program(GRANULARTRIAX_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT GRANULARTRIAX_PYTHON)
   find_program(GRANULARTRIAX_PYTHON python3 REQUIRED)
 endif()
-set(GRANULARTRIAX_MAIN_SIZE paper CACHE STRING "Size of the main job's specimens: paper, or quick (a smoke test)")
+# (A new name: a build folder configured when the main job was the quick size keeps that value of
+# the old variable, GRANULARTRIAX_MAIN_SIZE, in its cache.)
+set(GRANULARTRIAX_MAIN_JOB_SIZE paper CACHE STRING "Size of the main job's specimens: paper, or quick (a smoke test)")
 set(_gt_out ${PROJECT_BINARY_DIR}/triaxial)
 set(_gt_tool $<TARGET_FILE:granulartriax_tool>)
 add_custom_target(main_job
-  COMMAND ${_gt_tool} paper --size ${GRANULARTRIAX_MAIN_SIZE} --output ${_gt_out} --jobs 2 --checkpoint-minutes 5
+  COMMAND ${_gt_tool} paper --size ${GRANULARTRIAX_MAIN_JOB_SIZE} --output ${_gt_out} --jobs 2 --checkpoint-minutes 5
   COMMAND ${_gt_tool} report ${_gt_out} --python ${GRANULARTRIAX_PYTHON} --scripts ${PROJECT_SOURCE_DIR}/tools
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR} USES_TERMINAL VERBATIM
-  COMMENT "Running the main job: the paper's five specimens (${GRANULARTRIAX_MAIN_SIZE}), figures, analyses")
+  COMMENT "Running the main job: the paper's five specimens (${GRANULARTRIAX_MAIN_JOB_SIZE}), figures, analyses")
 add_dependencies(main_job granulartriax_tool)

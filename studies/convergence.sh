@@ -7,17 +7,19 @@
 # at two smaller time-step fractions, each from the same consolidated specimen as seed 1's base.
 # Table 1's stiffness throughout (no stiffness scaling). Each run is a `granulartriax run` in
 # OUT/NAME on one thread, JOBS at a time, longest first; run again, the study resumes every run
-# from its checkpoint and skips the finished ones. Then `report` on each run and
+# from its checkpoint and skips the finished ones (a run that failed on its physics and left
+# checkpoints fails again: remove its folder). Then `report` on each run and
 # studies/convergence_table.py writes OUT/convergence.md and OUT/convergence.png (with --docs, into
 # docs/convergence.md and docs/figures/convergence.png).
 #
-#   bash studies/convergence.sh [OUT] [TOOL] [--docs]
+#   bash studies/convergence.sh [OUT] [TOOL] [--docs]   (--docs only as the third argument)
 #       (defaults: build/studies/convergence, the main preset's tool; JOBS=2)
 set -euo pipefail
-cd "$(dirname "$0")/.."
-out=${1:-build/studies/convergence}
-tool=${2:-build/main/tools/granulartriax}
+self=$(realpath "$0")
+out=$(realpath -m "${1:-$(dirname "$self")/../build/studies/convergence}")
+tool=$(realpath -m "${2:-$(dirname "$self")/../build/main/tools/granulartriax}")
 docs=${3:-}
+cd "$(dirname "$self")/.."
 specimen=${SPECIMEN:-mono5}
 ramp=${RAMP:-0.2}
 rate=${RATE:-500}
@@ -25,12 +27,11 @@ fraction=${FRACTION:-0.4}
 jobs=${JOBS:-2}
 [ -x "$tool" ] || { echo "studies/convergence.sh: no tool at $tool (cmake --workflow --preset main)" >&2; exit 1; }
 mkdir -p "$out"
-out=$(cd "$out" && pwd)
-tool=$(cd "$(dirname "$tool")" && pwd)/$(basename "$tool")
 
-# The settings every run shares: the paper's size, one thread, an overlap limit above what the
-# membrane folding under its clamped top ring reaches late in the stroke (0.400002 in one run of
-# seed 2; docs/triaxial.md). The limit stops a run; below it the trajectory does not depend on it.
+# The settings every run shares: the paper's size, one thread, the paper-size preset's overlap
+# limit, above what the membrane folding under its clamped top ring reaches late in the stroke
+# (0.53 in seed 2's base run; docs/triaxial.md). The limit stops a run; below it the trajectory
+# does not depend on it.
 common=(--specimen "$specimen" --size paper --set threads=1 --set checks.max_overlap=0.6)
 
 # NAME SEED RAMP RATE FRACTION, longest first (steps grow with ramp + stroke / rate and 1 / fraction).
@@ -54,7 +55,7 @@ finished() { [ -f "$1/run_summary.toml" ] && grep -q '^last_stage = "shear"' "$1
 # The pours: one consolidated specimen per seed, shared by that seed's runs.
 pour() {  # SEED
   local dir="$out/pour_seed$1"
-  [ -f "$dir/consolidated.csv" ] && return
+  [ -f "$dir/run_summary.toml" ] && grep -q '^last_stage = "consolidate"' "$dir/run_summary.toml" && return
   "$tool" run "${common[@]}" --set specimen.seed="$1" --until consolidate --output "$dir" --overwrite \
     > "$dir.log" 2>&1 || { echo "studies/convergence.sh: the pour of seed $1 failed; see $dir.log" >&2; exit 1; }
   echo "pour, seed $1: done"
@@ -62,11 +63,11 @@ pour() {  # SEED
 
 one() {  # NAME SEED RAMP RATE FRACTION
   local dir="$out/$1"
-  if finished "$dir" && [ -f "$dir/pressure_evolution.csv" ]; then return; fi
+  if finished "$dir" && [ -f "$dir/pressure_evolution.csv" ] && [ -f "$dir/strain.csv" ]; then return; fi
   if finished "$dir"; then
     :  # finished, its report not yet made
   elif compgen -G "$dir/checkpoints/*.gtxc" > /dev/null; then
-    "$tool" run --resume "$dir" --checkpoint-minutes 5 > "$dir.log" 2>&1
+    "$tool" run --resume "$dir" --checkpoint-minutes 5 >> "$dir.log" 2>&1
   else
     "$tool" run "${common[@]}" --output "$dir" --overwrite --checkpoint-minutes 5 \
       --set specimen.seed="$2" --set "specimen.consolidated='$out/pour_seed$2/consolidated.csv'" \
@@ -87,8 +88,10 @@ fi
 for seed in 1 2 3; do pour "$seed" & done
 wait
 for seed in 1 2 3; do [ -f "$out/pour_seed$seed/consolidated.csv" ] || exit 1; done
-echo "$runs" | CONVERGENCE_ONE=1 xargs -P "$jobs" -L 1 bash "$0" "$out" "$tool" - || status=$?
+echo "$runs" | CONVERGENCE_ONE=1 xargs -P "$jobs" -L 1 bash "$self" "$out" "$tool" - || status=$?
 python=${PYTHON:-/usr/bin/python3}
 [ -x "$python" ] || python=python3
+# The docs only from a whole study: a table with runs missing would pass for it.
+[ "${status:-0}" = 0 ] || docs=
 "$python" studies/convergence_table.py "$out" --base "$ramp" "$rate" "$fraction" ${docs:+--docs}
 exit "${status:-0}"

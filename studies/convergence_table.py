@@ -69,6 +69,7 @@ def read_run(folder):
         "ev_end": r["final_volumetric_strain"],
         "inertial": r["max_inertial_number"],
         "overlap": r["peak_overlap_ratio"],
+        "limit": setting(s, "checks.max_overlap"),
     }
     stroke, load, ev, steps = [], [], [], 0
     with open(os.path.join(folder, "record.csv")) as f:
@@ -99,6 +100,8 @@ def read_run(folder):
             e = float(row["E_zx"])
             if int(row["elements"]) > 0 and math.isfinite(e):
                 values.append(abs(e))
+    if len(values) < 2:
+        sys.exit(f"convergence_table.py: {strain}: fewer than two grains with a strain estimate")
     mean = sum(values) / len(values)
     sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (len(values) - 1))
     run["ezx"], run["ezx_se"] = mean, sd / math.sqrt(len(values))
@@ -123,6 +126,9 @@ def tables(runs, base):
     ramp, rate, fraction = base
     first = runs[0]["provenance"]
     commits = sorted({r["provenance"]["commit"] for r in runs})
+    limits = sorted({r["limit"] for r in runs})
+    limit_note = (f" The runs' overlap limit (checks.max_overlap) was {', '.join('%g' % x for x in limits)}: "
+                  "it stops a run and does not change its trajectory." if len(limits) > 1 else "")
     lines = [
         f"Made by granulartriax `{first['version']}` at commit {', '.join('`%s`' % c for c in commits)}: "
         f"`bash studies/convergence.sh` (the {runs[0]['specimen']} specimen at the paper's size, Table 1's "
@@ -131,15 +137,18 @@ def tables(runs, base):
         "Mean load: the deviatoric load averaged over the record rows of that part of the stroke. "
         "Pressure: the reconstructed membrane pressure's deviation from the applied one (§3.4) at the "
         "start of shearing and the largest over the snapshots; abs(E_zx): the mean magnitude of the "
-        "Green strain's zx component over the grains, from the start of shearing to the end of the stroke.",
+        "Green strain's zx component over the grains, from the start of shearing to the end of the stroke. "
+        "Peak overlap: the largest overlap over the smaller radius (the run stops at checks.max_overlap)."
+        + limit_note,
         "",
-        "| run | seed | ramp [s] | rate scale | dt fraction | dt [µs] | steps | max I | "
+        "| run | seed | ramp [s] | rate scale | dt fraction | dt [µs] | steps | max I | peak overlap | "
         + " | ".join(m[1] for m in MEASURES) + " |",
-        "|---" * (8 + len(MEASURES)) + "|",
+        "|---" * (9 + len(MEASURES)) + "|",
     ]
     for r in runs:
         cells = [r["name"], "%d" % r["seed"], "%g" % r["ramp"], "%g" % r["rate"], "%g" % r["fraction"],
-                 "%.3f" % (1e6 * r["dt"]), "{:,}".format(r["steps"]), "%.1e" % r["inertial"]]
+                 "%.3f" % (1e6 * r["dt"]), "{:,}".format(r["steps"]), "%.1e" % r["inertial"],
+                 "%.2f" % r["overlap"]]
         cells += [fmt % (r[key] * scale) if r[key] is not None else "-" for key, _, fmt, scale in MEASURES]
         lines.append("| " + " | ".join(cells) + " |")
 
@@ -171,7 +180,10 @@ def tables(runs, base):
                 cells.append("-")
                 continue
             change = r[key] - reference[key]
-            within = spread[key] is not None and abs(change) <= spread[key]
+            if spread[key] is None:  # fewer than two seeds with a value: nothing to compare with
+                cells.append((fmt.replace("%", "%+") if "+" not in fmt else fmt) % (change * scale))
+                continue
+            within = abs(change) <= spread[key]
             mark = " ✓" if within else " ✗"
             if not within:
                 beyond.append(f"{r['name']} ({MEASURES[[m[0] for m in MEASURES].index(key)][1]})")
@@ -227,8 +239,18 @@ def main():
         sys.exit(__doc__.splitlines()[-1].strip())
     out = args[0]
     base = [float(x) for x in args[2:5]]
-    runs = [r for r in (read_run(d) for d in sorted(glob.glob(os.path.join(out, "*")))
-                        if os.path.isdir(d) and not os.path.basename(d).startswith("pour_")) if r]
+    folders = [d for d in sorted(glob.glob(os.path.join(out, "*")))
+               if os.path.isdir(d) and not os.path.basename(d).startswith("pour_")]
+    runs = []
+    for d in folders:
+        try:
+            r = read_run(d)
+        except (KeyError, IndexError, ValueError) as e:
+            sys.exit(f"convergence_table.py: {d}: {e!r}")
+        if r:
+            runs.append(r)
+        else:
+            print(f"convergence_table.py: {d} left out: not finished, or no report", file=sys.stderr)
     if not runs:
         sys.exit(f"convergence_table.py: no finished run with its report under {out}")
     order = lambda r: (not r["name"].startswith("base"), r["name"])

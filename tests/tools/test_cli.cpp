@@ -693,6 +693,8 @@ TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with
   CHECK(empty.err.find("no-such-folder: not a folder") != std::string::npos);
   std::ofstream((root / "mono5" / "membrane_contacts_stroke_01.00mm.csv").string())
       << "id_i,id_j,cx\n1,2,x\n";
+  fs::remove(root / "table2.csv");  // what follows must be this report's
+  fs::remove(root / "results.md");
   const auto bad = run({"report", root.string(), "--no-figures"});
   REQUIRE_STATUS(bad, 1);
   CHECK(bad.err.find("membrane_contacts_stroke_01.00mm.csv:1") != std::string::npos);

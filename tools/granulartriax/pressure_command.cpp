@@ -173,6 +173,10 @@ pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
 
   const auto balance =
       analysis::make_radial_force_balance(mc.point, mc.force, po.axis, o.confinement_force, o.bond_pull);
+  if (!std::isfinite(balance.contact_outward))
+    throw config_error(o.contacts + " with " + o.snapshot +
+                       ": the radial force on the membrane is not finite (contact forces beyond what a sum "
+                       "of doubles holds); nothing written");
 
   real p_min = m.pressure[0], p_max = m.pressure[0];
   for (const real p : m.pressure) {

@@ -397,13 +397,21 @@ void run_report(const report_options& o, std::ostream& out) {
     }
     tests.push_back(std::move(t));
   }
-  if (tests.empty()) throw config_error(failure_list(failed, folders.size()));
+  if (tests.empty()) {  // no page of an earlier report may pass for this one
+    for (const char* name : {"results.md", "table2.md", "table2.csv"}) fs::remove(out_dir / name, ec);
+    throw config_error(failure_list(failed, folders.size()));
+  }
   const std::string table_2 = write_table_2(tests, o.component, o.estimator, out_dir, out);
   std::vector<specimen_outcome> outcomes;
   for (const auto& t : tests) outcomes.push_back({t.name, t.folder, t.confinement});
   write_results_markdown(outcomes, table_2, failed, out_dir / "results.md", out);
+  // The figure scripts draw every test folder they find: with a test left out they would draw
+  // its files of an earlier report beside the others'.
+  if (!failed.empty()) {
+    if (!o.no_figures) out << "figures not drawn: a test is left out\n";
+    throw config_error(failure_list(failed, folders.size()));
+  }
   if (!o.no_figures) draw_figures(o, dir, out_dir, out);
-  if (!failed.empty()) throw config_error(failure_list(failed, folders.size()));
 }
 
 /// The pressure at every snapshot and the strain of one test folder `t.folder`, into `t` and

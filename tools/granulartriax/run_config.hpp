@@ -337,14 +337,15 @@ inline run_config preset(const std::string& specimen, const std::string& size) {
     // about 0.55 (studies/packing.sh; docs/triaxial.md, "Packing").
     t.pour_friction_scale = 0.35;
     t.specimen.packing_fraction = 0.55;
-    // The accelerations studies/convergence.sh found to move the load response, the confinement
-    // validation and the strain less than another realisation does (docs/convergence.md): eq. 8's
-    // force ramped over 0.2 s instead of 1 s, the stroke at 500 times 5 mm/min (inertial number
-    // up to about 5e-4). The paper's own history: --set confine.ramp_time=1 --set shear.rate_scale=1.
+    // Accelerations that move the load response, the volumetric strain and the confinement
+    // validation less than another realisation does, the mean |E_zx| by up to about twice that
+    // (studies/convergence.sh, docs/convergence.md): eq. 8's force ramped over 0.2 s instead of
+    // 1 s, the stroke at 500 times 5 mm/min (inertial number up to about 5e-4). The paper's own
+    // history: --set confine.ramp_time=1 --set shear.rate_scale=1.
     t.ramp_time = 0.2;
     t.rate_scale = 500;
     // In that study the peak overlap rose from 0.08 to 0.23-0.29 of the smaller radius between 3
-    // and 6 mm of stroke, and in one run (seed 2) past 0.4 at 7.2 mm: a membrane particle four
+    // and 6 mm of stroke, and in one run (seed 2) to 0.53 (0.4 at 7.2 mm): a membrane particle four
     // rings below the clamped top ring pressed ever harder against it as the membrane folds under
     // the clamp (about 8 N at 0.4, by Hertz), a steady pinch of soft particles, not an instability
     // (docs/triaxial.md).

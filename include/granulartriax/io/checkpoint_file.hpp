@@ -107,7 +107,9 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
 }
 
 /// Reads a checkpoint file and returns its payload. Throws io_error naming the file and what is
-/// wrong: not a checkpoint, another version or byte order, cut short, checksum mismatch.
+/// wrong: cannot be opened or read, not a regular file (a folder, FIFO or device: nothing is read
+/// from it), not a checkpoint, another version or byte order, a size other than its header's (cut
+/// short, or longer: checked before the payload is allocated), checksum mismatch.
 [[nodiscard]] inline std::string read_checkpoint_file(const std::string& path) {
   // Opened without blocking and checked to be a regular file before a byte is read: a FIFO
   // named like a checkpoint would hang the read, a link to /dev/zero fill the memory, a folder
@@ -128,6 +130,23 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
                           : S_ISSOCK(st.st_mode) ? "a socket"
                                                  : "not a file") +
                          "): not a checkpoint");
+    // The header first: the payload is allocated only for a file whose size is what it announces
+    // (a huge or sparse file named like a checkpoint would otherwise fill the memory).
+    char head[checkpoint_header_size] = {};
+    std::uint64_t announced = 0;
+    if (static_cast<std::uint64_t>(st.st_size) >= checkpoint_header_size &&
+        ::pread(fd, head, checkpoint_header_size, 0) == static_cast<ssize_t>(checkpoint_header_size) &&
+        std::memcmp(head, checkpoint_magic, 8) == 0) {
+      std::memcpy(&announced, head + 16, 8);
+      if (announced != static_cast<std::uint64_t>(st.st_size) - checkpoint_header_size)
+        throw io_error(path, 0, "",
+                       "the header announces " + std::to_string(announced) +
+                           " bytes of payload, the file holds " +
+                           std::to_string(static_cast<std::uint64_t>(st.st_size) - checkpoint_header_size) +
+                           " (cut short?)");
+    } else {
+      st.st_size = std::min<off_t>(st.st_size, checkpoint_header_size);  // enough to say what it is not
+    }
     bytes.resize(static_cast<std::size_t>(st.st_size));
     std::size_t got = 0;
     while (got < bytes.size()) {
@@ -176,6 +195,16 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
       !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
     return std::nullopt;
   return std::stoull(digits);
+}
+
+/// Throws io_error unless the step in the name of `path` (when it is named checkpoint_<step>.gtxc)
+/// is `step`, the step its content holds: a checkpoint renamed or copied under another step's name
+/// would rewind or skip progress on every resume without a word.
+inline void require_named_step(const std::string& path, std::uint64_t step) {
+  if (const auto named = checkpoint_name_step(path); named && *named != step)
+    throw io_error(path, 0, "",
+                   "the checkpoint holds step " + std::to_string(step) + ", its name says step " +
+                       std::to_string(*named) + " (renamed or copied?): remove it or give it its own name");
 }
 
 /// The checkpoint files of folder `dir` named checkpoint_<step>.gtxc, newest (largest step) first.

@@ -428,13 +428,7 @@ private:
       throw config_error("granulartriax::triaxial: resume() must come before any stage");
     restored_payload got =
         read_protocol_payload(payload, source, parameters(), m_sim, m_bonds, m_confinement);
-    // A checkpoint renamed (or copied under another step's name) would rewind or skip progress
-    // on every resume without a word: the step in its name must be the step it holds.
-    if (const auto named = io::checkpoint_name_step(source); named && *named != m_sim.step_count())
-      throw io_error(source, 0, "",
-                     "the checkpoint holds step " + std::to_string(m_sim.step_count()) +
-                         ", its name says step " + std::to_string(*named) +
-                         " (renamed or copied?): remove it or give it its own name");
+    io::require_named_step(source, m_sim.step_count());
     m_s = std::move(got.progress);
     m_triangles = std::move(got.triangles);
 
