@@ -309,7 +309,7 @@ TEST_CASE("resume: a new run refuses a folder holding an earlier run's checkpoin
 }
 
 TEST_CASE("resume: a folder, a FIFO and a link to /dev/zero named like checkpoints are skipped with their "
-          "reasons; a checkpoint under another step's name is refused") {
+          "reasons, and a checkpoint under another step's name is refused") {
   (void)reference();
   const fs::path dir = scratch() / "not-files";
   const std::vector<fs::path> files = stopped_with_two_checkpoints(dir, "not-files");
