@@ -404,8 +404,10 @@ TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances t
   const auto far_axis =
       run({"pressure", "--contacts", contacts, "--snapshot", snap, "--output", never, "--membrane-species",
            "1", "--axis", "1e300,0", "--theta-bins", "12", "--z-bins", "6"});
-  REQUIRE_STATUS(far_axis, 1);  // (the library finds elements without area)
-  CHECK(far_axis.err.find("reconstruct_membrane_pressure: element 0 has no area") != std::string::npos);
+  REQUIRE_STATUS(far_axis,
+                 1);  // elements without area, or sums beyond doubles: which, depends on the rounding
+  CHECK((far_axis.err.find("has no area") != std::string::npos ||
+         far_axis.err.find("is not finite") != std::string::npos));
   auto huge = c.contacts;  // each force finite, their sum per element not
   for (auto& f : huge.force) f = f.normalized() * 1e308;
   const std::string huge_contacts = in_scratch("huge-contacts.csv");
