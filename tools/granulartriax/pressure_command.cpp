@@ -92,7 +92,8 @@ void write_element_vtu(const std::string& path, const analysis::membrane_pressur
 /// Throws config_error, before any file is written, unless every number the mesh's files and
 /// the summary hold is finite: a contact force of 1e308 N or an axis at 1e300 m overflows the
 /// sums, and a CSV of NaN and infinities would pass for a result.
-void require_finite(const analysis::membrane_pressure& m, const pressure_request& o) {
+void require_finite(const analysis::membrane_pressure& m, const analysis::radial_force_balance& balance,
+                    const pressure_request& o) {
   std::string what;
   for (std::size_t k = 0; k < m.num_elements() && what.empty(); ++k)
     if (!std::isfinite(m.pressure[k]) || !std::isfinite(m.area[k]) || !m.force[k].allFinite() ||
@@ -103,6 +104,7 @@ void require_finite(const analysis::membrane_pressure& m, const pressure_request
   for (const real v : {m.mean_pressure, m.area_weighted_pressure, m.smooth_cylinder_pressure, m.mesh_area,
                        m.smooth_cylinder_area})
     if (what.empty() && !std::isfinite(v)) what = "the mean pressures";
+  if (what.empty() && !std::isfinite(balance.contact_outward)) what = "the radial force on the membrane";
   if (!what.empty())
     throw config_error(o.contacts + " with " + o.snapshot + ": the reconstructed mesh is not finite (" +
                        what +
@@ -169,14 +171,9 @@ pressure_outcome run_pressure(const pressure_request& o, std::ostream& out) {
     po.z_max = v[1];
   }
   const auto m = analysis::reconstruct_membrane_pressure(mc.point, mc.force, po);
-  require_finite(m, o);
-
   const auto balance =
       analysis::make_radial_force_balance(mc.point, mc.force, po.axis, o.confinement_force, o.bond_pull);
-  if (!std::isfinite(balance.contact_outward))
-    throw config_error(o.contacts + " with " + o.snapshot +
-                       ": the radial force on the membrane is not finite (contact forces beyond what a sum "
-                       "of doubles holds); nothing written");
+  require_finite(m, balance, o);
 
   real p_min = m.pressure[0], p_max = m.pressure[0];
   for (const real p : m.pressure) {

@@ -419,107 +419,104 @@ void run_report(const report_options& o, std::ostream& out) {
 void analyse_test(const report_options& o, test_result& t, std::ostream& out) {
   const fs::path& folder = t.folder;
   std::error_code ec;
-  {
-    t.snapshots = snapshots_of(folder);
-    t.target_pressure =
-        o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
-    const std::string log_path = (folder / "report.log").string();
-    std::ofstream log(log_path, std::ios::trunc);
-    if (!log) throw io_error(log_path, 0, "", "cannot open for writing");
-    out << t.name << ": " << t.snapshots.size() << " snapshots, confinement "
-        << format("%.6g", t.target_pressure) << " Pa (details in " << log_path << ")\n";
+  t.snapshots = snapshots_of(folder);
+  t.target_pressure =
+      o.target_option->count() ? o.target_pressure : target_pressure_of(folder / "record.csv");
+  const std::string log_path = (folder / "report.log").string();
+  std::ofstream log(log_path, std::ios::trunc);
+  if (!log) throw io_error(log_path, 0, "", "cannot open for writing");
+  out << t.name << ": " << t.snapshots.size() << " snapshots, confinement "
+      << format("%.6g", t.target_pressure) << " Pa (details in " << log_path << ")\n";
 
-    // Confinement validation (paper §3.4) at every snapshot with its membrane contacts.
-    std::string evolution =
-        "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each "
-        "snapshot "
-        "(docs/pressure.md)\n"
-        "stroke_mm,mean_pressure,area_weighted_pressure,smooth_cylinder_pressure,min_pressure,max_pressure,"
-        "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts,"
-        "balance_contact_outward,balance_confinement_inward,balance_bond_inward,balance_self_contact_inward,"
-        "balance_residual,balance_ring_contact_outward\n";
-    const auto balance = balance_of(folder);
-    real worst = 0;
-    std::size_t done = 0;
-    for (const auto& s : t.snapshots) {
-      const fs::path contacts = folder / ("membrane_contacts_" + s.stem + ".csv");
-      if (!fs::is_regular_file(contacts, ec)) continue;
-      pressure_request r;
-      r.contacts = contacts.string();
-      r.snapshot = (folder / ("particles_" + s.stem + ".csv")).string();
-      r.output = (folder / ("pressure_" + s.stem)).string();
-      r.membrane_species = o.membrane_species;
-      r.theta_bins = o.theta_bins;
-      r.z_bins = o.z_bins;
-      r.target_pressure = t.target_pressure;
-      log << "== granulartriax pressure on " << r.contacts << "\n";
-      const pressure_outcome p = run_pressure(r, log);
-      const real dev = 100 * (p.mesh.mean_pressure - t.target_pressure) / t.target_pressure;
-      if (std::abs(dev) > std::abs(worst)) worst = dev;
-      t.confinement.emplace_back(s.stroke_mm, dev);
-      append_real(evolution, s.stroke_mm);
-      for (const real v :
-           {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
-            p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
-        evolution += ',';
-        append_real(evolution, v);
-      }
-      evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' +
-                   std::to_string(p.mesh.contacts_in_elements) + ',' + std::to_string(p.membrane_contacts);
-      const balance_row* b = balance_at(balance, s.stroke_mm);
-      for (const real v :
-           {b ? b->contact_outward : 0, b ? b->confinement_inward : 0, b ? b->bond_inward : 0,
-            b ? b->self_contact_inward : 0, b ? b->residual : 0, b ? b->ring_contact_outward : 0}) {
-        evolution += ',';
-        if (b) append_real(evolution, v);
-      }
-      evolution += '\n';
-      out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)", s.stroke_mm,
-                    p.mesh.mean_pressure, dev);
-      if (b)
-        out << format(
-            "\n      free membrane [N]: grains push out %.4g = confinement %.4g + bonds %.4g + own contacts "
-            "%.4g (residual %+.2g); grains on the clamped rings %.4g",
-            b->contact_outward, b->confinement_inward, b->bond_inward, b->self_contact_inward, b->residual,
-            b->ring_contact_outward);
-      out << "\n";
-      ++done;
+  // Confinement validation (paper §3.4) at every snapshot with its membrane contacts.
+  std::string evolution =
+      "# granulartriax report: membrane pressure reconstructed from the membrane-specimen contacts of each "
+      "snapshot "
+      "(docs/pressure.md)\n"
+      "stroke_mm,mean_pressure,area_weighted_pressure,smooth_cylinder_pressure,min_pressure,max_pressure,"
+      "target_pressure,deviation_percent,elements,contacts_in_elements,membrane_contacts,"
+      "balance_contact_outward,balance_confinement_inward,balance_bond_inward,balance_self_contact_inward,"
+      "balance_residual,balance_ring_contact_outward\n";
+  const auto balance = balance_of(folder);
+  real worst = 0;
+  std::size_t done = 0;
+  for (const auto& s : t.snapshots) {
+    const fs::path contacts = folder / ("membrane_contacts_" + s.stem + ".csv");
+    if (!fs::is_regular_file(contacts, ec)) continue;
+    pressure_request r;
+    r.contacts = contacts.string();
+    r.snapshot = (folder / ("particles_" + s.stem + ".csv")).string();
+    r.output = (folder / ("pressure_" + s.stem)).string();
+    r.membrane_species = o.membrane_species;
+    r.theta_bins = o.theta_bins;
+    r.z_bins = o.z_bins;
+    r.target_pressure = t.target_pressure;
+    log << "== granulartriax pressure on " << r.contacts << "\n";
+    const pressure_outcome p = run_pressure(r, log);
+    const real dev = 100 * (p.mesh.mean_pressure - t.target_pressure) / t.target_pressure;
+    if (std::abs(dev) > std::abs(worst)) worst = dev;
+    t.confinement.emplace_back(s.stroke_mm, dev);
+    append_real(evolution, s.stroke_mm);
+    for (const real v : {p.mesh.mean_pressure, p.mesh.area_weighted_pressure, p.mesh.smooth_cylinder_pressure,
+                         p.min_pressure, p.max_pressure, t.target_pressure, dev}) {
+      evolution += ',';
+      append_real(evolution, v);
     }
-    if (done > 0) {
-      write_text_file((folder / "pressure_evolution.csv").string(), evolution);
+    evolution += ',' + std::to_string(p.mesh.num_elements()) + ',' +
+                 std::to_string(p.mesh.contacts_in_elements) + ',' + std::to_string(p.membrane_contacts);
+    const balance_row* b = balance_at(balance, s.stroke_mm);
+    for (const real v :
+         {b ? b->contact_outward : 0, b ? b->confinement_inward : 0, b ? b->bond_inward : 0,
+          b ? b->self_contact_inward : 0, b ? b->residual : 0, b ? b->ring_contact_outward : 0}) {
+      evolution += ',';
+      if (b) append_real(evolution, v);
+    }
+    evolution += '\n';
+    out << format("  stroke %6.2f mm: membrane pressure %9.6g Pa (%+.2f %% of the target)", s.stroke_mm,
+                  p.mesh.mean_pressure, dev);
+    if (b)
       out << format(
-          "  confinement validation: %zu snapshots, largest deviation %+.2f %% (the paper: within 5 %%)\n",
-          done, worst);
-    } else {
-      out << "  no membrane_contacts_stroke_*.csv: no confinement validation\n";
-    }
-
-    // Per-particle Green strain (§4.2) from the start of shearing to the last snapshot.
-    if (t.snapshots.size() >= 2) {
-      strain_request r;
-      r.reference = (folder / ("particles_" + t.snapshots.front().stem + ".csv")).string();
-      r.current = (folder / ("particles_" + t.snapshots.back().stem + ".csv")).string();
-      r.output = (folder / "strain.csv").string();
-      r.exclude_species = {o.membrane_species};
-      r.max_aspect_ratio = o.max_aspect_ratio;
-      r.estimator = o.estimator;
-      r.component = o.component;
-      r.histogram = (folder / ("strain_" + o.component + "_histogram.csv")).string();
-      r.slice = (folder / ("strain_" + o.component + "_slice.csv")).string();
-      log << "== granulartriax strain " << r.reference << " -> " << r.current << "\n";
-      t.strain = run_strain(r, log);
-      out << format("  strain from %.2f to %.2f mm: %zu grains, %zu without an estimate; mean |E_%s|",
-                    t.snapshots.front().stroke_mm, t.snapshots.back().stroke_mm, t.strain->particles,
-                    t.strain->flagged, o.component.c_str());
-      for (const auto& s : t.strain->by_species)
-        out << format(" %s %.4f", diameter_mm(s).c_str(), s.magnitudes.mean);
-      out << "\n";
-    } else {
-      out << "  fewer than two snapshots: no strain\n";
-    }
-    log.close();
-    if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
+          "\n      free membrane [N]: grains push out %.4g = confinement %.4g + bonds %.4g + own contacts "
+          "%.4g (residual %+.2g); grains on the clamped rings %.4g",
+          b->contact_outward, b->confinement_inward, b->bond_inward, b->self_contact_inward, b->residual,
+          b->ring_contact_outward);
+    out << "\n";
+    ++done;
   }
+  if (done > 0) {
+    write_text_file((folder / "pressure_evolution.csv").string(), evolution);
+    out << format(
+        "  confinement validation: %zu snapshots, largest deviation %+.2f %% (the paper: within 5 %%)\n",
+        done, worst);
+  } else {
+    out << "  no membrane_contacts_stroke_*.csv: no confinement validation\n";
+  }
+
+  // Per-particle Green strain (§4.2) from the start of shearing to the last snapshot.
+  if (t.snapshots.size() >= 2) {
+    strain_request r;
+    r.reference = (folder / ("particles_" + t.snapshots.front().stem + ".csv")).string();
+    r.current = (folder / ("particles_" + t.snapshots.back().stem + ".csv")).string();
+    r.output = (folder / "strain.csv").string();
+    r.exclude_species = {o.membrane_species};
+    r.max_aspect_ratio = o.max_aspect_ratio;
+    r.estimator = o.estimator;
+    r.component = o.component;
+    r.histogram = (folder / ("strain_" + o.component + "_histogram.csv")).string();
+    r.slice = (folder / ("strain_" + o.component + "_slice.csv")).string();
+    log << "== granulartriax strain " << r.reference << " -> " << r.current << "\n";
+    t.strain = run_strain(r, log);
+    out << format("  strain from %.2f to %.2f mm: %zu grains, %zu without an estimate; mean |E_%s|",
+                  t.snapshots.front().stroke_mm, t.snapshots.back().stroke_mm, t.strain->particles,
+                  t.strain->flagged, o.component.c_str());
+    for (const auto& s : t.strain->by_species)
+      out << format(" %s %.4f", diameter_mm(s).c_str(), s.magnitudes.mean);
+    out << "\n";
+  } else {
+    out << "  fewer than two snapshots: no strain\n";
+  }
+  log.close();
+  if (!log) throw io_error(log_path, 0, "", "write failed (disk full?)");
 }
 
 }  // namespace

@@ -127,8 +127,7 @@ inline void write_checkpoint_file(const std::string& path, std::string_view payl
                           : S_ISFIFO(st.st_mode) ? "a FIFO"
                           : S_ISCHR(st.st_mode)  ? "a character device"
                           : S_ISBLK(st.st_mode)  ? "a block device"
-                          : S_ISSOCK(st.st_mode) ? "a socket"
-                                                 : "not a file") +
+                                                 : "neither a file nor a folder") +
                          "): not a checkpoint");
     // The header first: the payload is allocated only for a file whose size is what it announces
     // (a huge or sparse file named like a checkpoint would otherwise fill the memory).

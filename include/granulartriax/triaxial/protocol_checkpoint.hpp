@@ -67,7 +67,8 @@ template <class Sim, class Confinement>
 
 /// Reads a payload of protocol_payload(): refuses another layout or other parameters than
 /// `parameters` (config_error naming the first line that differs), restores the simulation, the
-/// bonds and the policy's state in place, returns the rest. io_error on a payload that does not fit.
+/// bonds and the policy's state in place, returns the rest. io_error on a payload that does not fit,
+/// or whose step is not the one in the name of the file `source` (io::require_named_step).
 template <class Sim, class Confinement>
 [[nodiscard]] restored_payload read_protocol_payload(const std::string& payload, const std::string& source,
                                                      const std::string& parameters, Sim& sim,
@@ -84,6 +85,7 @@ template <class Sim, class Confinement>
   out.balance_bytes = r.get<std::uint64_t>("balance file size");
   out.recorder_open = read_flag(r, "recorder open");
   sim.load_state(r);
+  io::require_named_step(source, sim.step_count());  // the file's name against its content
   read_bonds(r, sim.particles(), bonds);
   confinement.load(r);
   r.expect_tag("TRIS");

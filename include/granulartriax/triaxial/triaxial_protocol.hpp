@@ -428,7 +428,6 @@ private:
       throw config_error("granulartriax::triaxial: resume() must come before any stage");
     restored_payload got =
         read_protocol_payload(payload, source, parameters(), m_sim, m_bonds, m_confinement);
-    io::require_named_step(source, m_sim.step_count());
     m_s = std::move(got.progress);
     m_triangles = std::move(got.triangles);
 
