@@ -3,7 +3,7 @@
 // toml++'s parser included (compiled header-only here, so that it is instrumented too).
 #include "fuzz_support.hpp"
 
-#include "granulartriax/run_config.hpp"
+#include "granulartriax/config_reader.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace granulartriax;

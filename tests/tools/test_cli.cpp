@@ -1,11 +1,13 @@
 // SPDX-License-Identifier: MIT
 // Tests of the granulartriax command-line tool: exact strain through `strain`, pressure through
-// `pressure`, and for bad input an error naming the file and line with exit status 1.
+// `pressure`, `run` on a tiny test, and for bad input an error naming the file and line with exit
+// status 1 (`report`: test_report.cpp).
 #include <granulartriax/io/contact_csv.hpp>
 #include <granulartriax/io/liggghts_dump.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
 #include "../unit/strain/strain_test_support.hpp"
+#include "tool_cases.hpp"
 #include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>
@@ -62,33 +64,6 @@ strain_rows read_strain_output(const std::string& path) {
     REQUIRE(s.row.emplace(id, v).second);
   }
   return s;
-}
-
-/// A random packing of two species (radius 1.5 mm: species 3; the others 2.5 mm: species 5)
-/// with x = F X as the current configuration, written in another row order.
-struct homogeneous_case {
-  io::snapshot reference, current;
-};
-
-homogeneous_case homogeneous(const mat3& f, std::size_t n = 400) {
-  const auto p = test::random_packing(n, 0.0015, 0.3, 7);
-  homogeneous_case c;
-  for (std::size_t i = 0; i < p.id.size(); ++i) {
-    c.reference.id.push_back(p.id[i]);
-    c.reference.position.push_back(p.centre[i]);
-    c.reference.species.push_back(i % 3 == 0 ? 5 : 3);
-    c.reference.radius.push_back(i % 3 == 0 ? 0.0025 : 0.0015);
-  }
-  std::vector<std::size_t> order(p.id.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::shuffle(order.begin(), order.end(), std::mt19937_64(3));
-  for (const std::size_t i : order) {
-    c.current.id.push_back(c.reference.id[i]);
-    c.current.position.push_back(f * c.reference.position[i]);
-    c.current.species.push_back(c.reference.species[i]);
-    c.current.radius.push_back(c.reference.radius[i]);
-  }
-  return c;
 }
 
 /// Requires every row of `out` to carry E = 1/2 (F^T F - I) to 1e-12, and the rows and the
@@ -314,54 +289,6 @@ TEST_CASE("granulartriax strain on bad input: the file, line and column, and exi
 
 #endif  // GRANULARTRIAX_TOOL_HAS_STRAIN
 
-namespace {
-
-/// A membrane (species 1) of one particle per contact on a cylinder of radius R + 0.5 mm around
-/// (ax, ay), specimen particles (species 0) inside, and contacts at radius R carrying a uniform
-/// pressure P: half of them listed membrane first (force on the membrane, outward), half
-/// specimen first (force on the specimen, inward).
-struct pressure_case {
-  io::snapshot particles;
-  io::contact_dump contacts;
-};
-
-pressure_case uniform_pressure(real R, real H, real P, int nt, int nz, real ax, real ay) {
-  constexpr real pi = std::numbers::pi_v<real>;
-  pressure_case c;
-  const real dt = 2 * pi / nt, dz = H / nz;
-  int k = 0;
-  for (int b = 0; b < nz; ++b)
-    for (int a = 0; a < nt; ++a, ++k) {
-      const real t = (a + 0.5) * dt, z = (b + 0.5) * dz;
-      const vec3 er{std::cos(t), std::sin(t), 0}, axis{ax, ay, z};
-      const particle_id membrane = 100000 + k, specimen = k;
-      c.particles.id.push_back(membrane);
-      c.particles.position.push_back(axis + (R + 0.0005) * er);
-      c.particles.radius.push_back(0.0005);
-      c.particles.species.push_back(1);
-      c.particles.id.push_back(specimen);
-      c.particles.position.push_back(axis + (R - 0.0015) * er);
-      c.particles.radius.push_back(0.0015);
-      c.particles.species.push_back(0);
-      const vec3 on_membrane = P * R * dt * dz * er;
-      const bool membrane_first = k % 2 == 0;
-      c.contacts.id_i.push_back(membrane_first ? membrane : specimen);
-      c.contacts.id_j.push_back(membrane_first ? specimen : membrane);
-      c.contacts.point.push_back(axis + R * er);
-      c.contacts.force.push_back(membrane_first ? on_membrane : vec3(-on_membrane));
-    }
-  return c;
-}
-
-/// The number after `label` in `text`.
-real number_after(const std::string& text, const std::string& label) {
-  const auto at = text.find(label);
-  REQUIRE(at != std::string::npos);
-  return std::stod(text.substr(at + label.size()));
-}
-
-}  // namespace
-
 TEST_CASE("granulartriax pressure reconstructs a uniform pressure and balances the forces",
           "[tools][pressure]") {
   constexpr real pi = std::numbers::pi_v<real>;
@@ -565,153 +492,6 @@ records = 20
   REQUIRE_STATUS(r3, 1);
   CHECK(r3.err.find("above max_overlap = 0.000010") != std::string::npos);
 }
-
-// ---- granulartriax report -------------------------------------------------------------------
-
-#if GRANULARTRIAX_TOOL_HAS_STRAIN
-
-namespace {
-
-/// True when Debian's python3 can draw (python3-matplotlib installed).
-bool can_draw() { return std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0; }
-
-/// A finished test folder as `granulartriax run` writes it, made up so that every result is known:
-/// grains (species 0, or the two of `homogeneous`) sheared by x = X + gamma Z e_x between the
-/// snapshots at 0 and 1 mm (so E_zx = gamma / 2 exactly, E = 1/2 (F^T F - I)), and a membrane
-/// (species 100) whose contacts carry a uniform pressure of P0 at 0 mm and P1 at 1 mm.
-void write_test_folder(const fs::path& dir, const io::snapshot& grains, real gamma, real P0, real P1) {
-  fs::create_directories(dir);
-  std::ofstream(dir / "record.csv")
-      << "time,stage,step,stroke,axial_strain,top_force,deviatoric_load,applied_pressure,"
-         "volumetric_strain\n0.1,confine,10,0,0,10,0,100000,0\n0.2,shear,20,0.0005,0.01,"
-         "12,2,100000,0.001\n0.3,shear,30,0.001,0.02,13,3,100000,0.002\n";
-  mat3 f = mat3::Identity();
-  f(0, 2) = gamma;
-  for (const auto& [stroke, P] : {std::pair{std::string("00.00"), P0}, std::pair{std::string("01.00"), P1}}) {
-    auto c = uniform_pressure(0.02, 0.04, P, 48, 19, 0, 0);  // 3 x 4 contacts per element
-    io::snapshot s;
-    for (std::size_t i = 0; i < grains.size(); ++i) {
-      s.id.push_back(grains.id[i]);
-      s.position.push_back(stroke == "00.00" ? grains.position[i] : vec3(f * grains.position[i]));
-      s.radius.push_back(grains.radius[i]);
-      s.species.push_back(grains.species[i]);
-    }
-    for (std::size_t i = 0; i < c.particles.size(); ++i)
-      if (c.particles.species[i] == 1) {
-        s.id.push_back(c.particles.id[i]);
-        s.position.push_back(c.particles.position[i]);
-        s.radius.push_back(c.particles.radius[i]);
-        s.species.push_back(100);
-      }
-    for (std::size_t k = 0; k < c.contacts.size(); ++k) {  // the specimen side of each contact: a grain
-      particle_id& g = c.contacts.id_i[k] >= 100000 ? c.contacts.id_j[k] : c.contacts.id_i[k];
-      g = grains.id[static_cast<std::size_t>(g) % grains.size()];
-    }
-    io::write_snapshot_csv((dir / ("particles_stroke_" + stroke + "mm.csv")).string(), s);
-    io::write_contact_csv((dir / ("membrane_contacts_stroke_" + stroke + "mm.csv")).string(), c.contacts);
-  }
-}
-
-io::snapshot mono_grains(real radius, std::uint64_t seed) {
-  const auto p = test::random_packing(300, radius, 0.3, seed);
-  io::snapshot s;
-  for (std::size_t i = 0; i < p.id.size(); ++i) {
-    s.id.push_back(p.id[i]);
-    s.position.push_back(p.centre[i]);
-    s.radius.push_back(radius);
-    s.species.push_back(0);
-  }
-  return s;
-}
-
-/// The row of table2.csv that starts with `label`: its numbers.
-std::vector<real> table_row(const std::string& csv, const std::string& label) {
-  const auto at = csv.find("\n" + label + ",");
-  REQUIRE(at != std::string::npos);
-  std::stringstream ss(csv.substr(at + 1, csv.find('\n', at + 1) - at - 1));
-  std::string field;
-  std::vector<real> v;
-  std::getline(ss, field, ',');  // assembly
-  std::getline(ss, field, ',');  // statistic
-  while (std::getline(ss, field, ',')) v.push_back(std::stod(field));
-  return v;
-}
-
-}  // namespace
-
-TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with known answers",
-          "[tools][report]") {
-  const fs::path root = in_scratch("report");
-  write_test_folder(root / "mono3", mono_grains(0.0015, 11), 0.04, 100e3, 95e3);
-  write_test_folder(root / "mono5", mono_grains(0.0025, 12), 0.06, 100e3, 100e3);
-  write_test_folder(root / "seg5-3", homogeneous(mat3::Identity()).reference, 0.05, 100e3, 100e3);
-  const bool draw = can_draw();
-  std::vector<std::string> args{"report", root.string(), "--theta-bins", "12", "--z-bins", "6"};
-  if (!draw) args.push_back("--no-figures");
-  const auto r = run(args);
-  REQUIRE_STATUS(r, 0);
-
-  // Pressure at each snapshot: the uniform pressure of the contacts, to the reconstruction's 1 %.
-  const std::string evolution = read_text((root / "mono3" / "pressure_evolution.csv").string());
-  CHECK(std::count(evolution.begin(), evolution.end(), '\n') == 2 + 2);
-  CHECK(number_after(evolution, "\n0,") == Approx(100e3).epsilon(0.01));
-  CHECK(number_after(evolution, "\n1,") == Approx(95e3).epsilon(0.01));
-  CHECK(number_after(r.out, "largest deviation ") == Approx(-5).margin(0.2));
-  CHECK(fs::exists(root / "mono3" / "pressure_stroke_01.00mm.vtu"));
-
-  // Table 2: E_zx = gamma / 2 for every grain, so no scatter; mono 3 mm against mono 5 mm.
-  const std::string csv = read_text((root / "table2.csv").string());
-  const auto mono = table_row(csv, "Mono-sized (5 mm / 3 mm)");
-  REQUIRE(mono.size() == 8);
-  CHECK(mono[0] == Approx(0.02).margin(1e-12));
-  CHECK(mono[1] < 1e-12);
-  CHECK(mono[2] == Approx(0.03).margin(1e-12));
-  CHECK(mono[4] == Approx(-0.01).margin(1e-12));
-  CHECK(mono[6] == 300);
-  const auto seg = table_row(csv, "seg5-3 (5 mm / 3 mm)");
-  CHECK(seg[0] == Approx(0.025).margin(1e-12));
-  CHECK(seg[2] == Approx(0.025).margin(1e-12));
-  CHECK(seg[6] + seg[7] == 400);
-  const std::string md = read_text((root / "table2.md").string());
-  CHECK(md.find("| Mono-sized (5 mm / 3 mm) | 0.0200 ± 0.0000 | 0.0300 ± 0.0000 | -0.0100 ± 0.0000 | 0.0260 "
-                "± 0.0005") != std::string::npos);
-  CHECK(fs::exists(root / "mono5" / "strain_zx_slice.csv"));
-  CHECK(fs::exists(root / "mono5" / "report.log"));
-  if (draw) {
-    for (const char* png :
-         {"load_response.png", "confinement_pressure.png", "strain_histograms.png", "strain_slices.png"}) {
-      INFO(png);
-      CHECK(read_text((root / png).string()).rfind("\x89PNG\r\n\x1a\n", 0) == 0);
-    }
-  }
-
-  // A single test folder, and bad input.
-  const auto one =
-      run({"report", (root / "mono5").string(), "--no-figures", "--output", in_scratch("report-one")});
-  REQUIRE_STATUS(one, 0);
-  CHECK(read_text(in_scratch("report-one") + "/table2.md").find("No row") != std::string::npos);
-  const auto empty = run({"report", in_scratch("no-such-folder")});
-  REQUIRE_STATUS(empty, 1);
-  CHECK(empty.err.find("no-such-folder: not a folder") != std::string::npos);
-  std::ofstream((root / "mono5" / "membrane_contacts_stroke_01.00mm.csv").string())
-      << "id_i,id_j,cx\n1,2,x\n";
-  fs::remove(root / "table2.csv");  // what follows must be this report's
-  fs::remove(root / "results.md");
-  const auto bad = run({"report", root.string(), "--no-figures"});
-  REQUIRE_STATUS(bad, 1);
-  CHECK(bad.err.find("membrane_contacts_stroke_01.00mm.csv:1") != std::string::npos);
-  // The bad test does not stop the others: they are reported, it is listed with its reason, in
-  // the error and on the results page, and the status is 1.
-  CHECK(bad.err.find("1 of the 3 tests could not be reported: mono5: ") != std::string::npos);
-  CHECK(bad.out.find("seg5-3: ") != std::string::npos);
-  const std::string after = read_text((root / "table2.csv").string());
-  CHECK(after.find("\nseg5-3 (5 mm / 3 mm),") != std::string::npos);
-  CHECK(after.find("Mono-sized") == std::string::npos);  // needs mono5
-  CHECK(read_text((root / "results.md").string())
-            .find("**Left out:** 1 test the report could not analyse: mono5 (") != std::string::npos);
-}
-
-#endif  // GRANULARTRIAX_TOOL_HAS_STRAIN
 
 TEST_CASE(
     "granulartriax pressure reads LIGGGHTS dumps: particles (dump custom) and contacts (pair/gran/local)",

@@ -3,7 +3,7 @@
 // record: run_summary.toml with the commit and the settings, results.md of `report`, and the
 // README's results block (tools/update-readme-results.sh).
 #include "../../tools/granulartriax/checkpointing.hpp"
-#include "../../tools/granulartriax/run_config.hpp"
+#include "../../tools/granulartriax/config_reader.hpp"
 #include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>

@@ -88,11 +88,14 @@ void wait_for_checkpoint(const process& p, const fs::path& dir, std::size_t more
   }
 }
 
-/// The tiny test run into `dir` with a checkpoint every 4,000 steps and stopped by SIGINT once it
-/// holds two: their paths, oldest first.
-std::vector<fs::path> stopped_with_two_checkpoints(const fs::path& dir, const std::string& name) {
-  const process p =
-      start({"run", config_file(), "--output", dir.string(), "--checkpoint-steps", "4000"}, name);
+/// The tiny test run into `dir` with a checkpoint every `every` steps (and `more` arguments) and
+/// stopped by SIGINT once it holds two: their paths, oldest first.
+std::vector<fs::path> stopped_with_two_checkpoints(const fs::path& dir, const std::string& name,
+                                                   const std::string& every = "4000",
+                                                   const std::vector<std::string>& more = {}) {
+  std::vector<std::string> args{"run", config_file(), "--output", dir.string(), "--checkpoint-steps", every};
+  args.insert(args.end(), more.begin(), more.end());
+  const process p = start(args, name);
   wait_for_checkpoint(p, dir, 1);
   ::kill(p.pid, SIGINT);
   REQUIRE(finish(p) == 128 + SIGINT);
@@ -339,4 +342,28 @@ TEST_CASE("resume: a folder, a FIFO and a link to /dev/zero named like checkpoin
   REQUIRE(run_to_end({"run", "--resume", misnamed.string()}, "misnamed-resume", &err) == 1);
   CHECK(err.find(renamed.string()) != std::string::npos);
   CHECK(err.find("its name says step 999999999999") != std::string::npos);
+}
+
+TEST_CASE("resume: a checkpoint of another run placed in the folder is skipped with its reason, and the run "
+          "resumes its own to the uninterrupted result") {
+  (void)reference();
+  const fs::path dir = scratch() / "foreign";
+  const std::vector<fs::path> own = stopped_with_two_checkpoints(dir, "foreign");  // steps 4,000 and 8,000
+  // Another run, the same test with another seed, stopped at steps 6,000 and 12,000: its newest
+  // is newer than the folder's own, so it would be resumed first.
+  const std::vector<fs::path> theirs = stopped_with_two_checkpoints(
+      scratch() / "foreign-other", "foreign-other", "6000", {"--set", "specimen.seed=7"});
+  REQUIRE(theirs.back().filename() > own.back().filename());
+  const fs::path placed = dir / "checkpoints" / theirs.back().filename();
+  fs::copy_file(theirs.back(), placed);
+
+  std::string err;
+  REQUIRE(run_to_end({"run", "--resume", dir.string()}, "foreign-resume", &err) == 0);
+  INFO(err);
+  CHECK(err.find("skipped a bad checkpoint: " + placed.string() +
+                 ": a checkpoint of another run: its --set options or threads differ from the one this "
+                 "folder was started with") != std::string::npos);
+  CHECK(err.find("resumed from " + own.back().string()) != std::string::npos);
+  CHECK(fs::exists(placed.string() + ".rejected"));  // kept aside, out of the way
+  require_same_as_reference(dir);
 }

@@ -3,16 +3,21 @@
 // (a second signal exits at once), and the note a checkpoint carries to rebuild the run's config.
 #pragma once
 
-#include "run_config.hpp"
+#include "config_reader.hpp"
+#include "output_folder.hpp"
 #include "tool_support.hpp"
 
 #include <granulartriax/io/checkpoint_file.hpp>
+#include <granulartriax/triaxial/checkpoint_fields.hpp>
 
 #include <signal.h>
 
 #include <atomic>
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <functional>
 #include <sstream>
 #include <string>
 
@@ -93,14 +98,62 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
       try {
         r.threads = std::stoi(value);
       } catch (const std::exception&) {
-        throw error(source + ": the checkpoint's run note has threads = '" + value + "'");
+        r.threads = -1;
       }
+      if (r.threads < 0 || r.threads > max_threads)
+        throw error(source + ": the checkpoint's run note has threads = '" + printable_excerpt(value) +
+                    "', not a count in [0, " + std::to_string(max_threads) + "]");
     }
   }
   const std::size_t at = note.find("\n---\n");
   if (at == std::string::npos) throw error(source + ": the checkpoint's run note is incomplete");
   r.config_text = note.substr(at + 5);
   return r;
+}
+
+/// Writes `r` as the invocation of the run of `dir` (output_folder.hpp, invocation_file_name): a
+/// checkpoint whose note differs is another run's, and is never resumed there.
+inline void write_folder_invocation(const std::string& dir, const run_invocation& r) {
+  write_text_file((std::filesystem::path(dir) / invocation_file_name).string(), encode(r));
+}
+
+/// The `accept` of io::newest_good_checkpoint for the folder `dir`: refuses a checkpoint whose
+/// note is not the invocation the folder was started with. A folder without the file (written
+/// by a tool from before it) accepts any.
+inline std::function<std::string(const std::string&, const std::string&)>
+same_run_as_folder(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / invocation_file_name).string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return {};
+  if (!std::filesystem::is_regular_file(path, ec) ||
+      std::filesystem::file_size(path, ec) > max_config_bytes + (std::uintmax_t(1) << 16))
+    throw error(path + " is not the invocation file a run writes: remove it, or choose another folder");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in) throw error("cannot read " + path);
+  return [want = text.str(), path](const std::string& checkpoint, const std::string& payload) -> std::string {
+    std::string note;
+    try {
+      note = triaxial::checkpoint_note(payload, checkpoint);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    if (note == want) return "";
+    std::string what = "a checkpoint of another run: its specimen, size, config or --set";
+    try {
+      const run_invocation was = decode_invocation(note, checkpoint), is = decode_invocation(want, path);
+      what = was.specimen != is.specimen
+                 ? "a checkpoint of another run: specimen " + was.specimen + ", not " + is.specimen
+             : was.size != is.size ? "a checkpoint of another run: size " + was.size + ", not " + is.size
+             : was.config_text != is.config_text
+                 ? "a checkpoint of another run: its config differs"
+                 : "a checkpoint of another run: its --set options or threads differ";
+    } catch (const std::exception&) {
+      what = "a checkpoint not written by `granulartriax run` or `paper`";
+    }
+    return what + " from the one this folder was started with (" + path + ")";
+  };
 }
 
 /// The config of an invocation, as `run` builds it.

@@ -30,12 +30,18 @@ namespace granulartriax::tool {
 /// The name of the lock file in an output folder.
 inline constexpr const char* output_lock_name = ".granulartriax-run";
 
-/// The names in `dir` besides the lock file, sorted (none when it does not exist).
+/// The name of the file that records the invocation a folder's run was started with
+/// (checkpointing.hpp, write_folder_invocation()).
+inline constexpr const char* invocation_file_name = ".granulartriax-invocation";
+
+/// The names in `dir` besides the lock and invocation files, sorted (none when it does not
+/// exist). (A new run rewrites the invocation file; alone, it is no earlier run's output.)
 [[nodiscard]] inline std::vector<std::string> folder_entries(const std::filesystem::path& dir) {
   std::vector<std::string> names;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec))
-    if (e.path().filename() != output_lock_name) names.push_back(e.path().filename().string());
+    if (e.path().filename() != output_lock_name && e.path().filename() != invocation_file_name)
+      names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
   return names;
 }

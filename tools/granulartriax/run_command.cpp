@@ -2,11 +2,12 @@
 // `granulartriax run CONFIG.toml`: one triaxial test; `granulartriax paper`: the paper's five
 // specimens. A progress bar on a terminal, plain lines otherwise.
 #include "checkpointing.hpp"
+#include "config_reader.hpp"
+#include "memory_check.hpp"
 #include "output_folder.hpp"
 #include "progress_display.hpp"
 #include "protocols.hpp"
 #include "provenance.hpp"
-#include "run_config.hpp"
 #include "stage_breakdown.hpp"
 #include "tool_support.hpp"
 
@@ -174,9 +175,12 @@ job_result run_test(const run_config& c, progress_display& display, std::size_t 
   }
 }
 
-/// Builds the protocol of `c` and lets it go: its checks of the parameters (the cross-key ones
-/// among them) before any folder is made or claimed. Throws what the protocol throws.
-void check_runnable(const run_config& c) {
+/// Before any folder is made or claimed: the memory that `jobs` tests of this size need against
+/// the machine's (memory_check.hpp), first, as a protocol sized beyond it may not be built; then
+/// the protocol of `c`, built and let go: its checks of the parameters (the cross-key ones among
+/// them). Throws what those throw.
+void check_runnable(const run_config& c, std::size_t jobs = 1) {
+  check_memory(c, jobs);
   triaxial::triaxial_params probe = c.test;
   probe.output_dir.clear();
   with_protocol(c.confinement, [&]<class Protocol>(std::type_identity<Protocol>) {
@@ -186,11 +190,13 @@ void check_runnable(const run_config& c) {
 }
 
 /// The message and exit status of runs stopped by a signal.
-[[noreturn]] void throw_interrupted(const std::vector<job_result>& results) {
+/// `until` the last stage a run goes to ("shear": the whole test, which the hints need not say).
+[[noreturn]] void throw_interrupted(const std::vector<job_result>& results, const std::string& until) {
+  const std::string until_option = until == "shear" ? "" : " --until " + until;
   std::string text = std::string("stopped by ") + (stop_signal() == SIGTERM ? "SIGTERM" : "SIGINT");
   for (const auto& r : results) {
     if (r.interrupted)
-      text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir;
+      text += "\n  " + r.error + "\n  resume with: granulartriax run --resume " + r.output_dir + until_option;
     else if (r.not_started)
       text += "\n  " + r.label + ": not started; run it with: " + r.rerun;
     else if (r.ok)
@@ -199,15 +205,6 @@ void check_runnable(const run_config& c) {
       text += "\n  " + r.label + ": FAILED: " + r.error;
   }
   throw interrupted(text, 128 + (stop_signal() != 0 ? stop_signal() : SIGINT));
-}
-
-/// Reads the text of a config file (kept in the checkpoints, so that --resume rebuilds it).
-std::string config_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, 0, "", "cannot open the config file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 /// The status column of summary.csv: ok, failed, or the stage a run stopped after (--until).
@@ -259,7 +256,9 @@ void add_checkpoint_options(CLI::App* app, double& minutes, std::size_t& steps) 
          "Write a checkpoint (OUTPUT/checkpoints) every so many minutes of wall time; 0: not by time")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  // (NonNegativeNumber reads the text: CLI11 2.1 turns "-1" into 2^64 - 1 for a size_t.)
   app->add_option("--checkpoint-steps", steps, "Write a checkpoint every so many steps; 0: not by steps")
+      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
 }
 
@@ -331,7 +330,7 @@ command add_run_command(CLI::App& parent) {
               lock.emplace(o->resume);  // before the checkpoints are read: no run is writing them
               const std::string dir = (std::filesystem::path(o->resume) / "checkpoints").string();
               std::vector<std::string> why;
-              found = io::newest_good_checkpoint(dir, &why);
+              found = io::newest_good_checkpoint(dir, &why, same_run_as_folder(o->resume));
               if (!found) {
                 std::string text = "no good checkpoint in " + dir + " to resume from";
                 for (const auto& w : why) text += "\n  " + w;
@@ -349,7 +348,7 @@ command add_run_command(CLI::App& parent) {
               plan.invocation.size = o->size;
               plan.invocation.config_path = o->config;
               if (!o->config.empty()) {
-                plan.invocation.config_text = config_text(o->config);
+                plan.invocation.config_text = read_config_text(o->config);
                 apply_config(plan.invocation.config_text, o->config, c);
               }
               plan.invocation.overrides = o->overrides;
@@ -361,12 +360,17 @@ command add_run_command(CLI::App& parent) {
               try {
                 check_runnable(c);
               } catch (const std::exception& e) {
-                throw error((o->config.empty() ? std::string() : o->config + ": ") + e.what());
+                const std::string at = locate_keys(c, e.what());
+                throw error((!at.empty()         ? at + ": "
+                             : o->config.empty() ? std::string()
+                                                 : o->config + ": ") +
+                            e.what());
               }
               lock.emplace(c.test.output_dir);
               lock->require_empty(o->overwrite);
               if (o->overwrite) lock->clear();
               lock->claim();
+              write_folder_invocation(c.test.output_dir, plan.invocation);
             }
             install_stop_handlers();
             progress_display display({c.test.label});
@@ -374,7 +378,7 @@ command add_run_command(CLI::App& parent) {
             display.finish();
             if (!r.ok && !r.timings.empty())
               out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
-            if (r.interrupted) throw_interrupted({r});
+            if (r.interrupted) throw_interrupted({r}, o->until);
             if (!r.ok) throw error((o->config.empty() ? std::string() : o->config + ": ") + r.error);
             print_result(out, r);
             out << "files in " << c.test.output_dir << "\n";
@@ -416,7 +420,12 @@ command add_paper_command(CLI::App& parent) {
           apply_overrides(o->overrides, c);
           c.test.output_dir = (std::filesystem::path(o->output) / name).string();
           c.test.threads = 1;
-          check_runnable(c);
+          try {
+            check_runnable(c, std::min<std::size_t>(static_cast<std::size_t>(o->jobs), names.size()));
+          } catch (const std::exception& e) {
+            const std::string at = locate_keys(c, e.what());
+            throw error(name + ": " + (at.empty() ? "" : at + ": ") + e.what());
+          }
           configs.push_back(c);
         }
         for (std::size_t k = 0; k < names.size(); ++k) {
@@ -466,9 +475,10 @@ command add_paper_command(CLI::App& parent) {
                         " --overwrite)");
           }
         }
-        for (const auto& lock : locks) {
-          if (o->overwrite) lock.clear();
-          lock.claim();
+        for (std::size_t k = 0; k < locks.size(); ++k) {
+          if (o->overwrite) locks[k].clear();
+          locks[k].claim();
+          if (!plans[k].resume && to_run[k]) write_folder_invocation(locks[k].dir(), plans[k].invocation);
         }
         install_stop_handlers();
         std::vector<std::string> labels;
@@ -486,6 +496,7 @@ command add_paper_command(CLI::App& parent) {
                 results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen + " --size " +
                                    o->size + " --output " + o->output;
                 for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
+                if (o->until != "shear") results[k].rerun += " --until " + o->until;
                 continue;
               }
               results[k] = run_test(configs[k], display, k, plans[k], *stage_of_name(o->until));
@@ -496,7 +507,7 @@ command add_paper_command(CLI::App& parent) {
         if (stop_signal() != 0) {
           for (const auto& r : results)
             if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
-          throw_interrupted(results);
+          throw_interrupted(results, o->until);
         }
         std::string csv =
             "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"

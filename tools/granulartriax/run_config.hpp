@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The config file of `granulartriax run`: every key, its default (from the paper), its unit and
-// its check, the presets of the paper's five specimens in two sizes, and the TOML reader that
-// names the file, line and key of anything wrong.
+// its check, and the presets of the paper's five specimens in two sizes (the TOML reader:
+// config_reader.hpp).
 #pragma once
 
 #include "tool_support.hpp"
@@ -12,14 +12,14 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
-#include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
-#include <set>
-#include <sstream>
 #include <string>
-#include <string_view>
+#include <type_traits>
 #include <vector>
 
 namespace granulartriax::tool {
@@ -29,6 +29,9 @@ struct run_config {
   triaxial::triaxial_params test;
   std::string confinement = "radial_body_force";  ///< confine.model: which protocol runs (protocols.hpp)
   std::string consolidated;  ///< a consolidated.csv to start from instead of pouring ("" = pour)
+  /// Where each key a config file or --set gave was set, "FILE:LINE" (the last one given): the
+  /// checks across keys that the protocol makes name these (config_reader.hpp, locate_keys()).
+  std::map<std::string, std::string> origin;
 };
 
 /// One key of the config file.
@@ -40,6 +43,22 @@ struct config_key {
   /// Sets the value from the node; returns an error message ("" when fine).
   std::function<std::string(run_config&, const toml::node&)> set;
 };
+
+/// The bounds of the string keys [bytes]: a label names files and begins every message line of
+/// its test; a path as long as Linux takes (PATH_MAX).
+inline constexpr std::size_t max_label_bytes = 200, max_path_bytes = 4096;
+
+/// The most threads `threads` may ask for. OpenMP starts every thread asked for, each with its
+/// stack: 100,000 crashed libgomp. A step does not get faster beyond the cores (docs/scaling.md),
+/// so the bound is a margin over any machine the tool runs on, not a tuning.
+inline constexpr long long max_threads = 1024;
+
+/// The most snapshot strokes: each writes a snapshot, a VTU and the membrane's contacts (megabytes
+/// at the paper's size); 200 is one every 0.05 mm of a 10 mm stroke.
+inline constexpr std::size_t max_snapshots = 200;
+
+/// The most record rows per stage: each is a line of record.csv and a check of the run.
+inline constexpr long long max_records_per_stage = 1000000;
 
 namespace detail {
 
@@ -116,15 +135,20 @@ config_key real_key(std::string name, std::string unit, std::string help, Get ge
           [get, c](run_config& r, const toml::node& n) { return real_from(n, get(r), c); }};
 }
 
+/// An integer key in [min, max], checked as the file's 64-bit integer before it is narrowed to
+/// the field's type (3000000000 must not become a negative thread count).
 template <class Get>
-config_key count_key(std::string name, std::string help, Get get, long long min) {
+config_key count_key(std::string name, std::string help, Get get, long long min, long long max) {
   return {std::move(name), "", std::move(help),
           [get](const run_config& r) { return std::to_string(get(const_cast<run_config&>(r))); },
-          [get, min](run_config& r, const toml::node& n) -> std::string {
+          [get, min, max](run_config& r, const toml::node& n) -> std::string {
             auto v = n.value<long long>();
             if (!n.is_integer() || !v) return "must be an integer";
             if (*v < min) return "must be >= " + std::to_string(min) + ", got " + std::to_string(*v);
-            get(r) = static_cast<std::remove_reference_t<decltype(get(r))>>(*v);
+            if (*v > max) return "must be <= " + std::to_string(max) + ", got " + std::to_string(*v);
+            using field = std::remove_reference_t<decltype(get(r))>;
+            static_assert(std::is_integral_v<field>);
+            get(r) = static_cast<field>(*v);  // in range: min and max fit the field (count_key's callers)
             return "";
           }};
 }
@@ -148,17 +172,25 @@ config_key enum_key(std::string name, std::string help, std::function<E&(run_con
                 get(r) = c.second;
                 return "";
               }
-            return "must be one of " + list + ", got \"" + *v + "\"";
+            return "must be one of " + list + ", got \"" + printable_excerpt(*v) + "\"";
           }};
 }
 
-inline config_key string_key(std::string name, std::string help,
-                             std::function<std::string&(run_config&)> get) {
+/// A string key of at most `max_bytes` bytes without control characters (a line break or a NUL
+/// in a label or a path would break the lines of messages, the record and run_summary.toml).
+inline config_key string_key(std::string name, std::string help, std::function<std::string&(run_config&)> get,
+                             std::size_t max_bytes) {
   return {std::move(name), "", std::move(help),
           [get](const run_config& r) { return toml_quoted(get(const_cast<run_config&>(r))); },
-          [get](run_config& r, const toml::node& n) -> std::string {
+          [get, max_bytes](run_config& r, const toml::node& n) -> std::string {
             auto v = n.value<std::string>();
             if (!n.is_string() || !v) return "must be a string";
+            if (v->size() > max_bytes)
+              return "must be at most " + std::to_string(max_bytes) + " bytes, got " +
+                     std::to_string(v->size()) + " ('" + printable_excerpt(*v) + "')";
+            for (const char ch : *v)
+              if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f)
+                return "must not hold control characters, got '" + printable_excerpt(*v) + "'";
             get(r) = *v;
             return "";
           }};
@@ -172,12 +204,15 @@ inline const std::vector<config_key>& config_keys() {
   using triaxial::amount_basis;
   static const std::vector<config_key> keys = [] {
     std::vector<config_key> k;
-    k.push_back(string_key("label", "name of the specimen in messages and files",
-                           [](run_config& r) -> std::string& { return r.test.label; }));
-    k.push_back(string_key("output", "folder for the record, snapshots and consolidated.csv",
-                           [](run_config& r) -> std::string& { return r.test.output_dir; }));
+    k.push_back(string_key(
+        "label", "name of the specimen in messages and files",
+        [](run_config& r) -> std::string& { return r.test.label; }, max_label_bytes));
+    k.push_back(string_key(
+        "output", "folder for the record, snapshots and consolidated.csv",
+        [](run_config& r) -> std::string& { return r.test.output_dir; }, max_path_bytes));
     k.push_back(count_key(
-        "threads", "OpenMP threads (0: automatic)", [](run_config& r) -> int& { return r.test.threads; }, 0));
+        "threads", "OpenMP threads (0: automatic)", [](run_config& r) -> int& { return r.test.threads; }, 0,
+        max_threads));
     k.push_back(enum_key<amount_basis>(
         "specimen.basis", "what amount measures",
         [](run_config& r) -> amount_basis& { return r.test.specimen.basis; },
@@ -190,10 +225,11 @@ inline const std::vector<config_key>& config_keys() {
                          [](run_config& r) -> real& { return r.test.specimen.mould_radius; }));
     k.push_back(count_key(
         "specimen.seed", "random seed of the insertion",
-        [](run_config& r) -> std::uint64_t& { return r.test.specimen.seed; }, 0));
-    k.push_back(string_key("specimen.consolidated",
-                           "consolidated.csv of an earlier run to start from (skips the pour)",
-                           [](run_config& r) -> std::string& { return r.consolidated; }));
+        [](run_config& r) -> std::uint64_t& { return r.test.specimen.seed; }, 0,
+        std::numeric_limits<long long>::max()));
+    k.push_back(string_key(
+        "specimen.consolidated", "consolidated.csv of an earlier run to start from (skips the pour)",
+        [](run_config& r) -> std::string& { return r.consolidated; }, max_path_bytes));
     k.push_back(real_key("material.glass_youngs_scale", "-", "multiplies the glass's E = 70 GPa (softening)",
                          [](run_config& r) -> real& { return r.test.youngs_scale; }));
     k.push_back(real_key(
@@ -270,7 +306,7 @@ inline const std::vector<config_key>& config_keys() {
                          [](run_config& r) -> real& { return r.test.stroke; }));
     k.push_back(count_key(
         "shear.records", "record rows over confine and over shear, each",
-        [](run_config& r) -> std::size_t& { return r.test.records_per_stage; }, 1));
+        [](run_config& r) -> std::size_t& { return r.test.records_per_stage; }, 1, max_records_per_stage));
     k.push_back({"shear.snapshot_strokes", "m", "strokes with a particle snapshot, VTU and membrane contacts",
                  [](const run_config& r) {
                    std::string s = "[";
@@ -280,11 +316,16 @@ inline const std::vector<config_key>& config_keys() {
                  [](run_config& r, const toml::node& n) -> std::string {
                    const toml::array* a = n.as_array();
                    if (!a) return "must be an array of numbers";
+                   if (a->size() > max_snapshots)
+                     return "must have at most " + std::to_string(max_snapshots) + " entries, got " +
+                            std::to_string(a->size());
                    std::vector<real> v;
                    for (const auto& e : *a) {
                      real x = 0;
                      if (std::string m = real_from(e, x, check::non_negative); !m.empty())
                        return "entries " + m;
+                     if (std::find(v.begin(), v.end(), x) != v.end())
+                       return "entries must differ, " + show_real(x) + " appears twice";
                      v.push_back(x);
                    }
                    r.test.snapshot_strokes = v;
@@ -384,216 +425,6 @@ inline std::string config_help() {
        "                                   (0: mono-disperse) and share (of the amount; shares add to 1);\n"
        "                                   default one layer of 3 mm beads\n";
   return s.str();
-}
-
-namespace detail {
-
-inline std::string where(const std::string& file, const toml::node& n) {
-  return file + ":" + std::to_string(n.source().begin.line);
-}
-
-inline void read_layers(const std::string& file, const toml::node& n, run_config& c) {
-  const toml::array* a = n.as_array();
-  if (!a || !a->is_array_of_tables())
-    throw config_error(where(file, n) + ": specimen.layers must be an array of tables ([[specimen.layers]])");
-  std::vector<triaxial::specimen_layer> layers;
-  for (const auto& e : *a) {
-    triaxial::specimen_layer l;
-    l.share = a->size() == 1 ? 1 : 0;
-    bool has_share = a->size() == 1, has_diameter = false;
-    for (const auto& [key, value] : *e.as_table()) {
-      const std::string k(key.str());
-      real* target = k == "diameter"       ? &l.diameter
-                     : k == "diameter_max" ? &l.diameter_max
-                     : k == "share"        ? &l.share
-                                           : nullptr;
-      if (!target)
-        throw config_error(where(file, value) + ": unknown key 'specimen.layers." + k +
-                           "' (diameter, diameter_max, share)");
-      if (std::string m =
-              real_from(value, *target, k == "diameter_max" ? check::non_negative : check::positive);
-          !m.empty())
-        throw config_error(where(file, value) + ": specimen.layers." + k + " " + m);
-      has_share |= k == "share";
-      has_diameter |= k == "diameter";
-    }
-    if (!has_diameter) throw config_error(where(file, e) + ": a [[specimen.layers]] entry needs a diameter");
-    if (!has_share) throw config_error(where(file, e) + ": with several layers, each needs a share");
-    layers.push_back(l);
-  }
-  if (layers.empty()) throw config_error(where(file, n) + ": specimen.layers is empty");
-  c.test.specimen.layers = layers;
-}
-
-inline void read_table(const std::string& file, const toml::table& t, const std::string& prefix,
-                       run_config& c, const std::map<std::string, const config_key*>& by_name) {
-  for (const auto& [key, value] : t) {
-    const std::string name = prefix + std::string(key.str());
-    if (name == "specimen.layers") {
-      read_layers(file, value, c);
-      continue;
-    }
-    if (const toml::table* sub = value.as_table()) {
-      if (prefix.empty() &&
-          (name == "specimen" || name == "material" || name == "time" || name == "consolidate" ||
-           name == "membrane" || name == "confine" || name == "shear" || name == "checks")) {
-        read_table(file, *sub, name + ".", c, by_name);
-        continue;
-      }
-      throw config_error(where(file, value) + ": unknown section '" + name + "'");
-    }
-    const auto it = by_name.find(name);
-    if (it == by_name.end())
-      throw config_error(where(file, value) + ": unknown key '" + name + "' (see granulartriax run --help)");
-    if (std::string m = it->second->set(c, value); !m.empty())
-      throw config_error(where(file, value) + ": " + name + " " + m);
-  }
-}
-
-/// The first place in `text` where toml++ 3.3 (Debian 12) would break, as "LINE:COLUMN: what",
-/// or "" when there is none. Two defects of that version's parser, both found by
-/// fuzz/fuzz_run_config.cpp, are kept from it this way:
-///  - a table header whose key does not start with a key character ("[=", "[[[1]]]", "[" at the
-///    end of a line) enters its key parser in violation of the parser's precondition: an
-///    assertion failure without NDEBUG, __builtin_assume(false) under clang (fixed upstream in
-///    toml++ pull request 301);
-///  - a non-ASCII character where the parser asks whether it is whitespace (after a value, in a
-///    bare value such as `x = 9.ƚ`, after a line-ending backslash in a multi-line string) reaches
-///    a TOML_UNREACHABLE (__builtin_unreachable) in is_non_ascii_horizontal_whitespace for most
-///    code points from U+00A1: undefined behaviour in every build.
-/// TOML allows non-ASCII characters only in strings and comments, so rejecting them elsewhere
-/// turns away no valid file. Strings, comments and the brackets of array values are skipped, so
-/// that a '[' inside them is not taken for a header.
-inline std::string toml_precheck(std::string_view text) {
-  enum class in { none, basic, literal, ml_basic, ml_literal, comment } state = in::none;
-  std::size_t depth = 0;   // open '[' and '{' of values
-  bool line_start = true;  // only blanks so far on this line
-  auto at = [&](std::size_t j, const std::string& what) {
-    std::size_t line = 1, start = 0;
-    for (std::size_t k = 0; k < j; ++k)
-      if (text[k] == '\n') ++line, start = k + 1;
-    return std::to_string(line) + ":" + std::to_string(j - start + 1) + ": " + what;
-  };
-  auto is_key_start = [](char k) {
-    return (k >= 'A' && k <= 'Z') || (k >= 'a' && k <= 'z') || (k >= '0' && k <= '9') || k == '_' ||
-           k == '-' || k == '"' || k == '\'' || k == ']';
-  };
-  auto is_blank = [](char k) { return k == ' ' || k == '\t' || k == '\r'; };
-  auto non_ascii = [](char k) { return static_cast<unsigned char>(k) >= 0x80; };
-  const std::size_t n = text.size();
-  for (std::size_t i = text.starts_with("\xEF\xBB\xBF") ? 3 : 0; i < n; ++i) {
-    const char ch = text[i];
-    const std::string_view rest = text.substr(i);
-    if (ch == '\n') {
-      line_start = true;
-      if (state == in::comment || state == in::basic || state == in::literal) state = in::none;
-      continue;
-    }
-    switch (state) {
-    case in::comment:
-      continue;
-    case in::basic:
-      if (ch == '\\')
-        ++i;
-      else if (ch == '"')
-        state = in::none;
-      continue;
-    case in::literal:
-      if (ch == '\'') state = in::none;
-      continue;
-    case in::ml_basic:
-      if (ch == '\\') {  // a line-ending backslash: toml++ skips the whitespace that follows
-        std::size_t j = i + 1;
-        while (j < n && is_blank(text[j])) ++j;
-        if (j < n && text[j] == '\n') {
-          while (j < n && (is_blank(text[j]) || text[j] == '\n')) ++j;
-          if (j < n && non_ascii(text[j]))
-            return at(
-                j, "a non-ASCII character after a line-ending backslash (toml++ 3.3 cannot read it there)");
-        }
-        ++i;
-      } else if (rest.starts_with("\"\"\"")) {
-        state = in::none, i += 2;
-      }
-      continue;
-    case in::ml_literal:
-      if (rest.starts_with("\'\'\'")) state = in::none, i += 2;
-      continue;
-    case in::none:
-      break;
-    }
-    if (is_blank(ch)) continue;
-    if (non_ascii(ch)) return at(i, "a non-ASCII character outside a string or a comment");
-    const bool header = line_start && depth == 0 && ch == '[';
-    line_start = false;
-    if (header) {
-      std::size_t j = i + 1;
-      if (j < n && text[j] == '[') ++j;
-      while (j < n && (text[j] == ' ' || text[j] == '\t')) ++j;
-      if (j < n && !is_key_start(text[j]))
-        return at(j, "a table header needs a key: [section] or [[section.array]]");
-      i = j - 1;  // the key, with its quotes, is read by the loop
-      continue;
-    }
-    if (rest.starts_with("\"\"\""))
-      state = in::ml_basic, i += 2;
-    else if (rest.starts_with("\'\'\'"))
-      state = in::ml_literal, i += 2;
-    else if (ch == '"')
-      state = in::basic;
-    else if (ch == '\'')
-      state = in::literal;
-    else if (ch == '#')
-      state = in::comment;
-    else if (ch == '[' || ch == '{')
-      ++depth;
-    else if ((ch == ']' || ch == '}') && depth > 0)
-      --depth;
-  }
-  return "";
-}
-
-}  // namespace detail
-
-/// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
-/// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
-inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
-  if (const std::string at = detail::toml_precheck(text); !at.empty()) throw config_error(file + ":" + at);
-  toml::table t;
-  try {
-    t = toml::parse(text, file);
-  } catch (const toml::parse_error& e) {
-    throw config_error(file + ":" + std::to_string(e.source().begin.line) + ":" +
-                       std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
-  }
-  std::map<std::string, const config_key*> by_name;
-  for (const auto& k : config_keys()) by_name[k.name] = &k;
-  detail::read_table(file, t, "", c, by_name);
-}
-
-/// Applies each `KEY=VALUE` of `overrides` (the command line's --set, in order) to `c`, as if it
-/// were a line `KEY = VALUE` of a config file named "--set KEY=VALUE". Throws config_error for a
-/// missing '=', a newline, or whatever apply_config refuses.
-inline void apply_overrides(const std::vector<std::string>& overrides, run_config& c) {
-  for (const auto& o : overrides) {
-    const std::string where = "--set " + o;
-    const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      throw config_error(where + ": expected KEY=VALUE, e.g. confine.pressure=50e3");
-    if (o.find_first_of("\r\n") != std::string::npos)
-      throw config_error(where + ": a value on one line only");
-    apply_config(o.substr(0, eq) + " = " + o.substr(eq + 1) + "\n", where, c);
-  }
-}
-
-/// Applies the config file `path` to `c` (what `granulartriax run CONFIG` does). Throws io_error
-/// when the file cannot be read, config_error as apply_config.
-inline void apply_config_file(const std::string& path, run_config& c) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, 0, "", "cannot open the config file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  apply_config(s.str(), path, c);
 }
 
 }  // namespace granulartriax::tool

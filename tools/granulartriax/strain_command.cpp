@@ -322,13 +322,15 @@ command add_strain_command(CLI::App& parent) {
       ->check(CLI::Validator(
           [](std::string& s) {
             const auto x = s.find('x');
+            // Every point of the grid is sampled and held (tens of bytes each): at most 4 million.
             auto ok = [](const std::string& t) {
-              return !t.empty() && t.size() < 8 && t.find_first_not_of("0123456789") == std::string::npos &&
-                     std::stoul(t) >= 2;
+              return !t.empty() && t.size() < 6 && t.find_first_not_of("0123456789") == std::string::npos &&
+                     std::stoul(t) >= 2 && std::stoul(t) <= 10000;
             };
-            return x != std::string::npos && ok(s.substr(0, x)) && ok(s.substr(x + 1))
+            return x != std::string::npos && ok(s.substr(0, x)) && ok(s.substr(x + 1)) &&
+                           std::stoul(s.substr(0, x)) * std::stoul(s.substr(x + 1)) <= 4000000
                        ? std::string{}
-                       : "expected NXxNZ with NX, NZ >= 2, e.g. 101x201";
+                       : "expected NXxNZ with NX, NZ in [2, 10000] and at most 4000000 points, e.g. 101x201";
           },
           "NXxNZ"))
       ->capture_default_str();

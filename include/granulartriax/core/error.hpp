@@ -3,11 +3,40 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace granulartriax {
+
+/// Text from a file or a command line as an error message quotes it: at most `limit` bytes of
+/// it, each byte outside printable ASCII (a control character, a NUL, a byte of a UTF-8
+/// sequence) written as \xNN, and a cut one ended by "... (N bytes)". So a message stays a line
+/// of a terminal however large or binary the text it quotes (a 20 MB field, a file of NULs).
+[[nodiscard]] inline std::string printable_excerpt(std::string_view text, std::size_t limit = 80) {
+  std::string out;
+  std::size_t used = 0;
+  for (const char ch : text) {
+    const auto byte = static_cast<unsigned char>(ch);
+    const bool plain = byte >= 0x20 && byte < 0x7f && byte != '\\';
+    if (used + (plain ? 1 : 4) > limit) {
+      out += "... (" + std::to_string(text.size()) + " bytes)";
+      return out;
+    }
+    if (plain) {
+      out += ch;
+      ++used;
+    } else {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", byte);
+      out += hex;
+      used += 4;
+    }
+  }
+  return out;
+}
 
 /// Root of all exceptions thrown by granulartriax.
 class error : public std::runtime_error {
@@ -60,7 +89,7 @@ private:
                             const std::string& what) {
     std::string s = file;
     if (line > 0) s += ":" + std::to_string(line);
-    if (!column.empty()) s += ": column '" + column + "'";
+    if (!column.empty()) s += ": column '" + printable_excerpt(column) + "'";
     return s + ": " + what;
   }
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -241,14 +242,19 @@ struct good_checkpoint {
 };
 
 /// Finds the newest good checkpoint in `dir`; std::nullopt when there is none (`rejected` of
-/// the returned value, or `why_none`, says why the others were refused).
-[[nodiscard]] inline std::optional<good_checkpoint>
-newest_good_checkpoint(const std::string& dir, std::vector<std::string>* why_none = nullptr) {
+/// the returned value, or `why_none`, says why the others were refused). `accept`, when given,
+/// is asked about each checkpoint that reads back whole: "" takes it, anything else is the
+/// reason it is refused (another run's checkpoint, say), and the search goes on.
+[[nodiscard]] inline std::optional<good_checkpoint> newest_good_checkpoint(
+    const std::string& dir, std::vector<std::string>* why_none = nullptr,
+    const std::function<std::string(const std::string& path, const std::string& payload)>& accept = {}) {
   good_checkpoint g;
   for (const auto& p : list_checkpoints(dir)) {
     try {
       g.payload = read_checkpoint_file(p.string());
       g.path = p.string();
+      if (std::string why = accept ? accept(g.path, g.payload) : std::string(); !why.empty())
+        throw io_error(g.path, 0, "", why);
       return g;
     } catch (const io_error& e) {
       g.rejected.push_back(e.what());

@@ -178,10 +178,10 @@ struct contact_frame {
     if (st != detail::parse_status::ok) throw fail(column, detail::describe(st, field, "an integer"));
     // The range first: converting a double beyond int64 (1e300, say) is undefined behaviour.
     if (std::abs(r) > 9.007199254740992e15)
-      throw fail(column, "'" + std::string(field) +
+      throw fail(column, "'" + printable_excerpt(field) +
                              "' is out of range for an integer written as a real (|v| <= 2^53)");
     if (r != static_cast<real>(static_cast<std::int64_t>(r)))
-      throw fail(column, "'" + std::string(field) + "' is not an integer");
+      throw fail(column, "'" + printable_excerpt(field) + "' is not an integer");
     return static_cast<std::int64_t>(r);
   };
   auto as_real = [&](std::string_view field, const std::string& column) {
@@ -203,7 +203,7 @@ struct contact_frame {
     }
     if (item != "TIMESTEP")
       throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" +
-                         std::string(detail::trim(line)) + "'");
+                         printable_excerpt(detail::trim(line)) + "'");
     value_line("TIMESTEP");
     if (tokens.size() != 1)
       throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");

@@ -113,7 +113,7 @@ struct dump_frame {
     }
     if (item != "TIMESTEP")
       throw fail("", "expected 'ITEM: TIMESTEP' at the start of a frame, got '" +
-                         std::string(detail::trim(line)) + "'");
+                         printable_excerpt(detail::trim(line)) + "'");
     expect_line("TIMESTEP");
     if (tokens.size() != 1)
       throw fail("TIMESTEP", "expected one integer, got " + std::to_string(tokens.size()) + " values");
@@ -232,14 +232,14 @@ struct dump_frame {
         if (scaled[a]) {
           x[a] = frame.box.lo[a] + x[a] * (frame.box.hi[a] - frame.box.lo[a]);
           if (!std::isfinite(x[a]))  // finite scaled value, finite box, but not a finite position
-            throw fail(columns[c_x[a]], "'" + std::string(tokens[c_x[a]]) +
+            throw fail(columns[c_x[a]], "'" + printable_excerpt(tokens[c_x[a]]) +
                                             "' scaled by the box gives a position that is not finite");
         }
       }
       real r = as_real(tokens[c_size], columns[c_size]);
       if (c_size == c_d) r /= 2;
       if (!(r > 0))
-        throw fail(columns[c_size], "must be positive, got '" + std::string(tokens[c_size]) + "'");
+        throw fail(columns[c_size], "must be positive, got '" + printable_excerpt(tokens[c_size]) + "'");
       std::int32_t species = 0;
       if (c_type != nc) {
         const std::int64_t t = as_integer(tokens[c_type], "type");

@@ -205,7 +205,7 @@ inline void validate_snapshot(const snapshot& s, const std::string& who) {
       const vec3 x{table.real_at(c_x), table.real_at(c_y), table.real_at(c_z)};
       const real r = table.real_at(c_r);
       if (!(r > 0))
-        throw table.error(c_r, "radius must be positive, got '" + std::string(table.field(c_r)) + "'");
+        throw table.error(c_r, "radius must be positive, got '" + printable_excerpt(table.field(c_r)) + "'");
       const auto species = c_species == n_cols
                                ? std::int32_t{0}
                                : table.integer_at<std::int32_t>(c_species, "a 32-bit integer species");

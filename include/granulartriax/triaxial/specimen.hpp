@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -59,6 +60,10 @@ struct layer_plan {
   real radius_min = 0, radius_max = 0;  ///< [m]
   real mean_volume = 0;                 ///< expected particle volume [m^3]
 };
+
+/// The most particles a layer of a specimen may have: a tenth of what a particle index (index_t)
+/// counts, leaving room for the membrane and the walls' particles.
+inline constexpr real max_specimen_particles = 4.0e8;
 
 /// Expected volume of a sphere whose diameter is uniform in [a, b] [m^3]: pi/6 E[d^3].
 inline real mean_sphere_volume(real a, real b) {
@@ -120,6 +125,16 @@ inline std::vector<layer_plan> plan_specimen(const specimen_params& p,
     case amount_basis::height:
       n = l.share * p.amount * area * p.packing_fraction / lp.mean_volume;
       break;
+    }
+    // Before the rounding: a count beyond the store's indices (a 1e12 amount, a 1e300 m mould)
+    // is no specimen, and llround of it is undefined.
+    if (!(n <= max_specimen_particles)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "would get %.3g particles from amount %.3g and mould_radius %.3g m", n,
+                    p.amount, p.mould_radius);
+      throw config_error(who + "layer " + std::to_string(k + 1) + " " + text + ", more than the " +
+                         std::to_string(static_cast<long long>(max_specimen_particles)) +
+                         " a layer may have");
     }
     lp.count = static_cast<std::size_t>(std::llround(n));
     if (lp.count == 0)

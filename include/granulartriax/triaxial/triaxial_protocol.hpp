@@ -220,6 +220,7 @@ public:
     m_triangles = std::move(m.triangles);
     m_s.membrane_pitch = m.ring_pitch;
     m_s.membrane_radius0 = m.radius;
+    m_s.summary.initial_radius = area_radius();  // r0: the membrane's inner surface
     m_s.summary.membrane_particles = m.particles;
     m_s.summary.bonds = m.bonds;
     m_s.at = stage::confine;

@@ -63,7 +63,8 @@ public:
     if (c == m_header.size()) {
       std::string have;
       for (const auto& h : m_header) have += (have.empty() ? "" : ", ") + h;
-      throw io_error(path(), m_header_line, name, "required column missing (the header has: " + have + ")");
+      throw io_error(path(), m_header_line, name,
+                     "required column missing (the header has: " + printable_excerpt(have, 240) + ")");
     }
     return c;
   }

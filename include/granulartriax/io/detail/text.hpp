@@ -72,7 +72,7 @@ enum class parse_status { ok, empty, not_a_number, out_of_range, not_finite };
 /// Human-readable reason for a failed parse of `field`, to end an io_error message.
 [[nodiscard]] inline std::string describe(parse_status st, std::string_view field,
                                           std::string_view expected) {
-  const std::string quoted = "'" + std::string(field) + "'";
+  const std::string quoted = "'" + printable_excerpt(field) + "'";
   switch (st) {
   case parse_status::ok:
     return "no error";
@@ -153,9 +153,16 @@ inline void append_comment(std::string& out, std::string_view comment) {
   }
 }
 
+/// The longest line a reader takes [bytes]. The longest line a granulartriax file holds is a
+/// row or header of a few dozen columns (under 2 kB); a LIGGGHTS dump's rows are of that kind
+/// too. Beyond the bound a file is not one of ours, and reading on would hold it all in memory
+/// (a 1 GB file without a line break).
+inline constexpr std::size_t max_line_bytes = std::size_t(1) << 20;
+
 /// Reads a text file line by line, counting 1-based lines, removing a trailing '\r' and a UTF-8
-/// byte-order mark at the start of the file. Throws io_error when the file cannot be opened or
-/// a read fails for any reason other than the end of the file.
+/// byte-order mark at the start of the file. Throws io_error when the file cannot be opened, a
+/// line is longer than max_line_bytes, or a read fails for any reason other than the end of the
+/// file.
 class line_reader {
 public:
   explicit line_reader(const std::string& path) : m_path(path) {
@@ -169,10 +176,28 @@ public:
 
   /// The next line into `line`; false at the end of the file.
   bool next(std::string& line) {
-    if (!std::getline(m_in, line)) {
-      if (m_in.bad()) throw io_error(m_path, m_line + 1, "", "read error");
-      return false;
+    line.clear();
+    std::streambuf* in = m_in.rdbuf();
+    bool any = false;
+    for (;;) {
+      int c = 0;
+      try {
+        c = in->sbumpc();
+      } catch (...) {
+        throw io_error(m_path, m_line + 1, "", "read error");
+      }
+      if (c == std::char_traits<char>::eof()) break;
+      any = true;
+      if (c == '\n') break;
+      if (line.size() == max_line_bytes)
+        throw io_error(
+            m_path, m_line + 1, "",
+            "the line is longer than " + std::to_string(max_line_bytes) +
+                " bytes, the readers' bound (not a file of granulartriax or LIGGGHTS?); it starts '" +
+                printable_excerpt(line) + "'");
+      line.push_back(static_cast<char>(c));
     }
+    if (!any) return false;
     ++m_line;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (m_line == 1 && line.starts_with("\xEF\xBB\xBF")) line.erase(0, 3);
