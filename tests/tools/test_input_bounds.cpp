@@ -56,7 +56,9 @@ TEST_CASE("run: integers are range-checked before they are narrowed, and the thr
                    {"[shear]\nrecords = 2000000\n", ":2: shear.records must be <= 1000000, got 2000000"}},
                   "int");
   // An option's value: CLI11 2.1 reads "-1" into a size_t as 2^64 - 1; a usage error instead.
-  const result r = run({"run", "--checkpoint-steps", "-1", "--output", in_scratch("steps-never")});
+  // (The stroke would crush the specimen: were the option let through, the run would stop at once.)
+  const result r = run({"run", "--checkpoint-steps", "-1", "--set", "shear.stroke=0.075", "--output",
+                        in_scratch("steps-never")});
   REQUIRE_STATUS(r, 2);
   CHECK(r.err.find("--checkpoint-steps") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(in_scratch("steps-never")));
@@ -78,7 +80,7 @@ TEST_CASE("run: strings, lists and the config file itself have bounded sizes") {
             "]\n",
         ":2: shear.snapshot_strokes must have at most 200 entries, got 201"},
        {"[confine]\nmodel = \"" + std::string(100000, 'm') + "\"\n", "got \"mmmm"},
-       {std::string(1100000, '#') + "\n", "more than the 1048576 a config file may have"}},
+       {std::string(1100000, '#') + "\n", "holds more than the 1048576 bytes a config file may have"}},
       "size");
 }
 
@@ -108,9 +110,8 @@ TEST_CASE("run: a check across keys names the file and line of each key it conce
 TEST_CASE("run: a specimen too large for its indices or for the machine is refused before anything is "
           "allocated, naming the keys") {
   require_refused({{"[specimen]\nbasis = \"count\"\namount = 1e12\n",
-                    ":3: specimen.amount: granulartriax::triaxial::specimen: layer 1 would get 1e+12 "
-                    "particles from amount "
-                    "1e+12"},
+                    ":3: specimen.amount: granulartriax::triaxial::specimen: would get 1e+12 particles up to "
+                    "layer 1 from amount 1e+12, more than the 400000000 a specimen may have"},
                    {"[specimen]\nmould_radius = 1e300\n", ":2: specimen.mould_radius: "},
                    // 3e8 grains of 3 mm in a 19 mm mould stand 6 km high in a membrane of 9e8 particles.
                    {"[specimen]\nbasis = \"count\"\namount = 3e8\n",

@@ -142,7 +142,8 @@ TEST_CASE(
   REQUIRE_STATUS(stopped, 0);
   const result mixed = paper({"--set", "confine.pressure=70e3"});
   REQUIRE_STATUS(mixed, 1);
-  CHECK(mixed.err.find("is a checkpoint of another run (other --set options)") != std::string::npos);
+  CHECK(mixed.err.find(": a checkpoint of another run: its --set options or threads differ from this `paper` "
+                       "command's: --overwrite starts mono3 anew") != std::string::npos);
   const result anew = paper({"--set", "confine.pressure=50e3"});
   REQUIRE_STATUS(anew, 0);
   CHECK(read_text((dir / "mono3" / "run_summary.toml").string()).find("pressure = 50000") !=

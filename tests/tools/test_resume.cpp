@@ -349,10 +349,10 @@ TEST_CASE("resume: a checkpoint of another run placed in the folder is skipped w
   (void)reference();
   const fs::path dir = scratch() / "foreign";
   const std::vector<fs::path> own = stopped_with_two_checkpoints(dir, "foreign");  // steps 4,000 and 8,000
-  // Another run, the same test with another seed, stopped at steps 6,000 and 12,000: its newest
+  // Another run, the same test with another seed, stopped at steps 10,000 and 20,000: its newest
   // is newer than the folder's own, so it would be resumed first.
   const std::vector<fs::path> theirs = stopped_with_two_checkpoints(
-      scratch() / "foreign-other", "foreign-other", "6000", {"--set", "specimen.seed=7"});
+      scratch() / "foreign-other", "foreign-other", "10000", {"--set", "specimen.seed=7"});
   REQUIRE(theirs.back().filename() > own.back().filename());
   const fs::path placed = dir / "checkpoints" / theirs.back().filename();
   fs::copy_file(theirs.back(), placed);

@@ -111,28 +111,34 @@ inline run_invocation decode_invocation(const std::string& note, const std::stri
   return r;
 }
 
+/// The largest invocation a folder records [bytes]: the config and its --set options.
+inline constexpr std::uintmax_t max_invocation_bytes = max_config_bytes + (std::uintmax_t(1) << 16);
+
 /// Writes `r` as the invocation of the run of `dir` (output_folder.hpp, invocation_file_name): a
 /// checkpoint whose note differs is another run's, and is never resumed there.
 inline void write_folder_invocation(const std::string& dir, const run_invocation& r) {
   write_text_file((std::filesystem::path(dir) / invocation_file_name).string(), encode(r));
 }
 
-/// The `accept` of io::newest_good_checkpoint for the folder `dir`: refuses a checkpoint whose
-/// note is not the invocation the folder was started with. A folder without the file (written
-/// by a tool from before it) accepts any.
+/// Throws usage_error when `r` cannot be recorded whole: a config path with a line break (the note
+/// is one line per field) or options beyond max_invocation_bytes. Call before a folder is claimed.
+inline void require_recordable(const run_invocation& r) {
+  for (const char ch : r.config_path)
+    if (static_cast<unsigned char>(ch) < 0x20)
+      throw usage_error("the config file's path '" + printable_excerpt(r.config_path) +
+                        "' holds a control character; rename the file");
+  if (encode(r).size() > max_invocation_bytes)
+    throw usage_error("the config and --set options hold more than " + std::to_string(max_invocation_bytes) +
+                      " bytes, more than a checkpoint records");
+}
+
+/// The `accept` of io::newest_good_checkpoint for a run whose invocation is `want` (encode(), read
+/// from `source`): refuses a checkpoint whose note holds another, saying what differs "from"
+/// `whose` ("this `paper` command's").
 inline std::function<std::string(const std::string&, const std::string&)>
-same_run_as_folder(const std::string& dir) {
-  const std::string path = (std::filesystem::path(dir) / invocation_file_name).string();
-  std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return {};
-  if (!std::filesystem::is_regular_file(path, ec) ||
-      std::filesystem::file_size(path, ec) > max_config_bytes + (std::uintmax_t(1) << 16))
-    throw error(path + " is not the invocation file a run writes: remove it, or choose another folder");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw error("cannot read " + path);
-  return [want = text.str(), path](const std::string& checkpoint, const std::string& payload) -> std::string {
+same_run_as(const std::string& want, const std::string& source, const std::string& whose) {
+  const run_invocation is = decode_invocation(want, source);  // throws for a file no run wrote
+  return [want, is, whose](const std::string& checkpoint, const std::string& payload) -> std::string {
     std::string note;
     try {
       note = triaxial::checkpoint_note(payload, checkpoint);
@@ -140,20 +146,36 @@ same_run_as_folder(const std::string& dir) {
       return e.what();
     }
     if (note == want) return "";
-    std::string what = "a checkpoint of another run: its specimen, size, config or --set";
+    std::string what;
     try {
-      const run_invocation was = decode_invocation(note, checkpoint), is = decode_invocation(want, path);
-      what = was.specimen != is.specimen
-                 ? "a checkpoint of another run: specimen " + was.specimen + ", not " + is.specimen
-             : was.size != is.size ? "a checkpoint of another run: size " + was.size + ", not " + is.size
-             : was.config_text != is.config_text
-                 ? "a checkpoint of another run: its config differs"
-                 : "a checkpoint of another run: its --set options or threads differ";
+      const run_invocation was = decode_invocation(note, checkpoint);
+      what = was.specimen != is.specimen         ? "specimen " + was.specimen + ", not " + is.specimen
+             : was.size != is.size               ? "size " + was.size + ", not " + is.size
+             : was.config_path != is.config_path ? "its config file is another"
+             : was.config_text != is.config_text ? "its config differs"
+                                                 : "its --set options or threads differ";
     } catch (const std::exception&) {
-      what = "a checkpoint not written by `granulartriax run` or `paper`";
+      return "a checkpoint not written by `granulartriax run` or `paper`";
     }
-    return what + " from the one this folder was started with (" + path + ")";
+    return "a checkpoint of another run: " + what + " from " + whose;
   };
+}
+
+/// same_run_as() for the folder `dir`, from its invocation file. A folder without the file (made
+/// by a tool from before it) accepts any checkpoint.
+inline std::function<std::string(const std::string&, const std::string&)>
+same_run_as_folder(const std::string& dir) {
+  const std::string path = (std::filesystem::path(dir) / invocation_file_name).string();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return {};
+  if (!std::filesystem::is_regular_file(path, ec) ||
+      std::filesystem::file_size(path, ec) > max_invocation_bytes)
+    throw error(path + " is not the invocation file a run writes: remove it, or choose another folder");
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in || !text) throw error("cannot read " + path);
+  return same_run_as(text.str(), path, "the one this folder was started with (" + path + ")");
 }
 
 /// The config of an invocation, as `run` builds it.

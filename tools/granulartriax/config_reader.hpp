@@ -264,24 +264,22 @@ inline std::string locate_keys(const run_config& c, std::string_view message) {
 /// a config (and a checkpoint keeps the config's text in its note).
 inline constexpr std::uintmax_t max_config_bytes = std::uintmax_t(1) << 20;
 
-/// The text of the config file `path`. Throws io_error when it cannot be read, is not a regular
-/// file or is larger than max_config_bytes.
+/// The text of the config file `path` (a file, a pipe, /dev/stdin). Throws io_error when it cannot
+/// be read, is a folder or holds more than max_config_bytes (read up to one byte past it).
 inline std::string read_config_text(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw io_error(path, 0, "", "the config is not a regular file");
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  if (ec) throw io_error(path, 0, "", "cannot read the config's size: " + ec.message());
-  if (size > max_config_bytes)
-    throw io_error(path, 0, "",
-                   "the config holds " + std::to_string(size) + " bytes, more than the " +
-                       std::to_string(max_config_bytes) + " a config file may have");
+  if (std::filesystem::is_directory(path, ec)) throw io_error(path, 0, "", "the config is a folder");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw io_error(path, 0, "", "cannot open the config file");
-  std::ostringstream s;
-  s << in.rdbuf();
+  std::string text(max_config_bytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw io_error(path, 0, "", "read error");
-  return s.str();
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > max_config_bytes)
+    throw io_error(path, 0, "",
+                   "the config holds more than the " + std::to_string(max_config_bytes) +
+                       " bytes a config file may have");
+  return text;
 }
 
 /// Applies the config file `path` to `c` (what `granulartriax run CONFIG` does). Throws io_error

@@ -65,13 +65,12 @@ inline void check_memory(const run_config& c, std::size_t jobs = 1) {
   const double need = static_cast<double>(jobs) * (r.grains + r.membrane_particles) * bytes_per_particle;
   const double have = physical_memory_bytes();
   if (have > 0 && !(need <= have))
-    throw config_error(format(
-        "%s: specimen.amount, specimen.mould_radius and membrane.particle_radius ask for about %.3g grains "
+    throw config_error(format(  // (no label: locate_keys() would read its words as keys)
+        "specimen.amount, specimen.mould_radius and membrane.particle_radius ask for about %.3g grains "
         "and %.3g membrane particles (a specimen about %.3g m high)%s: about %.3g GB at %.0f kB per "
         "particle, more than this machine's %.3g GB",
-        c.test.label.c_str(), r.grains, r.membrane_particles, r.height,
-        jobs > 1 ? format(", %zu tests at once", jobs).c_str() : "", need / 1e9, bytes_per_particle / 1e3,
-        have / 1e9));
+        r.grains, r.membrane_particles, r.height, jobs > 1 ? format(", %zu tests at once", jobs).c_str() : "",
+        need / 1e9, bytes_per_particle / 1e3, have / 1e9));
 }
 
 }  // namespace granulartriax::tool

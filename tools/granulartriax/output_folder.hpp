@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // An output folder belongs to one run. The folder is held with flock() for as long as the run's
 // process lives (the kernel lets go of it on any exit, SIGKILL included), and DIR/.granulartriax-run
-// holds that process's pid, so a second run into the folder is refused at once, naming the first.
-// A new run refuses a folder holding anything: an earlier run's outputs (`--overwrite` removes
-// them first) or files no run wrote (never removed, --overwrite or not).
+// holds that process's pid, so a second run into the folder is refused at once, naming the first;
+// DIR/.granulartriax-invocation records what the run was started with (checkpointing.hpp).
+// A new run refuses a folder holding anything but those two files: an earlier run's outputs
+// (`--overwrite` removes them first) or files no run wrote (never removed, --overwrite or not).
 #pragma once
 
 #include "tool_support.hpp"

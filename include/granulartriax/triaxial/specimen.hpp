@@ -61,8 +61,8 @@ struct layer_plan {
   real mean_volume = 0;                 ///< expected particle volume [m^3]
 };
 
-/// The most particles a layer of a specimen may have: a tenth of what a particle index (index_t)
-/// counts, leaving room for the membrane and the walls' particles.
+/// The most grains a specimen may have: a tenth of what a particle index (index_t) counts,
+/// leaving room for the membrane.
 inline constexpr real max_specimen_particles = 4.0e8;
 
 /// Expected volume of a sphere whose diameter is uniform in [a, b] [m^3]: pi/6 E[d^3].
@@ -108,6 +108,7 @@ inline std::vector<layer_plan> plan_specimen(const specimen_params& p,
   const real density = materials[p.material].density;
   const real area = std::numbers::pi_v<real> * p.mould_radius * p.mould_radius;
   std::vector<layer_plan> plan;
+  real total = 0;
   for (std::size_t k = 0; k < p.layers.size(); ++k) {
     const specimen_layer& l = p.layers[k];
     layer_plan lp;
@@ -128,13 +129,14 @@ inline std::vector<layer_plan> plan_specimen(const specimen_params& p,
     }
     // Before the rounding: a count beyond the store's indices (a 1e12 amount, a 1e300 m mould)
     // is no specimen, and llround of it is undefined.
-    if (!(n <= max_specimen_particles)) {
-      char text[160];
-      std::snprintf(text, sizeof text, "would get %.3g particles from amount %.3g and mould_radius %.3g m", n,
-                    p.amount, p.mould_radius);
-      throw config_error(who + "layer " + std::to_string(k + 1) + " " + text + ", more than the " +
+    total += n;
+    if (!(total <= max_specimen_particles)) {
+      char text[200];
+      std::snprintf(text, sizeof text, "would get %.3g particles up to layer %zu from amount %.3g%s", total,
+                    k + 1, p.amount, p.basis == amount_basis::count ? "" : " and mould_radius");
+      throw config_error(who + text + ", more than the " +
                          std::to_string(static_cast<long long>(max_specimen_particles)) +
-                         " a layer may have");
+                         " a specimen may have");
     }
     lp.count = static_cast<std::size_t>(std::llround(n));
     if (lp.count == 0)
