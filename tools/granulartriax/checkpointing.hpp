@@ -16,7 +16,6 @@
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <sstream>
 #include <string>
@@ -168,14 +167,10 @@ same_run_as_folder(const std::string& dir) {
   const std::string path = (std::filesystem::path(dir) / invocation_file_name).string();
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return {};
-  if (!std::filesystem::is_regular_file(path, ec) ||
-      std::filesystem::file_size(path, ec) > max_invocation_bytes)
+  if (!std::filesystem::is_regular_file(path, ec))
     throw error(path + " is not the invocation file a run writes: remove it, or choose another folder");
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in || !text) throw error("cannot read " + path);
-  return same_run_as(text.str(), path, "the one this folder was started with (" + path + ")");
+  return same_run_as(read_bounded_text(path, max_invocation_bytes, "invocation"), path,
+                     "the one this folder was started with (" + path + ")");
 }
 
 /// The config of an invocation, as `run` builds it.

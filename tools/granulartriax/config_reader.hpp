@@ -264,22 +264,29 @@ inline std::string locate_keys(const run_config& c, std::string_view message) {
 /// a config (and a checkpoint keeps the config's text in its note).
 inline constexpr std::uintmax_t max_config_bytes = std::uintmax_t(1) << 20;
 
-/// The text of the config file `path` (a file, a pipe, /dev/stdin). Throws io_error when it cannot
-/// be read, is a folder or holds more than max_config_bytes (read up to one byte past it).
-inline std::string read_config_text(const std::string& path) {
+/// The text of `path` (a file, a pipe, /dev/stdin), `what` it is in messages ("config"). Throws
+/// io_error when it cannot be read, is a folder or holds more than `max_bytes` (read up to one
+/// byte past them, so that a huge or endless file is never read whole).
+inline std::string read_bounded_text(const std::string& path, std::uintmax_t max_bytes,
+                                     const std::string& what) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw io_error(path, 0, "", "the config is a folder");
+  if (std::filesystem::is_directory(path, ec)) throw io_error(path, 0, "", "the " + what + " is a folder");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, 0, "", "cannot open the config file");
-  std::string text(max_config_bytes + 1, '\0');
+  if (!in) throw io_error(path, 0, "", "cannot open the " + what + " file");
+  std::string text(static_cast<std::size_t>(max_bytes) + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   if (in.bad()) throw io_error(path, 0, "", "read error");
   text.resize(static_cast<std::size_t>(in.gcount()));
-  if (text.size() > max_config_bytes)
+  if (text.size() > max_bytes)
     throw io_error(path, 0, "",
-                   "the config holds more than the " + std::to_string(max_config_bytes) +
-                       " bytes a config file may have");
+                   "the " + what + " holds more than the " + std::to_string(max_bytes) + " bytes a " + what +
+                       " file may have");
   return text;
+}
+
+/// The text of the config file `path` (read_bounded_text, at most max_config_bytes).
+inline std::string read_config_text(const std::string& path) {
+  return read_bounded_text(path, max_config_bytes, "config");
 }
 
 /// Applies the config file `path` to `c` (what `granulartriax run CONFIG` does). Throws io_error

@@ -563,12 +563,11 @@ private:
   }
 
   void expect(stage s, const char* what) const {
-    if (m_unusable)
-      throw config_error(std::string("granulartriax::triaxial: ") + what +
-                         "() on a test whose resume() failed: make a new one");
+    const std::string who = std::string("granulartriax::triaxial: ") + what + "()";
+    if (m_unusable) throw config_error(who + " on a test whose resume() failed: make a new one");
     if (m_s.at != s)
-      throw config_error(std::string("granulartriax::triaxial: ") + what + "() called in stage '" +
-                         stage_name(m_s.at) + "', but it belongs to stage '" + stage_name(s) + "'");
+      throw config_error(who + " called in stage '" + stage_name(m_s.at) + "', but it belongs to stage '" +
+                         stage_name(s) + "'");
   }
 
   [[nodiscard]] std::string label_suffix() const { return m_p.label.empty() ? "" : " (" + m_p.label + ")"; }
