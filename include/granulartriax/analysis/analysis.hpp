@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
-// Umbrella of the analysis module: membrane pressure and force balance, statistics, packing fraction.
+// Umbrella of the analysis module: membrane pressure and force balance, statistics, packing fraction,
+// micromechanics (average stress, fabric, coordination).
 // (The strain slice needs CGAL and lives in the strain component: <granulartriax/strain/slice.hpp>.)
 #pragma once
 
@@ -7,6 +8,7 @@
 #include <granulartriax/analysis/force_balance.hpp>
 #include <granulartriax/analysis/membrane_contacts.hpp>
 #include <granulartriax/analysis/membrane_pressure.hpp>
+#include <granulartriax/analysis/micromechanics.hpp>
 #include <granulartriax/analysis/packing_fraction.hpp>
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/analysis/species_histogram.hpp>
