@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from figure_support import specimen_folders  # noqa: E402
+from figure_support import realisation_groups, specimen_folders  # noqa: E402
 
 LAYERS = {
     "mono3": ["3 mm"],
@@ -36,6 +36,8 @@ def rows(path):
 
 def main():
     root, out, found, comp = specimen_folders(__doc__, "strain.csv")
+    # One realisation per specimen (its first seed): the maps and histograms of one pour each.
+    found = [folders[0] for folders in realisation_groups(found).values()]
     hist_name, slice_name, label = f"strain_{comp}_histogram.csv", f"strain_{comp}_slice.csv", f"E_{comp}"
 
     hist = [d for d in found if os.path.isfile(os.path.join(root, d, hist_name))]

@@ -3,6 +3,7 @@
 // at every snapshot, §3.4; per-particle Green strain over the stroke, §4.2; Table 2) and their
 // figures (load-stroke, confinement pressure against stroke, E_zx histograms and slices).
 #include "analysis_commands.hpp"
+#include "realisations.hpp"
 #include "results_markdown.hpp"
 
 #include <granulartriax/analysis/sample_statistics.hpp>
@@ -25,6 +26,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 extern char** environ;
@@ -77,49 +79,54 @@ struct test_result {
   std::vector<std::pair<real, real>> confinement;  ///< (stroke [mm], deviation [%]) per snapshot
 };
 
-/// The stage a run stopped after when its run_summary.toml says it did not run the whole test
-/// (`run --until`), "" otherwise (a whole test, or a folder without the file).
-std::string stopped_after(const fs::path& folder) {
+/// Why a test folder is no result: its run_summary.toml says it stopped after an earlier stage
+/// than the shear (`run --until`), or it has no run_summary.toml but checkpoints (a run stopped
+/// by a signal or a fault); "" for a whole test or a folder of an earlier tool (no file, no
+/// checkpoints).
+std::string why_unfinished(const fs::path& folder) {
+  std::error_code ec;
+  if (!fs::exists(folder / "run_summary.toml", ec) && fs::is_directory(folder / "checkpoints", ec) &&
+      !fs::is_empty(folder / "checkpoints", ec))
+    return "the run is not finished (no run_summary.toml, checkpoints to resume from)";
   std::ifstream in(folder / "run_summary.toml");
   for (std::string line; std::getline(in, line);)
     if (line.rfind("last_stage = \"", 0) == 0) {
       const std::string stage = line.substr(14, line.find('"', 14) - 14);
-      return stage == "shear" ? std::string() : stage;
+      return stage == "shear" ? std::string() : "the test stopped after " + stage + " (run --until)";
     }
   return {};
 }
 
 /// The test folders of `dir`: itself when it holds record.csv, else its sub-folders that do, the
-/// paper's specimens first and in its order. A test stopped after an earlier stage than the shear
-/// (`run --until`) is no result: refused when it is `dir`, left out with a line on `out` when it
-/// is a sub-folder.
+/// paper's specimens first and in its order. An unfinished test (why_unfinished) is no result:
+/// refused when it is `dir`, left out with a line on `out` when it is a sub-folder.
 std::vector<fs::path> test_folders(const fs::path& dir, std::ostream& out) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) throw io_error(dir.string(), 0, "", "not a folder");
   if (fs::is_regular_file(dir / "record.csv", ec)) {
-    if (const auto stage = stopped_after(dir); !stage.empty())
+    if (const auto why = why_unfinished(dir); !why.empty())
       throw io_error(dir.string(), 0, "",
-                     "the test stopped after " + stage + " (run --until): `granulartriax run --resume " +
-                         dir.string() + "` takes it to the end");
+                     why + ": `granulartriax run --resume " + dir.string() + "` takes it to the end");
     return {dir};
   }
   std::vector<fs::path> found;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     if (!e.is_directory() || !fs::is_regular_file(e.path() / "record.csv", ec)) continue;
-    if (const auto stage = stopped_after(e.path()); !stage.empty()) {
-      out << e.path().string() << ": left out, the test stopped after " << stage << " (run --until)\n";
+    if (const auto why = why_unfinished(e.path()); !why.empty()) {
+      out << e.path().string() << ": left out, " << why << "\n";
       continue;
     }
     found.push_back(e.path());
   }
   if (ec) throw io_error(dir.string(), 0, "", "cannot list the folder: " + ec.message());
+  // Seed by seed (`paper --seeds`), each seed's specimens in the paper's order.
   auto rank = [](const fs::path& p) {
-    const auto it = std::find(paper_order.begin(), paper_order.end(), p.filename().string());
-    return static_cast<std::size_t>(it - paper_order.begin());
+    const auto [specimen, seed] = parse_realisation_name(p.filename().string());
+    const auto it = std::find(paper_order.begin(), paper_order.end(), specimen);
+    return std::make_tuple(seed, static_cast<std::size_t>(it - paper_order.begin()), p.filename().string());
   };
-  std::sort(found.begin(), found.end(), [&](const fs::path& a, const fs::path& b) {
-    return rank(a) != rank(b) ? rank(a) < rank(b) : a.filename() < b.filename();
-  });
+  std::sort(found.begin(), found.end(),
+            [&](const fs::path& a, const fs::path& b) { return rank(a) < rank(b); });
   if (found.empty())
     throw io_error(
         dir.string(), 0, "",
@@ -398,13 +405,26 @@ void run_report(const report_options& o, std::ostream& out) {
     tests.push_back(std::move(t));
   }
   if (tests.empty()) {  // no page of an earlier report may pass for this one
-    for (const char* name : {"results.md", "table2.md", "table2.csv"}) fs::remove(out_dir / name, ec);
+    for (const char* name :
+         {"results.md", "table2.md", "table2.csv", "realisations.md", "realisations.csv", "findings.csv"})
+      fs::remove(out_dir / name, ec);
     throw config_error(failure_list(failed, folders.size()));
   }
   const std::string table_2 = write_table_2(tests, o.component, o.estimator, out_dir, out);
   std::vector<specimen_outcome> outcomes;
-  for (const auto& t : tests) outcomes.push_back({t.name, t.folder, t.confinement});
-  write_results_markdown(outcomes, table_2, failed, out_dir / "results.md", out);
+  for (const auto& t : tests) {
+    specimen_outcome& r = outcomes.emplace_back();
+    r.name = t.name;
+    r.folder = t.folder;
+    r.confinement = t.confinement;
+    if (t.strain) r.strain = t.strain->by_species;
+    if (t.snapshots.size() < 2) continue;
+    r.first_snapshot = t.folder / ("particles_" + t.snapshots.front().stem + ".csv");
+    r.last_snapshot = t.folder / ("particles_" + t.snapshots.back().stem + ".csv");
+  }
+  const std::string realisations =
+      write_realisations(outcomes, o.membrane_species, o.component, out_dir, out);
+  write_results_markdown(outcomes, table_2 + "\n" + realisations, failed, out_dir / "results.md", out);
   // The figure scripts draw every test folder they find: with a test left out they would draw
   // its files of an earlier report beside the others'.
   if (!failed.empty()) {

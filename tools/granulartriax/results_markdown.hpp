@@ -4,6 +4,7 @@
 // reader of the folder.
 #pragma once
 
+#include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/core/types.hpp>
 
 #include <filesystem>
@@ -20,6 +21,10 @@ struct specimen_outcome {
   std::filesystem::path folder;  ///< holds run_summary.toml when a current tool ran it
   /// The confinement validation at each snapshot: (stroke [mm], deviation from the target [%]).
   std::vector<std::pair<real, real>> confinement;
+  /// The grains' strain component from the first to the last snapshot, per species (empty: none).
+  std::vector<analysis::species_summary> strain;
+  /// particles_stroke_*.csv at the start of shearing and at the end (empty: fewer than two).
+  std::filesystem::path first_snapshot, last_snapshot;
 };
 
 /// Writes `path`: the provenance (version, commit, how the tests were run, the settings they

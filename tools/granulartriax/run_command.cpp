@@ -8,6 +8,7 @@
 #include "progress_display.hpp"
 #include "protocols.hpp"
 #include "provenance.hpp"
+#include "realisations.hpp"
 #include "stage_breakdown.hpp"
 #include "tool_support.hpp"
 
@@ -283,6 +284,7 @@ struct paper_options {
   std::string size = "quick", output = "triaxial", until = "shear";
   std::vector<std::string> overrides;
   std::vector<std::string> only;
+  std::vector<std::uint64_t> seeds{1};
   int jobs = 2;
   bool overwrite = false;
   double checkpoint_minutes = 30;
@@ -400,6 +402,12 @@ command add_paper_command(CLI::App& parent) {
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
   app->add_option("--only", o->only, "Run only these specimens")->delimiter(',');
+  app->add_option("--seeds", o->seeds,
+                  "Realisations: the insertion seeds of every specimen (seed 1 in FOLDER/NAME, seed K in "
+                  "FOLDER/NAME-seedK; `report` gives their mean and spread)")
+      ->delimiter(',')
+      ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{1} << 53))
+      ->capture_default_str();
   add_checkpoint_options(app, o->checkpoint_minutes, o->checkpoint_steps);
   add_until_option(app, o->until);
   add_set_option(app, o->overrides);
@@ -407,142 +415,162 @@ command add_paper_command(CLI::App& parent) {
                 "Start every specimen anew, clearing its folder of an earlier run's files (without it a "
                 "specimen resumes from its checkpoint, a finished one is not run again, and a folder of "
                 "another run is refused)");
-  return {app, [o](std::ostream& out) {
-            const std::vector<std::string> names = o->only.empty() ? paper_specimens() : o->only;
-            std::vector<run_config> configs;
-            std::vector<checkpoint_plan> plans(names.size());
-            std::vector<std::optional<io::good_checkpoint>> found(names.size());
-            std::vector<output_folder_lock> locks;
-            std::vector<job_result> results(names.size());
-            std::vector<bool> to_run(names.size(), true);
-            for (const auto& name : names) {  // every config checked before any folder is claimed
-              run_config c = preset(name, o->size);
-              apply_overrides(o->overrides, c);
-              c.test.output_dir = (std::filesystem::path(o->output) / name).string();
-              c.test.threads = 1;
-              try {
-                check_runnable(c, std::min<std::size_t>(static_cast<std::size_t>(o->jobs), names.size()));
-              } catch (const std::exception& e) {
-                const std::string at = locate_keys(c, e.what());
-                throw error(name + ": " + (at.empty() ? "" : at + ": ") + e.what());
-              }
-              configs.push_back(c);
-            }
-            for (std::size_t k = 0; k < names.size(); ++k) {
-              const run_config& c = configs[k];
-              checkpoint_plan& plan = plans[k];
-              plan.minutes = o->checkpoint_minutes;
-              plan.steps = o->checkpoint_steps;
-              plan.invocation.specimen = names[k];
-              plan.invocation.size = o->size;
-              plan.invocation.threads = 1;
-              plan.invocation.overrides = o->overrides;
-              require_recordable(plan.invocation);
-              locks.emplace_back(c.test.output_dir);
-              if (o->overwrite) {
-                locks.back().require_empty(true);  // cleared below, once every folder is accepted
+  return {
+      app, [o](std::ostream& out) {
+        const std::vector<std::string>& specimens = o->only.empty() ? paper_specimens() : o->only;
+        for (const auto& set : o->overrides)
+          if (set.rfind("specimen.seed", 0) == 0)
+            throw usage_error("--set " + set + ": paper's seeds are given by --seeds");
+        std::vector<std::uint64_t> seeds = o->seeds;
+        std::sort(seeds.begin(), seeds.end());
+        if (std::adjacent_find(seeds.begin(), seeds.end()) != seeds.end())
+          throw usage_error("--seeds: a seed is given twice");
+        // The runs, seed by seed: each seed's five specimens before the next seed's, so that an
+        // interrupted study has whole sets of realisations.
+        std::vector<std::string> names;       // the specimen of each run
+        std::vector<std::uint64_t> run_seed;  // its seed
+        for (const std::uint64_t seed : seeds)
+          for (const auto& name : specimens) {
+            names.push_back(name);
+            run_seed.push_back(seed);
+          }
+        std::vector<run_config> configs;
+        std::vector<checkpoint_plan> plans(names.size());
+        std::vector<std::optional<io::good_checkpoint>> found(names.size());
+        std::vector<output_folder_lock> locks;
+        std::vector<job_result> results(names.size());
+        std::vector<bool> to_run(names.size(), true);
+        for (std::size_t k = 0; k < names.size(); ++k) {  // every config checked before any folder is claimed
+          const std::string& name = names[k];
+          run_config c = preset(name, o->size);
+          std::vector<std::string> overrides = o->overrides;
+          if (const auto set = seed_override(run_seed[k])) overrides.push_back(*set);
+          apply_overrides(overrides, c);
+          c.test.label = realisation_name(name, run_seed[k]);
+          c.test.output_dir = (std::filesystem::path(o->output) / c.test.label).string();
+          c.test.threads = 1;
+          try {
+            check_runnable(c, std::min<std::size_t>(static_cast<std::size_t>(o->jobs), names.size()));
+          } catch (const std::exception& e) {
+            const std::string at = locate_keys(c, e.what());
+            throw error(name + ": " + (at.empty() ? "" : at + ": ") + e.what());
+          }
+          configs.push_back(c);
+        }
+        for (std::size_t k = 0; k < names.size(); ++k) {
+          const run_config& c = configs[k];
+          checkpoint_plan& plan = plans[k];
+          plan.minutes = o->checkpoint_minutes;
+          plan.steps = o->checkpoint_steps;
+          plan.invocation.specimen = names[k];
+          plan.invocation.size = o->size;
+          plan.invocation.threads = 1;
+          plan.invocation.overrides = o->overrides;
+          if (const auto set = seed_override(run_seed[k])) plan.invocation.overrides.push_back(*set);
+          require_recordable(plan.invocation);
+          locks.emplace_back(c.test.output_dir);
+          if (o->overwrite) {
+            locks.back().require_empty(true);  // cleared below, once every folder is accepted
+            continue;
+          }
+          // The same command again goes on: past a specimen finished with these settings, or
+          // from a checkpoint of this very run; any other folder content is refused.
+          if (const auto done = read_finished_run(c.test.output_dir, c);
+              done && done->last_stage >= *stage_of_name(o->until)) {
+            job_result& r = results[k];
+            r.label = c.test.label;
+            r.output_dir = c.test.output_dir;
+            r.ok = r.finished_earlier = true;
+            r.last_stage = done->last_stage;
+            r.summary = done->summary;
+            r.last = done->last;
+            to_run[k] = false;
+            continue;
+          }
+          // Another run's checkpoint (another size or --set) is skipped with its reason, as by
+          // `run --resume`; with none of this run's, the folder is refused, naming it.
+          std::vector<std::string> why;
+          found[k] = io::newest_good_checkpoint(
+              (std::filesystem::path(c.test.output_dir) / "checkpoints").string(), &why,
+              same_run_as(encode(plan.invocation), "this `paper` command", "this `paper` command's"));
+          if (found[k]) {
+            plan.resume = &*found[k];
+            continue;
+          }
+          for (const auto& w : why)
+            if (w.find(": a checkpoint of another run: ") != std::string::npos)
+              throw error(w + ": --overwrite starts " + names[k] + " anew");
+          try {
+            locks.back().require_empty(false);
+          } catch (const error& e) {
+            throw error(std::string(e.what()) + " (this specimen alone: paper --only " + names[k] +
+                        " --seeds " + std::to_string(run_seed[k]) + " --overwrite)");
+          }
+        }
+        for (std::size_t k = 0; k < locks.size(); ++k) {
+          if (o->overwrite) locks[k].clear();
+          locks[k].claim();
+          if (!plans[k].resume && to_run[k]) write_folder_invocation(locks[k].dir(), plans[k].invocation);
+        }
+        install_stop_handlers();
+        std::vector<std::string> labels;
+        for (const auto& c : configs) labels.push_back(c.test.label);
+        progress_display display(labels);
+        std::atomic<std::size_t> next{0};
+        std::vector<std::thread> workers;
+        for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
+          workers.emplace_back([&] {
+            for (std::size_t k; (k = next++) < configs.size();) {
+              if (!to_run[k]) continue;
+              if (stop_signal() != 0) {  // stopped before this specimen began
+                results[k].label = configs[k].test.label;
+                results[k].not_started = true;
+                results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen +
+                                   " --seeds " + std::to_string(run_seed[k]) + " --size " + o->size +
+                                   " --output " + o->output;
+                for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
+                if (o->until != "shear") results[k].rerun += " --until " + o->until;
                 continue;
               }
-              // The same command again goes on: past a specimen finished with these settings, or
-              // from a checkpoint of this very run; any other folder content is refused.
-              if (const auto done = read_finished_run(c.test.output_dir, c);
-                  done && done->last_stage >= *stage_of_name(o->until)) {
-                job_result& r = results[k];
-                r.label = c.test.label;
-                r.output_dir = c.test.output_dir;
-                r.ok = r.finished_earlier = true;
-                r.last_stage = done->last_stage;
-                r.summary = done->summary;
-                r.last = done->last;
-                to_run[k] = false;
-                continue;
-              }
-              // Another run's checkpoint (another size or --set) is skipped with its reason, as by
-              // `run --resume`; with none of this run's, the folder is refused, naming it.
-              std::vector<std::string> why;
-              found[k] = io::newest_good_checkpoint(
-                  (std::filesystem::path(c.test.output_dir) / "checkpoints").string(), &why,
-                  same_run_as(encode(plan.invocation), "this `paper` command", "this `paper` command's"));
-              if (found[k]) {
-                plan.resume = &*found[k];
-                continue;
-              }
-              for (const auto& w : why)
-                if (w.find(": a checkpoint of another run: ") != std::string::npos)
-                  throw error(w + ": --overwrite starts " + names[k] + " anew");
-              try {
-                locks.back().require_empty(false);
-              } catch (const error& e) {
-                throw error(std::string(e.what()) + " (this specimen alone: paper --only " + names[k] +
-                            " --overwrite)");
-              }
+              results[k] = run_test(configs[k], display, k, plans[k], *stage_of_name(o->until));
             }
-            for (std::size_t k = 0; k < locks.size(); ++k) {
-              if (o->overwrite) locks[k].clear();
-              locks[k].claim();
-              if (!plans[k].resume && to_run[k]) write_folder_invocation(locks[k].dir(), plans[k].invocation);
-            }
-            install_stop_handlers();
-            std::vector<std::string> labels;
-            for (const auto& c : configs) labels.push_back(c.test.label);
-            progress_display display(labels);
-            std::atomic<std::size_t> next{0};
-            std::vector<std::thread> workers;
-            for (int w = 0; w < std::min<int>(o->jobs, static_cast<int>(configs.size())); ++w)
-              workers.emplace_back([&] {
-                for (std::size_t k; (k = next++) < configs.size();) {
-                  if (!to_run[k]) continue;
-                  if (stop_signal() != 0) {  // stopped before this specimen began
-                    results[k].label = configs[k].test.label;
-                    results[k].not_started = true;
-                    results[k].rerun = "granulartriax paper --only " + plans[k].invocation.specimen +
-                                       " --size " + o->size + " --output " + o->output;
-                    for (const auto& set : o->overrides) results[k].rerun += " --set '" + set + "'";
-                    if (o->until != "shear") results[k].rerun += " --until " + o->until;
-                    continue;
-                  }
-                  results[k] = run_test(configs[k], display, k, plans[k], *stage_of_name(o->until));
-                }
-              });
-            for (auto& w : workers) w.join();
-            display.finish();
-            if (stop_signal() != 0) {
-              for (const auto& r : results)
-                if (!r.timings.empty())
-                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
-              throw_interrupted(results, o->until);
-            }
-            std::string csv =
-                "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"
-                "peak_deviatoric_"
-                "load,"
-                "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
-                "seconds,"
-                "status\n";
-            std::size_t failed = 0;
-            for (const auto& r : results) {
-              if (r.ok)
-                print_result(out, r);
-              else {
-                ++failed;
-                out << r.label << ": FAILED: " << r.error << "\n";
-                if (!r.timings.empty())
-                  out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
-              }
-              csv += format("%s,%zu,%zu,%.9g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
-                            r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
-                            r.summary.packing_fraction, r.summary.bulk_packing_fraction,
-                            r.summary.peak_deviatoric_load, r.last.deviatoric_stress,
-                            r.last.volumetric_strain, r.summary.max_inertial_number,
-                            r.summary.peak_overlap_ratio, r.wall_seconds, status_text(r));
-            }
-            std::filesystem::create_directories(o->output);
-            write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
-            out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
-            if (failed)
-              throw error(std::to_string(failed) + " of " + std::to_string(results.size()) +
-                          " specimens failed");
-          }};
+          });
+        for (auto& w : workers) w.join();
+        display.finish();
+        if (stop_signal() != 0) {
+          for (const auto& r : results)
+            if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+          throw_interrupted(results, o->until);
+        }
+        std::string csv =
+            "specimen,grains,membrane_particles,initial_height,packing_fraction,bulk_packing_fraction,"
+            "peak_deviatoric_"
+            "load,"
+            "final_deviatoric_stress,final_volumetric_strain,max_inertial_number,peak_overlap_ratio,wall_"
+            "seconds,"
+            "status\n";
+        std::size_t failed = 0;
+        for (const auto& r : results) {
+          if (r.ok)
+            print_result(out, r);
+          else {
+            ++failed;
+            out << r.label << ": FAILED: " << r.error << "\n";
+            if (!r.timings.empty()) out << stage_breakdown_text(r.label, r.timings, peak_resident_bytes());
+          }
+          csv += format("%s,%zu,%zu,%.9g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%.6g,%.1f,%s\n", r.label.c_str(),
+                        r.summary.grains, r.summary.membrane_particles, r.summary.initial_height,
+                        r.summary.packing_fraction, r.summary.bulk_packing_fraction,
+                        r.summary.peak_deviatoric_load, r.last.deviatoric_stress, r.last.volumetric_strain,
+                        r.summary.max_inertial_number, r.summary.peak_overlap_ratio, r.wall_seconds,
+                        status_text(r));
+        }
+        std::filesystem::create_directories(o->output);
+        write_text_file((std::filesystem::path(o->output) / "summary.csv").string(), csv);
+        out << "summary in " << (std::filesystem::path(o->output) / "summary.csv").string() << "\n";
+        if (failed)
+          throw error(std::to_string(failed) + " of " + std::to_string(results.size()) + " specimens failed");
+      }};
 }
 
 }  // namespace granulartriax::tool
