@@ -21,7 +21,8 @@ add_dependencies(granulartriax_tool granulartriax_source_commit)
 target_include_directories(granulartriax_tool PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 if(GRANULARTRIAX_HAS_CGAL)
   target_sources(granulartriax_tool PRIVATE granulartriax/strain_command.cpp granulartriax/report_command.cpp
-                                            granulartriax/results_markdown.cpp granulartriax/realisations.cpp)
+                                            granulartriax/results_markdown.cpp granulartriax/realisations.cpp
+                                            granulartriax/table_2.cpp)
 else()
   message(STATUS "granulartriax tool: CGAL not found, the `strain` subcommand is left out")
 endif()

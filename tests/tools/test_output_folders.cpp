@@ -150,6 +150,41 @@ TEST_CASE(
         std::string::npos);
 }
 
+TEST_CASE("paper --seeds: one run per seed, seed 1 in NAME and seed K in NAME-seedK, each its own pour") {
+  const fs::path dir = scratch() / "paper-seeds";
+  const auto paper = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = tiny(
+        {"paper", "--size", "quick", "--only", "mono5", "--output", dir.string(), "--until", "consolidate"});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run(args);
+  };
+  const result two = paper({"--seeds", "3,1"});
+  REQUIRE_STATUS(two, 0);
+  const std::string first = read_text((dir / "mono5" / "run_summary.toml").string());
+  const std::string third = read_text((dir / "mono5-seed3" / "run_summary.toml").string());
+  CHECK(first.find("\nspecimen.seed = 1\n") != std::string::npos);
+  CHECK(third.find("\nspecimen.seed = 3\n") != std::string::npos);
+  CHECK(third.find("\nlabel = \"mono5-seed3\"\n") != std::string::npos);
+  // Another seed is another pour: the grains lie elsewhere.
+  CHECK(read_text((dir / "mono5" / "consolidated.csv").string()) !=
+        read_text((dir / "mono5-seed3" / "consolidated.csv").string()));
+  const std::string csv = read_text((dir / "summary.csv").string());
+  CHECK(csv.find("\nmono5,") < csv.find("\nmono5-seed3,"));  // seed by seed
+  // The same command again: both finished, neither run again.
+  const result again = paper({"--seeds", "1,3"});
+  REQUIRE_STATUS(again, 0);
+  CHECK(again.out.find("mono5-seed3: finished earlier with these settings") != std::string::npos);
+  // A seed twice, or a seed set beside --seeds: usage errors before any folder is touched.
+  const result twice = paper({"--seeds", "2,2"});
+  REQUIRE_STATUS(twice, 2);
+  CHECK(twice.err.find("--seeds: a seed is given twice") != std::string::npos);
+  const result set = paper({"--set", "specimen.seed=4"});
+  REQUIRE_STATUS(set, 2);
+  CHECK(set.err.find("paper's seeds are given by --seeds") != std::string::npos);
+  CHECK(!fs::exists(dir / "mono5-seed2"));
+  CHECK(!fs::exists(dir / "mono5-seed4"));
+}
+
 TEST_CASE("strain and pressure refuse an output that is an input or another output, by file identity") {
   // The inputs: two configurations of four particles, and their contacts.
   const fs::path dir = scratch() / "identity";

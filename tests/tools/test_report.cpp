@@ -170,4 +170,74 @@ TEST_CASE("report: confinement over the stroke, strain and Table 2 of tests with
             .find("**Left out:** 1 test the report could not analyse: mono5 (") != std::string::npos);
 }
 
+TEST_CASE("report: realisations grouped by folder name, their spread, Table 2 across seeds, the findings",
+          "[tools][report]") {
+  // Three seeds of each mono specimen: E_zx = gamma / 2 exactly in every grain, so each seed's
+  // mean |E_zx| is known; the peak loads come from each folder's run_summary.toml.
+  const fs::path root = in_scratch("report-seeds");
+  struct seed_case {
+    const char* name;
+    real gamma, peak;
+  };
+  for (const auto& [name, gamma, peak] :
+       {seed_case{"mono3", 0.04, 30}, seed_case{"mono3-seed2", 0.08, 32}, seed_case{"mono3-seed3", 0.06, 34},
+        seed_case{"mono5", 0.02, 20}, seed_case{"mono5-seed2", 0.04, 22},
+        seed_case{"mono5-seed3", 0.03, 21}}) {
+    const bool small = std::string(name).rfind("mono3", 0) == 0;
+    write_test_folder(root / name, mono_grains(small ? 0.0015 : 0.0025, 11), gamma, 100e3, 100e3);
+    std::ofstream(root / name / "run_summary.toml")
+        << "[result]\nlast_stage = \"shear\"\npeak_deviatoric_load = " << peak << "\n";
+    // A load of `peak` over the whole stroke: its mean over the stroke is `peak` too.
+    std::ofstream(root / name / "record.csv")
+        << "time,stage,step,stroke,axial_strain,top_force,deviatoric_load,applied_pressure,volumetric_"
+           "strain\n"
+           "0.1,confine,10,0,0,10,0,100000,0\n0.2,shear,20,0,0,10,"
+        << peak << ",100000,0\n0.3,shear,30,0.001,0.02,13," << peak << ",100000,0.002\n";
+  }
+  // An unfinished run (checkpoints, no run_summary.toml) is left out, not averaged in.
+  write_test_folder(root / "mono3-seed4", mono_grains(0.0015, 11), 1.0, 100e3, 100e3);
+  fs::create_directories(root / "mono3-seed4" / "checkpoints");
+  std::ofstream(root / "mono3-seed4" / "checkpoints" / "step_000000000100.gtxc") << "x";
+  // paper's summary.csv: the runs' wall times (0: finished by an earlier command).
+  std::ofstream(root / "summary.csv") << "specimen,wall_seconds,status\nmono3,600,ok\nmono5,1200,ok\n"
+                                         "mono3-seed2,0,ok\n";
+  const auto r = run({"report", root.string(), "--no-figures", "--theta-bins", "12", "--z-bins", "6"});
+  REQUIRE_STATUS(r, 0);
+  CHECK(r.out.find("mono3-seed4: left out, the run is not finished") != std::string::npos);
+  CHECK(
+      read_text((root / "results.md").string())
+          .find("2 runs of 10.0 to 20.0 minutes on one thread each, 30 minutes in all (and 1 run finished by "
+                "an earlier command)") != std::string::npos);
+
+  // Per seed: the means of |E_zx| (gamma / 2) and the peak loads, in realisations.csv.
+  const std::string rows = read_text((root / "realisations.csv").string());
+  CHECK(rows.find("\nmono3,2,") != std::string::npos);
+  CHECK(rows.find("\nmono3,4,") == std::string::npos);
+  // Table 2 across the seeds: mono3 0.03 ± 0.01 / sqrt(3), mono5 0.015 ± 0.005 / sqrt(3), their
+  // difference 0.015 ± the root sum of squares 0.00645.
+  const std::string md = read_text((root / "realisations.md").string());
+  CHECK(md.find("| mono3 / mono5 | 3, 3 | 0.0300 ± 0.0058 | 0.0150 ± 0.0029 | 0.0150 ± 0.0065 |") !=
+        std::string::npos);
+  CHECK(md.find("| mono3 | 1,2,3 | – | 32.0 ± 2.0 | 32.0 ± 2.0 |") != std::string::npos);
+  // Loads 32 ± 2 and 21 ± 1 (standard deviations) over three seeds: the difference 11 N has
+  // the standard error sqrt(4/3 + 1/3) = 1.291 N, t = 8.52 beyond Student's 4.303 (2 degrees of
+  // freedom): reproduced.
+  const std::string findings = read_text((root / "findings.csv").string());
+  const std::string measure = "deviatoric load over the stroke, mono3 - mono5\",";
+  const auto at = findings.find(measure);
+  REQUIRE(at != std::string::npos);
+  const auto from = at + measure.size();
+  std::stringstream line(findings.substr(from, findings.find('\n', from) - from));
+  std::vector<std::string> field;  // mean, standard error, degrees of freedom, t, t_95, verdict
+  for (std::string f; std::getline(line, f, ',');) field.push_back(f);
+  REQUIRE(field.size() == 6);
+  CHECK(std::stod(field[0]) == Approx(11).margin(1e-9));
+  CHECK(std::stod(field[1]) == Approx(std::sqrt(5.0 / 3)).epsilon(1e-9));
+  CHECK(field[2] == "2");
+  CHECK(std::stod(field[3]) == Approx(11 / std::sqrt(5.0 / 3)).epsilon(1e-9));
+  CHECK(std::stod(field[4]) == Approx(4.303));
+  CHECK(field[5] == "\"reproduced (95 %)\"");
+  CHECK(read_text((root / "results.md").string()).find("## Realisations") != std::string::npos);
+}
+
 #endif  // GRANULARTRIAX_TOOL_HAS_STRAIN

@@ -4,6 +4,7 @@
 #include "provenance.hpp"
 #include "tool_support.hpp"
 
+#include <granulartriax/io/detail/csv_table.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
 #include <toml++/toml.h>
@@ -42,6 +43,7 @@ constexpr real nan = std::numeric_limits<real>::quiet_NaN();
 struct measures {
   std::uint64_t seed = first_seed;
   real bulk_packing = nan, peak_load = nan, final_q = nan, final_volumetric = nan;  // [-], [N], [Pa], [-]
+  real mean_load = nan;                         ///< the deviatoric load averaged over the shear stroke [N]
   real worst_confinement = nan;                 ///< largest |deviation| over the snapshots, with its sign [%]
   real small_strain = nan, large_strain = nan;  ///< mean |E| of the smallest and the largest grains
   real bulge_contrast = nan;  ///< radial displacement of the membrane, fine half - coarse half [m]
@@ -80,6 +82,27 @@ void read_results(const fs::path& folder, measures& m) {
   m.peak_load = get("peak_deviatoric_load");
   m.final_q = get("final_deviatoric_stress");
   m.final_volumetric = get("final_volumetric_strain");
+}
+
+/// The deviatoric load of record.csv averaged over the stroke of its shear rows (the trapezoid
+/// rule over stroke): the paper's "load-bearing capacity" over the whole response, less noisy than
+/// its peak [N]; NaN with fewer than two shear rows.
+real mean_shear_load(const fs::path& record) {
+  std::error_code ec;
+  if (!fs::is_regular_file(record, ec)) return nan;
+  io::detail::csv_table t(record.string(), "time,stage,step,stroke,...,deviatoric_load,...");
+  const std::size_t stage = t.require("stage"), stroke = t.require("stroke"),
+                    load = t.require("deviatoric_load");
+  real area = 0, first = nan, last = nan, previous_load = nan;
+  while (t.next()) {
+    if (t.field(stage) != "shear") continue;
+    const real x = t.real_at(stroke), f = t.real_at(load);
+    if (!std::isnan(last)) area += 0.5 * (f + previous_load) * (x - last);
+    if (std::isnan(first)) first = x;
+    last = x;
+    previous_load = f;
+  }
+  return last > first ? area / (last - first) : nan;
 }
 
 /// The membrane's outward radial displacement from `first` to `last` (particles of
@@ -147,6 +170,7 @@ std::vector<specimen_group> group_tests(const std::vector<specimen_outcome>& tes
     measures m;
     m.seed = seed;
     read_results(t.folder, m);
+    m.mean_load = mean_shear_load(t.folder / "record.csv");
     for (const auto& [stroke, deviation] : t.confinement)
       if (std::isnan(m.worst_confinement) || std::abs(deviation) > std::abs(m.worst_confinement))
         m.worst_confinement = deviation;
@@ -196,7 +220,8 @@ struct finding_row {
 
 std::string verdict(const finding_row& f) {
   if (std::isnan(f.value)) return "not measured";
-  if (f.dof == 0 || !(f.standard_error > 0)) return "one realisation: not tested";
+  if (f.dof == 0) return "one realisation: not tested";
+  if (!(f.standard_error > 0)) return "no spread across the seeds: not tested";
   const real t = f.value / f.standard_error;
   const bool significant = std::abs(t) >= student_t_95(f.dof);
   if (f.value > 0) return significant ? "**reproduced** (95 %)" : "the paper's sign, not significant at 95 %";
@@ -231,18 +256,19 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
       (most == 1 ? std::string("one seed: the spread between realisations is not measured") +
                        " (`paper --seeds 1,2,3` runs three)"
                  : "its seeds (`paper --seeds`); mean ± standard deviation across them") +
-      ".\n\n| specimen | seeds | packing in the bulk | peak deviatoric load [N] | q at the end [kPa] | "
-      "volumetric strain at the end | worst confinement deviation [%] |\n|---|---|---|---|---|---|---|\n";
-  std::string csv = "specimen,seed,bulk_packing_fraction,peak_deviatoric_load,final_deviatoric_stress,final_"
-                    "volumetric_strain,"
+      ".\n\n| specimen | seeds | packing in the bulk | deviatoric load over the stroke, mean [N] | peak "
+      "deviatoric load [N] | q at the end [kPa] | volumetric strain at the end | worst confinement deviation "
+      "[%] |\n|---|---|---|---|---|---|---|---|\n";
+  std::string csv = "specimen,seed,bulk_packing_fraction,mean_deviatoric_load,peak_deviatoric_load,"
+                    "final_deviatoric_stress,final_volumetric_strain,"
                     "worst_confinement_percent,small_strain,large_strain,bulge_contrast\n";
   for (const auto& g : groups) {
     std::string seeds;
     for (const auto& m : g.seeds) {
       seeds += (seeds.empty() ? "" : ",") + std::to_string(m.seed);
       csv += g.specimen + ',' + std::to_string(m.seed);
-      for (const real v : {m.bulk_packing, m.peak_load, m.final_q, m.final_volumetric, m.worst_confinement,
-                           m.small_strain, m.large_strain, m.bulge_contrast}) {
+      for (const real v : {m.bulk_packing, m.mean_load, m.peak_load, m.final_q, m.final_volumetric,
+                           m.worst_confinement, m.small_strain, m.large_strain, m.bulge_contrast}) {
         csv += ',';
         if (!std::isnan(v)) append_real(csv, v);
       }
@@ -250,6 +276,7 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
     }
     md += "| " + g.specimen + " | " + seeds + " | " +
           mean_sd(across(g, [](auto& m) { return m.bulk_packing; }), "%.3f") + " | " +
+          mean_sd(across(g, [](auto& m) { return m.mean_load; }), "%.1f") + " | " +
           mean_sd(across(g, [](auto& m) { return m.peak_load; }), "%.1f") + " | " +
           mean_sd(across(g, [](auto& m) { return m.final_q; }), "%.1f", 1e-3) + " | " +
           mean_sd(across(g, [](auto& m) { return m.final_volumetric; }), "%.4f") + " | " +
@@ -296,16 +323,17 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
 
   // The paper's findings (§4), each as a measure the paper's sign makes positive.
   std::vector<finding_row> findings;
-  const auto peak = [](const specimen_group* g) {
-    return g ? across(*g, [](auto& m) { return m.peak_load; }) : analysis::sample_summary{};
+  const auto load = [](const specimen_group* g) {
+    return g ? across(*g, [](auto& m) { return m.mean_load; }) : analysis::sample_summary{};
   };
   if (mono3 && mono5)
     findings.push_back(between("The 3 mm specimen carries more load than the 5 mm one (Fig. 8)",
-                               "peak deviatoric load, mono3 - mono5", peak(mono3), peak(mono5), 1, " N"));
+                               "deviatoric load over the stroke, mono3 - mono5", load(mono3), load(mono5), 1,
+                               " N"));
   for (const auto& g : groups) {
     if (!g.layered || !mono3 || !mono5) continue;
     // Closer to mono5 than to mono3: the distance past the two monos' midpoint, towards mono5.
-    const auto p3 = peak(mono3), p5 = peak(mono5), ps = peak(&g);
+    const auto p3 = load(mono3), p5 = load(mono5), ps = load(&g);
     const real towards_5 = p5.mean < p3.mean ? -1 : 1;
     analysis::sample_summary mid;
     mid.count = std::min(p3.count, p5.count);
@@ -313,7 +341,8 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
     mid.standard_error = 0.5 * std::hypot(p3.standard_error, p5.standard_error);
     finding_row f =
         between("The segregated specimens respond close to the 5 mm one (Fig. 8)",
-                "peak load of " + g.specimen + " past the monos' midpoint, towards mono5", ps, mid, 1, " N");
+                "load over the stroke of " + g.specimen + " past the monos' midpoint, towards mono5", ps, mid,
+                1, " N");
     f.value *= towards_5;
     findings.push_back(f);
   }

@@ -4,8 +4,11 @@
 #include "provenance.hpp"
 #include "tool_support.hpp"
 
+#include <granulartriax/io/detail/csv_table.hpp>
+
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -65,6 +68,38 @@ std::optional<run_summary> read_run_summary(const std::filesystem::path& folder)
   }
 }
 
+/// The line of results.md on the runs' wall time, from the summary.csv that `granulartriax paper`
+/// writes beside the test folders (its wall_seconds; 0 for a run finished by an earlier command);
+/// "" without the file or a run of this command.
+std::string wall_time_line(const std::filesystem::path& summary) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(summary, ec)) return "";
+  io::detail::csv_table t(summary.string(), "specimen,...,wall_seconds,status");
+  const std::size_t wall = t.require("wall_seconds");
+  real least = 0, most = 0, total = 0;
+  std::size_t runs = 0, earlier = 0;
+  while (t.next()) {
+    const real w = t.real_at(wall);
+    if (!(w > 0)) {
+      ++earlier;
+      continue;
+    }
+    least = runs == 0 ? w : std::min(least, w);
+    most = std::max(most, w);
+    total += w;
+    ++runs;
+  }
+  if (runs == 0) return "";
+  return format(
+      "Wall time (`paper`'s summary.csv): %zu runs of %.1f to %.1f minutes on one thread each, %.0f minutes "
+      "in "
+      "all%s.\n",
+      runs, least / 60, most / 60, total / 60,
+      earlier ? format(" (and %zu run%s finished by an earlier command)", earlier, earlier == 1 ? "" : "s")
+                    .c_str()
+              : "");
+}
+
 std::string or_dash(const std::optional<real>& v, const char* fmt, real scale = 1) {
   return v ? format(fmt, scale * *v) : std::string("–");
 }
@@ -73,7 +108,8 @@ std::string or_dash(const std::optional<real>& v, const char* fmt, real scale = 
 
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
                             const std::vector<std::pair<std::string, std::string>>& left_out,
-                            const std::filesystem::path& path, std::ostream& out) {
+                            const std::filesystem::path& paper_summary, const std::filesystem::path& path,
+                            std::ostream& out) {
   std::vector<std::optional<run_summary>> summaries;
   for (const auto& t : tests) summaries.push_back(read_run_summary(t.folder));
 
@@ -102,6 +138,7 @@ void write_results_markdown(const std::vector<specimen_outcome>& tests, const st
         " %zu of the %zu tests have no run_summary.toml (written by an earlier tool, or not finished).",
         without, tests.size());
   md += "\n";
+  if (!paper_summary.empty()) md += wall_time_line(paper_summary);
   // The settings all tests share, then those that differ.
   const run_summary* first = nullptr;
   for (const auto& s : summaries)

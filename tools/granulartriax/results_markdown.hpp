@@ -33,9 +33,11 @@ struct specimen_outcome {
 /// validation at the start and the end of shearing beside the paper's 5 %), then `table_2`, the
 /// report's Table 2 of mean |E| as markdown. Throws io_error naming a run_summary.toml it cannot
 /// read. `left_out` (test, reason) are the tests the report could not analyse: named, with why,
-/// so that the page never passes for the whole folder.
+/// so that the page never passes for the whole folder. `paper_summary`: the summary.csv of the
+/// `granulartriax paper` command that ran the tests, for a line on their wall time (empty: none).
 void write_results_markdown(const std::vector<specimen_outcome>& tests, const std::string& table_2,
                             const std::vector<std::pair<std::string, std::string>>& left_out,
-                            const std::filesystem::path& path, std::ostream& out);
+                            const std::filesystem::path& paper_summary, const std::filesystem::path& path,
+                            std::ostream& out);
 
 }  // namespace granulartriax::tool
