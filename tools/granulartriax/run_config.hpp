@@ -275,6 +275,12 @@ inline const std::vector<config_key>& config_keys() {
         }()));
     k.push_back(real_key("confine.pressure", "Pa", "confining pressure P",
                          [](run_config& r) -> real& { return r.test.pressure; }));
+    k.push_back(enum_key<confinement::pressure_surface>(
+        "confine.surface",
+        "the cylinder P acts on: the specimen's surface, or (eq. 6 literally) the membrane's centres",
+        [](run_config& r) -> confinement::pressure_surface& { return r.test.pressure_surface; },
+        {{"specimen", confinement::pressure_surface::specimen},
+         {"centres", confinement::pressure_surface::centres}}));
     k.push_back(real_key("confine.ramp_time", "s", "P grows linearly over this time",
                          [](run_config& r) -> real& { return r.test.ramp_time; }));
     k.push_back(real_key(

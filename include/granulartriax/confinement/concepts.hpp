@@ -10,12 +10,19 @@
 #include <array>
 #include <concepts>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace granulartriax::confinement {
 
 /// What the triaxial protocol knows of the specimen when the confine stage starts: everything a
 /// confinement policy may set itself up from. SI units.
+/// Which cylinder the confining pressure P acts on (docs/confinement.md, "Which surface carries P").
+enum class pressure_surface : std::uint8_t {
+  specimen,  ///< the specimen's surface, the membrane's inner side, R_c - r_m: P on the grains
+  centres    ///< the membrane's centres, R_c: eq. 6 with the paper's literal r_s^init
+};
+
 struct confinement_frame {
   real pressure = 100e3;        ///< P [Pa], the confining pressure asked for
   linear_ramp ramp{0, 1};       ///< from the start of the confine stage over the ramp time [s]
@@ -31,6 +38,12 @@ struct confinement_frame {
   /// The membrane's triangles as store slots, area vectors pointing outwards (valid until the
   /// next re-sort: a policy that keeps them remaps them in a permute hook).
   const std::vector<std::array<index_t, 3>>* triangles = nullptr;
+  pressure_surface surface = pressure_surface::specimen;  ///< the cylinder P acts on
+
+  /// The radius of the cylinder P acts on [m]: R_c - r_m or R_c.
+  [[nodiscard]] real loaded_radius() const noexcept {
+    return surface == pressure_surface::centres ? membrane_radius : membrane_radius - particle_radius;
+  }
 };
 
 /// Stands for any simulation type in ConfinementPolicy: the members that take a simulation are

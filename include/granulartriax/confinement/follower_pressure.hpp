@@ -56,9 +56,7 @@ public:
   /// specimen's surface is P; then install(sim).
   template <class Sim>
   void install(Sim& sim, const confinement_frame& f) {
-    m_p = {.pressure = f.pressure,
-           .ramp = f.ramp,
-           .area_scale = (f.membrane_radius - f.particle_radius) / f.membrane_radius};
+    m_p = {.pressure = f.pressure, .ramp = f.ramp, .area_scale = f.loaded_radius() / f.membrane_radius};
     m_triangles = f.triangles ? *f.triangles : std::vector<std::array<index_t, 3>>{};
     m_axis_x = f.axis_x;
     m_axis_y = f.axis_y;

@@ -56,14 +56,15 @@ public:
 
   static constexpr int parameter_code = 0;
 
-  /// The paper's set-up from the specimen: r0 the membrane's centres, F_c on the specimen's
-  /// surface (loaded_radius = R_c - r_m), h0 after consolidation; then install(sim).
+  /// The paper's set-up from the specimen: r0 the membrane's centres, F_c on the frame's loaded
+  /// surface (the specimen's, R_c - r_m, or the paper's literal r_s^init = R_c), h0 after
+  /// consolidation; then install(sim).
   template <class Sim>
   void install(Sim& sim, const confinement_frame& f) {
     m_p = {.pressure = f.pressure,
            .initial_radius = f.membrane_radius,
            .initial_height = f.initial_height,
-           .loaded_radius = f.membrane_radius - f.particle_radius,
+           .loaded_radius = f.loaded_radius(),
            .ramp = f.ramp,
            .axis_x = f.axis_x,
            .axis_y = f.axis_y,

@@ -73,7 +73,9 @@ public:
            .cylinder = sim.cylinders() - 1,
            .top_platen = f.top_platen,
            .bottom_platen = f.bottom_platen,
-           .surface_offset = 2 * f.particle_radius};
+           // The wall at R_c + r_m: 2 r_m outside the specimen's surface, r_m outside the centres.
+           .surface_offset =
+               f.surface == pressure_surface::centres ? f.particle_radius : 2 * f.particle_radius};
     validate(m_p);
     m_edge = f.particle_radius + 0.5 * f.ring_pitch;
     install(sim);

@@ -295,6 +295,9 @@ template <bond::DescribedBondLaw Bond>
   line("platen_servo_band", p.platen_servo_band);
   line("wall_servo_gain", p.wall_servo_gain);
   line("wall_max_speed", p.wall_max_speed);
+  // Only when not the default: a checkpoint written before the option existed still matches.
+  if (p.pressure_surface != confinement::pressure_surface::specimen)
+    line("pressure_surface", static_cast<int>(p.pressure_surface));
   line("loading_rate", p.loading_rate);
   line("rate_scale", p.rate_scale);
   line("stroke", p.stroke);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <granulartriax/bond/linear_bond.hpp>
+#include <granulartriax/confinement/concepts.hpp>
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/simulation/step_profile.hpp>
 #include <granulartriax/triaxial/recorder.hpp>
@@ -93,6 +94,7 @@ struct basic_triaxial_params {
   real platen_servo_band = 0.1;  ///< the servo reaches max speed at an error of this fraction of P A [-]
   real wall_servo_gain = 4e-8;   ///< servo-controlled walls: speed per pascal of pressure error [m/(s Pa)]
   real wall_max_speed = 0.01;    ///< servo-controlled walls: the wall never moves faster [m/s]
+  confinement::pressure_surface pressure_surface = confinement::pressure_surface::specimen;  ///< where P acts
 
   // shear
   real loading_rate = 5e-3 / 60;  ///< top platen speed [m/s] (paper: 5 mm/min)

@@ -396,7 +396,8 @@ private:
             .wall_material = m_paper.loading_plate,
             .wall_servo_gain = m_p.wall_servo_gain,
             .wall_max_speed = m_p.wall_max_speed,
-            .triangles = &m_triangles};
+            .triangles = &m_triangles,
+            .surface = m_p.pressure_surface};
   }
 
   /// Installs the confinement, its ramp starting at the progress's confine_t0.

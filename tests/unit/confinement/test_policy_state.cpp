@@ -82,3 +82,30 @@ TEST_CASE("radial_body_force: install(sim, frame) loads the specimen's surface, 
   CHECK(c.holds_pressure(sim, 0.0));
   CHECK(c.applied_pressure(sim) == pressure);
 }
+
+TEST_CASE("radial_body_force: pressure_surface::centres loads R_c, eq. 6 with the literal r_s^init",
+          "[confinement]") {
+  const double rc = 0.0105, rm = 5e-4, h0 = 0.02, pressure = 50e3;
+  const confinement::confinement_frame frame{.pressure = pressure,
+                                             .ramp = {-2, 1},
+                                             .membrane_radius = rc,
+                                             .particle_radius = rm,
+                                             .initial_height = h0,
+                                             .surface = confinement::pressure_surface::centres};
+  CHECK(frame.loaded_radius() == rc);
+  auto sim = ring(rc, 40);
+  confinement::radial_body_force c;
+  c.install(sim, frame);
+  // F_c = P 2 pi r_s^init h0 with r_s^init the centres' radius: (R_c / (R_c - r_m)) times the
+  // specimen's surface load, 5 % more here.
+  CHECK(c.total_force() == Approx(pressure * 2 * std::numbers::pi * rc * h0).epsilon(1e-14));
+  CHECK(c.radial_inward_force(sim) == Approx(c.total_force()).epsilon(1e-12));
+  confinement::radial_body_force on_specimen;
+  auto sim2 = ring(rc, 40);
+  on_specimen.install(sim2, {.pressure = pressure,
+                             .ramp = {-2, 1},
+                             .membrane_radius = rc,
+                             .particle_radius = rm,
+                             .initial_height = h0});
+  CHECK(c.total_force() / on_specimen.total_force() == Approx(rc / (rc - rm)).epsilon(1e-14));
+}
