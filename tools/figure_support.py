@@ -38,13 +38,14 @@ def specimen_folders(doc, marker):
 
 
 def finished(folder):
-    """Whether a test folder holds a whole test, as `granulartriax report` decides: not a run that
-    stopped at a checkpoint (no run_summary.toml, checkpoints left) or after an earlier stage than
-    the shear (`run --until`)."""
+    """Whether a test folder holds a whole test, as `granulartriax report` decides: not a run
+    still going or stopped (no run_summary.toml, but its invocation or checkpoints) nor one that
+    stopped after an earlier stage than the shear (`run --until`)."""
     summary = os.path.join(folder, "run_summary.toml")
-    if not os.path.isfile(summary):
+    if not os.path.isfile(summary):  # a run going or stopped (it wrote its invocation first), or an earlier tool's
         checkpoints = os.path.join(folder, "checkpoints")
-        return not (os.path.isdir(checkpoints) and os.listdir(checkpoints))
+        started = os.path.isfile(os.path.join(folder, ".granulartriax-invocation"))
+        return not (started or (os.path.isdir(checkpoints) and os.listdir(checkpoints)))
     with open(summary) as f:
         for line in f:
             if line.startswith('last_stage = "'):

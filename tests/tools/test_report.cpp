@@ -201,9 +201,14 @@ TEST_CASE("report: realisations grouped by folder name, their spread, Table 2 ac
   // paper's summary.csv: the runs' wall times (0: finished by an earlier command).
   std::ofstream(root / "summary.csv") << "specimen,wall_seconds,status\nmono3,600,ok\nmono5,1200,ok\n"
                                          "mono3-seed2,0,ok\n";
+  // A run still going: its invocation written, no checkpoint yet. Left out, and not written in.
+  write_test_folder(root / "mono5-seed5", mono_grains(0.0025, 12), 1.0, 100e3, 100e3);
+  std::ofstream(root / "mono5-seed5" / ".granulartriax-invocation") << "x";
   const auto r = run({"report", root.string(), "--no-figures", "--theta-bins", "12", "--z-bins", "6"});
   REQUIRE_STATUS(r, 0);
   CHECK(r.out.find("mono3-seed4: left out, the run is not finished") != std::string::npos);
+  CHECK(r.out.find("mono5-seed5: left out, the run is not finished") != std::string::npos);
+  CHECK(!fs::exists(root / "mono5-seed5" / "report.log"));
   CHECK(
       read_text((root / "results.md").string())
           .find("2 runs of 10.0 to 20.0 minutes on one thread each, 30 minutes in all (and 1 run finished by "

@@ -311,7 +311,7 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
     std::string listed;
     for (const auto& m : g.seeds) {
       diffs.push_back(m.small_strain - m.large_strain);
-      listed += (listed.empty() ? "" : ", ") + format("%+.4f", diffs.back());
+      if (!std::isnan(diffs.back())) listed += (listed.empty() ? "" : ", ") + format("%+.4f", diffs.back());
     }
     const auto d = analysis::summarise(diffs);
     md += format("| %s | %zu | ", g.specimen.c_str(), d.count) +

@@ -3,6 +3,7 @@
 // at every snapshot, §3.4; per-particle Green strain over the stroke, §4.2; Table 2) and their
 // figures (load-stroke, confinement pressure against stroke, E_zx histograms and slices).
 #include "analysis_commands.hpp"
+#include "output_folder.hpp"
 #include "realisations.hpp"
 #include "results_markdown.hpp"
 #include "table_2.hpp"
@@ -71,14 +72,15 @@ struct test_result {
 };
 
 /// Why a test folder is no result: its run_summary.toml says it stopped after an earlier stage
-/// than the shear (`run --until`), or it has no run_summary.toml but checkpoints (a run stopped
-/// by a signal or a fault); "" for a whole test or a folder of an earlier tool (no file, no
-/// checkpoints).
+/// than the shear (`run --until`), or it has no run_summary.toml but the invocation a run starts
+/// with or checkpoints (a run still going, or stopped by a signal or a fault: its folder is not
+/// ours to write in); "" for a whole test or a folder of an earlier tool (neither).
 std::string why_unfinished(const fs::path& folder) {
   std::error_code ec;
-  if (!fs::exists(folder / "run_summary.toml", ec) && fs::is_directory(folder / "checkpoints", ec) &&
-      !fs::is_empty(folder / "checkpoints", ec))
-    return "the run is not finished (no run_summary.toml, checkpoints to resume from)";
+  if (!fs::exists(folder / "run_summary.toml", ec) &&
+      (fs::exists(folder / invocation_file_name, ec) ||
+       (fs::is_directory(folder / "checkpoints", ec) && !fs::is_empty(folder / "checkpoints", ec))))
+    return "the run is not finished (no run_summary.toml: still running, or stopped)";
   std::ifstream in(folder / "run_summary.toml");
   for (std::string line; std::getline(in, line);)
     if (line.rfind("last_stage = \"", 0) == 0) {
