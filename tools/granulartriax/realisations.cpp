@@ -2,6 +2,7 @@
 #include "realisations.hpp"
 
 #include "provenance.hpp"
+#include "table_2.hpp"
 #include "tool_support.hpp"
 
 #include <granulartriax/io/detail/csv_table.hpp>
@@ -289,21 +290,14 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
         " (small - large), mean ± standard error across the seeds (n: seeds):\n\n| assembly | n | small | "
         "large | difference | the seeds' differences |\n|---|---|---|---|---|---|\n";
   std::map<std::string, finding_row> strain_contrast;  // layered specimen -> its difference
-  auto se_text = [](const analysis::sample_summary& s) {
-    return s.count == 0   ? std::string("–")
-           : s.count == 1 ? format("%.4f", s.mean)
-                          : format("%.4f ± %.4f", s.mean, s.standard_error);
-  };
+  auto se_text = [](const analysis::sample_summary& s) { return mean_se(s.mean, s.standard_error); };
   const specimen_group *mono3 = find_group(groups, "mono3"), *mono5 = find_group(groups, "mono5");
   if (mono3 && mono5 && !mono3->layered && !mono5->layered) {
     const auto s = across(*mono3, [](auto& m) { return m.small_strain; });
     const auto l = across(*mono5, [](auto& m) { return m.large_strain; });
     const auto d = analysis::difference(s, l);
     md += format("| mono3 / mono5 | %zu, %zu | ", s.count, l.count) + se_text(s) + " | " + se_text(l) +
-          " | " +
-          (std::isnan(d.standard_error) ? format("%.4f", d.value)
-                                        : format("%.4f ± %.4f", d.value, d.standard_error)) +
-          " | (two specimens) |\n";
+          " | " + mean_se(d.value, d.standard_error) + " | (two specimens) |\n";
   }
   for (const auto& g : groups) {
     if (!g.layered) continue;

@@ -10,6 +10,11 @@ namespace granulartriax::tool {
 
 std::string diameter_mm(const analysis::species_summary& s) { return format("%.3g mm", 2e3 * s.mean_radius); }
 
+std::string mean_se(real m, real se) {
+  if (std::isnan(m)) return "–";
+  return std::isnan(se) ? format("%.4f", m) : format("%.4f ± %.4f", m, se);
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -24,11 +29,6 @@ const std::map<std::string, paper_row> paper_table_2{
     {"seg4-3", {"Segregated (4 mm / 3 mm)", 0.035, 0.0008, 0.022, 0.0014, 0.013, 0.0016}},
     {"seg4.5-3", {"Segregated (4.5 mm / 3 mm)", 0.035, 0.0008, 0.026, 0.0015, 0.009, 0.0017}},
     {"seg5-3", {"Segregated (5 mm / 3 mm)", 0.033, 0.0007, 0.027, 0.0015, 0.006, 0.0017}}};
-
-std::string mean_se(real m, real se) {
-  if (std::isnan(m)) return "–";
-  return std::isnan(se) ? format("%.4f", m) : format("%.4f ± %.4f", m, se);
-}
 
 /// The small and large sides of one row of Table 2.
 struct table_row {

@@ -18,6 +18,9 @@ namespace granulartriax::tool {
 /// "3 mm": the mean diameter of a species.
 [[nodiscard]] std::string diameter_mm(const analysis::species_summary& s);
 
+/// "m ± se" (4 decimals), "m" when se is NaN (one value), "–" when m is NaN (none).
+[[nodiscard]] std::string mean_se(real m, real se);
+
 /// Writes table2.md and table2.csv into `out_dir`: the mono-disperse tests paired (smallest
 /// against largest grains), then every test with more than one species (its smallest against its
 /// largest), for the signed means and the means of magnitudes of `component`, with the paper's

@@ -337,8 +337,7 @@ public:
     report(stage::done, 1);
   }
 
-  /// The record row of the present state (also used by the stages). `platen_speed` [m/s] gives
-  /// the inertial number.
+  /// The record row of the present state (also the stages'); `platen_speed` [m/s]: inertial number.
   [[nodiscard]] record_row measure(stage at, real platen_speed) const {
     return measure_record(m_sim, m_p, m_s, bottom_platen, top_platen, m_paper.table[m_paper.glass].density,
                           at, platen_speed, applied_pressure(), area());
