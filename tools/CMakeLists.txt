@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# The `granulartriax` command-line tool (subcommands run, paper, strain, pressure, report). Needs CLI11 2 and
+# The `granulartriax` command-line tool (subcommands run, paper, study, strain, pressure, report). Needs CLI11 2 and
 # toml++ 3; the strain and report subcommands need CGAL (the strain component) and is left out, with a message, without it.
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(tomlplusplus 3 CONFIG REQUIRED)
@@ -9,7 +9,11 @@ add_executable(granulartriax_tool
   granulartriax/main.cpp
   granulartriax/pressure_command.cpp
   granulartriax/provenance.cpp
-  granulartriax/run_command.cpp)
+  granulartriax/run_command.cpp
+  granulartriax/run_queue.cpp
+  granulartriax/run_test.cpp
+  granulartriax/study_command.cpp
+  granulartriax/study_results.cpp)
 # The commit the tool is built from, stamped on what it writes (provenance.cpp): refreshed at
 # every build, rewritten only when it changes.
 set(_gt_commit_header "${CMAKE_CURRENT_BINARY_DIR}/generated/source_commit.hpp")
@@ -43,6 +47,6 @@ endif()
 
 if(GRANULARTRIAX_INSTALL)
   install(TARGETS granulartriax_tool RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  install(FILES figure_support.py plot_triaxial.py plot_strain.py
+  install(FILES figure_support.py plot_triaxial.py plot_strain.py plot_study.py
           DESTINATION ${CMAKE_INSTALL_DATADIR}/granulartriax/scripts)
 endif()

@@ -6,7 +6,7 @@ include(Catch)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(tomlplusplus 3 CONFIG REQUIRED)
 add_executable(test_tools main.cpp test_cli.cpp test_configs.cpp test_input_bounds.cpp test_output_folders.cpp test_report.cpp
-                          test_resume.cpp)
+                          test_resume.cpp test_study.cpp)
 # test_configs.cpp reads the tool's own config code (tools/granulartriax/run_config.hpp, config_reader.hpp).
 target_link_libraries(test_tools PRIVATE granulartriax Catch2::Catch2 CLI11::CLI11 tomlplusplus::tomlplusplus)
 if(TARGET granulartriax_project_flags)

@@ -4,6 +4,7 @@
 // README's results block (tools/update-readme-results.sh).
 #include "../../tools/granulartriax/checkpointing.hpp"
 #include "../../tools/granulartriax/config_reader.hpp"
+#include "../../tools/granulartriax/study_file.hpp"
 #include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>
@@ -81,6 +82,17 @@ TEST_CASE("run: the example configs run, shrunk by --set, their settings and com
     CHECK(t["settings"]["label"].value<std::string>() == name);
     CHECK(t["settings"]["confine"]["pressure"].value<double>() == 100e3);
   }
+}
+
+TEST_CASE("study: the example study is the paper's five specimens at 50, 100 and 200 kPa, three seeds each") {
+  const tool::study_plan p = tool::read_study_file(example("study_paper_envelope.toml"));
+  CHECK(p.specimens == tool::paper_specimens());
+  CHECK(p.pressures == std::vector<granulartriax::real>{50e3, 100e3, 200e3});
+  CHECK(p.seeds == std::vector<std::uint64_t>{1, 2, 3});
+  CHECK(p.size == "paper");
+  CHECK(p.set.empty());
+  CHECK(tool::study_run_name("seg4.5-3", 50e3, 3) == "seg4.5-3-50kPa-seed3");
+  CHECK(tool::study_run_name("mono3", 12.5e3, 1) == "mono3-12.5kPa");
 }
 
 TEST_CASE("run: the custom layered example runs, report writes results.md from its run_summary.toml",

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   using namespace granulartriax;
   CLI::App app{
       "granulartriax " + std::string(version_string) +
-      ": DEM triaxial tests of granular assemblies (run, paper) and their analysis (strain, pressure, "
+      ": DEM triaxial tests of granular assemblies (run, paper, study) and their analysis (strain, pressure, "
       "report). "
       "Exit status: 0 on success, 1 when a file or its content is at fault, 2 for a bad command line, "
       "128 + the signal when SIGINT or SIGTERM stopped a run (after writing a checkpoint to resume from)."};
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   std::vector<tool::command> commands;
   commands.push_back(tool::add_run_command(app));
   commands.push_back(tool::add_paper_command(app));
+  commands.push_back(tool::add_study_command(app));
 #ifdef GRANULARTRIAX_HAS_CGAL
   commands.push_back(tool::add_strain_command(app));
 #endif

@@ -26,15 +26,6 @@ realisation_of_name parse_realisation_name(const std::string& name) {
   return {name, first_seed};
 }
 
-real student_t_95(std::size_t dof) {
-  // Two-sided 95 % quantiles of Student's t (any table, e.g. NIST/SEMATECH e-Handbook 1.3.6.7.2).
-  static constexpr real table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-                                   2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
-                                   2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
-  if (dof == 0) return std::numeric_limits<real>::infinity();
-  return dof <= std::size(table) ? table[dof - 1] : 1.960;
-}
-
 namespace {
 
 namespace fs = std::filesystem;
@@ -224,7 +215,7 @@ std::string verdict(const finding_row& f) {
   if (f.dof == 0) return "one realisation: not tested";
   if (!(f.standard_error > 0)) return "no spread across the seeds: not tested";
   const real t = f.value / f.standard_error;
-  const bool significant = std::abs(t) >= student_t_95(f.dof);
+  const bool significant = std::abs(t) >= analysis::student_t_95(f.dof);
   if (f.value > 0) return significant ? "**reproduced** (95 %)" : "the paper's sign, not significant at 95 %";
   return significant ? "**not reproduced**: the opposite, significant at 95 %"
                      : "the opposite sign, not significant";
@@ -386,7 +377,7 @@ std::string write_realisations(const std::vector<specimen_outcome>& tests, std::
     findings_csv += std::to_string(f.dof) + ',';
     if (has_se) append_real(findings_csv, t);
     findings_csv += ',';
-    if (f.dof > 0) append_real(findings_csv, student_t_95(f.dof));
+    if (f.dof > 0) append_real(findings_csv, analysis::student_t_95(f.dof));
     std::string v = verdict(f);
     v.erase(std::remove(v.begin(), v.end(), '*'), v.end());
     findings_csv += ",\"" + v + "\"\n";

@@ -41,9 +41,6 @@ struct realisation_of_name {
 };
 [[nodiscard]] realisation_of_name parse_realisation_name(const std::string& name);
 
-/// Student's t at which a two-sided test rejects at 95 % with `dof` degrees of freedom (>= 1).
-[[nodiscard]] real student_t_95(std::size_t dof);
-
 /// Writes realisations.md and realisations.csv into `out_dir` and returns their markdown for
 /// results.md: per specimen, the number of seeds and the mean ± standard deviation across them of
 /// the bulk packing, the peak deviatoric load, q and the volumetric strain at the end and the

@@ -3,6 +3,7 @@
 // at every snapshot, §3.4; per-particle Green strain over the stroke, §4.2; Table 2) and their
 // figures (load-stroke, confinement pressure against stroke, E_zx histograms and slices).
 #include "analysis_commands.hpp"
+#include "figure_scripts.hpp"
 #include "output_folder.hpp"
 #include "realisations.hpp"
 #include "results_markdown.hpp"
@@ -10,10 +11,6 @@
 
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/io/detail/csv_table.hpp>
-
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -30,8 +27,6 @@
 #include <string>
 #include <tuple>
 #include <vector>
-
-extern char** environ;
 
 namespace granulartriax::tool {
 
@@ -182,56 +177,11 @@ real target_pressure_of(const fs::path& record) {
   return *last;
 }
 
-/// The folder of the figure scripts: --scripts, $GRANULARTRIAX_SCRIPTS, the installed
-/// share/granulartriax/scripts beside the executable's bin/, then the source tree it was built from.
-fs::path scripts_folder(const std::string& given) {
-  auto has = [](const fs::path& p) {
-    std::error_code ec;
-    return fs::is_regular_file(p / "plot_triaxial.py", ec) && fs::is_regular_file(p / "plot_strain.py", ec);
-  };
-  std::vector<fs::path> tried;
-  if (!given.empty()) {
-    if (!has(given))
-      throw usage_error("--scripts " + given + ": no plot_triaxial.py and plot_strain.py there");
-    return given;
-  }
-  if (const char* env = std::getenv("GRANULARTRIAX_SCRIPTS"); env && *env) tried.emplace_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) tried.push_back(exe.parent_path().parent_path() / "share" / "granulartriax" / "scripts");
-#ifdef GRANULARTRIAX_SOURCE_SCRIPTS
-  tried.emplace_back(GRANULARTRIAX_SOURCE_SCRIPTS);
-#endif
-  for (const auto& p : tried)
-    if (has(p)) return p;
-  std::string list;
-  for (const auto& p : tried) list += (list.empty() ? "" : ", ") + p.string();
-  throw config_error("the figure scripts (plot_triaxial.py, plot_strain.py) are not found (looked in: " +
-                     list + "); give --scripts DIR, or --no-figures");
-}
-
-/// Runs `argv` (no shell), its output going to ours; returns its exit status (or 128 + signal).
-int run_program(const std::vector<std::string>& argv) {
-  std::vector<char*> args;
-  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, args[0], nullptr, nullptr, args.data(), environ) != 0) return 127;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) return 127;
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return WIFSIGNALED(status) ? 128 + WTERMSIG(status) : 127;
-}
-
 void draw_figures(const report_options& o, const fs::path& data_dir, const fs::path& out_dir,
                   std::ostream& out) {
-  const fs::path scripts = scripts_folder(o.scripts);
+  const fs::path scripts = scripts_folder(o.scripts, {"plot_triaxial.py", "plot_strain.py"});
   const std::string python = o.python;
-  if (run_program({python, "-c", "import matplotlib"}) != 0)
-    throw config_error(
-        python + " cannot import matplotlib (Debian: apt-get install python3-matplotlib; or give --python "
-                 "PATH, or --no-figures). The analyses above are written; only the figures are missing");
+  require_matplotlib(python, "The analyses above are written");
   out.flush();
   for (const char* script : {"plot_triaxial.py", "plot_strain.py"}) {
     const std::vector<std::string> argv{

@@ -62,6 +62,8 @@ command add_report_command(CLI::App& parent);
 command add_run_command(CLI::App& parent);
 /// Registers `granulartriax paper` (the paper's five specimens).
 command add_paper_command(CLI::App& parent);
+/// Registers `granulartriax study` (specimens x pressures x seeds, and their strength envelopes).
+command add_study_command(CLI::App& parent);
 
 /// printf into a std::string.
 [[nodiscard]] inline std::string format(const char* fmt, ...) __attribute__((format(printf, 1, 2)));

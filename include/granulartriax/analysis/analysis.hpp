@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
 // Umbrella of the analysis module: membrane pressure and force balance, statistics, packing fraction,
-// micromechanics (average stress, fabric, coordination).
+// micromechanics (average stress, fabric, coordination), strength (Mohr–Coulomb, E50, dilatancy).
 // (The strain slice needs CGAL and lives in the strain component: <granulartriax/strain/slice.hpp>.)
 #pragma once
 
@@ -13,5 +13,6 @@
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/analysis/species_histogram.hpp>
 #include <granulartriax/analysis/specimen_axis.hpp>
+#include <granulartriax/analysis/strength_envelope.hpp>
 #include <granulartriax/analysis/tensor_component.hpp>
 // IWYU pragma: end_exports

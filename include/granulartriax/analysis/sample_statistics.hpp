@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -71,6 +72,21 @@ inline void check_value(real v, std::size_t k, const char* who) {
     if (!std::isnan(values[k])) acc.add(values[k]);
   }
   return acc.finish();
+}
+
+/// Student's t at which a two-sided test rejects at 95 % with `dof` degrees of freedom (two-sided
+/// 95 % quantiles of any table, e.g. NIST/SEMATECH e-Handbook 1.3.6.7.2, to 30; beyond, the
+/// Cornish–Fisher expansion about the normal quantile, Abramowitz & Stegun 26.7.5, within 1e-5):
+/// a 95 % confidence interval of a mean is mean ± t SE. Infinite for dof = 0.
+[[nodiscard]] inline real student_t_95(std::size_t dof) {
+  static constexpr real table[] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+                                   2.201,  2.179, 2.160, 2.145, 2.131, 2.120, 2.110, 2.101, 2.093, 2.086,
+                                   2.080,  2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042};
+  if (dof == 0) return std::numeric_limits<real>::infinity();
+  if (dof <= std::size(table)) return table[dof - 1];
+  const real z = 1.959963984540054, v = static_cast<real>(dof), z2 = z * z;
+  return z + z * (z2 + 1) / (4 * v) + z * ((5 * z2 + 16) * z2 + 3) / (96 * v * v) +
+         z * (((3 * z2 + 19) * z2 + 17) * z2 - 15) / (384 * v * v * v);
 }
 
 /// a.mean - b.mean with standard error sqrt(a.SE^2 + b.SE^2): the form of the paper's Table 2

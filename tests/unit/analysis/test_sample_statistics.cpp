@@ -78,3 +78,22 @@ TEST_CASE("per species, signed values and magnitudes, small minus large (Table 2
   CHECK_FALSE(analysis::small_minus_large(analysis::summarise_by_species(v, sp)));
   CHECK_THROWS_AS(analysis::summarise_by_species(v, std::vector<std::int32_t>{1}), config_error);
 }
+
+TEST_CASE("student_t_95: each quantile leaves 2.5 % in the tail of Student's t distribution",
+          "[analysis][statistics]") {
+  // The oracle: P(T <= t) from the density Gamma((v + 1) / 2) / (sqrt(v pi) Gamma(v / 2)) (1 +
+  // x^2 / v)^(-(v + 1) / 2), integrated by Simpson's rule over [0, t] (plus 1/2 for x < 0).
+  const auto cdf = [](real t, real v) {
+    const real c = std::exp(std::lgamma((v + 1) / 2) - std::lgamma(v / 2)) / std::sqrt(v * 3.141592653589793);
+    const auto f = [&](real x) { return c * std::pow(1 + x * x / v, -(v + 1) / 2); };
+    const int n = 20000;
+    const real h = t / n;
+    real s = f(0) + f(t);
+    for (int k = 1; k < n; ++k) s += (k % 2 ? 4 : 2) * f(k * h);
+    return 0.5 + s * h / 3;
+  };
+  for (const std::size_t dof : {1, 2, 3, 4, 5, 10, 20, 29, 30, 31, 32, 40, 60, 120, 1000})
+    // The table's three decimals: at most 5e-4 in t, about 3e-4 in probability for dof 1.
+    CHECK(cdf(analysis::student_t_95(dof), static_cast<real>(dof)) == Approx(0.975).margin(3e-4));
+  CHECK(std::isinf(analysis::student_t_95(0)));
+}
