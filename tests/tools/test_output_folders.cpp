@@ -105,10 +105,31 @@ TEST_CASE("output folder: a run into a finished folder is refused, --overwrite c
                                "specimen.layers=[{diameter = 0.003, share = 0.7}]"}));
   REQUIRE_STATUS(bad, 1);
   CHECK(!fs::exists(never));
-  // No folder at all: refused before anything runs.
-  const result nowhere = run(tiny({"run", "--size", "quick", "--set", "label=\"\""}));
-  REQUIRE_STATUS(nowhere, 2);
-  CHECK(nowhere.err.find("no output folder") != std::string::npos);
+  // No label and no folder: the config file's name for both (in the working folder), said on the
+  // run's first line; a resumed run keeps it.
+  const std::string unlabelled = write_config("unlabelled_run.toml", "label = \"\"\n");
+  fs::remove_all("unlabelled_run");
+  const result named = run(tiny({"run", unlabelled, "--size", "quick", "--until", "consolidate"}));
+  REQUIRE_STATUS(named, 0);
+  CHECK(named.err.rfind(
+            "unlabelled_run: no label given: the config file's name, \"unlabelled_run\"; output folder "
+            "unlabelled_run\n",
+            0) == 0);
+  CHECK(read_text("unlabelled_run/run_summary.toml").find("\nlabel = \"unlabelled_run\"\n") !=
+        std::string::npos);
+  const result resumed = run({"run", "--resume", "unlabelled_run"});
+  REQUIRE_STATUS(resumed, 0);
+  CHECK(read_text("unlabelled_run/run_summary.toml").find("\nlast_stage = \"shear\"") != std::string::npos);
+  CHECK(read_text("unlabelled_run/run_summary.toml").find("\nlabel = \"unlabelled_run\"\n") !=
+        std::string::npos);
+  fs::remove_all("unlabelled_run");
+  // With an output folder and no label: the folder's name.
+  const fs::path out = scratch() / "labelled-by-folder";
+  const result by_folder = run(tiny(
+      {"run", "--size", "quick", "--set", "label=\"\"", "--output", out.string(), "--until", "consolidate"}));
+  REQUIRE_STATUS(by_folder, 0);
+  CHECK(by_folder.err.find("labelled-by-folder: no label given: the output folder's name") !=
+        std::string::npos);
 }
 
 TEST_CASE(

@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -81,6 +82,7 @@ command add_run_command(CLI::App& parent) {
             std::optional<io::good_checkpoint> found;
             std::optional<output_folder_lock> lock;
             run_config c;
+            std::string default_note;  // how the label was chosen when the config gave none
             if (!o->resume.empty()) {
               lock.emplace(o->resume);  // before the checkpoints are read: no run is writing them
               const std::string dir = (std::filesystem::path(o->resume) / "checkpoints").string();
@@ -109,9 +111,25 @@ command add_run_command(CLI::App& parent) {
               plan.invocation.overrides = o->overrides;
               apply_overrides(o->overrides, c);
               if (!o->output.empty()) c.test.output_dir = o->output;
+              // No label (`label = ""`): the output folder's name, else the config file's, else
+              // the preset's, recorded as a --set so that a resumed run has it too.
+              if (c.test.label.empty()) {
+                const auto [label, from] =
+                    !c.test.output_dir.empty()
+                        ? std::pair{std::filesystem::path(c.test.output_dir).filename().string(),
+                                    "output folder"}
+                    : !o->config.empty()
+                        ? std::pair{std::filesystem::path(o->config).stem().string(), "config file"}
+                        : std::pair{o->specimen, "preset"};
+                if (label.empty() || label == "." || label == "..")
+                  throw usage_error("no label: give `label` in the config or --set label=NAME");
+                plan.invocation.overrides.push_back("label=" + detail::toml_quoted(label));
+                apply_overrides({plan.invocation.overrides.back()}, c);
+                if (c.test.output_dir.empty()) c.test.output_dir = label;
+                default_note = format("%s: no label given: the %s's name, \"%s\"; output folder %s\n",
+                                      label.c_str(), from, label.c_str(), c.test.output_dir.c_str());
+              }
               if (c.test.output_dir.empty()) c.test.output_dir = c.test.label;
-              if (c.test.output_dir.empty())
-                throw usage_error("no output folder: give --output, or `output` or `label` in the config");
               try {
                 check_runnable(c);
               } catch (const std::exception& e) {
@@ -129,6 +147,7 @@ command add_run_command(CLI::App& parent) {
               write_folder_invocation(c.test.output_dir, plan.invocation);
             }
             install_stop_handlers();
+            if (!default_note.empty()) std::fputs(default_note.c_str(), stderr);  // the run's first line
             progress_display display({c.test.label});
             const job_result r = run_test(c, display, 0, plan, *stage_of_name(o->until));
             display.finish();
