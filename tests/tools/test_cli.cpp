@@ -284,6 +284,21 @@ TEST_CASE("granulartriax strain on bad input: the file, line and column, and exi
     CHECK(r.err.find("three.csv against") != std::string::npos);
     CHECK(r.err.find("missing from the current configuration") != std::string::npos);
   }
+  SECTION("positions whose strain overflows: refused before any file is written") {
+    // Finite coordinates near the largest double: F's entries are finite, F^T F is not.
+    const std::string ref = in_scratch("five.csv"), cur = in_scratch("five_far.csv");
+    std::ofstream(ref)
+        << "id,x,y,z,radius\n1,0,0,0,0.001\n2,1,0,0,0.001\n3,0,1,0,0.001\n4,0,0,1,0.001\n5,1,1,1,0.001\n";
+    std::ofstream(cur)
+        << "id,x,y,z,radius\n1,0,0,0,0.001\n2,1.5e308,0,0,0.001\n3,0,1,0,0.001\n4,0,0,1,0.001\n"
+           "5,-1.5e308,1,1,0.001\n";
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--histogram",
+                        in_scratch("never_histogram.csv")});
+    REQUIRE_STATUS(r, 1);
+    CHECK(r.err.find("five_far.csv against " + ref + ": the strain of particle 1 is not finite") !=
+          std::string::npos);
+    CHECK_FALSE(fs::exists(in_scratch("never_histogram.csv")));
+  }
   CHECK_FALSE(fs::exists(out));
 }
 

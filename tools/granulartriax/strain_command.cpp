@@ -230,6 +230,14 @@ strain_outcome run_strain(const strain_request& o, std::ostream& out) {
     e = est.estimate(*mesh, x);
     estimator_name = std::string(strain::element_average::name);
   }
+  // A result is right or absent: an overflowing strain (positions near the largest double) is
+  // refused before any file is written.
+  for (std::size_t i = 0; i < e.size(); ++i)
+    if (e.has_strain(i) && !e.green[i].allFinite())
+      throw config_error(
+          format("%s against %s: the strain of particle %lld is not finite: its neighbourhood's "
+                 "positions overflow double precision",
+                 o.current.c_str(), o.reference.c_str(), static_cast<long long>(e.id[i])));
   const std::size_t flagged = e.num_flagged();
   write_strain_csv(o, e, estimator_name, flagged);
 
