@@ -1,20 +1,25 @@
 // SPDX-License-Identifier: MIT
 // `granulartriax study`: a tiny study (one specimen, two pressures, two seeds) run, its strength
 // measures checked against the runs' own records, its envelopes against the closed form of the
-// tangent to two circles, run again without running anything; bad study files refused naming
-// the file, line and key before any folder is made.
+// tangent to two circles, run again without running anything, stopped by SIGTERM and run again to
+// the uninterrupted results; bad study files refused naming the file, line and key before any
+// folder is made.
 #include "tool_runner.hpp"
 
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+
+#include <signal.h>
 
 namespace {
 
@@ -175,5 +180,43 @@ TEST_CASE("study: a bad study file is refused with its file, line and key, befor
     REQUIRE_STATUS(r, 1);
     CHECK(r.err.find(file + expected) != std::string::npos);
     CHECK(!fs::exists(dir));
+  }
+}
+
+TEST_CASE("study: stopped by SIGTERM, the same command goes on to the uninterrupted study's results") {
+  const fs::path reference = scratch() / "study-whole", stopped = scratch() / "study-stopped";
+  fs::remove_all(reference);
+  fs::remove_all(stopped);
+  const std::string file = write_config(
+      "study_sigterm.toml", "specimens = ['mono5']\npressures = [40e3, 80e3]\njobs = 2\n" + tiny_set());
+  const std::vector<std::string> common{"study", file, "--no-figures", "--checkpoint-steps", "2000"};
+  auto with_output = [&](const fs::path& dir) {
+    std::vector<std::string> args = common;
+    args.insert(args.end(), {"--output", dir.string()});
+    return args;
+  };
+  REQUIRE_STATUS(run(with_output(reference)), 0);
+  const process p = start(with_output(stopped), "study-sigterm");
+  const fs::path checkpoints = stopped / "mono5-40kPa" / "checkpoints";
+  const auto has_checkpoint = [&] {
+    std::error_code ec;
+    return fs::is_directory(checkpoints, ec) && !fs::is_empty(checkpoints, ec);
+  };
+  for (int k = 0; k < 3000 && !has_checkpoint(); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  REQUIRE(has_checkpoint());
+  ::kill(p.pid, SIGTERM);
+  CHECK(finish(p) == 128 + SIGTERM);
+  CHECK(read_text(p.err).find("stopped by SIGTERM") != std::string::npos);
+  CHECK(!fs::exists(stopped / "strength.csv"));
+  const result resumed = run(with_output(stopped));
+  REQUIRE_STATUS(resumed, 0);
+  CHECK(resumed.out.find("mono5-40kPa: finished earlier") == std::string::npos);  // it was stopped, not done
+  CHECK(read_text((stopped / "strength.csv").string()) == read_text((reference / "strength.csv").string()));
+  CHECK(read_text((stopped / "envelope.csv").string()) == read_text((reference / "envelope.csv").string()));
+  for (const char* run_name : {"mono5-40kPa", "mono5-80kPa"}) {
+    INFO(run_name);
+    CHECK(read_text((stopped / run_name / "record.csv").string()) ==
+          read_text((reference / run_name / "record.csv").string()));
   }
 }
