@@ -183,6 +183,44 @@ TEST_CASE("granulartriax strain gives the exact Green strain of a homogeneous de
     }
     CHECK(rows > 11 * 13 / 3);
   }
+  SECTION("--vtu: every particle at its current position with its strain tensor and displacement") {
+    const std::string out = in_scratch("strain-vtu.csv"), vtu = in_scratch("strain.vtu");
+    const auto r = run({"strain", "--reference", ref, "--current", cur, "--output", out, "--vtu", vtu});
+    REQUIRE_STATUS(r, 0);
+    const std::string text = read_text(vtu);
+    // The values of the DataArray named `name`, in order.
+    const auto values = [&](const std::string& name) {
+      const auto at = text.find("Name=\"" + name + "\"");
+      REQUIRE(at != std::string::npos);
+      const auto begin = text.find('>', at) + 1, end = text.find("</DataArray>", at);
+      std::stringstream ss(text.substr(begin, end - begin));
+      std::vector<double> v;
+      for (double x; ss >> x;) v.push_back(x);
+      return v;
+    };
+    CHECK(text.find("Name=\"green_strain\" NumberOfComponents=\"9\"") != std::string::npos);
+    CHECK(text.find("Name=\"displacement\" NumberOfComponents=\"3\"") != std::string::npos);
+    const auto id = values("id"), green = values("green_strain"), u = values("displacement"),
+               elements = values("elements"), zx = values("E_zx");
+    const std::size_t n = c.reference.size();
+    REQUIRE(id.size() == n);
+    REQUIRE(green.size() == 9 * n);
+    REQUIRE(u.size() == 3 * n);
+    const mat3 expected = test::expected_green(f);
+    std::size_t with_strain = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      // The VTU lists the reference's rows in order: particle i is the reference's row i.
+      REQUIRE(static_cast<std::int64_t>(id[i]) == c.reference.id[i]);
+      const vec3 displacement = (f - mat3::Identity()) * c.reference.position[i];
+      for (int d = 0; d < 3; ++d) CHECK(u[3 * i + d] == Approx(displacement[d]).margin(1e-15));
+      if (elements[i] == 0) continue;
+      ++with_strain;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) CHECK(green[9 * i + 3 * a + b] == Approx(expected(a, b)).margin(1e-12));
+      CHECK(zx[i] == Approx(expected(2, 0)).margin(1e-12));
+    }
+    CHECK(with_strain > n / 2);
+  }
   SECTION("a finite rotation gives zero strain") {
     const mat3 q = test::rotation(vec3{1, 2, 3}, 0.7);
     const auto rc = homogeneous(q);

@@ -31,6 +31,7 @@ struct strain_request {
   std::string histogram_of = "signed";  ///< or "magnitude"
   std::string histogram_range;          ///< "LO,HI", empty: the values' range
   std::string slice;                    ///< CSV path, empty: none
+  std::string vtu;                      ///< VTU path of the current particles with their strain, empty: none
   std::string slice_grid = "101x101";
 };
 

@@ -5,6 +5,7 @@
 #include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/analysis/species_histogram.hpp>
 #include <granulartriax/analysis/tensor_component.hpp>
+#include <granulartriax/io/vtu.hpp>
 #include <granulartriax/strain/slice.hpp>
 #include <granulartriax/strain/strain.hpp>
 
@@ -107,6 +108,33 @@ void write_strain_csv(const strain_request& o, const strain::particle_strain& e,
   write_text_file(o.output, text);
 }
 
+/// The current configuration as ParaView reads it: every particle of the reference at its current
+/// position, with point data `green_strain` (9 components, row by row; 0 without an estimate),
+/// the component `c` alone, `elements` (0: no estimate) and `displacement` (3 components) [m].
+void write_strain_vtu(const strain_request& o, const io::snapshot& ref, const std::vector<vec3>& current,
+                      const strain::particle_strain& e, analysis::tensor_component c) {
+  io::snapshot s;
+  s.id = ref.id;
+  s.position = current;
+  s.radius = ref.radius;
+  s.species = ref.species;
+  const std::size_t n = e.size();
+  io::vtu_point_field green{"green_strain", 9, std::vector<real>(9 * n, 0)};
+  io::vtu_point_field displacement{"displacement", 3, std::vector<real>(3 * n)};
+  s.extra_names = {"E_" + std::string(analysis::name(c)), "elements"};
+  s.extra.assign(2, std::vector<real>(n, 0));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (e.has_strain(i)) {
+      for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k) green.values[9 * i + 3 * r + k] = e.green[i](r, k);
+      s.extra[0][i] = analysis::component(e.green[i], c);
+    }
+    s.extra[1][i] = e.elements[i];
+    for (int d = 0; d < 3; ++d) displacement.values[3 * i + d] = current[i][d] - ref.position[i][d];
+  }
+  io::write_particles_vtu(o.vtu, s, {green, displacement});
+}
+
 void write_histogram(const strain_request& o, const io::snapshot& ref, const strain::particle_strain& e,
                      analysis::tensor_component c, std::ostream& out) {
   std::vector<real> v = analysis::component_values(e.green, c);
@@ -192,8 +220,9 @@ void write_slice(const strain_request& o, const strain::delaunay_mesh& mesh, con
 }  // namespace
 
 strain_outcome run_strain(const strain_request& o, std::ostream& out) {
-  refuse_overlapping_files({{"--reference", o.reference}, {"--current", o.current}},
-                           {{"--output", o.output}, {"--histogram", o.histogram}, {"--slice", o.slice}});
+  refuse_overlapping_files(
+      {{"--reference", o.reference}, {"--current", o.current}},
+      {{"--output", o.output}, {"--histogram", o.histogram}, {"--slice", o.slice}, {"--vtu", o.vtu}});
   const auto component = *analysis::parse_tensor_component(o.component);
   const std::int64_t* ref_step = o.reference_timestep ? &*o.reference_timestep : nullptr;
   const std::int64_t* cur_step = o.current_timestep ? &*o.current_timestep : nullptr;
@@ -255,6 +284,10 @@ strain_outcome run_strain(const strain_request& o, std::ostream& out) {
   const auto by_species = print_statistics(out, ref, e, component);
   if (!o.histogram.empty()) write_histogram(o, ref, e, component, out);
   if (!o.slice.empty()) write_slice(o, *mesh, e, component, out);
+  if (!o.vtu.empty()) {
+    write_strain_vtu(o, ref, x, e, component);
+    out << "particles with their strain and displacement written to " << o.vtu << "\n";
+  }
   return {estimator_name, e.size(), flagged, by_species};
 }
 
@@ -326,6 +359,10 @@ command add_strain_command(CLI::App& parent) {
       "--slice", o->r.slice,
       "Also write the component on the y-normal plane through the axis (middle of the reference bounding "
       "box), interpolated in the reference tetrahedra, to this CSV");
+  app->add_option("--vtu", o->r.vtu,
+                  "Also write the current particles with their Green strain tensor (green_strain, 9 "
+                  "components), the component, the element count and the displacement from the reference "
+                  "(3 components) to this VTU, for ParaView");
   app->add_option("--slice-grid", o->r.slice_grid, "Slice grid points NXxNZ")
       ->check(CLI::Validator(
           [](std::string& s) {

@@ -11,9 +11,11 @@
 #include <granulartriax/core/types.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace granulartriax::io {
 
@@ -71,16 +73,39 @@ void append_data_array(std::string& out, std::string_view type, std::string_view
 
 }  // namespace detail
 
+/// Point data beyond the snapshot's columns: `components` reals per particle, in particle order
+/// (3: a vector, ParaView's glyphs and Warp By Vector; 9: a tensor, row by row, its Tensor Glyph).
+struct vtu_point_field {
+  std::string name;
+  int components = 1;        ///< 1, 3 or 9
+  std::vector<real> values;  ///< size() = particles x components, finite
+};
+
 /// Writes the particles of `s` as a VTK XML UnstructuredGrid (ASCII, format version 0.1): one
 /// VTK_VERTEX cell per particle at its centre [m], and point data `id` (Int64), `radius` (Float64,
 /// the active scalar, so a ParaView Glyph filter can scale spheres by it: use scale factor 2 with
 /// a unit-diameter sphere source, or 1 with radius 1), `species` (Int32) and every extra column
-/// (Float64) under its own name. Reals are printed with 17 significant digits.
+/// (Float64) under its own name, then each of `fields`. Reals are printed with 17 significant digits.
 /// Throws config_error, before touching the file, when `s` is inconsistent (see
-/// detail::validate_snapshot); io_error when the file cannot be written.
-inline void write_particles_vtu(const std::string& path, const snapshot& s) {
-  detail::validate_snapshot(s, "granulartriax::io::write_particles_vtu: " + path);
+/// detail::validate_snapshot) or a field has another size, 2 or more than 3 but not 9
+/// components, or a value that is not finite; io_error when the file cannot be written.
+inline void write_particles_vtu(const std::string& path, const snapshot& s,
+                                const std::vector<vtu_point_field>& fields = {}) {
+  const std::string who = "granulartriax::io::write_particles_vtu: " + path;
+  detail::validate_snapshot(s, who);
   const std::size_t n = s.size();
+  for (const auto& f : fields) {
+    if (f.components != 1 && f.components != 3 && f.components != 9)
+      throw config_error(who + ": field " + f.name + " has " + std::to_string(f.components) +
+                         " components (1, 3 or 9)");
+    if (f.values.size() != n * static_cast<std::size_t>(f.components))
+      throw config_error(who + ": field " + f.name + " has " + std::to_string(f.values.size()) +
+                         " values for " + std::to_string(n) + " particles of " +
+                         std::to_string(f.components) + " components");
+    for (std::size_t k = 0; k < f.values.size(); ++k)
+      if (!std::isfinite(f.values[k]))
+        throw config_error(who + ": field " + f.name + ": value " + std::to_string(k) + " is not finite");
+  }
   const std::string count = std::to_string(n);
   std::string out;
   out.reserve(512 + n * (4 * 25 + 30 + s.extra.size() * 25));
@@ -98,6 +123,16 @@ inline void write_particles_vtu(const std::string& path, const snapshot& s) {
   for (std::size_t c = 0; c < s.extra.size(); ++c)
     detail::append_data_array(out, "Float64", s.extra_names[c], 1, n, 6,
                               [&](std::string& o, std::size_t i) { detail::append_real(o, s.extra[c][i]); });
+  for (const auto& f : fields) {
+    const auto m = static_cast<std::size_t>(f.components);
+    detail::append_data_array(out, "Float64", f.name, f.components, n, m == 1 ? 6 : 1,
+                              [&](std::string& o, std::size_t i) {
+                                for (std::size_t c = 0; c < m; ++c) {
+                                  if (c > 0) o += ' ';
+                                  detail::append_real(o, f.values[i * m + c]);
+                                }
+                              });
+  }
   out += "      </PointData>\n";
   out += "      <Points>\n";
   detail::append_data_array(out, "Float64", "", 3, n, 2, [&](std::string& o, std::size_t i) {

@@ -7,6 +7,8 @@
 #include <catch2/catch.hpp>
 
 #include <cctype>
+#include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <string>
@@ -221,4 +223,36 @@ TEST_CASE("particle VTU: bad input and unwritable path", "[io][vtu]") {
   s.radius.pop_back();
   temp_file f("bad.vtu");
   CHECK_THROWS_AS(io::write_particles_vtu(f.path(), s), config_error);
+}
+
+TEST_CASE("particle VTU: vector and tensor point data, each particle's components in order", "[io][vtu]") {
+  const std::size_t n = 4;
+  const io::snapshot s = sample(n);
+  io::vtu_point_field u{"displacement", 3, {}}, e{"green_strain", 9, {}};
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int d = 0; d < 3; ++d) u.values.push_back(static_cast<real>(10 * i + d));
+    for (int k = 0; k < 9; ++k) e.values.push_back(static_cast<real>(100 * i + k) * 1e-3);
+  }
+  temp_file f("fields.vtu");
+  io::write_particles_vtu(f.path(), s, {u, e});
+  const element root = crude_xml(read_text(f.path())).parse_document();
+  const element& pd = root.one("UnstructuredGrid").one("Piece").one("PointData");
+  std::map<std::string, const element*> arrays;
+  for (const element* a : pd.all("DataArray")) arrays[a->attributes.at("Name")] = a;
+  REQUIRE(arrays.size() == 7);
+  CHECK(arrays.at("displacement")->attributes.at("NumberOfComponents") == "3");
+  CHECK(arrays.at("green_strain")->attributes.at("NumberOfComponents") == "9");
+  CHECK(numbers(arrays.at("displacement")->text) == std::vector<double>(u.values.begin(), u.values.end()));
+  CHECK(numbers(arrays.at("green_strain")->text) == std::vector<double>(e.values.begin(), e.values.end()));
+  // Refused before the file is touched: a size that does not match, 2 components, a NaN.
+  temp_file g("bad-fields.vtu");
+  io::vtu_point_field short_one{"u", 3, std::vector<real>(3 * n - 1, 0)},
+      two{"w", 2, std::vector<real>(2 * n, 0)}, nan_one{"v", 1, std::vector<real>(n, 0)};
+  nan_one.values[2] = std::numeric_limits<real>::quiet_NaN();
+  CHECK_THROWS_WITH(io::write_particles_vtu(g.path(), s, {short_one}),
+                    Catch::Matchers::Contains("field u has 11 values"));
+  CHECK_THROWS_WITH(io::write_particles_vtu(g.path(), s, {two}), Catch::Matchers::Contains("2 components"));
+  CHECK_THROWS_WITH(io::write_particles_vtu(g.path(), s, {nan_one}),
+                    Catch::Matchers::Contains("value 2 is not finite"));
+  CHECK(!std::filesystem::exists(g.path()));
 }
