@@ -130,4 +130,16 @@ std::optional<finished_run> read_finished_run(const std::string& folder, const r
   return f;
 }
 
+std::optional<run_summary> read_run_summary(const std::filesystem::path& folder) {
+  const std::filesystem::path p = folder / run_summary_file;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(p, ec)) return std::nullopt;
+  try {
+    return run_summary{toml::parse_file(p.string())};
+  } catch (const toml::parse_error& e) {
+    throw io_error(p.string(), static_cast<std::size_t>(e.source().begin.line), "",
+                   std::string(e.description()));
+  }
+}
+
 }  // namespace granulartriax::tool

@@ -9,6 +9,9 @@
 
 #include <granulartriax/triaxial/parameters.hpp>
 
+#include <toml++/toml.h>
+
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -48,5 +51,31 @@ struct finished_run {
 /// The run FOLDER/run_summary.toml records when it ran with the settings of `c` (the same
 /// [settings] text), nothing otherwise (no file, other settings, a file that does not parse).
 [[nodiscard]] std::optional<finished_run> read_finished_run(const std::string& folder, const run_config& c);
+
+/// A run_summary.toml, read.
+struct run_summary {
+  toml::table table;
+
+  [[nodiscard]] std::optional<real> result(const char* key) const {
+    return table["result"][key].value<double>();
+  }
+  /// A setting as TOML text ("" when absent).
+  [[nodiscard]] std::string setting(const std::string& key) const {
+    const toml::node* n =
+        table["settings"].as_table() ? table["settings"].as_table()->at_path(key).node() : nullptr;
+    if (!n) return "";
+    if (n->is_string()) return *n->value<std::string>();
+    if (n->is_integer()) return std::to_string(*n->value<long long>());
+    if (n->is_floating_point()) return detail::show_real(*n->value<double>());
+    return "?";
+  }
+  [[nodiscard]] std::string provenance(const char* key) const {
+    return table["provenance"][key].value_or(std::string());
+  }
+};
+
+/// FOLDER/run_summary.toml read, nothing when there is none. Throws io_error naming the file and
+/// line when it does not parse.
+[[nodiscard]] std::optional<run_summary> read_run_summary(const std::filesystem::path& folder);
 
 }  // namespace granulartriax::tool

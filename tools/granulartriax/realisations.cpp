@@ -8,7 +8,6 @@
 #include <granulartriax/io/detail/csv_table.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -58,17 +57,9 @@ analysis::sample_summary across(const specimen_group& g, Get get) {
 
 /// The [result] values of a run_summary.toml; NaN for those it lacks (or without the file).
 void read_results(const fs::path& folder, measures& m) {
-  const fs::path path = folder / run_summary_file;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return;
-  toml::table t;
-  try {
-    t = toml::parse_file(path.string());
-  } catch (const toml::parse_error& e) {
-    throw io_error(path.string(), static_cast<std::size_t>(e.source().begin.line), "",
-                   std::string(e.description()));
-  }
-  auto get = [&](const char* key) { return t["result"][key].value<double>().value_or(nan); };
+  const auto summary = read_run_summary(folder);
+  if (!summary) return;
+  auto get = [&](const char* key) { return summary->result(key).value_or(nan); };
   m.bulk_packing = get("bulk_packing_fraction");
   if (!(m.bulk_packing > 0)) m.bulk_packing = nan;  // 0: no bulk region (a specimen a few grains wide)
   m.peak_load = get("peak_deviatoric_load");

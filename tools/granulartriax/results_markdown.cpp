@@ -6,7 +6,6 @@
 
 #include <granulartriax/io/detail/csv_table.hpp>
 
-#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -33,40 +32,6 @@ const char* const key_settings[] = {"material.glass_youngs_scale",
                                     "confine.pressure",
                                     "confine.ramp_time",
                                     "checks.max_overlap"};
-
-/// A run_summary.toml, read.
-struct run_summary {
-  toml::table table;
-
-  [[nodiscard]] std::optional<real> result(const char* key) const {
-    return table["result"][key].value<double>();
-  }
-  /// A setting as TOML text ("" when absent).
-  [[nodiscard]] std::string setting(const std::string& key) const {
-    const toml::node* n =
-        table["settings"].as_table() ? table["settings"].as_table()->at_path(key).node() : nullptr;
-    if (!n) return "";
-    if (n->is_string()) return *n->value<std::string>();
-    if (n->is_integer()) return std::to_string(*n->value<long long>());
-    if (n->is_floating_point()) return detail::show_real(*n->value<double>());
-    return "?";
-  }
-  [[nodiscard]] std::string provenance(const char* key) const {
-    return table["provenance"][key].value_or(std::string());
-  }
-};
-
-std::optional<run_summary> read_run_summary(const std::filesystem::path& folder) {
-  const std::filesystem::path p = folder / run_summary_file;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(p, ec)) return std::nullopt;
-  try {
-    return run_summary{toml::parse_file(p.string())};
-  } catch (const toml::parse_error& e) {
-    throw io_error(p.string(), static_cast<std::size_t>(e.source().begin.line), "",
-                   std::string(e.description()));
-  }
-}
 
 /// The line of results.md on the runs' wall time, from the summary.csv that `granulartriax paper`
 /// writes beside the test folders (its wall_seconds; 0 for a run finished by an earlier command);
