@@ -192,17 +192,22 @@ inline std::string toml_precheck(std::string_view text) {
 
 }  // namespace detail
 
-/// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
-/// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
-inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
+/// The TOML text `text` (named `file` in messages) parsed, after the checks toml++ leaves out
+/// (detail::toml_precheck). Throws config_error naming the file, line and column of a syntax error.
+[[nodiscard]] inline toml::table parse_toml_text(const std::string& text, const std::string& file) {
   if (const std::string at = detail::toml_precheck(text); !at.empty()) throw config_error(file + ":" + at);
-  toml::table t;
   try {
-    t = toml::parse(text, file);
+    return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
     throw config_error(file + ":" + std::to_string(e.source().begin.line) + ":" +
                        std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
+}
+
+/// Applies the TOML text `text` (named `file` in messages) to `c`. Throws config_error naming
+/// the file, line and key of a syntax error, an unknown key, a wrong type or an impossible value.
+inline void apply_config(const std::string& text, const std::string& file, run_config& c) {
+  const toml::table t = parse_toml_text(text, file);
   std::map<std::string, const config_key*> by_name;
   for (const auto& k : config_keys()) by_name[k.name] = &k;
   detail::read_table(file, t, "", c, by_name);

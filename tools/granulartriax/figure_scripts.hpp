@@ -21,6 +21,16 @@ extern char** environ;
 
 namespace granulartriax::tool {
 
+/// The Python the figures are drawn with unless --python says otherwise: the one CMake found
+/// (Debian's /usr/bin/python3 first), else python3 on the PATH.
+[[nodiscard]] inline std::string default_python() {
+#ifdef GRANULARTRIAX_PYTHON
+  return GRANULARTRIAX_PYTHON;
+#else
+  return "python3";
+#endif
+}
+
 /// The folder of the figure scripts `names`: --scripts (`given`), $GRANULARTRIAX_SCRIPTS, the
 /// installed share/granulartriax/scripts beside the executable's bin/, then the source tree it
 /// was built from. Throws usage_error for a `given` folder without them, config_error when none has them.

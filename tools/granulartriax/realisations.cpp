@@ -8,7 +8,6 @@
 #include <granulartriax/io/detail/csv_table.hpp>
 #include <granulartriax/io/snapshot_csv.hpp>
 
-
 #include <algorithm>
 #include <cmath>
 #include <limits>

@@ -369,11 +369,7 @@ void analyse_test(const report_options& o, test_result& t, std::ostream& out) {
 
 command add_report_command(CLI::App& parent) {
   auto o = std::make_shared<report_options>();
-#ifdef GRANULARTRIAX_PYTHON
-  o->python = GRANULARTRIAX_PYTHON;
-#else
-  o->python = "python3";
-#endif
+  o->python = default_python();
   CLI::App* app = parent.add_subcommand("report", "Analyses and figures of finished triaxial tests: "
                                                   "confinement validation over the stroke, Green strain, "
                                                   "Table 2");

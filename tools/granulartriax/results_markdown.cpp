@@ -6,7 +6,6 @@
 
 #include <granulartriax/io/detail/csv_table.hpp>
 
-
 #include <algorithm>
 #include <cmath>
 #include <map>

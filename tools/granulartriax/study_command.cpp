@@ -110,11 +110,7 @@ void run_study(const study_options& o, std::ostream& out) {
 
 command add_study_command(CLI::App& parent) {
   auto o = std::make_shared<study_options>();
-#ifdef GRANULARTRIAX_PYTHON
-  o->python = GRANULARTRIAX_PYTHON;
-#else
-  o->python = "python3";
-#endif
+  o->python = default_python();
   CLI::App* app = parent.add_subcommand(
       "study", "Run a study (specimens x confining pressures x seeds) and fit its Mohr-Coulomb envelopes");
   app->add_option("study", o->file, "Study file (TOML): see docs/command-line.md, \"granulartriax study\"")

@@ -104,14 +104,7 @@ void read_study_array(const std::string& file, const std::string& key, const tom
   study_plan p;
   p.file = path;
   const std::string text = read_bounded_text(path, max_config_bytes, "study");
-  if (const std::string at = detail::toml_precheck(text); !at.empty()) throw config_error(path + ":" + at);
-  toml::table t;
-  try {
-    t = toml::parse(text, path);
-  } catch (const toml::parse_error& e) {
-    throw config_error(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                       std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
-  }
+  const toml::table t = parse_toml_text(text, path);
   p.output = std::filesystem::path(path).stem().string();
   for (const auto& [key, value] : t) {
     const std::string k(key.str());
