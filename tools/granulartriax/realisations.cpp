@@ -180,18 +180,6 @@ const specimen_group* find_group(const std::vector<specimen_group>& groups, cons
   return nullptr;
 }
 
-/// "m ± s" with `fmt` for both (scaled; the spread without a sign), "m" for one seed, "–" for none.
-std::string mean_sd(const analysis::sample_summary& s, const char* fmt, real scale = 1) {
-  if (s.count == 0) return "–";
-  std::string t = format(fmt, scale * s.mean);
-  if (s.count > 1) {
-    std::string spread = format(fmt, scale * s.standard_deviation);
-    if (spread.front() == '+') spread.erase(0, 1);
-    t += " ± " + spread;
-  }
-  return t;
-}
-
 /// One of the paper's findings tested: `value` has the paper's sign when positive.
 struct finding_row {
   std::string finding, measure;

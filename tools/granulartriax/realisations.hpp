@@ -6,6 +6,9 @@
 
 #include "results_markdown.hpp"
 
+#include "tool_support.hpp"
+
+#include <granulartriax/analysis/sample_statistics.hpp>
 #include <granulartriax/core/types.hpp>
 
 #include <cstdint>
@@ -40,6 +43,29 @@ struct realisation_of_name {
   std::uint64_t seed = first_seed;
 };
 [[nodiscard]] realisation_of_name parse_realisation_name(const std::string& name);
+
+/// "mean ± sd" of a sample across realisations in `fmt` after `scale`; the mean alone for one
+/// value, "–" for none.
+[[nodiscard]] inline std::string mean_sd(const analysis::sample_summary& s, const char* fmt, real scale = 1) {
+  if (s.count == 0) return "–";
+  std::string t = format(fmt, scale * s.mean);
+  if (s.count > 1) {
+    std::string spread = format(fmt, scale * s.standard_deviation);
+    if (spread.front() == '+') spread.erase(0, 1);
+    t += " ± " + spread;
+  }
+  return t;
+}
+
+/// "mean ± h" with h the 95 % confidence half-width of the mean, Student's t times the standard
+/// error; as mean_sd for one value or none.
+[[nodiscard]] inline std::string mean_ci95(const analysis::sample_summary& s, const char* fmt,
+                                           real scale = 1) {
+  if (s.count < 2) return mean_sd(s, fmt, scale);
+  std::string spread = format(fmt, scale * analysis::student_t_95(s.count - 1) * s.standard_error);
+  if (spread.front() == '+') spread.erase(0, 1);
+  return format(fmt, scale * s.mean) + " ± " + spread;
+}
 
 /// Writes realisations.md and realisations.csv into `out_dir` and returns their markdown for
 /// results.md: per specimen, the number of seeds and the mean ± standard deviation across them of

@@ -53,19 +53,16 @@ struct study_plan {
 
 namespace detail {
 
-[[nodiscard]] inline std::string study_where(const std::string& file, const toml::node& n) {
-  return file + ":" + std::to_string(n.source().begin.line);
-}
-
 /// The array of `key`, every element checked by `each(element, index)`; refuses an empty one.
 template <class Each>
 void read_study_array(const std::string& file, const std::string& key, const toml::node& n, Each&& each) {
   const toml::array* a = n.as_array();
   if (!a)
-    throw config_error(study_where(file, n) + ": " + key + " must be an array, got " + detail::type_name(n));
-  if (a->empty()) throw config_error(study_where(file, n) + ": " + key + " is empty");
+    throw config_error(detail::where(file, n) + ": " + key + " must be an array, got " +
+                       detail::type_name(n));
+  if (a->empty()) throw config_error(detail::where(file, n) + ": " + key + " is empty");
   if (a->size() > max_study_runs)
-    throw config_error(study_where(file, n) + ": " + key + " has more than " +
+    throw config_error(detail::where(file, n) + ": " + key + " has more than " +
                        std::to_string(max_study_runs) + " entries");
   for (std::size_t k = 0; k < a->size(); ++k) each((*a)[k], k);
 }
@@ -74,10 +71,11 @@ void read_study_array(const std::string& file, const std::string& key, const tom
                                               const toml::node& n) {
   const auto v = n.value<std::string>();
   if (!n.is_string() || !v)
-    throw config_error(study_where(file, n) + ": " + key + " must be a string, got " + detail::type_name(n));
-  if (v->empty()) throw config_error(study_where(file, n) + ": " + key + " is empty");
+    throw config_error(detail::where(file, n) + ": " + key + " must be a string, got " +
+                       detail::type_name(n));
+  if (v->empty()) throw config_error(detail::where(file, n) + ": " + key + " is empty");
   if (v->size() > max_path_bytes)
-    throw config_error(study_where(file, n) + ": " + key + " is longer than " +
+    throw config_error(detail::where(file, n) + ": " + key + " is longer than " +
                        std::to_string(max_path_bytes) + " bytes");
   return *v;
 }
@@ -86,10 +84,10 @@ void read_study_array(const std::string& file, const std::string& key, const tom
                                              const toml::node& n, long long lo, long long hi) {
   const auto v = n.value<long long>();
   if (!n.is_integer() || !v)
-    throw config_error(study_where(file, n) + ": " + key + " must be an integer, got " +
+    throw config_error(detail::where(file, n) + ": " + key + " must be an integer, got " +
                        detail::type_name(n));
   if (*v < lo || *v > hi)
-    throw config_error(study_where(file, n) + ": " + key + " must lie in [" + std::to_string(lo) + ", " +
+    throw config_error(detail::where(file, n) + ": " + key + " must lie in [" + std::to_string(lo) + ", " +
                        std::to_string(hi) + "], got " + std::to_string(*v));
   return *v;
 }
@@ -100,7 +98,6 @@ void read_study_array(const std::string& file, const std::string& key, const tom
 /// file, line and key of a syntax error, an unknown key, a wrong type, an impossible or repeated
 /// value, a `set` of a key the study gives itself, or a run config that its own reader refuses.
 [[nodiscard]] inline study_plan read_study_file(const std::string& path) {
-  using detail::study_where;
   study_plan p;
   p.file = path;
   const std::string text = read_bounded_text(path, max_config_bytes, "study");
@@ -113,7 +110,7 @@ void read_study_array(const std::string& file, const std::string& key, const tom
     } else if (k == "size") {
       p.size = detail::study_string(path, k, value);
       if (p.size != "quick" && p.size != "paper")
-        throw config_error(study_where(path, value) + ": size must be \"quick\" or \"paper\", got \"" +
+        throw config_error(detail::where(path, value) + ": size must be \"quick\" or \"paper\", got \"" +
                            p.size + "\"");
     } else if (k == "config") {
       const std::filesystem::path given = detail::study_string(path, k, value);
@@ -123,26 +120,27 @@ void read_study_array(const std::string& file, const std::string& key, const tom
       try {
         p.config_text = read_config_text(p.config_path);
       } catch (const std::exception& e) {
-        throw config_error(study_where(path, value) + ": config: " + e.what());
+        throw config_error(detail::where(path, value) + ": config: " + e.what());
       }
     } else if (k == "specimens") {
       detail::read_study_array(path, k, value, [&](const toml::node& e, std::size_t) {
         const std::string name = detail::study_string(path, k, e);
         if (std::find(paper_specimens().begin(), paper_specimens().end(), name) == paper_specimens().end())
-          throw config_error(study_where(path, e) + ": specimens: unknown preset \"" + name +
+          throw config_error(detail::where(path, e) + ": specimens: unknown preset \"" + name +
                              "\" (mono3, mono5, seg4-3, seg4.5-3, seg5-3; `config` gives another specimen)");
         if (std::find(p.specimens.begin(), p.specimens.end(), name) != p.specimens.end())
-          throw config_error(study_where(path, e) + ": specimens: \"" + name + "\" is given twice");
+          throw config_error(detail::where(path, e) + ": specimens: \"" + name + "\" is given twice");
         p.specimens.push_back(name);
       });
     } else if (k == "pressures") {
       detail::read_study_array(path, k, value, [&](const toml::node& e, std::size_t) {
         real v = 0;
         if (const std::string m = detail::real_from(e, v, detail::check::positive); !m.empty())
-          throw config_error(study_where(path, e) + ": pressures " + m);
+          throw config_error(detail::where(path, e) + ": pressures " + m);
         for (const real q : p.pressures)
           if (pressure_name(q) == pressure_name(v))
-            throw config_error(study_where(path, e) + ": pressures: " + pressure_name(v) + " is given twice");
+            throw config_error(detail::where(path, e) + ": pressures: " + pressure_name(v) +
+                               " is given twice");
         p.pressures.push_back(v);
       });
     } else if (k == "seeds") {
@@ -150,7 +148,7 @@ void read_study_array(const std::string& file, const std::string& key, const tom
       detail::read_study_array(path, k, value, [&](const toml::node& e, std::size_t) {
         const auto s = static_cast<std::uint64_t>(detail::study_integer(path, k, e, 1, 1LL << 53));
         if (std::find(p.seeds.begin(), p.seeds.end(), s) != p.seeds.end())
-          throw config_error(study_where(path, e) + ": seeds: " + std::to_string(s) + " is given twice");
+          throw config_error(detail::where(path, e) + ": seeds: " + std::to_string(s) + " is given twice");
         p.seeds.push_back(s);
       });
     } else if (k == "jobs") {
@@ -164,13 +162,13 @@ void read_study_array(const std::string& file, const std::string& key, const tom
         const auto trimmed = key_of_set.substr(0, key_of_set.find_last_not_of(" \t") + 1);
         for (const char* own : {"confine.pressure", "specimen.seed", "label", "output", "threads"})
           if (trimmed == own)
-            throw config_error(study_where(path, e) + ": set: " + trimmed +
+            throw config_error(detail::where(path, e) + ": set: " + trimmed +
                                " is the study's own (pressures, seeds, the run names, output, threads)");
         p.set.push_back(s);
-        p.set_where.push_back(study_where(path, e));
+        p.set_where.push_back(detail::where(path, e));
       });
     } else {
-      throw config_error(study_where(path, value) + ": unknown key '" + k +
+      throw config_error(detail::where(path, value) + ": unknown key '" + k +
                          "' (output, size, config, specimens, pressures, seeds, jobs, threads, set)");
     }
   }

@@ -3,6 +3,7 @@
 #include "study_results.hpp"
 
 #include "provenance.hpp"
+#include "realisations.hpp"
 #include "study_file.hpp"
 #include "tool_support.hpp"
 
@@ -68,28 +69,15 @@ analysis::mohr_coulomb fit_or_why(const std::vector<analysis::mohr_circle>& circ
   }
 }
 
-std::string number(real v, const char* fmt, real scale = 1) {
-  return std::isfinite(v) ? format(fmt, scale * v) : std::string("-");
-}
-
-/// "mean ± t SE (n)" of a sample, in `fmt` after `scale`; "mean (1)" for one value.
-std::string mean_ci(const analysis::sample_summary& s, const char* fmt, real scale = 1) {
-  if (s.count == 0) return "-";
-  std::string t = number(s.mean, fmt, scale);
-  if (s.count >= 2) t += " ± " + number(analysis::student_t_95(s.count - 1) * s.standard_error, fmt, scale);
-  return t;
-}
-
-std::string mean_sd(const analysis::sample_summary& s, const char* fmt, real scale = 1) {
-  if (s.count == 0) return "-";
-  std::string t = number(s.mean, fmt, scale);
-  if (s.count >= 2) t += " ± " + number(s.standard_deviation, fmt, scale);
-  return t;
-}
-
 void csv_real(std::string& csv, real v) {
   csv += ',';
   if (std::isfinite(v)) append_real(csv, v);
+}
+
+/// A last CSV field of free text: its commas made semicolons.
+void csv_notes(std::string& csv, std::string notes) {
+  std::replace(notes.begin(), notes.end(), ',', ';');
+  csv += "," + notes + "\n";
 }
 
 }  // namespace
@@ -116,9 +104,7 @@ std::string write_study_results(const std::vector<study_run>& runs, const std::s
     csv_real(strength, m.confining_stress_at_end);
     csv_real(strength, m.end_deviatoric_stress);
     csv_real(strength, m.dilatancy_rate_at_end);
-    std::string notes = m.why;
-    std::replace(notes.begin(), notes.end(), ',', ';');
-    strength += "," + notes + "\n";
+    csv_notes(strength, m.why);
     measured.push_back(std::move(mr));
   }
   // Per specimen (in the study's order) and seed: the envelopes over the pressures.
@@ -150,9 +136,10 @@ std::string write_study_results(const std::vector<study_run>& runs, const std::s
         for (const auto* mr : group) v.push_back(get(mr->m));
         return analysis::summarise(v);
       };
-      table += "| " + specimen + " | " + number(pressure, "%g", 1e-3) + " | " + std::to_string(group.size()) +
-               " | " + mean_sd(across([](auto& m) { return m.peak_deviatoric_stress; }), "%.1f", 1e-3) +
-               " | " + mean_sd(across([](auto& m) { return m.axial_strain_at_peak; }), "%.4f") + " | " +
+      table += "| " + specimen + " | " + format("%g", 1e-3 * pressure) + " | " +
+               std::to_string(group.size()) + " | " +
+               mean_sd(across([](auto& m) { return m.peak_deviatoric_stress; }), "%.1f", 1e-3) + " | " +
+               mean_sd(across([](auto& m) { return m.axial_strain_at_peak; }), "%.4f") + " | " +
                mean_sd(across([](auto& m) { return m.secant_modulus_50; }), "%.2f", 1e-6) + " | " +
                mean_sd(across([](auto& m) { return m.dilatancy_angle_at_peak; }), "%.1f", 1 / degree) +
                " | " + mean_sd(across([](auto& m) { return m.end_deviatoric_stress; }), "%.1f", 1e-3) +
@@ -183,9 +170,7 @@ std::string write_study_results(const std::vector<study_run>& runs, const std::s
       csv_real(envelope, f.end.friction_angle / degree);
       csv_real(envelope, f.end.cohesion);
       csv_real(envelope, f.end.residual);
-      std::string notes = f.why;
-      std::replace(notes.begin(), notes.end(), ',', ';');
-      envelope += "," + notes + "\n";
+      csv_notes(envelope, f.why);
       fits.push_back(f);
     }
     const auto across_seeds = [&](auto get) {
@@ -214,9 +199,9 @@ std::string write_study_results(const std::vector<study_run>& runs, const std::s
       return s.count >= 2 ? analysis::student_t_95(s.count - 1) * s.standard_error : nan;
     });
     envelopes += "| " + specimen + " | " + std::to_string(phi_peak.count) + " | " +
-                 std::to_string(by_pressure.size()) + " | " + mean_ci(phi_peak, "%.1f", 1 / degree) + " | " +
-                 mean_ci(c_peak, "%.1f", 1e-3) + " | " + mean_ci(phi_end, "%.1f", 1 / degree) + " | " +
-                 mean_ci(c_end, "%.1f", 1e-3) + " |\n";
+                 std::to_string(by_pressure.size()) + " | " + mean_ci95(phi_peak, "%.1f", 1 / degree) +
+                 " | " + mean_ci95(c_peak, "%.1f", 1e-3) + " | " + mean_ci95(phi_end, "%.1f", 1 / degree) +
+                 " | " + mean_ci95(c_end, "%.1f", 1e-3) + " |\n";
   }
   md +=
       "## Per confining pressure\n\nMean ± standard deviation across the seeds.\n\n" + table +

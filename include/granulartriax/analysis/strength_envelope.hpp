@@ -63,25 +63,45 @@ struct shear_measure_options {
 
 namespace detail {
 
-/// Least-squares slope of y on x over rows with x in [lo, hi]; NaN with fewer than 3 rows or no
-/// spread in x.
-[[nodiscard]] inline real slope_between(std::span<const real> x, std::span<const real> y, real lo, real hi) {
-  real n = 0, sx = 0, sy = 0;
+/// The least-squares line y = intercept + slope x through the rows with x in [lo, hi]: `n` rows,
+/// their mean x, and sxx = sum (x - mean x)^2 (0: no spread in x, slope and intercept NaN).
+struct line_fit {
+  real slope = std::numeric_limits<real>::quiet_NaN(), intercept = std::numeric_limits<real>::quiet_NaN();
+  real mean_x = 0, sxx = 0;
+  std::size_t n = 0;
+};
+[[nodiscard]] inline line_fit least_squares_line(std::span<const real> x, std::span<const real> y,
+                                                 real lo = -std::numeric_limits<real>::infinity(),
+                                                 real hi = std::numeric_limits<real>::infinity()) {
+  line_fit f;
+  real sx = 0, sy = 0;
   for (std::size_t k = 0; k < x.size(); ++k)
     if (x[k] >= lo && x[k] <= hi) {
-      n += 1;
+      ++f.n;
       sx += x[k];
       sy += y[k];
     }
-  if (n < 3) return std::numeric_limits<real>::quiet_NaN();
-  const real mx = sx / n, my = sy / n;
-  real sxx = 0, sxy = 0;
+  if (f.n == 0) return f;
+  f.mean_x = sx / static_cast<real>(f.n);
+  const real my = sy / static_cast<real>(f.n);
+  real sxy = 0;
   for (std::size_t k = 0; k < x.size(); ++k)
     if (x[k] >= lo && x[k] <= hi) {
-      sxx += (x[k] - mx) * (x[k] - mx);
-      sxy += (x[k] - mx) * (y[k] - my);
+      f.sxx += (x[k] - f.mean_x) * (x[k] - f.mean_x);
+      sxy += (x[k] - f.mean_x) * (y[k] - my);
     }
-  return sxx > 0 ? sxy / sxx : std::numeric_limits<real>::quiet_NaN();
+  if (f.sxx > 0) {
+    f.slope = sxy / f.sxx;
+    f.intercept = my - f.slope * f.mean_x;
+  }
+  return f;
+}
+
+/// The least-squares slope of y on x over the rows with x in [lo, hi]; NaN with fewer than 3 rows
+/// or no spread in x.
+[[nodiscard]] inline real slope_between(std::span<const real> x, std::span<const real> y, real lo, real hi) {
+  const line_fit f = least_squares_line(x, y, lo, hi);
+  return f.n >= 3 ? f.slope : std::numeric_limits<real>::quiet_NaN();
 }
 
 inline void append_why(std::string& why, const std::string& what) { why += (why.empty() ? "" : "; ") + what; }
@@ -193,34 +213,29 @@ struct mohr_coulomb {
 [[nodiscard]] inline mohr_coulomb fit_mohr_coulomb(std::span<const mohr_circle> circles) {
   if (circles.size() < 2)
     throw config_error("Mohr-Coulomb fit: needs circles at two confining pressures at least");
-  real n = 0, ss = 0, st = 0;
+  std::vector<real> centres, radii;  // the circles' tops (s, t)
   for (std::size_t k = 0; k < circles.size(); ++k) {
     const auto& c = circles[k];
     if (!std::isfinite(c.sigma_1) || !std::isfinite(c.sigma_3))
       throw config_error("Mohr-Coulomb fit: circle " + std::to_string(k) + " is not finite");
     if (c.sigma_1 < c.sigma_3)
       throw config_error("Mohr-Coulomb fit: circle " + std::to_string(k) + " has sigma_1 below sigma_3");
-    n += 1;
-    ss += c.centre();
-    st += c.radius();
+    centres.push_back(c.centre());
+    radii.push_back(c.radius());
   }
-  const real ms = ss / n, mt = st / n;
-  real sxx = 0, sxy = 0;
-  for (const auto& c : circles) {
-    sxx += (c.centre() - ms) * (c.centre() - ms);
-    sxy += (c.centre() - ms) * (c.radius() - mt);
-  }
-  if (!(sxx > 1e-24 * ms * ms)) throw config_error("Mohr-Coulomb fit: the circles share one centre");
-  const real slope = sxy / sxx, intercept = mt - slope * ms;
+  const detail::line_fit line = detail::least_squares_line(centres, radii);
+  if (!(line.sxx > 1e-24 * line.mean_x * line.mean_x))
+    throw config_error("Mohr-Coulomb fit: the circles share one centre");
+  const real slope = line.slope, intercept = line.intercept;
   mohr_coulomb f;
   f.circles = circles.size();
   real r2 = 0;
-  for (const auto& c : circles) {
-    const real d = c.radius() - (intercept + slope * c.centre());
+  for (std::size_t k = 0; k < centres.size(); ++k) {
+    const real d = radii[k] - (intercept + slope * centres[k]);
     r2 += d * d;
   }
   // The distance from the line t = a + s tan(alpha) is the vertical offset times cos(alpha).
-  f.residual = std::sqrt(r2 / n) / std::sqrt(1 + slope * slope);
+  f.residual = std::sqrt(r2 / static_cast<real>(centres.size())) / std::sqrt(1 + slope * slope);
   if (slope >= 1 || slope <= -1) return f;
   f.friction_angle = std::asin(slope);
   f.cohesion = intercept / std::cos(f.friction_angle);

@@ -87,8 +87,8 @@ struct vtu_point_field {
 /// a unit-diameter sphere source, or 1 with radius 1), `species` (Int32) and every extra column
 /// (Float64) under its own name, then each of `fields`. Reals are printed with 17 significant digits.
 /// Throws config_error, before touching the file, when `s` is inconsistent (see
-/// detail::validate_snapshot) or a field has another size, 2 or more than 3 but not 9
-/// components, or a value that is not finite; io_error when the file cannot be written.
+/// detail::validate_snapshot) or a field has another size, other than 1, 3 or 9 components, or
+/// a value that is not finite; io_error when the file cannot be written.
 inline void write_particles_vtu(const std::string& path, const snapshot& s,
                                 const std::vector<vtu_point_field>& fields = {}) {
   const std::string who = "granulartriax::io::write_particles_vtu: " + path;
