@@ -143,8 +143,8 @@ TEST_CASE(
   CHECK(again.out.find("mono3-100kPa-seed2: finished earlier with these settings") != std::string::npos);
   CHECK(again.out.find("wall time by stage") == std::string::npos);
   CHECK(read_text((dir / "strength.csv").string()) == before);
-  // Another pressure list is another study: the new run starts, the finished ones are kept.
-  // A changed `set` makes every folder another run's: refused, naming one, nothing overwritten.
+  // Another thread count per run makes every folder another run's: refused, naming the first,
+  // nothing overwritten.
   const std::string changed = write_config("changed.toml", read_text(file) + "threads = 2\n");
   const result refused = run({"study", changed, "--no-figures"});
   REQUIRE_STATUS(refused, 1);
